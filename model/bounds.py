@@ -1,0 +1,162 @@
+"""Error bounds of the bit-exact models against their float64 references,
+derived from the formats in model/spec.py. Tests hold the models (and so the
+RTL) to them.
+
+All references are evaluated in float64 on the *quantised* inputs: the values
+the hardware receives. Bounds are per vector and per component, in output LSB
+(2**-FI); ``h = 2**-(G+1)`` is half an intermediate LSB expressed in output LSB.
+
+Formula (9), datapath only (reference: float formula (9) with the same
+quantised ROM word A_Rq). One half-up rounding errs by at most 1/2 of its
+target LSB; A_N and dy feed on rounded values::
+
+    |A'x - ref x| <= 1/2 + A_Rq h
+    |A'y - ref y| <= 1/2 + A_Rq (1 + |Ny|) h        (A_N's rounding is scaled by Ny)
+    |A'z - ref z| <= 1/2
+
+Formula (9), total (reference: exact A_R = 1/sqrt(1 - Ny^2)): add the ROM's
+sampling and quantisation error, ``|ref_k| * eps[addr]`` for k = x, y, where
+``eps`` is the entry's worst relative error over the |Ny| that address it
+(:func:`tanspace.model.rom.ar_rom_rel_error`). Finite for |Ny| < 1; it explodes in
+the last entries, which is where "away from the pole" ends.
+
+Both hold while no narrowing saturates: :func:`f9_unsaturated` tells which
+vectors qualify (unit inputs away from the pole always do).
+
+TBN (reference: float TBN on the quantised inputs): with ``d`` the exact dot
+products and ``v`` their rounded values, ``|v - d| <= sqrt(3) h`` LSB, the unit
+vector moves by at most ``2 |v - d| / |v|``, the rsqrt is off by a relative
+``delta`` (:func:`rsqrt_newton_delta`, exhaustive over the mantissas)::
+
+    |A'k - ref k| <= 1/2 + mv + (|ref k| + mv LSB) delta / LSB,   mv = 2 sqrt(3) h / |v|
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .fixed import dequantize
+from .rom import a_r, ar_address, ar_rom, ar_rom_rel_error, rsqrt_rom
+from .rsqrt import rsqrt_fixed
+from .spec import Spec
+
+
+def f9_bound_lsb(n_q: np.ndarray, spec: Spec, ref_exact: np.ndarray | None = None) -> np.ndarray:
+    """Per-component bound (M, 3) in LSB for the formula (9) model.
+
+    Without ``ref_exact``: against float formula (9) with the quantised ROM.
+    With ``ref_exact`` (float formula (9), exact A_R, on the same inputs): against it.
+    """
+    n_q = np.asarray(n_q, dtype=np.int64)
+    addr = ar_address(n_q[:, 1], spec)
+    arq = ar_rom(spec)[addr] * 2.0**-spec.rom_frac
+    h = 2.0 ** -(spec.guard + 1)
+    ny = np.abs(dequantize(n_q[:, 1], spec.frac_bits))
+    bx = 0.5 + arq * h
+    by = 0.5 + arq * (1.0 + ny) * h
+    bz = np.full_like(bx, 0.5)
+    if ref_exact is not None:
+        eps = ar_rom_rel_error(spec)[addr]
+        ref = np.asarray(ref_exact, dtype=np.float64)
+        bx = bx + np.abs(ref[:, 0]) * eps / spec.lsb
+        by = by + np.abs(ref[:, 1]) * eps / spec.lsb
+    return np.stack([bx, by, bz], axis=1)
+
+
+def f9_unsaturated(detail: dict[str, np.ndarray], out_q: np.ndarray, spec: Spec) -> np.ndarray:
+    """True where no narrowing of the formula (9) model reached a saturation limit
+    (conservative: a value sitting exactly on a limit counts as saturated)."""
+    lo_m, hi_m = -(1 << (spec.mid_width - 1)), (1 << (spec.mid_width - 1)) - 1
+    ok = np.ones(out_q.shape[0], dtype=bool)
+    for key in ("an", "dx", "dy"):
+        ok &= (detail[key] > lo_m) & (detail[key] < hi_m)
+    ok &= ((out_q > spec.qmin) & (out_q < spec.qmax)).all(1)
+    return ok
+
+
+def angle_bound_deg(bound_lsb: np.ndarray, ref: np.ndarray, spec: Spec) -> np.ndarray:
+    """Largest angle (degrees) between ``ref`` and any vector within the component
+    bounds: asin(|e| / |ref|), |e| the bound vector's length (90 if it reaches 0)."""
+    e = np.linalg.norm(bound_lsb, axis=1) * spec.lsb
+    r = np.linalg.norm(np.asarray(ref, dtype=np.float64), axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(r > 0, e / r, np.inf)
+    return np.degrees(np.arcsin(np.minimum(ratio, 1.0)))
+
+
+def f9_band_bounds(spec: Spec, bands: tuple[tuple[float, float], ...]) -> list[dict[str, float]]:
+    """Worst case of the formula (9) bounds per |Ny| band for unit vectors
+    (|ref_k| <= 1), over every representable |Ny| < 1 of the band."""
+    ny_q = np.arange(0, 1 << spec.frac_bits, dtype=np.int64)
+    ny = ny_q * spec.lsb
+    addr = ar_address(ny_q, spec)
+    arq = ar_rom(spec)[addr] * 2.0**-spec.rom_frac
+    eps = ar_rom_rel_error(spec)[addr]
+    h = 2.0 ** -(spec.guard + 1)
+    bx = 0.5 + arq * h
+    by = 0.5 + arq * (1 + ny) * h
+    rows = []
+    for lo, hi in bands:
+        sel = (ny >= lo) & (ny < hi) if hi < 1 else (ny >= lo)
+        dpx, dpy = bx[sel].max(), by[sel].max()
+        tot = (bx + eps / spec.lsb)[sel].max(), (by + eps / spec.lsb)[sel].max()
+        e_dp = np.hypot(np.hypot(bx[sel], by[sel]), 0.5) * spec.lsb
+        e_tot = np.hypot(np.hypot(bx[sel] + eps[sel] / spec.lsb, by[sel] + eps[sel] / spec.lsb), 0.5)
+        rows.append(
+            {
+                "lo": lo,
+                "hi": hi,
+                "datapath_x_lsb": float(dpx),
+                "datapath_y_lsb": float(dpy),
+                "datapath_deg": float(np.degrees(np.arcsin(min(1.0, e_dp.max())))),
+                "rom_eps_max": float(eps[sel].max()),
+                "total_x_lsb": float(tot[0]),
+                "total_y_lsb": float(tot[1]),
+                "total_deg": float(np.degrees(np.arcsin(min(1.0, (e_tot * spec.lsb).max())))),
+                "ar_exact_max": float(a_r(ny[sel]).max()),
+            }
+        )
+    return rows
+
+
+def rsqrt_newton_delta(spec: Spec) -> float:
+    """Worst relative error of the rsqrt with its Newton step, exhaustive over
+    every mantissa the Newton step can see (uQ2.FN in [1, 4]) paired with the
+    table entry it can come with (its own, or the previous one when rounding
+    carried it over an interval boundary)."""
+    fn = spec.newton_frac
+    x = np.arange(1 << fn, (4 << fn) + 1, dtype=np.int64)  # m = x 2^-fn in [1, 4]
+    table = rsqrt_rom(spec)
+    y, j, det = rsqrt_fixed(x, fn, spec, table, newton=True)
+    worst = np.abs(y * 2.0**-spec.rsqrt_frac * 2.0 ** j.astype(np.float64) * np.sqrt(x * 2.0**-fn) - 1)
+    # The index comes from the unrounded mantissa: a mantissa rounded up onto the
+    # start of an interval can still carry the previous entry.
+    idx = det["idx"]
+    prev = np.where(np.diff(idx, prepend=idx[0]) != 0)[0]
+    yp = _newton_from(table[idx[prev - 1]], x[prev], fn, spec)
+    jp = 2.0 ** j[prev - 1].astype(np.float64)
+    worst_prev = np.abs(yp * 2.0**-spec.rsqrt_frac * jp * np.sqrt(x[prev] * 2.0**-fn) - 1)
+    exhaustive = max(worst.max(), worst_prev.max() if worst_prev.size else 0.0)
+    # A finer x is first rounded to M: |M - m| <= 2^-(FN+1) moves 1/sqrt by at most
+    # a relative 2^-(FN+2).
+    return float((1 + exhaustive) * (1 + 2.0 ** -(fn + 2)) - 1)
+
+
+def _newton_from(y0: np.ndarray, m: np.ndarray, fn: int, spec: Spec) -> np.ndarray:
+    from .fixed import round_shift
+
+    fr = spec.rsqrt_frac
+    y0s = round_shift(y0 * y0, 2 * fr - fn)
+    t = round_shift(m * y0s, fn)
+    return np.clip(round_shift(y0 * ((3 << fn) - t), fn + 1), 0, (1 << spec.rsqrt_word_bits) - 1)
+
+
+def tbn_bound_lsb(v_q: np.ndarray, ref: np.ndarray, spec: Spec, delta: float) -> np.ndarray:
+    """Per-component bound (M, 3) in LSB of the fixed TBN against float TBN on the
+    same quantised inputs; ``v_q`` the model's rounded dot products (sQ1.FM)."""
+    v = np.linalg.norm(dequantize(v_q, spec.mid_frac), axis=1)
+    h = 2.0 ** -(spec.guard + 1)
+    with np.errstate(divide="ignore"):
+        move = np.where(v > 0, 2.0 * np.sqrt(3.0) * h / v, np.inf)[:, None]  # LSB
+    # the rsqrt error scales v_k/|v|, which is within `move` of ref_k
+    return 0.5 + move + (np.abs(np.asarray(ref)) + move * spec.lsb) * delta / spec.lsb

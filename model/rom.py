@@ -1,0 +1,208 @@
+"""ROM images generated from the spec: the A_R table of formula (9) and the
+normalised reciprocal-square-root table.
+
+A_R ROM (Fig. 2's PROM): entry ``k`` of ``2**R`` serves every |Ny| with
+``floor(|Ny| * 2**R) == k``; |Ny| >= 1 (the pole, and non-unit normals beyond it)
+is served by the last entry, so no address overflows. Entry values, before
+quantisation to uQ(rom_int_bits).(rom_frac) (round half up, saturating):
+
+* ``left``: A_R(k / 2**R), the paper's table;
+* ``mid``: A_R((k + 1/2) / 2**R);
+* ``minimax``: the value minimising the worst relative error over the
+  representable |Ny| (multiples of 2**-FI) of the interval, below 1:
+  ``2 f(lo) f(hi) / (f(lo) + f(hi))`` since A_R is increasing.
+
+The rsqrt table: entry ``p * 2**(S-1) + k`` (p the exponent parity, k the top
+S-1 mantissa bits after the leading one) holds 1/sqrt(m) for the mantissa
+interval ``m in (1 + p) * [1 + k/2**(S-1), 1 + (k+1)/2**(S-1))``, as uQ1.(W+1),
+sampled likewise (minimax over the continuous interval).
+
+Run as ``python -m tanspace.model.rom --spec default --out build/rom`` (``make``
+does) to write the ``$readmemh`` images and the generated Verilog include.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from .spec import Spec, parse_spec, verilog_defines
+
+
+def a_r(y: np.ndarray) -> np.ndarray:
+    """Exact A_R = 1/sqrt(1 - y^2) for |y| < 1, computed as 1/sqrt((1-y)(1+y))."""
+    y = np.abs(np.asarray(y, dtype=np.float64))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return 1.0 / np.sqrt((1.0 - y) * (1.0 + y))
+
+
+def _sample(lo: np.ndarray, hi: np.ndarray, f, how: str, mid: np.ndarray) -> np.ndarray:
+    if how == "left":
+        return f(lo)
+    if how == "mid":
+        return f(mid)
+    flo, fhi = f(lo), f(hi)
+    return 2.0 * flo * fhi / (flo + fhi)
+
+
+def ar_interval(spec: Spec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per A_R ROM entry: the smallest and largest representable |Ny| < 1 that
+    address it, and whether any does (entries a narrow input cannot reach)."""
+    fi, r = spec.frac_bits, spec.rom_addr_bits
+    k = np.arange(spec.rom_depth, dtype=np.int64)
+    if fi >= r:
+        lo_q = k << (fi - r)
+        hi_q = ((k + 1) << (fi - r)) - 1
+        reachable = np.ones(spec.rom_depth, dtype=bool)
+    else:
+        step = 1 << (r - fi)
+        lo_q = hi_q = k // step
+        reachable = (k % step) == 0
+    hi_q = np.minimum(hi_q, (1 << fi) - 1)  # |Ny| >= 1 has no finite A_R
+    return lo_q * spec.lsb, hi_q * spec.lsb, reachable
+
+
+def ar_values(spec: Spec) -> np.ndarray:
+    """The A_R table in float64, before quantisation."""
+    r = spec.rom_addr_bits
+    k = np.arange(spec.rom_depth, dtype=np.float64)
+    lo, hi, reachable = ar_interval(spec)
+    mid = (k + 0.5) / (1 << r)
+    left = k / (1 << r)
+    if spec.rom_sample == "left":
+        return a_r(left)
+    if spec.rom_sample == "mid":
+        return a_r(mid)
+    vals = _sample(lo, hi, a_r, "minimax", mid)
+    return np.where(reachable, vals, a_r(mid))
+
+
+def quantize_unsigned(v: np.ndarray, frac: int, width: int) -> np.ndarray:
+    """Round half up to ``frac`` fraction bits, saturate to an unsigned ``width``-bit word."""
+    q = np.floor(np.asarray(v, dtype=np.float64) * (1 << frac) + 0.5)
+    return np.clip(q, 0, (1 << width) - 1).astype(np.int64)
+
+
+def ar_rom(spec: Spec) -> np.ndarray:
+    """The A_R ROM words (int64, uQ(rom_int_bits).(rom_frac)), as the RTL reads them."""
+    return quantize_unsigned(ar_values(spec), spec.rom_frac, spec.rom_word_bits)
+
+
+def ar_rom_rel_error(spec: Spec) -> np.ndarray:
+    """Per entry: max |A_R,q / A_R(|Ny|) - 1| over the representable |Ny| < 1 that
+    address it (0 for entries no input reaches). A_R is monotonic, so the extremes
+    sit at the ends of the interval."""
+    lo, hi, reachable = ar_interval(spec)
+    q = ar_rom(spec) * 2.0**-spec.rom_frac
+    err = np.maximum(np.abs(q / a_r(lo) - 1.0), np.abs(q / a_r(hi) - 1.0))
+    return np.where(reachable, err, 0.0)
+
+
+def ar_address(ny_q: np.ndarray, spec: Spec) -> np.ndarray:
+    """ROM address of sQ1.FI integers Ny: floor(|Ny| * 2**R), clamped to the last entry."""
+    mag = np.abs(np.asarray(ny_q, dtype=np.int64))
+    fi, r = spec.frac_bits, spec.rom_addr_bits
+    addr = mag >> (fi - r) if fi >= r else mag << (r - fi)
+    return np.minimum(addr, spec.rom_depth - 1)
+
+
+def ar_address_float(ny: np.ndarray, spec: Spec) -> np.ndarray:
+    """The same address for float |Ny| (the float model with the quantised ROM)."""
+    a = np.floor(np.abs(np.asarray(ny, dtype=np.float64)) * spec.rom_depth)
+    return np.minimum(a, spec.rom_depth - 1).astype(np.int64)
+
+
+# ---- normalised rsqrt table ---------------------------------------------------
+
+
+def rsqrt_values(spec: Spec) -> np.ndarray:
+    """The rsqrt table in float64: index = parity * 2**(S-1) + mantissa bits."""
+    half = spec.rsqrt_depth // 2
+    k = np.arange(half, dtype=np.float64)
+    out = []
+    for parity in (0, 1):
+        base = 1.0 + parity
+        lo = base * (1.0 + k / half)
+        hi = base * (1.0 + (k + 1.0) / half)
+        mid = 0.5 * (lo + hi)
+        out.append(_sample(lo, hi, lambda m: 1.0 / np.sqrt(m), spec.rsqrt_sample, mid))
+    return np.concatenate(out)
+
+
+def rsqrt_rom(spec: Spec) -> np.ndarray:
+    """The rsqrt table words (int64, uQ1.(W+1))."""
+    return quantize_unsigned(rsqrt_values(spec), spec.rsqrt_frac, spec.rsqrt_word_bits)
+
+
+def rsqrt_rom_rel_error(spec: Spec) -> np.ndarray:
+    """Per entry: max relative error of the quantised word over its mantissa interval."""
+    half = spec.rsqrt_depth // 2
+    k = np.arange(half, dtype=np.float64)
+    q = rsqrt_rom(spec) * 2.0**-spec.rsqrt_frac
+    lo = np.concatenate([1.0 + k / half, 2.0 * (1.0 + k / half)])
+    hi = np.concatenate([1.0 + (k + 1) / half, 2.0 * (1.0 + (k + 1) / half)])
+    return np.maximum(np.abs(q * np.sqrt(lo) - 1.0), np.abs(q * np.sqrt(hi) - 1.0))
+
+
+# ---- files --------------------------------------------------------------------
+
+
+def hex_image(words: np.ndarray, width: int, title: str) -> str:
+    """A ``$readmemh`` image: a comment line, then one word per line."""
+    digits = (width + 3) // 4
+    body = "\n".join(f"{int(w):0{digits}x}" for w in words)
+    return f"// {title}\n{body}\n"
+
+
+def rom_paths(spec: Spec, out_dir: Path) -> tuple[Path, Path]:
+    """Where the A_R and rsqrt images of ``spec`` live under ``out_dir``."""
+    ar_name = f"ar_w{spec.width}_r{spec.rom_addr_bits}_{spec.rom_sample}_q{spec.rom_int_bits}.{spec.rom_frac}.hex"
+    rs_name = f"rsqrt_w{spec.width}_s{spec.rsqrt_addr_bits}_{spec.rsqrt_sample}.hex"
+    return out_dir / ar_name, out_dir / rs_name
+
+
+def write_roms(spec: Spec, out_dir: Path) -> tuple[Path, Path]:
+    """Write both images for ``spec`` (only when their content changed) and return the paths."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    ar_path, rs_path = rom_paths(spec, out_dir)
+    images = {
+        ar_path: hex_image(
+            ar_rom(spec),
+            spec.rom_word_bits,
+            f"A_R = 1/sqrt(1-Ny^2), {spec.rom_depth} x uQ{spec.rom_int_bits}.{spec.rom_frac}, "
+            f"{spec.rom_sample}; generated from model/spec.py, do not edit",
+        ),
+        rs_path: hex_image(
+            rsqrt_rom(spec),
+            spec.rsqrt_word_bits,
+            f"1/sqrt(m), {spec.rsqrt_depth} x uQ1.{spec.rsqrt_frac}, {spec.rsqrt_sample}; "
+            "generated from model/spec.py, do not edit",
+        ),
+    }
+    for path, text in images.items():
+        if not path.exists() or path.read_text() != text:
+            path.write_text(text)
+    return ar_path, rs_path
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--spec", default="default", help="format set (name or key=value,...)")
+    ap.add_argument("--out", type=Path, default=Path("build/rom"))
+    ap.add_argument("--include", type=Path, help="also write the Verilog defaults include here")
+    args = ap.parse_args(argv)
+    spec = parse_spec(args.spec)
+    ar_path, rs_path = write_roms(spec, args.out)
+    if args.include:
+        args.include.parent.mkdir(parents=True, exist_ok=True)
+        text = verilog_defines(spec, str(ar_path.resolve()), str(rs_path.resolve()))
+        if not args.include.exists() or args.include.read_text() != text:
+            args.include.write_text(text)
+    print(f"{ar_path}\n{rs_path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

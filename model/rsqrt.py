@@ -1,0 +1,63 @@
+"""Bit-exact reciprocal square root: leading-one normalisation, a mantissa table
+indexed by exponent parity and the next mantissa bits, and an optional Newton
+step. Used by the TBN renormalisation and by the robust formula (9) variant.
+
+For an unsigned integer ``X`` with ``frac`` fraction bits (value x > 0)::
+
+    p  = position of the leading one of X          (p = 0 when X = 0)
+    e  = p - frac;  parity = e mod 2;  j = (parity - e) / 2
+    m  = x * 4**j  in [1, 4)                        (exponent parity picks [1,2) or [2,4))
+    y0 = TABLE[parity * 2**(S-1) + next S-1 bits of X after the leading one]   uQ1.(W+1)
+    1/sqrt(x) ~= y * 2**j
+
+Newton step (when enabled), all roundings half up::
+
+    M   = rnd(x * 4**j, to FN = W + 2 fraction bits)    uQ2.FN (4.0 possible: 3 int bits)
+    y0s = rnd(y0 * y0, to FN)                           uQ1.FN
+    t   = rnd(M * y0s, to FN)                           ~1
+    y   = sat(rnd(y0 * (3 * 2**FN - t), FN + 1))        uQ1.(W+1)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .fixed import round_shift
+from .spec import Spec
+
+
+def leading_one(x: np.ndarray) -> np.ndarray:
+    """Bit position of the most significant one of non-negative int64 ``x`` (0 for 0)."""
+    x = np.asarray(x, dtype=np.int64)
+    if x.size and int(x.max()) >= (1 << 53):
+        raise OverflowError("leading_one: operand wider than 53 bits")
+    _, e = np.frexp(np.maximum(x, 1).astype(np.float64))
+    return (e - 1).astype(np.int64)
+
+
+def rsqrt_fixed(
+    x: np.ndarray, frac: int, spec: Spec, table: np.ndarray, newton: bool
+) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """(y, j, detail): 1/sqrt(x * 2**-frac) ~= y * 2**-(W+1) * 2**j, y in uQ1.(W+1)."""
+    x = np.asarray(x, dtype=np.int64)
+    half_bits = spec.rsqrt_addr_bits - 1
+    p = leading_one(x)
+    e = p - frac
+    parity = e & 1
+    j = (parity - e) >> 1
+    below = p - half_bits  # shift that brings the S-1 bits after the leading one to the bottom
+    k = np.where(below >= 0, x >> np.maximum(below, 0), x << np.maximum(-below, 0))
+    k &= (1 << half_bits) - 1
+    idx = (parity << half_bits) | k
+    y0 = table[idx]
+    detail = {"idx": idx, "j": j, "y0": y0}
+    if not newton:
+        return y0, j, detail
+    fn, fr = spec.newton_frac, spec.rsqrt_frac
+    m = round_shift(x, frac - 2 * j - fn)
+    y0s = round_shift(y0 * y0, 2 * fr - fn)
+    t = round_shift(m * y0s, fn)
+    h = (3 << fn) - t
+    y = np.clip(round_shift(y0 * h, fn + 1), 0, (1 << spec.rsqrt_word_bits) - 1)
+    detail.update(m=m, t=t)
+    return y, j, detail

@@ -1,0 +1,114 @@
+"""The ``tanspace`` command line. Errors in user input print one line on stderr
+and exit with status 2; a failed check (RTL against model) exits with 1."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .model.spec import SpecError, parse_spec
+from .variants import VARIANTS, get_variant
+
+
+class CheckFailed(RuntimeError):
+    """The RTL disagreed with the model, or outputs went missing."""
+
+
+def _spec_arg(text: str):
+    try:
+        return parse_spec(text)
+    except (SpecError, ValueError) as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def cmd_vectors(args: argparse.Namespace) -> int:
+    from .vectors import raw_path, run_vectors
+
+    variant = get_variant(args.variant)
+    stats = run_vectors(args.input, args.output, variant, args.spec, args.engine, raw=args.raw, sim=args.sim, log=_log)
+    rate = stats["vectors"] / stats["seconds"] if stats["seconds"] > 0 else float("inf")
+    _log(
+        f"{stats['vectors']} vectors through {args.engine} ({variant.name}, {args.spec.tag}"
+        + (f", {args.sim}" if args.engine == "rtl" else "")
+        + f") in {stats['seconds']:.3f} s: {rate:,.0f} vectors/s -> {args.output}"
+    )
+    if args.raw:
+        _log(f"raw sQ1.{args.spec.frac_bits} words -> {raw_path(args.output)}")
+    return 0
+
+
+def cmd_bounds(args: argparse.Namespace) -> int:
+    from .model.bounds import f9_band_bounds, rsqrt_newton_delta
+    from .model.metrics import BANDS, band_label
+
+    spec = args.spec
+    print(f"Error bounds of the bit-exact formula (9) model, unit vectors ({spec.describe()})")
+    print("datapath: against float formula (9) with the same quantised ROM; total: against exact A_R")
+    print("| abs(Ny) | datapath x LSB | datapath y LSB | datapath deg | ROM eps | total x LSB | total deg |")
+    print("|---|---|---|---|---|---|---|")
+    for row in f9_band_bounds(spec, BANDS):
+        print(
+            f"| {band_label(row['lo'], row['hi'])} | {row['datapath_x_lsb']:.3f} | {row['datapath_y_lsb']:.3f} "
+            f"| {row['datapath_deg']:.4f} | {row['rom_eps_max']:.3g} | {row['total_x_lsb']:.1f} "
+            f"| {row['total_deg']:.3g} |"
+        )
+    print(f"rsqrt with one Newton step: worst relative error {rsqrt_newton_delta(spec):.3g} (exhaustive)")
+    return 0
+
+
+def cmd_rom(args: argparse.Namespace) -> int:
+    from .model.rom import main as rom_main
+
+    argv = ["--spec", args.spec_text, "--out", str(args.out)]
+    if args.include:
+        argv += ["--include", str(args.include)]
+    return rom_main(argv)
+
+
+def _log(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="tanspace", description=__doc__)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+
+    p = sub.add_parser("vectors", help="transform a .npy file of vectors through a model or the RTL")
+    p.add_argument("input", type=Path, help="IN.npy, float64 (M, 6): Ax Ay Az Nx Ny Nz")
+    p.add_argument("output", type=Path, help="OUT.npy, float64 (M, 3): A'")
+    p.add_argument("--engine", choices=("model", "rtl"), default="model")
+    p.add_argument("--variant", choices=tuple(VARIANTS), default="fig2")
+    p.add_argument("--sim", choices=("icarus", "verilator"), default="verilator")
+    p.add_argument("--spec", type=_spec_arg, default=parse_spec("default"), help="format set")
+    p.add_argument("--raw", action="store_true", help="also write the integer outputs (OUT.raw.npy)")
+    p.set_defaults(func=cmd_vectors)
+
+    p = sub.add_parser("bounds", help="print the derived error bounds per |Ny| band")
+    p.add_argument("--spec", type=_spec_arg, default=parse_spec("default"))
+    p.set_defaults(func=cmd_bounds)
+
+    p = sub.add_parser("rom", help="write the ROM images (and the Verilog defaults include)")
+    p.add_argument("--spec", dest="spec_text", default="default")
+    p.add_argument("--out", type=Path, default=Path("build/rom"))
+    p.add_argument("--include", type=Path)
+    p.set_defaults(func=cmd_rom)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    from .vectors import InputError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except InputError as exc:
+        print(f"tanspace: error: {exc}", file=sys.stderr)
+        return 2
+    except CheckFailed as exc:
+        print(f"tanspace: check failed: {exc}", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,61 @@
+"""``make lint``: Verilator ``--lint-only -Wall`` on every datapath at every
+regression format set (a gate: any warning fails), then ruff on the Python.
+
+Waivers live in the sources, each next to the reason it is safe.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+from .model.spec import NAMED
+from .simbuild import HDL, ROOT, generated, hdl_params
+from .toolchain import ToolchainError, use_verilator, verilator_env
+from .variants import VARIANTS
+
+
+def lint_rtl() -> int:
+    failures = 0
+    env = verilator_env()
+    for variant in (v for v in VARIANTS.values() if v.rtl):
+        for name, spec in NAMED.items():
+            _, _, inc_dir = generated(spec)
+            params = hdl_params(variant, spec)
+            cmd = [
+                "verilator",
+                "--lint-only",
+                "-Wall",
+                f"-I{inc_dir}",
+                f"-I{HDL}",
+                "--top-module",
+                variant.top,
+            ]
+            cmd += [f"-G{k}={v}" for k, v in params.items()] + [str(HDL / f) for f in variant.sources]
+            res = subprocess.run(cmd, capture_output=True, text=True, env=env)
+            out = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.startswith("%")]
+            ok = res.returncode == 0 and not out
+            print(f"lint {variant.top:14s} {name:8s} {'clean' if ok else 'FAILED'}")
+            if not ok:
+                failures += 1
+                print("\n".join(out[:40]))
+    return failures
+
+
+def main() -> int:
+    try:
+        use_verilator()
+    except ToolchainError as exc:
+        print(f"lint: error: {exc}", file=sys.stderr)
+        return 2
+    failures = lint_rtl()
+    ruff = subprocess.run(
+        [sys.executable, "-m", "ruff", "check", "model", "tanspace", "tb", "tests", "bench"], cwd=ROOT
+    )
+    fmt = ruff.returncode
+    print("ruff", "clean" if fmt == 0 else "FAILED")
+    return 1 if failures or fmt else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,96 @@
+"""``tanspace vectors``: push a file of vectors through a model or the RTL.
+
+IN is a ``.npy`` float64 array of shape (M, 6) (``Ax Ay Az Nx Ny Nz``; the
+``tbn`` variant also takes (M, 12) with T and B). OUT is float64 (M, 3): A'
+dequantised from sQ1.FI. ``--raw`` also writes the int64 words to
+``OUT`` with the suffix ``.raw.npy``.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+
+from .model.fixed import RangeError, dequantize, quantize
+from .model.spec import Spec
+from .variants import Variant, model_outputs, split_inputs
+
+
+class InputError(ValueError):
+    """Bad user input: the message is one line naming the file, row or value."""
+
+
+def load_rows(path: Path, variant: Variant) -> np.ndarray:
+    """Load and check IN; raise :class:`InputError` with a one-line message."""
+    try:
+        with open(path, "rb") as fh:
+            magic = fh.read(6)
+    except FileNotFoundError:
+        raise InputError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read ({exc.strerror})") from None
+    if magic != b"\x93NUMPY":
+        raise InputError(f"{path}: not a NumPy .npy file (no .npy header)")
+    try:
+        arr = np.load(path, allow_pickle=False)
+    except (ValueError, OSError) as exc:
+        raise InputError(f"{path}: not a NumPy .npy array ({exc})") from None
+    if not isinstance(arr, np.ndarray) or arr.dtype.kind != "f":
+        raise InputError(f"{path}: dtype {arr.dtype}: expected float64 values")
+    widths = (6, 12) if variant.family == "tbn" else (6,)
+    if arr.ndim != 2 or arr.shape[1] not in widths:
+        want = " or ".join(f"(M, {w})" for w in widths)
+        raise InputError(f"{path}: shape {arr.shape}: expected {want} for variant {variant.name}")
+    return arr.astype(np.float64, copy=False)
+
+
+def quantize_rows(rows: np.ndarray, spec: Spec, path: Path | str) -> np.ndarray:
+    try:
+        return quantize(rows, spec, what=str(path))
+    except RangeError as exc:
+        raise InputError(str(exc)) from None
+
+
+def run_vectors(
+    in_path: Path,
+    out_path: Path,
+    variant: Variant,
+    spec: Spec,
+    engine: str,
+    raw: bool = False,
+    sim: str = "verilator",
+    log=print,
+) -> dict[str, float]:
+    """Run IN through ``engine`` (``model`` or ``rtl``), write OUT; return timings."""
+    rows = load_rows(in_path, variant)
+    rows_q = quantize_rows(rows, spec, in_path)
+    try:
+        blocks = split_inputs(rows_q, variant, spec)
+    except RangeError as exc:
+        raise InputError(f"{in_path}: {exc}") from None
+    except ValueError as exc:
+        raise InputError(f"{in_path}: {exc}") from None
+    t0 = time.perf_counter()
+    if engine == "model":
+        out_q = model_outputs(blocks, variant, spec)
+        stats = {"vectors": len(rows), "seconds": time.perf_counter() - t0}
+    elif engine == "rtl":
+        from .rtl import run_batch
+
+        result = run_batch(blocks, variant, spec, sim=sim, log=log)
+        out_q = result.outputs
+        stats = {"vectors": len(rows), "seconds": result.sim_seconds, "cycles": result.cycles}
+    else:
+        raise InputError(f"engine {engine!r}: expected model or rtl")
+    out_path.parent.mkdir(parents=True, exist_ok=True)
+    np.save(out_path, dequantize(out_q, spec.frac_bits))
+    if raw:
+        np.save(raw_path(out_path), out_q)
+    return stats
+
+
+def raw_path(out_path: Path) -> Path:
+    name = out_path.name[:-4] if out_path.name.endswith(".npy") else out_path.name
+    return out_path.with_name(name + ".raw.npy")

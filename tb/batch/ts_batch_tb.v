@@ -1,0 +1,151 @@
+`timescale 1ns / 1ps
+`default_nettype none
+// ts_batch_tb: plays a $readmemh stimulus file through one datapath and dumps every output with $writememh.
+
+// The batch path (tanspace/rtl.py): no Python per vector, so a million vectors
+// take about a second on Verilator. Idle gaps and backpressure come from
+// $random with a seed, so they are reproducible per simulator.
+//
+// Plusargs: +stim=FILE +out=FILE +n=COUNT [+gap=PERCENT] [+bp=PERCENT] [+seed=N]
+//           [+timeout=CYCLES without progress]
+// It prints one line, parsed by tanspace/rtl.py:
+//   BATCH in=<accepted> out=<outputs> extra=<outputs beyond n> cycles=<cycles> first_in=<cycle> first_out=<cycle>
+// Inputs and outputs match one to one, in order, by position in the two files.
+// After the n-th output it watches DRAIN more cycles for stray outputs.
+module ts_batch_tb;
+    // DUT parameters, passed through (see model/spec.py)
+    parameter integer W = 16;
+    // guard bits
+    parameter integer G = 2;
+    // A_R ROM address bits
+    parameter integer ROM_ADDR_BITS = 10;
+    // A_R ROM word width
+    parameter integer ROM_WORD_BITS = 18;
+    // A_R ROM integer bits
+    parameter integer ROM_INT_BITS = 5;
+    // A_R ROM image
+    parameter ROM_FILE = "ar.hex";
+    // rsqrt table address bits (tbn, robust)
+    parameter integer RSQRT_ADDR_BITS = 10;
+    // rsqrt table image (tbn, robust)
+    parameter RSQRT_FILE = "rsqrt.hex";
+    // input components per vector: 6 (A, N) or 12 (A, T, B, N)
+    parameter integer IN_COMPONENTS = 6;
+    // the most vectors one run holds (tanspace/rtl.py splits larger files)
+    parameter integer MAX_VECTORS = 1 << 20;
+
+    localparam integer IN_W = IN_COMPONENTS * W;
+    localparam integer OUT_W = 3 * W;
+    localparam integer DRAIN = 64;
+
+    reg              clk = 1'b0;
+    reg              rst = 1'b1;
+    reg              in_valid = 1'b0;
+    reg  [ IN_W-1:0] in_data = {IN_W{1'b0}};
+    wire             in_ready;
+    wire             out_valid;
+    reg              out_ready = 1'b0;
+    wire [OUT_W-1:0] out_data;
+
+`ifdef TS_FAMILY_TBN
+    `TS_DUT #(
+        .W(W), .G(G), .RSQRT_ADDR_BITS(RSQRT_ADDR_BITS), .RSQRT_FILE(RSQRT_FILE)
+    ) dut (
+`elsif TS_FAMILY_ROBUST
+    `TS_DUT #(
+        .W(W), .G(G), .RSQRT_ADDR_BITS(RSQRT_ADDR_BITS), .RSQRT_FILE(RSQRT_FILE)
+    ) dut (
+`else
+    `TS_DUT #(
+        .W(W), .G(G), .ROM_ADDR_BITS(ROM_ADDR_BITS), .ROM_WORD_BITS(ROM_WORD_BITS),
+        .ROM_INT_BITS(ROM_INT_BITS), .ROM_FILE(ROM_FILE)
+    ) dut (
+`endif
+        .clk      (clk),
+        .rst      (rst),
+        .in_valid (in_valid),
+        .in_ready (in_ready),
+        .in_data  (in_data),
+        .out_valid(out_valid),
+        .out_ready(out_ready),
+        .out_data (out_data)
+    );
+
+    reg [ IN_W-1:0] stim[0:MAX_VECTORS-1];
+    reg [OUT_W-1:0] res [0:MAX_VECTORS-1];
+
+    reg [8*1024-1:0] stim_file, out_file;
+    integer n, gap_pct, bp_pct, seed, timeout;
+    integer sent, got, extra, cycles, stale, drain, first_in, first_out;
+
+    always #5 clk = ~clk;
+
+    initial begin
+        if (!$value$plusargs("stim=%s", stim_file) || !$value$plusargs("out=%s", out_file)
+            || !$value$plusargs("n=%d", n)) begin
+            $display("BATCH error: need +stim=FILE +out=FILE +n=COUNT");
+            $finish;
+        end
+        if (n < 1 || n > MAX_VECTORS) begin
+            $display("BATCH error: n=%0d: expected 1..%0d", n, MAX_VECTORS);
+            $finish;
+        end
+        if (!$value$plusargs("gap=%d", gap_pct)) gap_pct = 0;
+        if (!$value$plusargs("bp=%d", bp_pct)) bp_pct = 0;
+        if (!$value$plusargs("seed=%d", seed)) seed = 1;
+        if (!$value$plusargs("timeout=%d", timeout)) timeout = 10000;
+        $readmemh(stim_file, stim, 0, n - 1);
+        sent = 0;
+        got = 0;
+        extra = 0;
+        drain = 0;
+        cycles = 0;
+        stale = 0;
+        first_in = -1;
+        first_out = -1;
+        repeat (3) @(posedge clk);
+        rst <= 1'b0;
+    end
+
+    // One process samples the handshakes (registers read before this edge's
+    // updates) and sets the next inputs with nonblocking assignments.
+    always @(posedge clk) begin
+        if (!rst) begin
+            cycles <= cycles + 1;
+            stale  <= stale + 1;
+            if (in_valid && in_ready) begin
+                sent <= sent + 1;
+                if (first_in < 0) first_in <= cycles;
+            end
+            if (out_valid && out_ready) begin
+                if (got < n) begin
+                    res[got] <= out_data;
+                    got <= got + 1;
+                end else begin
+                    extra <= extra + 1;
+                end
+                stale <= 0;
+                if (first_out < 0) first_out <= cycles;
+            end
+            if (got == n) drain <= drain + 1;
+            // valid stays up, data unchanged, until the vector is taken
+            if (!(in_valid && !in_ready)) begin
+                if (sent + (in_valid ? 1 : 0) < n && (gap_pct == 0 || ($unsigned($random(seed)) % 100) >= gap_pct)) begin
+                    in_valid <= 1'b1;
+                    in_data  <= stim[sent+(in_valid ? 1 : 0)];
+                end else begin
+                    in_valid <= 1'b0;
+                end
+            end
+            out_ready <= bp_pct == 0 || ($unsigned($random(seed)) % 100) >= bp_pct;
+            if (drain == DRAIN || stale > timeout) begin
+                if (got > 0) $writememh(out_file, res, 0, got - 1);
+                $display("BATCH in=%0d out=%0d extra=%0d cycles=%0d first_in=%0d first_out=%0d", sent, got, extra,
+                         cycles - drain, first_in, first_out);
+                $finish;
+            end
+        end
+    end
+endmodule
+
+`default_nettype wire

@@ -1,0 +1,116 @@
+"""The bench around one DUT: clock, reset, packing of vectors into the stream
+words, and the parts of streams.py wired to the bit-exact model.
+
+Configuration comes from the environment the runner sets (tanspace/simbuild.py):
+``TS_SPEC``, ``TS_VARIANT``, ``TS_SIM``, ``TS_VECTORS``.
+"""
+
+from __future__ import annotations
+
+import os
+import random
+import zlib
+
+import cocotb
+import numpy as np
+from cocotb.clock import Clock
+
+from tanspace.model.fixed import from_unsigned, to_unsigned
+from tanspace.model.spec import parse_spec
+from tanspace.variants import get_variant, model_outputs
+
+from streams import ClockedLoop, Item, Port, Scoreboard, StreamDriver, StreamSink
+
+SPEC = parse_spec(os.environ.get("TS_SPEC", "default"))
+VARIANT = get_variant(os.environ.get("TS_VARIANT", "fig2"))
+SIM = os.environ.get("TS_SIM", "icarus")
+N_RANDOM = int(os.environ.get("TS_VECTORS", "3000"))
+W = SPEC.width
+CLOCK_NS = 10
+
+
+def pack(blocks_q: np.ndarray) -> list[int]:
+    """Rows of sQ1.FI components to stream words, component 0 in the low bits."""
+    u = to_unsigned(blocks_q, W)
+    words = []
+    for row in u.tolist():
+        word = 0
+        for k, v in enumerate(row):
+            word |= v << (k * W)
+        words.append(word)
+    return words
+
+
+def unpack(word: int, count: int = 3) -> tuple[int, ...]:
+    mask = (1 << W) - 1
+    return tuple(int(from_unsigned(np.int64((word >> (k * W)) & mask), W)) for k in range(count))
+
+
+def rng_for(name: str) -> tuple[random.Random, np.random.Generator]:
+    """Per-test generators from cocotb's seed (SEED=n reproduces a run)."""
+    seed = (cocotb.RANDOM_SEED + zlib.crc32(name.encode())) & 0xFFFFFFFF
+    return random.Random(seed), np.random.default_rng(seed)
+
+
+class Bench:
+    """Clock + reset + driver/sink/scoreboard for one test."""
+
+    def __init__(self, dut, name: str, gap: float = 0.0, backpressure: float = 0.0, idle: str = "hold") -> None:
+        self.dut = dut
+        self.name = name
+        self.rng, self.np_rng = rng_for(name)
+        width = len(dut.in_data)
+        idle_data = None
+        noise = lambda: format(self.rng.getrandbits(width), f"0{width}b")  # noqa: E731
+        if idle in ("x", "z"):
+            # Verilator is two-state: X and Z become noise there
+            idle_data = (lambda: idle.upper() * width) if SIM == "icarus" else noise
+        elif idle == "noise":
+            idle_data = noise
+        self.driver = StreamDriver(Port(dut.in_valid), Port(dut.in_data), self.rng, gap, idle_data)
+        self.sink = StreamSink(Port(dut.out_ready), self.rng, backpressure)
+        self.board = Scoreboard(name)
+        self.loop = ClockedLoop(dut, self.driver, self.sink, self.board, model=None, watch_x=(idle != "hold"))
+        self.rows: list[np.ndarray] = []
+        self.expect_words: list[int] = []
+        self.accepted: list[int] = []
+        self.loop.on_accept = lambda item: self.accepted.append(item.index)
+
+    async def start(self) -> None:
+        # the clock toggles in the simulator (GPI), not in Python
+        cocotb.start_soon(Clock(self.dut.clk, CLOCK_NS, unit="ns", impl="gpi").start())
+        self.dut.in_valid.value = 0
+        self.dut.out_ready.value = 0
+        self.dut.in_data.value = 0
+        await self.loop.reset(cycles=3)
+
+    def submit(self, rows_q: np.ndarray) -> None:
+        """Queue rows (``Ax Ay Az Nx Ny Nz`` or with T, B) with their model outputs."""
+        rows_q = np.asarray(rows_q, dtype=np.int64)
+        blocks = [rows_q[:, i : i + 3] for i in range(0, rows_q.shape[1], 3)]
+        expect = pack(model_outputs(blocks, VARIANT, SPEC))
+        start = sum(len(r) for r in self.rows)
+        self.rows.append(rows_q)
+        for k, (word, exp) in enumerate(zip(pack(rows_q), expect, strict=True)):
+            self.driver.queue.append(Item(start + k, word, exp))
+
+    def all_rows(self) -> np.ndarray:
+        return np.concatenate(self.rows) if self.rows else np.zeros((0, VARIANT.in_components), np.int64)
+
+    def checked(self) -> tuple[np.ndarray, np.ndarray]:
+        """(input rows, RTL output rows) of every output that matched the model."""
+        rows = self.all_rows()
+        idx = np.array([i for i, _ in self.board.outputs], dtype=np.int64)
+        outs = np.array([unpack(w) for _, w in self.board.outputs], dtype=np.int64).reshape(-1, 3)
+        return rows[idx], outs
+
+    def problems(self) -> list[str]:
+        return self.board.report(unpack) + self.loop.x_seen[:10]
+
+    def summary(self) -> str:
+        b = self.board
+        return (
+            f"{self.name}: {self.driver.accepted} in, {b.matched} matched, {len(b.mismatches)} mismatched, "
+            f"{len(b.expected)} missing, {len(b.unexpected)} unexpected, {b.flushed_by_reset} flushed by reset, "
+            f"{self.loop.cycles} cycles"
+        )

@@ -1,0 +1,206 @@
+"""cocotb tests of the formula (9) datapaths ``fig2``, ``fig2_ii2`` and ``pipe``:
+every output against the bit-exact model, plus the float error against float
+formula (9) and float TBN, functional coverage, and the pytest regression that
+builds each (simulator, variant, format set) in its own folder."""
+
+from __future__ import annotations
+
+import os
+import time
+
+import cocotb
+import numpy as np
+import pytest
+
+from tanspace.model.bounds import f9_bound_lsb, f9_unsaturated
+from tanspace.model.f9 import f9_float, implied_frame
+from tanspace.model.f9_fixed import f9_fixed
+from tanspace.model.fixed import dequantize
+from tanspace.model.metrics import angle_deg, format_bands, summarize_bands
+from tanspace.model.tbn import tbn_float
+
+from bench import N_RANDOM, SPEC, VARIANT, Bench
+from cases import directed, random_set, rom_sweep
+from funcov import Coverage
+
+COVERAGE = Coverage(SPEC)
+CHECKED: list[tuple[np.ndarray, np.ndarray]] = []  # (rows, RTL outputs) of every test
+
+
+async def run_bench(bench: Bench, rows_q: np.ndarray) -> None:
+    """Send rows, wait for every output, fail on any mismatch or loss, sample coverage."""
+    bench.submit(rows_q)
+    t0 = time.perf_counter()
+    await bench.loop.run()
+    rate = bench.driver.accepted / max(time.perf_counter() - t0, 1e-9)
+    bench.dut._log.info("%s; %.0f vectors/s", bench.summary(), rate)
+    finish(bench)
+
+
+def finish(bench: Bench) -> None:
+    problems = bench.problems()
+    for p in problems:
+        bench.dut._log.error(p)
+    assert not problems, f"{bench.name}: {len(problems)} problems (first: {problems[0]})"
+    rows, outs = bench.checked()
+    accepted = bench.all_rows()[np.array(bench.accepted, dtype=np.int64)]
+    COVERAGE.sample_rows(accepted)
+    COVERAGE.sample_stalls(bench.loop.patterns)
+    check_float_error(bench, rows, outs)
+    CHECKED.append((rows, outs))
+
+
+def check_float_error(bench: Bench, rows: np.ndarray, outs: np.ndarray) -> None:
+    """The RTL's float error, per |Ny| band, and the derived bound where it applies."""
+    if len(rows) == 0:
+        return
+    a_q, n_q = rows[:, :3], rows[:, 3:6]
+    model, det = f9_fixed(a_q, n_q, SPEC, detail=True)
+    np.testing.assert_equal(outs, model)  # (the scoreboard already did, word by word)
+    ad, nd = dequantize(a_q, SPEC.frac_bits), dequantize(n_q, SPEC.frac_bits)
+    got = dequantize(outs, SPEC.frac_bits)
+    ref = f9_float(ad, nd)
+    applies = f9_unsaturated(det, outs, SPEC) & (np.abs(nd[:, 1]) < 1.0)
+    bound = f9_bound_lsb(n_q, SPEC, ref_exact=ref)
+    err = np.abs(got - ref) / SPEC.lsb
+    over = applies[:, None] & (err > bound + 1e-9)
+    assert not over.any(), f"{bench.name}: {int(over.any(1).sum())} outputs beyond the derived bound"
+    bench.dut._log.info(
+        "%s: %d of %d outputs within the derived bound (the rest: pole or saturated)",
+        bench.name,
+        int(applies.sum()),
+        len(rows),
+    )
+
+
+# ---- tests ---------------------------------------------------------------------
+
+
+@cocotb.test()
+async def test_directed(dut):
+    """Every named hard case, with idle gaps and backpressure."""
+    bench = Bench(dut, "directed", gap=0.2, backpressure=0.2)
+    await bench.start()
+    cases = directed(SPEC, bench.np_rng)
+    dut._log.info("directed cases: %s", ", ".join(f"{k} ({len(v)})" for k, v in cases.items()))
+    await run_bench(bench, np.concatenate(list(cases.values())))
+
+
+@cocotb.test()
+async def test_rom_sweep(dut):
+    """One vector per ROM entry and Ny sign: every address read, in order."""
+    bench = Bench(dut, "rom_sweep", gap=0.1, backpressure=0.1)
+    await bench.start()
+    await run_bench(bench, rom_sweep(SPEC, bench.np_rng))
+
+
+@cocotb.test()
+@cocotb.parametrize(vectors=["sphere", "pole", "nonunit"])
+async def test_random(dut, vectors):
+    """Uniform on the sphere, crowded at the pole, and non-unit normals."""
+    bench = Bench(dut, f"random_{vectors}", gap=0.1, backpressure=0.1)
+    await bench.start()
+    m = N_RANDOM if vectors == "sphere" else max(N_RANDOM // 3, 200)
+    await run_bench(bench, random_set(vectors, m, SPEC, bench.np_rng))
+
+
+@cocotb.test()
+@cocotb.parametrize(stalls=[(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)])
+async def test_stall_patterns(dut, stalls):
+    """Idle gaps, backpressure, both, at several rates; also the full-rate case."""
+    gap, bp = stalls
+    bench = Bench(dut, f"stalls_gap{gap}_bp{bp}", gap=gap, backpressure=bp)
+    await bench.start()
+    m = 600 if max(stalls) < 0.9 else 150
+    await run_bench(bench, random_set("sphere", m, SPEC, bench.np_rng))
+    if stalls == (0.0, 0.0):
+        # no stalls: the variant's throughput, measured
+        per = bench.loop.cycles / max(bench.driver.accepted, 1)
+        dut._log.info("%s: %.2f cycles per vector at full rate", VARIANT.name, per)
+        assert per < VARIANT.cycles_per_vector + 0.2
+
+
+@cocotb.test()
+async def test_reset_midstream(dut):
+    """Reset with vectors in flight, then correct operation: what was in flight is
+    flushed (counted), everything sent afterwards comes out right."""
+    bench = Bench(dut, "reset_midstream", gap=0.1, backpressure=0.3)
+    await bench.start()
+    bench.submit(random_set("sphere", 400, SPEC, bench.np_rng))
+    await bench.loop.run(cycles=300 * VARIANT.cycles_per_vector // 2)
+    in_flight = len(bench.board.expected)
+    await bench.loop.reset(cycles=2)
+    flushed = bench.board.flushed_by_reset
+    assert flushed == in_flight
+    assert flushed <= 16, f"{flushed} vectors in flight: more than the DUT can hold"
+    await bench.loop.run()
+    dut._log.info("reset flushed %d in-flight vectors", flushed)
+    finish(bench)
+    assert bench.board.matched > 0
+
+
+@cocotb.test()
+@cocotb.parametrize(idle=["x", "z", "noise"])
+async def test_idle_inputs_ignored(dut, idle):
+    """X, Z or noise on in_data while in_valid is low never reaches an output:
+    outputs stay resolvable every cycle and every result is right."""
+    bench = Bench(dut, f"idle_{idle}", gap=0.6, backpressure=0.2, idle=idle)
+    await bench.start()
+    await run_bench(bench, random_set("sphere", 300, SPEC, bench.np_rng))
+
+
+@cocotb.test()
+async def test_coverage_and_float_error(dut):
+    """Last: print coverage (fail on an empty bin) and the float error of all outputs."""
+    dut._log.info(COVERAGE.report())
+    empty = COVERAGE.empty()
+    assert not empty, f"{len(empty)} empty coverage bins: {empty[:8]}"
+    rows = np.concatenate([r for r, _ in CHECKED])
+    outs = np.concatenate([o for _, o in CHECKED])
+    ad, nd = dequantize(rows[:, :3], SPEC.frac_bits), dequantize(rows[:, 3:6], SPEC.frac_bits)
+    got = dequantize(outs, SPEC.frac_bits)
+    unit_n = nd / np.linalg.norm(nd, axis=1, keepdims=True).clip(1e-300)
+    t, b = implied_frame(unit_n)
+    against = {
+        "float formula (9), exact A_R": f9_float(ad, nd),
+        "float TBN, implied frame of N/|N|": tbn_float(ad, t, b, unit_n) * np.linalg.norm(ad, axis=1, keepdims=True),
+    }
+    for name, ref in against.items():
+        ang = angle_deg(got, ref)
+        dut._log.info(
+            "RTL (%s, %s) against %s, angle in degrees, %d outputs:\n%s",
+            VARIANT.name,
+            SPEC.tag,
+            name,
+            len(rows),
+            format_bands(summarize_bands(ang, nd[:, 1]), "deg"),
+        )
+
+
+# ---- the pytest regression -------------------------------------------------------
+
+FORMATS = {"default": "default", "narrow": "narrow"}
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("spec_name", list(FORMATS))
+@pytest.mark.parametrize("variant", ["fig2", "fig2_ii2", "pipe"])
+@pytest.mark.parametrize("sim", ["icarus", "verilator"])
+def test_f9_rtl(sim, variant, spec_name):
+    from tanspace.model.spec import parse_spec
+    from tanspace.simbuild import build, run_tests
+    from tanspace.variants import get_variant
+
+    v, spec = get_variant(variant), parse_spec(FORMATS[spec_name])
+    runner, bdir = build(sim, v, spec)
+    seed = int(os.environ["SEED"]) if os.environ.get("SEED") else None
+    run_tests(
+        runner,
+        sim,
+        v,
+        spec,
+        bdir,
+        "test_f9",
+        seed=seed,
+        extra_env={"TS_VECTORS": os.environ.get("TS_VECTORS", "3000")},
+    )

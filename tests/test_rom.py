@@ -1,0 +1,68 @@
+"""ROM generation: sample points, quantisation, the last entry, the images."""
+
+import numpy as np
+import pytest
+
+from tanspace.model.rom import (
+    a_r,
+    ar_interval,
+    ar_rom,
+    ar_rom_rel_error,
+    ar_values,
+    rsqrt_rom,
+    rsqrt_rom_rel_error,
+    write_roms,
+)
+from tanspace.model.spec import SAMPLES
+
+
+def test_left_edge_is_the_papers_table(spec):
+    s = spec.with_(rom_sample="left")
+    k = np.arange(s.rom_depth)
+    np.testing.assert_allclose(ar_values(s), 1 / np.sqrt(1 - (k / s.rom_depth) ** 2), rtol=1e-15)
+
+
+def test_minimax_minimises_each_intervals_worst_error(spec):
+    """Before quantisation, minimax's worst relative error over the representable
+    |Ny| of each interval is never above left's or mid's."""
+    lo, hi, reach = ar_interval(spec)
+
+    def worst(vals):
+        return np.maximum(np.abs(vals / a_r(lo) - 1), np.abs(vals / a_r(hi) - 1))[reach]
+
+    w = {s: worst(ar_values(spec.with_(rom_sample=s))) for s in SAMPLES}
+    assert (w["minimax"] <= w["mid"] * (1 + 1e-12) + 1e-15).all()
+    assert (w["minimax"] <= w["left"] * (1 + 1e-12) + 1e-15).all()
+    if spec.frac_bits > spec.rom_addr_bits:  # else each interval holds one |Ny| and left is exact
+        assert w["minimax"].max() < w["left"].max()
+
+
+@pytest.mark.parametrize("sample", SAMPLES)
+def test_quantised_entries_round_half_up_and_saturate(spec, sample):
+    s = spec.with_(rom_sample=sample)
+    words = ar_rom(s)
+    vals = ar_values(s) * (1 << s.rom_frac)
+    top = (1 << s.rom_word_bits) - 1
+    expect = np.minimum(np.floor(vals + 0.5), top)
+    np.testing.assert_equal(words, expect.astype(np.int64))
+    assert words.min() >= 1 << s.rom_frac  # A_R >= 1
+    err = ar_rom_rel_error(s)
+    assert np.isfinite(err).all() and (err[:-1] < 0.5).all()
+
+
+def test_rsqrt_table(spec):
+    words = rsqrt_rom(spec)
+    assert len(words) == spec.rsqrt_depth
+    assert words.max() <= 1 << spec.rsqrt_frac  # values <= 1.0
+    assert rsqrt_rom_rel_error(spec).max() < 2.0 ** -(spec.rsqrt_addr_bits - 1)
+
+
+def test_images_round_trip(spec, tmp_path):
+    ar_path, rs_path = write_roms(spec, tmp_path)
+    for path, words in ((ar_path, ar_rom(spec)), (rs_path, rsqrt_rom(spec))):
+        lines = path.read_text().splitlines()
+        assert lines[0].startswith("//")
+        np.testing.assert_equal([int(x, 16) for x in lines[1:]], words)
+    mtime = ar_path.stat().st_mtime_ns
+    write_roms(spec, tmp_path)  # unchanged content: file left alone (make stays quiet)
+    assert ar_path.stat().st_mtime_ns == mtime
