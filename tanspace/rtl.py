@@ -26,6 +26,9 @@ from .variants import Variant, model_outputs
 BATCH_TB = TB / "batch" / "ts_batch_tb.v"
 MAX_VECTORS = 1 << 20  # per simulator run; larger inputs are split
 _HEX = np.frombuffer(b"0123456789abcdef", dtype=np.uint8)
+_UNHEX = np.full(256, 255, dtype=np.uint8)  # hex digit -> value; 255 for anything else (x, z)
+for _i, _c in enumerate(b"0123456789abcdef"):
+    _UNHEX[_c] = _UNHEX[ord(chr(_c).upper())] = _i
 
 
 class RtlCheckFailed(RuntimeError):
@@ -36,7 +39,7 @@ class RtlCheckFailed(RuntimeError):
 class BatchResult:
     outputs: np.ndarray  # int64 (M, 3) sQ1.FI
     cycles: int  # clock cycles from reset release to the last output, summed over runs
-    sim_seconds: float  # wall time of the simulator runs, file I/O included
+    sim_seconds: float  # wall time of the batch path: encoding, simulator runs, decoding
     build_seconds: float
     latency: int  # cycles from the first acceptance to the first output (first run)
 
@@ -44,41 +47,78 @@ class BatchResult:
 # ---- $readmemh / $writememh words ------------------------------------------------
 
 
+def _limbs(comps_q: np.ndarray, width: int) -> np.ndarray:
+    """Pack rows of signed components into little-endian 64-bit limbs (component 0 lowest)."""
+    m, k = comps_q.shape
+    u = to_unsigned(comps_q, width).astype(np.uint64)
+    limbs = np.zeros((m, (k * width + 63) // 64), dtype=np.uint64)
+    for c in range(k):
+        lo = c * width
+        j, off = divmod(lo, 64)
+        limbs[:, j] |= u[:, c] << np.uint64(off)
+        if off + width > 64:  # the component straddles two limbs
+            limbs[:, j + 1] |= u[:, c] >> np.uint64(64 - off)
+    return limbs
+
+
 def encode_hex(comps_q: np.ndarray, width: int) -> bytes:
     """Rows of signed components to one hex word per line, component 0 in the low bits."""
     comps_q = np.asarray(comps_q, dtype=np.int64)
     m, k = comps_q.shape
-    total = k * width
-    nhex = (total + 3) // 4
-    out = []
-    for lo in range(0, m, 1 << 17):
-        u = to_unsigned(comps_q[lo : lo + (1 << 17)], width).astype(np.uint64)
-        bits = ((u[:, :, None] >> np.arange(width, dtype=np.uint64)) & 1).astype(np.uint8)
-        bits = bits.reshape(len(u), total)[:, ::-1]  # MSB first
-        bits = np.pad(bits, ((0, 0), (nhex * 4 - total, 0)))
-        nib = bits.reshape(len(u), nhex, 4) @ np.array([8, 4, 2, 1], dtype=np.uint8)
-        chars = _HEX[nib]
-        out.append(np.concatenate([chars, np.full((len(u), 1), ord("\n"), np.uint8)], axis=1).tobytes())
-    return b"".join(out)
+    nhex = (k * width + 3) // 4
+    chars = np.empty((m, nhex + 1), dtype=np.uint8)
+    chars[:, nhex] = ord("\n")
+    if width % 4 == 0:  # each component is whole hex digits: no limbs needed
+        per = width // 4
+        u = to_unsigned(comps_q, width)
+        for c in range(k):
+            for d in range(per):
+                chars[:, nhex - 1 - (c * per + d)] = _HEX[(u[:, c] >> (4 * d)) & 0xF]
+        return chars.tobytes()
+    limbs = _limbs(comps_q, width)
+    for d in range(nhex):  # digit d counts from the least significant end; none straddles a limb
+        j, off = divmod(4 * d, 64)
+        chars[:, nhex - 1 - d] = _HEX[((limbs[:, j] >> np.uint64(off)) & np.uint64(0xF)).astype(np.intp)]
+    return chars.tobytes()
 
 
 def decode_hex(text: bytes, count: int, width: int) -> np.ndarray:
     """Inverse of :func:`encode_hex` for ``count`` components per word; comment and
     address lines of ``$writememh`` are skipped."""
-    lines = [ln.strip() for ln in text.split(b"\n")]
-    lines = [ln for ln in lines if ln and not ln.startswith((b"//", b"@"))]
-    if not lines:
+    nhex = (count * width + 3) // 4
+    if b"/" in text[:4096] or b"@" in text[:4096] or b"\r" in text[:4096]:
+        lines = [ln.strip() for ln in text.split(b"\n")]
+        text = b"\n".join(ln for ln in lines if ln and not ln.startswith((b"//", b"@"))) + b"\n"
+    if not text.strip():
         return np.zeros((0, count), dtype=np.int64)
-    total = count * width
-    nhex = (total + 3) // 4
-    lines = [ln.rjust(nhex, b"0")[-nhex:] for ln in lines]
-    chars = np.frombuffer(b"".join(lines), dtype=np.uint8).reshape(len(lines), nhex)
-    if not np.isin(chars, np.frombuffer(b"0123456789abcdefABCDEF", np.uint8)).all():
+    raw = np.frombuffer(text, dtype=np.uint8)
+    if raw.size % (nhex + 1):
+        raise RtlCheckFailed(f"RTL output dump: {raw.size} bytes is not a whole number of {nhex}-digit lines")
+    chars = raw.reshape(-1, nhex + 1)
+    if not (chars[:, nhex] == ord("\n")).all():
+        raise RtlCheckFailed(f"RTL output dump: lines are not {nhex} hex digits long")
+    digits = _UNHEX[chars[:, :nhex]]
+    if (digits == 255).any():
         raise RtlCheckFailed("RTL output holds X or Z bits (non-hex digits in the dump)")
-    val = np.where(chars <= ord("9"), chars - ord("0"), (chars | 0x20) - ord("a") + 10).astype(np.uint8)
-    bits = ((val[:, :, None] >> np.array([3, 2, 1, 0], dtype=np.uint8)) & 1).reshape(len(lines), nhex * 4)
-    bits = bits[:, ::-1][:, :total]  # LSB first
-    comps = bits.reshape(len(lines), count, width).astype(np.int64) @ (np.int64(1) << np.arange(width))
+    m = len(chars)
+    if width % 4 == 0:
+        per = width // 4
+        powers = np.int64(1) << (4 * np.arange(per - 1, -1, -1, dtype=np.int64))
+        groups = digits[:, nhex - count * per :].reshape(m, count, per)[:, ::-1, :]
+        return from_unsigned(groups.astype(np.int64) @ powers, width)
+    val = digits.astype(np.uint64)
+    limbs = np.zeros((m, (nhex * 4 + 63) // 64), dtype=np.uint64)
+    for d in range(nhex):
+        j, off = divmod(4 * d, 64)
+        limbs[:, j] |= val[:, nhex - 1 - d] << np.uint64(off)
+    mask = np.uint64((1 << width) - 1)
+    comps = np.empty((m, count), dtype=np.int64)
+    for c in range(count):
+        j, off = divmod(c * width, 64)
+        part = limbs[:, j] >> np.uint64(off)
+        if off + width > 64:
+            part |= limbs[:, j + 1] << np.uint64(64 - off)
+        comps[:, c] = (part & mask).astype(np.int64)
     return from_unsigned(comps, width)
 
 
@@ -165,6 +205,53 @@ def _rom_files(params: dict[str, object]) -> list[Path]:
 _LINE = re.compile(rb"BATCH in=(\d+) out=(\d+) extra=(\d+) cycles=(\d+) first_in=(-?\d+) first_out=(-?\d+)")
 
 
+@dataclass
+class _Run:
+    start: int
+    outputs: np.ndarray
+    cycles: int
+    seconds: float
+    latency: int
+
+
+def _run_chunk(
+    run_cmd,
+    env,
+    work: Path,
+    tag: str,
+    start: int,
+    part: np.ndarray,
+    variant: Variant,
+    sim: str,
+    width: int,
+    plusargs: list[str],
+) -> _Run:
+    stim, out = work / f"{tag}_{start}.in.hex", work / f"{tag}_{start}.out.hex"
+    stim.write_bytes(encode_hex(part, width))
+    t0 = time.perf_counter()
+    res = subprocess.run(
+        [*run_cmd, f"+stim={stim}", f"+out={out}", f"+n={len(part)}", *plusargs], capture_output=True, env=env
+    )
+    seconds = time.perf_counter() - t0
+    found = _LINE.search(res.stdout)
+    try:
+        if not found:
+            tail = (res.stdout + res.stderr).decode(errors="replace").strip().splitlines()[-10:]
+            raise RtlCheckFailed(f"{sim} batch run of {variant.name} ended without a result line:\n" + "\n".join(tail))
+        n_in, n_out, extra, n_cyc, f_in, f_out = (int(x) for x in found.groups())
+        got = decode_hex(out.read_bytes(), 3, width) if n_out else np.zeros((0, 3), np.int64)
+    finally:
+        stim.unlink(missing_ok=True)
+        out.unlink(missing_ok=True)
+    if n_out != len(part) or extra or len(got) != n_out:
+        lost = f"{len(part) - n_out} missing from row {start + n_out}" if n_out < len(part) else "duplicates"
+        raise RtlCheckFailed(
+            f"{variant.name} on {sim}: {len(part)} vectors in (rows {start}..{start + len(part) - 1}), "
+            f"{n_in} accepted, {n_out} outputs, {extra} extra: {lost}"
+        )
+    return _Run(start, got, n_cyc, seconds, f_out - f_in)
+
+
 def run_batch(
     blocks: list[np.ndarray],
     variant: Variant,
@@ -175,59 +262,59 @@ def run_batch(
     seed: int = 1,
     check: bool = True,
     log=None,
+    chunk: int | None = None,
+    progress=None,
+    jobs: int = 2,
 ) -> BatchResult:
     """Push rows through the RTL of ``variant``; with ``check``, raise
     :class:`RtlCheckFailed` on any mismatch with the model or any lost output.
 
     ``blocks`` are the (M, 3) sQ1.FI operand blocks ([A, N] or [A, T, B, N]);
     ``gap`` and ``backpressure`` are percentages of idle input / stalled output cycles.
+    ``chunk`` vectors go through each simulator run (default: the rows split over
+    ``jobs`` runs, at least 64k each), ``jobs`` runs at a time; ``progress(n)`` is
+    called as each run ends.
     """
+    from concurrent.futures import ThreadPoolExecutor
+
     rows_q = np.concatenate(blocks, axis=1)
     m = len(rows_q)
+    if chunk is None:
+        chunk = max(1 << 16, -(-m // max(1, jobs)))
+    chunk = max(1, min(chunk, MAX_VECTORS))
     run_cmd, build_s = build_batch(variant, spec, sim)
     work = BUILD / "sim" / "runs"
     work.mkdir(parents=True, exist_ok=True)
     tag = f"{sim}_{variant.name}_{spec.tag}_{time.time_ns()}"
-    outs, cycles, sim_s, latency = [], 0, 0.0, -1
     env = verilator_env() if sim == "verilator" else None
-    for start in range(0, m, MAX_VECTORS):
-        chunk = rows_q[start : start + MAX_VECTORS]
-        stim, out = work / f"{tag}_{start}.in.hex", work / f"{tag}_{start}.out.hex"
-        stim.write_bytes(encode_hex(chunk, spec.width))
-        t0 = time.perf_counter()
-        res = subprocess.run(
-            [
-                *run_cmd,
-                f"+stim={stim}",
-                f"+out={out}",
-                f"+n={len(chunk)}",
-                f"+gap={gap}",
-                f"+bp={backpressure}",
-                f"+seed={seed}",
-            ],
-            capture_output=True,
-            env=env,
-        )
-        sim_s += time.perf_counter() - t0
-        found = _LINE.search(res.stdout)
-        if not found:
-            tail = (res.stdout + res.stderr).decode(errors="replace").strip().splitlines()[-10:]
-            raise RtlCheckFailed(f"{sim} batch run of {variant.name} ended without a result line:\n" + "\n".join(tail))
-        n_in, n_out, extra, n_cyc, f_in, f_out = (int(x) for x in found.groups())
-        got = decode_hex(out.read_bytes(), 3, spec.width) if n_out else np.zeros((0, 3), np.int64)
-        stim.unlink(missing_ok=True)
-        out.unlink(missing_ok=True)
-        if n_out != len(chunk) or extra or len(got) != n_out:
-            raise RtlCheckFailed(
-                f"{variant.name} on {sim}: {len(chunk)} vectors in (rows {start}..{start + len(chunk) - 1}), "
-                f"{n_in} accepted, {n_out} outputs, {extra} extra: "
-                + (f"{len(chunk) - n_out} missing from row {start + n_out}" if n_out < len(chunk) else "duplicates")
+    plusargs = [f"+gap={gap}", f"+bp={backpressure}", f"+seed={seed}"]
+    t0 = time.perf_counter()
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futures = [
+            pool.submit(
+                _run_chunk,
+                run_cmd,
+                env,
+                work,
+                tag,
+                start,
+                rows_q[start : start + chunk],
+                variant,
+                sim,
+                spec.width,
+                plusargs,
             )
-        outs.append(got)
-        cycles += n_cyc
-        if latency < 0:
-            latency = f_out - f_in
-    outputs = np.concatenate(outs) if outs else np.zeros((0, 3), np.int64)
+            for start in range(0, m, chunk)
+        ]
+        runs = []
+        for fut in futures:
+            runs.append(fut.result())
+            if progress:
+                progress(len(runs[-1].outputs))
+    wall = time.perf_counter() - t0
+    outputs = np.concatenate([r.outputs for r in runs]) if runs else np.zeros((0, 3), np.int64)
+    cycles = sum(r.cycles for r in runs)
+    latency = runs[0].latency if runs else -1
     if check:
         expect = model_outputs(blocks, variant, spec)
         bad = np.flatnonzero((outputs != expect).any(1))
@@ -239,7 +326,7 @@ def run_batch(
             )
     if log:
         log(
-            f"RTL {variant.name} on {sim}: {m} vectors, {cycles} cycles, {sim_s:.2f} s in the simulator"
+            f"RTL {variant.name} on {sim}: {m} vectors, {cycles} cycles, {wall:.2f} s on the batch path"
             + (f", built in {build_s:.1f} s" if build_s > 1 else "")
         )
-    return BatchResult(outputs, cycles, sim_s, build_s, latency)
+    return BatchResult(outputs, cycles, wall, build_s, latency)

@@ -87,3 +87,50 @@ def test_not_npy_and_missing(tmp_path, capsys):
 def test_tbn_needs_a_frame_at_the_pole(tmp_path, capsys, rows):
     rows[5, 3:] = [0.0, 1.0, 0.0]
     assert "row 5" in _bad(tmp_path, capsys, rows, variant="tbn")
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("sim", ["icarus", "verilator"])
+@pytest.mark.parametrize("variant", ["fig2", "fig2_ii2", "pipe"])
+def test_rtl_engine_matches_the_model(tmp_path, rows, sim, variant):
+    a, n = pairs("pole", 3000, seed=9)
+    many = np.concatenate([rows, np.concatenate([a, n], axis=1)])
+    np.save(tmp_path / "in.npy", many)
+    assert (
+        main(
+            [
+                "vectors",
+                str(tmp_path / "in.npy"),
+                str(tmp_path / "rtl.npy"),
+                "--engine",
+                "rtl",
+                "--sim",
+                sim,
+                "--variant",
+                variant,
+                "--raw",
+            ]
+        )
+        == 0
+    )
+    assert main(["vectors", str(tmp_path / "in.npy"), str(tmp_path / "model.npy"), "--raw"]) == 0
+    np.testing.assert_equal(np.load(tmp_path / "rtl.raw.npy"), np.load(tmp_path / "model.raw.npy"))
+
+
+@pytest.mark.sim
+def test_rtl_engine_reports_a_mismatch(tmp_path, rows, capsys, monkeypatch):
+    """The batch check is real: a model that disagrees in one row fails the run."""
+    import tanspace.rtl as rtl
+
+    real = rtl.model_outputs
+
+    def off_by_one(blocks, variant, spec):
+        out = real(blocks, variant, spec).copy()
+        out[123, 1] += 1
+        return out
+
+    monkeypatch.setattr(rtl, "model_outputs", off_by_one)
+    np.save(tmp_path / "in.npy", rows)
+    code = main(["vectors", str(tmp_path / "in.npy"), str(tmp_path / "o.npy"), "--engine", "rtl", "--sim", "verilator"])
+    err = capsys.readouterr().err
+    assert code == 1 and "1 of 500 outputs differ" in err and "row 123" in err

@@ -1,0 +1,55 @@
+"""diff.png (the heat map of |rtl - tbn_float| with its colour bar) and
+compare.png (the renders side by side, captioned), drawn with matplotlib."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+#: |difference| at which the heat map saturates, 8-bit LSB: 255 / DIFF_RANGE = amplification
+DIFF_RANGE = 16
+
+
+def diff_map(img: np.ndarray, ref: np.ndarray) -> np.ndarray:
+    """Largest channel |difference| per pixel, in 8-bit LSB."""
+    return np.abs(img.astype(np.int16) - ref.astype(np.int16)).max(-1)
+
+
+def write_diff(path: Path, img: np.ndarray, ref: np.ndarray, title: str) -> None:
+    d = diff_map(img, ref)
+    h, w = d.shape
+    fig, ax = plt.subplots(figsize=(6.4, 6.4 * h / w + 0.6), dpi=max(100, min(200, w // 4)))
+    im = ax.imshow(d, cmap="inferno", vmin=0, vmax=DIFF_RANGE, interpolation="nearest")
+    ax.set_axis_off()
+    ax.set_title(
+        f"{title}\nmax {int(d.max())} LSB; colours saturate at {DIFF_RANGE} LSB ({255 // DIFF_RANGE}x amplified)",
+        fontsize=9,
+    )
+    bar = fig.colorbar(im, ax=ax, fraction=0.046, pad=0.03)
+    bar.set_label("|rtl - tbn_float|, 8-bit LSB (max over R, G, B)")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def write_compare(path: Path, panels: list[tuple[str, np.ndarray]], diff: np.ndarray, caption: str) -> None:
+    n = len(panels) + 1
+    h, w = panels[0][1].shape[:2]
+    fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 3.2 * h / w + 0.9), dpi=120)
+    for ax, (name, img) in zip(axes, panels, strict=False):
+        ax.imshow(img, interpolation="nearest")
+        ax.set_title(name, fontsize=9)
+        ax.set_axis_off()
+    im = axes[-1].imshow(diff, cmap="inferno", vmin=0, vmax=DIFF_RANGE, interpolation="nearest")
+    axes[-1].set_title(f"|rtl - tbn_float| (0..{DIFF_RANGE} LSB)", fontsize=9)
+    axes[-1].set_axis_off()
+    fig.colorbar(im, ax=axes[-1], fraction=0.046, pad=0.03)
+    fig.suptitle(caption, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)

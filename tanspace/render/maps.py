@@ -1,0 +1,231 @@
+"""Tangent-space normal maps: loading (8- and 16-bit RGB, PNG or JPEG), from a
+height map, and the built-in default made in code.
+
+A normal map here is float64 (H, W, 3), unit vectors in tangent space,
+OpenGL convention: x right (u), y up (v, towards the top row), z out of the
+surface. Row 0 is the top of the image.
+"""
+
+from __future__ import annotations
+
+import struct
+import zlib
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, UnidentifiedImageError
+
+
+class MapError(ValueError):
+    """A normal or height map that cannot be used; the message names the file."""
+
+
+# ---- 16-bit PNG -------------------------------------------------------------------
+# Pillow opens 16-bit RGB PNGs as 8-bit RGB, silently dropping the low byte, so
+# 16-bit truecolour PNGs are decoded here.
+
+
+def _png_header(data: bytes) -> tuple[int, int, int, int, int] | None:
+    if data[:8] != b"\x89PNG\r\n\x1a\n" or data[12:16] != b"IHDR":
+        return None
+    w, h, depth, ctype, _, _, interlace = struct.unpack(">IIBBBBB", data[16:29])
+    return w, h, depth, ctype, interlace
+
+
+def _unfilter(raw: bytes, w: int, h: int, bpp: int) -> np.ndarray:
+    stride = w * bpp
+    rows = np.frombuffer(raw, dtype=np.uint8)
+    if rows.size != h * (stride + 1):
+        raise ValueError(f"image data holds {rows.size} bytes, expected {h * (stride + 1)}")
+    rows = rows.reshape(h, stride + 1)
+    out = np.zeros((h, stride), dtype=np.uint8)
+    prev = np.zeros(stride, dtype=np.int32)
+    for y in range(h):
+        kind, line = rows[y, 0], rows[y, 1:].astype(np.int32)
+        if kind == 0:
+            cur = line
+        elif kind == 1:  # Sub: a running sum per byte lane
+            cur = np.cumsum(line.reshape(w, bpp), axis=0).reshape(-1) & 0xFF
+        elif kind == 2:  # Up
+            cur = (line + prev) & 0xFF
+        elif kind in (3, 4):  # Average, Paeth: sequential along the row
+            cur = np.zeros(stride, dtype=np.int32)
+            for x in range(0, stride, bpp):
+                a = cur[x - bpp : x] if x else np.zeros(bpp, dtype=np.int32)
+                b = prev[x : x + bpp]
+                if kind == 3:
+                    cur[x : x + bpp] = (line[x : x + bpp] + (a + b) // 2) & 0xFF
+                else:
+                    c = prev[x - bpp : x] if x else np.zeros(bpp, dtype=np.int32)
+                    p = a + b - c
+                    pa, pb, pc = np.abs(p - a), np.abs(p - b), np.abs(p - c)
+                    pred = np.where((pa <= pb) & (pa <= pc), a, np.where(pb <= pc, b, c))
+                    cur[x : x + bpp] = (line[x : x + bpp] + pred) & 0xFF
+        else:
+            raise ValueError(f"row {y}: unknown PNG filter {kind}")
+        out[y] = cur
+        prev = cur
+    return out
+
+
+def read_png16(path: Path, data: bytes) -> np.ndarray:
+    """A 16-bit RGB or RGBA PNG as uint16 (H, W, 3); alpha dropped."""
+    w, h, depth, ctype, interlace = _png_header(data)
+    if interlace:
+        raise MapError(f"{path}: interlaced 16-bit PNG is not supported; save it non-interlaced")
+    chans = {2: 3, 6: 4}[ctype]
+    idat, pos = [], 8
+    while pos < len(data):
+        (length,) = struct.unpack(">I", data[pos : pos + 4])
+        kind = data[pos + 4 : pos + 8]
+        if kind == b"IDAT":
+            idat.append(data[pos + 8 : pos + 8 + length])
+        pos += 12 + length
+    try:
+        raw = zlib.decompress(b"".join(idat))
+        pix = _unfilter(raw, w, h, 2 * chans)
+    except (zlib.error, ValueError) as exc:
+        raise MapError(f"{path}: corrupt PNG data ({exc})") from None
+    return pix.reshape(h, w * chans, 2).view(">u2").reshape(h, w, chans)[:, :, :3].astype(np.uint16)
+
+
+def write_png16(path: Path, rgb16: np.ndarray) -> None:
+    """Write uint16 (H, W, 3) as a 16-bit RGB PNG (filter 0), for tests and exports."""
+    h, w, _ = rgb16.shape
+    body = np.asarray(rgb16, dtype=">u2").reshape(h, w * 3)
+    raw = b"".join(b"\x00" + body[y].tobytes() for y in range(h))
+
+    def chunk(kind: bytes, payload: bytes) -> bytes:
+        crc = zlib.crc32(kind + payload) & 0xFFFFFFFF
+        return struct.pack(">I", len(payload)) + kind + payload + struct.pack(">I", crc)
+
+    ihdr = struct.pack(">IIBBBBB", w, h, 16, 2, 0, 0, 0)
+    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b"")
+    Path(path).write_bytes(png)
+
+
+# ---- loading ----------------------------------------------------------------------
+
+
+def _open(path: Path) -> tuple[Image.Image | None, np.ndarray | None]:
+    """(Pillow image, or uint16 RGB for 16-bit PNGs)."""
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        raise MapError(f"{path}: no such file") from None
+    except OSError as exc:
+        raise MapError(f"{path}: cannot read ({exc.strerror})") from None
+    head = _png_header(data)
+    if head and head[2] == 16 and head[3] in (2, 6):
+        return None, read_png16(path, data)
+    try:
+        im = Image.open(path)
+        im.load()
+    except UnidentifiedImageError:
+        raise MapError(f"{path}: not an image Pillow can read (expected PNG or JPEG)") from None
+    except (OSError, SyntaxError, ValueError) as exc:
+        raise MapError(f"{path}: corrupt image ({exc})") from None
+    return im, None
+
+
+def decode_normals(rgb: np.ndarray, full_scale: int, directx: bool = False) -> np.ndarray:
+    """Codes in [0, full_scale] to unit tangent-space normals (OpenGL +Y up;
+    ``directx`` flips Y)."""
+    n = rgb.astype(np.float64) / full_scale * 2.0 - 1.0
+    if directx:
+        n[..., 1] = -n[..., 1]
+    norm = np.linalg.norm(n, axis=-1, keepdims=True)
+    return np.where(norm > 0, n / np.where(norm > 0, norm, 1.0), np.array([0.0, 0.0, 1.0]))
+
+
+def load_normal_map(path: Path, directx: bool = False) -> np.ndarray:
+    """An 8- or 16-bit RGB(A) normal map as unit normals (H, W, 3)."""
+    path = Path(path)
+    im, rgb16 = _open(path)
+    if rgb16 is not None:
+        return decode_normals(rgb16, 65535, directx)
+    mode = im.mode
+    if mode in ("RGBA", "LA", "PA") or (mode == "P" and "transparency" in im.info):
+        rgba = np.asarray(im.convert("RGBA"))
+        flat_rgb = (rgba[..., :3] == rgba[0, 0, :3]).all()
+        if flat_rgb and not (rgba[..., 3] == rgba[0, 0, 3]).all():
+            raise MapError(f"{path}: mode {mode}: the only varying channel is alpha; expected normals in RGB")
+    if mode in ("LA", "PA"):
+        raise MapError(f"{path}: mode {mode}: grey plus alpha; expected an RGB normal map (or pass it as --height)")
+    if mode in ("RGB", "RGBA", "RGBX", "P", "CMYK", "YCbCr"):
+        return decode_normals(np.asarray(im.convert("RGB")), 255, directx)
+    if mode in ("L", "I;16", "I;16B", "I;16L", "I", "F", "1"):
+        raise MapError(f"{path}: mode {mode}: one channel; expected an RGB normal map (a height map goes to --height)")
+    raise MapError(f"{path}: mode {mode}: expected an 8- or 16-bit RGB normal map")
+
+
+def load_height(path: Path) -> np.ndarray:
+    """A height map as float64 (H, W) in [0, 1] (luminance of any image)."""
+    path = Path(path)
+    im, rgb16 = _open(path)
+    if rgb16 is not None:
+        return rgb16.astype(np.float64).mean(-1) / 65535.0
+    if im.mode in ("I;16", "I;16B", "I"):
+        return np.asarray(im, dtype=np.float64) / 65535.0
+    if im.mode == "A":
+        raise MapError(f"{path}: mode A: an alpha-only image has no height; expected grey or RGB")
+    return np.asarray(im.convert("L"), dtype=np.float64) / 255.0
+
+
+def normals_from_height(height: np.ndarray, strength: float) -> np.ndarray:
+    """Unit normals from a height field (rows down = -v), central differences,
+    wrapping at the edges; ``strength`` scales the slopes (height units per texel)."""
+    if not np.isfinite(strength) or strength <= 0:
+        raise MapError(f"height strength {strength}: expected a positive number")
+    dh_du = (np.roll(height, -1, axis=1) - np.roll(height, 1, axis=1)) * 0.5
+    dh_dv = -(np.roll(height, -1, axis=0) - np.roll(height, 1, axis=0)) * 0.5  # v grows upwards
+    n = np.stack([-strength * dh_du, -strength * dh_dv, np.ones_like(height)], axis=-1)
+    return n / np.linalg.norm(n, axis=-1, keepdims=True)
+
+
+# ---- the built-in default ------------------------------------------------------------
+
+
+def default_height(width: int = 256, height: int = 256, seed: int = 7) -> np.ndarray:
+    """Bricks: rounded bricks in running bond, mortar grooves, a little grain."""
+    y, x = np.mgrid[0:height, 0:width].astype(np.float64)
+    rows = 8
+    bh = height / rows
+    bw = width / 4
+    row = np.floor(y / bh)
+    xs = x + (row % 2) * bw / 2
+    fx = (xs % bw) / bw
+    fy = (y % bh) / bh
+    edge = np.minimum(np.minimum(fx, 1 - fx) * bw, np.minimum(fy, 1 - fy) * bh)  # texels to the mortar
+    mortar = 1.5
+    bevel = 4.0
+    h = np.clip((edge - mortar) / bevel, 0.0, 1.0)
+    h = np.sin(h * np.pi / 2) ** 2  # rounded bevel
+    rng = np.random.default_rng(seed)
+    grain = rng.normal(0.0, 1.0, size=(height, width))
+    kernel = np.ones(3) / 3
+    grain = np.apply_along_axis(lambda r: np.convolve(r, kernel, "same"), 1, grain)
+    return h * 0.9 + 0.03 * grain
+
+
+def default_map(width: int = 256, height: int = 256) -> np.ndarray:
+    return normals_from_height(default_height(width, height), strength=6.0)
+
+
+def sample_bilinear(nmap: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Sample unit normals at texture coordinates (u right, v up; both wrap),
+    bilinearly, renormalised."""
+    h, w, _ = nmap.shape
+    x = (np.asarray(u) % 1.0) * w - 0.5
+    y = (1.0 - np.asarray(v) % 1.0) * h - 0.5
+    x0, y0 = np.floor(x).astype(np.int64), np.floor(y).astype(np.int64)
+    fx, fy = (x - x0)[..., None], (y - y0)[..., None]
+    x0, x1 = x0 % w, (x0 + 1) % w
+    y0, y1 = y0 % h, (y0 + 1) % h
+    n = (
+        nmap[y0, x0] * (1 - fx) * (1 - fy)
+        + nmap[y0, x1] * fx * (1 - fy)
+        + nmap[y1, x0] * (1 - fx) * fy
+        + nmap[y1, x1] * fx * fy
+    )
+    return n / np.linalg.norm(n, axis=-1, keepdims=True)

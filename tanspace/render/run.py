@@ -1,0 +1,196 @@
+"""``tanspace render``: whole normal-map images through the RTL, with the
+reference renders beside them.
+
+Per scene, every rendered pixel's L and H (in this order, interleaved) go
+through the RTL of the chosen variant on the batch path; each output is
+compared bit for bit with the model. Written to ``<out>/<name>/<scene>/``:
+rtl.png, tbn_float.png (the reference), tbn_fixed.png, f9_float.png, diff.png,
+compare.png, mask.png (the rendered pixels), stats.json and stats.md.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from ..model.f9 import f9_float
+from ..model.fixed import dequantize, quantize
+from ..model.metrics import angle_deg
+from ..model.spec import Spec
+from ..model.tbn import tbn_fixed, tbn_float
+from ..progress import Progress
+from ..rtl import run_batch
+from ..variants import Variant, model_outputs
+from . import scenes as sc
+from .figures import diff_map, write_compare, write_diff
+from .maps import sample_bilinear
+from .shade import image_stats, shade, to_image
+
+STAT_KEYS = (
+    "scene",
+    "variant",
+    "sim",
+    "width",
+    "height",
+    "pixels",
+    "vectors",
+    "mismatches",
+    "psnr_db",
+    "max_abs_lsb",
+    "mean_abs_lsb",
+    "frac_gt_1lsb",
+    "mean_ang_deg",
+    "max_ang_deg",
+    "pixels_per_s",
+    "wall_s",
+)
+
+
+class RenderFailed(RuntimeError):
+    """The RTL disagreed with the model on some pixels (stats are still written)."""
+
+
+@dataclass
+class Inputs:
+    """What the engines transform: A = L and H interleaved per pixel, with N, T, B."""
+
+    a: np.ndarray
+    n: np.ndarray
+    t: np.ndarray
+    b: np.ndarray
+    extra: dict = field(default_factory=dict)
+
+
+def scene_inputs(geo: sc.Geometry) -> Inputs:
+    lvec, hvec = geo.light_half()
+    a = np.stack([lvec, hvec], axis=1).reshape(-1, 3)
+    rep = lambda x: np.repeat(x, 2, axis=0)  # noqa: E731
+    return Inputs(a, rep(geo.n), rep(geo.t), rep(geo.b))
+
+
+def rtl_blocks(inp: Inputs, variant: Variant, spec: Spec) -> list[np.ndarray]:
+    q = lambda x, what: quantize(x, spec, what)  # noqa: E731
+    if variant.family == "tbn":
+        return [q(inp.a, "A"), q(inp.t, "T"), q(inp.b, "B"), q(inp.n, "N")]
+    return [q(inp.a, "A"), q(inp.n, "N")]
+
+
+def split_lh(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    return v[0::2], v[1::2]
+
+
+def render_scene(
+    nmap: np.ndarray,
+    scene: str,
+    size: tuple[int, int],
+    variant: Variant,
+    sim: str,
+    spec: Spec,
+    out_dir: Path,
+    log=print,
+) -> dict[str, object]:
+    t0 = time.perf_counter()
+    geo = sc.make(scene, size, nmap.shape[:2])
+    n_ts = nmap.reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
+    inp = scene_inputs(geo)
+    vectors = len(inp.a)
+
+    # references
+    ref = tbn_float(inp.a, inp.t, inp.b, inp.n)
+    q = [quantize(x, spec) for x in (inp.a, inp.t, inp.b, inp.n)]
+    tbn_q = dequantize(tbn_fixed(*q, spec), spec.frac_bits)
+    with np.errstate(invalid="ignore", over="ignore"):
+        f9_f = f9_float(inp.a, inp.n)
+
+    # the RTL, checked against the model
+    blocks = rtl_blocks(inp, variant, spec)
+    bar = Progress(f"{scene}: {vectors:,} vectors through {variant.name} on {sim}", vectors)
+    res = run_batch(blocks, variant, spec, sim=sim, check=False, chunk=1 << 18, progress=lambda k: bar.advance(k))
+    bar.close()
+    expect = model_outputs(blocks, variant, spec)
+    bad = (res.outputs != expect).any(1)
+    mismatches = int(bad.sum())
+    rtl = dequantize(res.outputs, spec.frac_bits)
+
+    images = {}
+    for name, vecs in (("rtl", rtl), ("tbn_float", ref), ("tbn_fixed", tbn_q), ("f9_float", f9_f)):
+        l_ts, h_ts = split_lh(vecs)
+        images[name] = to_image(geo.mask, shade(n_ts, l_ts, h_ts))
+
+    ang = angle_deg(rtl, ref)
+    stats: dict[str, object] = {
+        "scene": scene,
+        "variant": variant.name,
+        "sim": sim,
+        "width": geo.width,
+        "height": geo.height,
+        "pixels": geo.pixels,
+        "vectors": vectors,
+        "mismatches": mismatches,
+        **image_stats(images["rtl"], images["tbn_float"], geo.mask),
+        "mean_ang_deg": float(np.nanmean(ang)),
+        "max_ang_deg": float(np.nanmax(ang)),
+        "spec": spec.tag,
+        "rtl_sim_s": res.sim_seconds,
+        "rtl_cycles": res.cycles,
+    }
+    for name in ("tbn_fixed", "f9_float"):
+        s = image_stats(images[name], images["tbn_float"], geo.mask)
+        stats[f"{name}_psnr_db"] = s["psnr_db"]
+        stats[f"{name}_max_abs_lsb"] = s["max_abs_lsb"]
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    for name, img in images.items():
+        Image.fromarray(img).save(out_dir / f"{name}.png", compress_level=1)
+    Image.fromarray(geo.mask).save(out_dir / "mask.png")
+    title = f"{scene}, {variant.name} on {sim} ({spec.tag})"
+    write_diff(out_dir / "diff.png", images["rtl"], images["tbn_float"], title)
+    psnr = stats["psnr_db"]
+    psnr_txt = psnr if isinstance(psnr, str) else f"{psnr:.1f}"
+    caption = (
+        f"{title}: PSNR {psnr_txt} dB against float TBN, max {stats['max_abs_lsb']} LSB, "
+        f"A' angle mean {stats['mean_ang_deg']:.3g} / max {stats['max_ang_deg']:.3g} deg, "
+        f"{mismatches} RTL/model mismatches"
+    )
+    write_compare(
+        out_dir / "compare.png",
+        [
+            (f"rtl ({variant.name})", images["rtl"]),
+            ("tbn_float (reference)", images["tbn_float"]),
+            ("tbn_fixed", images["tbn_fixed"]),
+            ("f9_float", images["f9_float"]),
+        ],
+        diff_map(images["rtl"], images["tbn_float"]),
+        caption,
+    )
+    wall = time.perf_counter() - t0
+    stats["wall_s"] = wall
+    stats["pixels_per_s"] = geo.pixels / wall
+    (out_dir / "stats.json").write_text(json.dumps(stats, indent=2) + "\n")
+    (out_dir / "stats.md").write_text(stats_markdown(stats))
+    log(
+        f"{scene}: {geo.pixels:,} pixels, {mismatches} mismatches, PSNR {psnr_txt} dB, "
+        f"max {stats['max_abs_lsb']} LSB, {wall:.1f} s -> {out_dir}"
+    )
+    if mismatches:
+        i = int(np.flatnonzero(bad)[0])
+        raise RenderFailed(
+            f"{scene}: {mismatches} of {vectors} RTL outputs differ from the model (first: vector {i}, "
+            f"RTL {res.outputs[i].tolist()}, model {expect[i].tolist()}); stats in {out_dir / 'stats.json'}"
+        )
+    return stats
+
+
+def stats_markdown(stats: dict[str, object]) -> str:
+    rows = ["| key | value |", "|---|---|"]
+    for key in (*STAT_KEYS, *[k for k in stats if k not in STAT_KEYS]):
+        val = stats[key]
+        if isinstance(val, float):
+            val = f"{val:.4g}"
+        rows.append(f"| {key} | {val} |")
+    return "\n".join(rows) + "\n"

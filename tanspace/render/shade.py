@@ -1,0 +1,63 @@
+"""Shading in tangent space and the image statistics.
+
+Lambert plus Blinn-Phong with the map's normal ``n`` and the transformed light
+and half vectors ``L'``, ``H'`` (both from the engine under test)::
+
+    diffuse  = max(n . L', 0)
+    specular = max(n . H', 0)^SHININESS, where diffuse > 0
+    colour   = ALBEDO (AMBIENT + KD diffuse) + KS specular, clipped, 8-bit
+
+No renormalisation of L', H': the image shows what the datapath delivers.
+Non-finite vectors (float formula (9) at its exact pole) are painted magenta.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+ALBEDO = np.array([0.78, 0.55, 0.42])
+AMBIENT = 0.08
+KD = 0.85
+KS = 0.35
+SHININESS = 32.0
+BACKGROUND = np.array([24, 24, 28], dtype=np.uint8)
+UNDEFINED = np.array([255, 0, 255], dtype=np.uint8)
+
+
+def shade(n_map: np.ndarray, l_ts: np.ndarray, h_ts: np.ndarray) -> np.ndarray:
+    """uint8 (M, 3) colours of the rendered pixels."""
+    ndl = (n_map * l_ts).sum(1)
+    ndh = (n_map * h_ts).sum(1)
+    diffuse = np.clip(ndl, 0.0, None)
+    with np.errstate(invalid="ignore"):
+        spec = np.where(diffuse > 0, np.clip(ndh, 0.0, None) ** SHININESS, 0.0)
+    colour = ALBEDO[None, :] * (AMBIENT + KD * diffuse)[:, None] + KS * spec[:, None]
+    bad = ~(np.isfinite(l_ts).all(1) & np.isfinite(h_ts).all(1))
+    colour[bad] = 0.0
+    rgb = np.rint(np.clip(colour, 0.0, 1.0) * 255.0).astype(np.uint8)
+    rgb[bad] = UNDEFINED
+    return rgb
+
+
+def to_image(mask: np.ndarray, rgb: np.ndarray) -> np.ndarray:
+    """Place the rendered pixels (row-major order of ``mask``) on the background."""
+    img = np.empty(mask.shape + (3,), dtype=np.uint8)
+    img[:] = BACKGROUND
+    img[mask] = rgb
+    return img
+
+
+def image_stats(img: np.ndarray, ref: np.ndarray, mask: np.ndarray) -> dict[str, float | str]:
+    """8-bit comparison over the rendered pixels: PSNR, max and mean |difference|
+    in LSB, and the fraction of pixels with a channel more than 1 LSB off."""
+    a = img[mask].astype(np.int64)
+    b = ref[mask].astype(np.int64)
+    d = np.abs(a - b)
+    mse = float((d * d).mean()) if d.size else 0.0
+    psnr: float | str = "inf" if mse == 0 else float(10 * np.log10(255.0**2 / mse))
+    return {
+        "psnr_db": psnr,
+        "max_abs_lsb": int(d.max()) if d.size else 0,
+        "mean_abs_lsb": float(d.mean()) if d.size else 0.0,
+        "frac_gt_1lsb": float((d.max(1) > 1).mean()) if d.size else 0.0,
+    }

@@ -1,0 +1,174 @@
+"""Renders: a small run through the RTL on both simulators, its statistics
+recomputed from the written images; and one test per kind of bad input."""
+
+import json
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from tanspace.cli import main
+from tanspace.render.maps import MapError, default_map, load_normal_map, write_png16
+from tanspace.render.shade import image_stats
+
+
+def _encode8(n):
+    return np.rint((n + 1) / 2 * 255).astype(np.uint8)
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("sim", ["icarus", "verilator"])
+def test_small_render_through_rtl(tmp_path, sim):
+    code = main(
+        [
+            "render",
+            "--scene",
+            "all",
+            "--variant",
+            "pipe",
+            "--sim",
+            sim,
+            "--size",
+            "64x48",
+            "--map-size",
+            "40x24",
+            "--out",
+            str(tmp_path),
+            "--name",
+            "t",
+        ]
+    )
+    assert code == 0
+    for scene in ("sphere", "wall", "floor"):
+        d = tmp_path / "t" / scene
+        stats = json.loads((d / "stats.json").read_text())
+        rtl = np.asarray(Image.open(d / "rtl.png"))
+        ref = np.asarray(Image.open(d / "tbn_float.png"))
+        mask = np.asarray(Image.open(d / "mask.png")).astype(bool)
+        assert stats["mismatches"] == 0
+        assert stats["pixels"] == int(mask.sum()) and stats["vectors"] == 2 * stats["pixels"]
+        assert (stats["width"], stats["height"]) == (rtl.shape[1], rtl.shape[0])
+        if scene != "sphere":  # one texel per pixel: the whole (non-square) map
+            assert rtl.shape[:2] == (24, 40) and mask.all()
+        again = image_stats(rtl, ref, mask)
+        for key in ("max_abs_lsb", "mean_abs_lsb", "frac_gt_1lsb"):
+            assert again[key] == pytest.approx(stats[key], abs=1e-12), key
+        assert again["psnr_db"] == stats["psnr_db"] or again["psnr_db"] == pytest.approx(stats["psnr_db"])
+        for name in ("f9_float", "tbn_fixed", "diff", "compare"):
+            assert (d / f"{name}.png").stat().st_size > 0
+        assert "| psnr_db |" in (d / "stats.md").read_text()
+    # the paper's method loses the map on the floor, not on the wall
+    wall = json.loads((tmp_path / "t" / "wall" / "stats.json").read_text())
+    floor = json.loads((tmp_path / "t" / "floor" / "stats.json").read_text())
+    assert wall["max_abs_lsb"] <= 2 < floor["max_abs_lsb"]
+
+
+def _render_error(tmp_path, capsys, *args):
+    code = main(["render", "--scene", "wall", "--out", str(tmp_path / "r"), *args])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2
+    assert not (tmp_path / "r").exists()
+    return err[-1]
+
+
+def test_corrupt_png(tmp_path, capsys):
+    path = tmp_path / "broken.png"
+    img = tmp_path / "ok.png"
+    Image.fromarray(_encode8(default_map(16, 16))).save(img)
+    path.write_bytes(img.read_bytes()[:60])
+    msg = _render_error(tmp_path, capsys, "--normal-map", str(path))
+    assert "broken.png" in msg and ("corrupt" in msg or "not an image" in msg)
+
+
+def test_not_an_image(tmp_path, capsys):
+    path = tmp_path / "notes.png"
+    path.write_text("this is text\n")
+    assert "not an image" in _render_error(tmp_path, capsys, "--normal-map", str(path))
+
+
+def test_alpha_only_map(tmp_path, capsys):
+    rgba = np.zeros((8, 8, 4), dtype=np.uint8)
+    rgba[..., 3] = np.arange(64).reshape(8, 8)
+    path = tmp_path / "alpha.png"
+    Image.fromarray(rgba).save(path)
+    assert "only varying channel is alpha" in _render_error(tmp_path, capsys, "--normal-map", str(path))
+    la = tmp_path / "la.png"
+    grey_alpha = np.stack([np.arange(64, dtype=np.uint8).reshape(8, 8), rgba[..., 3]], axis=-1)
+    Image.fromarray(grey_alpha, mode="LA").save(la)
+    assert "grey plus alpha" in _render_error(tmp_path, capsys, "--normal-map", str(la))
+
+
+def test_grey_image_as_normal_map(tmp_path, capsys):
+    path = tmp_path / "grey.png"
+    Image.fromarray(np.zeros((8, 8), dtype=np.uint8)).save(path)
+    assert "--height" in _render_error(tmp_path, capsys, "--normal-map", str(path))
+
+
+def test_missing_file_and_bad_size(tmp_path, capsys):
+    assert "no such file" in _render_error(tmp_path, capsys, "--normal-map", str(tmp_path / "none.png"))
+    with pytest.raises(SystemExit):
+        main(["render", "--size", "12by5"])
+    assert "expected WxH" in capsys.readouterr().err
+
+
+def test_bad_height_strength(tmp_path, capsys):
+    path = tmp_path / "h.png"
+    Image.fromarray(np.zeros((8, 8), dtype=np.uint8)).save(path)
+    assert "strength" in _render_error(tmp_path, capsys, "--height", str(path), "--strength", "-1")
+
+
+def test_16bit_png_keeps_its_precision(tmp_path):
+    n = default_map(40, 24)
+    codes = np.rint((n + 1) / 2 * 65535).astype(np.uint16)
+    write_png16(tmp_path / "n16.png", codes)
+    back = load_normal_map(tmp_path / "n16.png")
+    assert np.abs(back - n).max() < 3e-5  # 8 bits would leave about 4e-3
+    flipped = load_normal_map(tmp_path / "n16.png", directx=True)
+    np.testing.assert_allclose(flipped[..., 1], -back[..., 1])
+
+
+def test_16bit_png_with_filters(tmp_path):
+    """PNG encoders pick a filter per row: Sub, Up, Average and Paeth all decode."""
+    import struct
+    import zlib
+
+    h, w = 5, 7
+    rng = np.random.default_rng(1)
+    img = rng.integers(0, 65536, size=(h, w, 3), dtype=np.uint16)
+    rows = np.frombuffer(np.asarray(img, dtype=">u2").tobytes(), dtype=np.uint8).reshape(h, w * 6).astype(np.int32)
+    raw, prev = b"", np.zeros(w * 6, np.int32)
+    for y, kind in enumerate([0, 1, 2, 3, 4]):
+        cur, f = rows[y], np.zeros(w * 6, np.int32)
+        for x in range(w * 6):
+            a = cur[x - 6] if x >= 6 else 0
+            b = prev[x]
+            c = prev[x - 6] if x >= 6 else 0
+            p = a + b - c
+            pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+            pred = [0, a, b, (a + b) // 2, a if pa <= pb and pa <= pc else (b if pb <= pc else c)][kind]
+            f[x] = (cur[x] - pred) & 0xFF
+        raw += bytes([kind]) + f.astype(np.uint8).tobytes()
+        prev = cur
+
+    def chunk(k, d):
+        return struct.pack(">I", len(d)) + k + d + struct.pack(">I", zlib.crc32(k + d) & 0xFFFFFFFF)
+
+    png = (
+        b"\x89PNG\r\n\x1a\n"
+        + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16, 2, 0, 0, 0))
+        + chunk(b"IDAT", zlib.compress(raw))
+        + chunk(b"IEND", b"")
+    )
+    (tmp_path / "f.png").write_bytes(png)
+    from tanspace.render.maps import read_png16
+
+    np.testing.assert_equal(read_png16(tmp_path / "f.png", png), img)
+
+
+def test_corrupt_16bit_png(tmp_path):
+    write_png16(tmp_path / "c.png", np.zeros((4, 4, 3), np.uint16))
+    data = bytearray((tmp_path / "c.png").read_bytes())
+    data[45:50] = b"\xff\xff\xff\xff\xff"
+    (tmp_path / "c.png").write_bytes(bytes(data))
+    with pytest.raises(MapError, match="corrupt PNG"):
+        load_normal_map(tmp_path / "c.png")
