@@ -68,8 +68,12 @@ def summarise(points: list[dict[str, str]]) -> tuple[str, dict[str, tuple[int, i
         n = sum(v[0] for (_, kk), v in table.items() if kk == k)
         h = sum(v[1] for (_, kk), v in table.items() if kk == k)
         totals[k] = (h, n)
-    out.append(f"{'total':18s} " + " ".join(f"{totals[k][0]:>7d}/{totals[k][1]:<6d}"
-                                             f"{100 * totals[k][0] / max(totals[k][1], 1):4.0f}%" for k in kinds))
+    out.append(
+        f"{'total':18s} "
+        + " ".join(
+            f"{totals[k][0]:>7d}/{totals[k][1]:<6d}{100 * totals[k][0] / max(totals[k][1], 1):4.0f}%" for k in kinds
+        )
+    )
     for f in files:
         if missed[f]:
             shown = ", ".join(missed[f][:12]) + (" ..." if len(missed[f]) > 12 else "")

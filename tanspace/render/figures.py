@@ -8,8 +8,8 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
 #: |difference| at which the heat map saturates, 8-bit LSB: 255 / DIFF_RANGE = amplification
 DIFF_RANGE = 16

@@ -70,7 +70,7 @@ def _unfilter(raw: bytes, w: int, h: int, bpp: int) -> np.ndarray:
 
 def read_png16(path: Path, data: bytes) -> np.ndarray:
     """A 16-bit RGB or RGBA PNG as uint16 (H, W, 3); alpha dropped."""
-    w, h, depth, ctype, interlace = _png_header(data)
+    w, h, _depth, ctype, interlace = _png_header(data)
     if interlace:
         raise MapError(f"{path}: interlaced 16-bit PNG is not supported; save it non-interlaced")
     chans = {2: 3, 6: 4}[ctype]

@@ -41,7 +41,7 @@ def shade(n_map: np.ndarray, l_ts: np.ndarray, h_ts: np.ndarray) -> np.ndarray:
 
 def to_image(mask: np.ndarray, rgb: np.ndarray) -> np.ndarray:
     """Place the rendered pixels (row-major order of ``mask``) on the background."""
-    img = np.empty(mask.shape + (3,), dtype=np.uint8)
+    img = np.empty((*mask.shape, 3), dtype=np.uint8)
     img[:] = BACKGROUND
     img[mask] = rgb
     return img
