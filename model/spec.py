@@ -209,19 +209,19 @@ def parse_spec(text: str) -> Spec:
     return replace(DEFAULT, **changes)
 
 
-def verilog_params(spec: Spec, rom_file: str, rsqrt_file: str | None = None) -> dict[str, object]:
-    """Parameter overrides for the RTL top levels (names as in ``hdl/*.v``)."""
-    params: dict[str, object] = {
-        "W": spec.width,
-        "G": spec.guard,
-        "ROM_ADDR_BITS": spec.rom_addr_bits,
-        "ROM_WORD_BITS": spec.rom_word_bits,
-        "ROM_INT_BITS": spec.rom_int_bits,
-        "ROM_FILE": rom_file,
-    }
+def verilog_params(spec: Spec, rom_file: str | None, rsqrt_file: str | None) -> dict[str, object]:
+    """Parameter overrides for the RTL top levels (names as in ``hdl/*.v``): the
+    A_R ROM's when ``rom_file`` is given, the rsqrt table's when ``rsqrt_file`` is."""
+    params: dict[str, object] = {"W": spec.width, "G": spec.guard}
+    if rom_file is not None:
+        params.update(
+            ROM_ADDR_BITS=spec.rom_addr_bits,
+            ROM_WORD_BITS=spec.rom_word_bits,
+            ROM_INT_BITS=spec.rom_int_bits,
+            ROM_FILE=rom_file,
+        )
     if rsqrt_file is not None:
-        params["RSQRT_ADDR_BITS"] = spec.rsqrt_addr_bits
-        params["RSQRT_FILE"] = rsqrt_file
+        params.update(RSQRT_ADDR_BITS=spec.rsqrt_addr_bits, RSQRT_FILE=rsqrt_file)
     return params
 
 

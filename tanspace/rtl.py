@@ -141,9 +141,6 @@ def build_batch(variant: Variant, spec: Spec, sim: str) -> tuple[list[str], floa
     params = dict(hdl_params(variant, spec))
     params["IN_COMPONENTS"] = variant.in_components
     params["MAX_VECTORS"] = MAX_VECTORS
-    if variant.family == "f9":
-        params.pop("RSQRT_ADDR_BITS", None)
-        params.pop("RSQRT_FILE", None)
     sources = [HDL / f for f in variant.sources] + [BATCH_TB]
     defines = [f"-DTS_DUT={variant.top}", f"-DTS_FAMILY_{variant.family.upper()}"]
     includes = [f"-I{inc_dir}", f"-I{HDL}"]

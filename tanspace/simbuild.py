@@ -40,7 +40,9 @@ def generated(spec: Spec) -> tuple[Path, Path, Path]:
 
 def hdl_params(variant: Variant, spec: Spec) -> dict[str, object]:
     ar_path, rs_path, _ = generated(spec)
-    params = verilog_params(spec, str(ar_path), str(rs_path) if variant.family != "f9" else None)
+    params = verilog_params(
+        spec, str(ar_path) if variant.uses_ar_rom else None, str(rs_path) if variant.uses_rsqrt else None
+    )
     # strings reach the simulators' command lines literally: quote them
     return {k: (f'"{v}"' if isinstance(v, str) else v) for k, v in params.items()}
 

@@ -37,6 +37,14 @@ class Variant:
         return [*common, *family, f"{self.top}.v"]
 
     @property
+    def uses_ar_rom(self) -> bool:
+        return self.family == "f9"
+
+    @property
+    def uses_rsqrt(self) -> bool:
+        return self.family != "f9"
+
+    @property
     def in_components(self) -> int:
         return 12 if self.family == "tbn" else 6
 
@@ -54,15 +62,7 @@ VARIANTS: dict[str, Variant] = {
             "Fig. 2's 5 multipliers on a modulo schedule, 2 cycles/vector",
         ),
         Variant("pipe", "f9_pipe", "f9", 1, 8, "formula (9) fully pipelined: 8 multipliers, 1 vector/cycle"),
-        Variant(
-            "tbn",
-            "tbn_pipe",
-            "tbn",
-            1,
-            18,
-            "TBN + renormalisation (rsqrt table + Newton), 1 vector/cycle",
-            rtl=False,
-        ),
+        Variant("tbn", "tbn_pipe", "tbn", 1, 18, "TBN + renormalisation (rsqrt table + Newton), 1 vector/cycle"),
     )
 }
 

@@ -282,10 +282,16 @@ class ClockedLoop:
                 return
 
     def _check_x(self) -> None:
-        for name in ("in_ready", "out_valid", "out_data"):
-            bits = self.ports[name].read_str()
+        """in_ready and out_valid are never X or Z; out_data is not while out_valid is high
+        (it is a don't-care while out_valid is low, and undefined before the first output)."""
+        ready, valid = self.ports["in_ready"].read_str(), self.ports["out_valid"].read_str()
+        for name, bits in (("in_ready", ready), ("out_valid", valid)):
             if bits.strip("01"):
                 self.x_seen.append(f"cycle {self.cycles}: {name} = {bits}")
+        if valid == "1":
+            bits = self.ports["out_data"].read_str()
+            if bits.strip("01"):
+                self.x_seen.append(f"cycle {self.cycles}: out_data = {bits} while out_valid is high")
 
     async def reset(self, cycles: int = 3) -> None:
         """Synchronous reset for ``cycles`` clock edges, inputs idle and out_ready low."""

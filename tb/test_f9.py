@@ -6,7 +6,6 @@ builds each (simulator, variant, format set) in its own folder."""
 from __future__ import annotations
 
 import os
-import time
 
 import cocotb
 import numpy as np
@@ -22,19 +21,10 @@ from tanspace.model.tbn import tbn_float
 from bench import N_RANDOM, SPEC, VARIANT, Bench
 from cases import directed, random_set, rom_sweep
 from funcov import Coverage
+from suites import idle_inputs, reset_midstream, run_bench, stall_patterns
 
 COVERAGE = Coverage(SPEC)
 CHECKED: list[tuple[np.ndarray, np.ndarray]] = []  # (rows, RTL outputs) of every test
-
-
-async def run_bench(bench: Bench, rows_q: np.ndarray) -> None:
-    """Send rows, wait for every output, fail on any mismatch or loss, sample coverage."""
-    bench.submit(rows_q)
-    t0 = time.perf_counter()
-    await bench.loop.run()
-    rate = bench.driver.accepted / max(time.perf_counter() - t0, 1e-9)
-    bench.dut._log.info("%s; %.0f vectors/s", bench.summary(), rate)
-    finish(bench)
 
 
 def finish(bench: Bench) -> None:
@@ -83,7 +73,7 @@ async def test_directed(dut):
     await bench.start()
     cases = directed(SPEC, bench.np_rng)
     dut._log.info("directed cases: %s", ", ".join(f"{k} ({len(v)})" for k, v in cases.items()))
-    await run_bench(bench, np.concatenate(list(cases.values())))
+    await run_bench(bench, np.concatenate(list(cases.values())), finish)
 
 
 @cocotb.test()
@@ -91,7 +81,7 @@ async def test_rom_sweep(dut):
     """One vector per ROM entry and Ny sign: every address read, in order."""
     bench = Bench(dut, "rom_sweep", gap=0.1, backpressure=0.1)
     await bench.start()
-    await run_bench(bench, rom_sweep(SPEC, bench.np_rng))
+    await run_bench(bench, rom_sweep(SPEC, bench.np_rng), finish)
 
 
 @cocotb.test()
@@ -101,52 +91,31 @@ async def test_random(dut, vectors):
     bench = Bench(dut, f"random_{vectors}", gap=0.1, backpressure=0.1)
     await bench.start()
     m = N_RANDOM if vectors == "sphere" else max(N_RANDOM // 3, 200)
-    await run_bench(bench, random_set(vectors, m, SPEC, bench.np_rng))
+    await run_bench(bench, random_set(vectors, m, SPEC, bench.np_rng), finish)
+
+
+def sphere_rows(bench: Bench, m: int) -> np.ndarray:
+    return random_set("sphere", m, SPEC, bench.np_rng)
 
 
 @cocotb.test()
 @cocotb.parametrize(stalls=[(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)])
 async def test_stall_patterns(dut, stalls):
     """Idle gaps, backpressure, both, at several rates; also the full-rate case."""
-    gap, bp = stalls
-    bench = Bench(dut, f"stalls_gap{gap}_bp{bp}", gap=gap, backpressure=bp)
-    await bench.start()
-    m = 600 if max(stalls) < 0.9 else 150
-    await run_bench(bench, random_set("sphere", m, SPEC, bench.np_rng))
-    if stalls == (0.0, 0.0):
-        # no stalls: the variant's throughput, measured
-        per = bench.loop.cycles / max(bench.driver.accepted, 1)
-        dut._log.info("%s: %.2f cycles per vector at full rate", VARIANT.name, per)
-        assert per < VARIANT.cycles_per_vector + 0.2
+    await stall_patterns(dut, sphere_rows, finish, *stalls)
 
 
 @cocotb.test()
 async def test_reset_midstream(dut):
-    """Reset with vectors in flight, then correct operation: what was in flight is
-    flushed (counted), everything sent afterwards comes out right."""
-    bench = Bench(dut, "reset_midstream", gap=0.1, backpressure=0.3)
-    await bench.start()
-    bench.submit(random_set("sphere", 400, SPEC, bench.np_rng))
-    await bench.loop.run(cycles=300 * VARIANT.cycles_per_vector // 2)
-    in_flight = len(bench.board.expected)
-    await bench.loop.reset(cycles=2)
-    flushed = bench.board.flushed_by_reset
-    assert flushed == in_flight
-    assert flushed <= 16, f"{flushed} vectors in flight: more than the DUT can hold"
-    await bench.loop.run()
-    dut._log.info("reset flushed %d in-flight vectors", flushed)
-    finish(bench)
-    assert bench.board.matched > 0
+    """Reset with vectors in flight, then correct operation."""
+    await reset_midstream(dut, sphere_rows, finish)
 
 
 @cocotb.test()
 @cocotb.parametrize(idle=["x", "z", "noise"])
 async def test_idle_inputs_ignored(dut, idle):
-    """X, Z or noise on in_data while in_valid is low never reaches an output:
-    outputs stay resolvable every cycle and every result is right."""
-    bench = Bench(dut, f"idle_{idle}", gap=0.6, backpressure=0.2, idle=idle)
-    await bench.start()
-    await run_bench(bench, random_set("sphere", 300, SPEC, bench.np_rng))
+    """X, Z or noise on in_data while in_valid is low never reaches an output."""
+    await idle_inputs(dut, sphere_rows, finish, idle)
 
 
 @cocotb.test()

@@ -1,0 +1,162 @@
+"""cocotb tests of the TBN baseline datapath ``tbn``: every output against the
+bit-exact model (model/tbn.py), the float error against float TBN within the
+derived bound, coverage of the rsqrt table and exponents, and the pytest
+regression over both simulators and both format sets."""
+
+from __future__ import annotations
+
+import os
+
+import cocotb
+import numpy as np
+import pytest
+
+from tanspace.model.bounds import rsqrt_newton_delta, tbn_bound_lsb
+from tanspace.model.fixed import dequantize
+from tanspace.model.metrics import angle_deg, summarize
+from tanspace.model.tbn import tbn_fixed, tbn_float
+
+from bench import N_RANDOM, SPEC, Bench
+from suites import idle_inputs, reset_midstream, run_bench, stall_patterns
+from tbn_cases import directed, random_set
+
+# declared coverage: every rsqrt table entry, every exponent the unit can produce
+# for the tested inputs, and the three stall patterns
+COVERAGE: dict[str, dict[str, int]] = {
+    "rsqrt entry": {str(i): 0 for i in range(SPEC.rsqrt_depth)},
+    "exponent j": {"-1": 0, "0": 0, "1": 0, "2..FM-3": 0, "FM-2..FM (|A| ~ 1 LSB)": 0},
+    "stall pattern": {"idle gap": 0, "backpressure": 0, "gap and backpressure": 0},
+}
+DELTA = rsqrt_newton_delta(SPEC)
+ERRORS: list[np.ndarray] = []
+
+
+def finish(bench: Bench) -> None:
+    problems = bench.problems()
+    for p in problems:
+        bench.dut._log.error(p)
+    assert not problems, f"{bench.name}: {len(problems)} problems (first: {problems[0]})"
+    rows, outs = bench.checked()
+    blocks = [rows[:, i : i + 3] for i in range(0, 12, 3)]
+    model, det = tbn_fixed(*blocks, SPEC, detail=True)
+    np.testing.assert_equal(outs, model)
+    accepted = bench.all_rows()[np.array(bench.accepted, dtype=np.int64)]
+    _, acc_det = tbn_fixed(*[accepted[:, i : i + 3] for i in range(0, 12, 3)], SPEC, detail=True)
+    for i in np.unique(acc_det["idx"]):
+        COVERAGE["rsqrt entry"][str(int(i))] += 1
+    j = acc_det["j"][acc_det["s"] > 0]
+    fm = SPEC.mid_frac
+    for key, sel in (
+        ("-1", j == -1),
+        ("0", j == 0),
+        ("1", j == 1),
+        ("2..FM-3", (j > 1) & (j < fm - 2)),
+        ("FM-2..FM (|A| ~ 1 LSB)", j >= fm - 2),
+    ):
+        COVERAGE["exponent j"][key] += int(sel.sum())
+    for key, count in bench.loop.patterns.items():
+        COVERAGE["stall pattern"][key] += count
+    # float error against float TBN on the same quantised inputs, within the derived bound
+    ref = tbn_float(*[dequantize(b, SPEC.frac_bits) for b in blocks])
+    got = dequantize(outs, SPEC.frac_bits)
+    unsat = (np.abs(det["v"]) < (1 << (SPEC.mid_width - 1)) - 1).all(1)
+    bound = tbn_bound_lsb(det["v"], ref, SPEC, DELTA)
+    err = np.abs(got - ref) / SPEC.lsb
+    over = unsat[:, None] & (err > bound + 1e-9)
+    assert not over.any(), f"{bench.name}: {int(over.any(1).sum())} outputs beyond the derived bound"
+    ang = angle_deg(got, ref)
+    s = summarize(ang)
+    bench.dut._log.info(
+        "%s: angle to float TBN mean %.3g max %.3g deg; %d of %d within the bound's scope",
+        bench.name,
+        s["mean"],
+        s["max"],
+        int(unsat.sum()),
+        len(rows),
+    )
+    ERRORS.append(ang[unsat])
+
+
+@cocotb.test()
+async def test_directed(dut):
+    bench = Bench(dut, "tbn_directed", gap=0.2, backpressure=0.2)
+    await bench.start()
+    cases = directed(SPEC, bench.np_rng)
+    dut._log.info("directed cases: %s", ", ".join(f"{k} ({len(v)})" for k, v in cases.items()))
+    await run_bench(bench, np.concatenate(list(cases.values())), finish)
+
+
+@cocotb.test()
+@cocotb.parametrize(vectors=["frames", "implied", "interpolated", "n8"])
+async def test_random(dut, vectors):
+    bench = Bench(dut, f"tbn_random_{vectors}", gap=0.1, backpressure=0.1)
+    await bench.start()
+    m = max(N_RANDOM * 3, 8000) if vectors == "frames" else max(N_RANDOM // 3, 300)
+    await run_bench(bench, random_set(vectors, m, SPEC, bench.np_rng), finish)
+
+
+def frame_rows(bench: Bench, m: int) -> np.ndarray:
+    return random_set("frames", m, SPEC, bench.np_rng)
+
+
+@cocotb.test()
+@cocotb.parametrize(stalls=[(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)])
+async def test_stall_patterns(dut, stalls):
+    await stall_patterns(dut, frame_rows, finish, *stalls)
+
+
+@cocotb.test()
+async def test_reset_midstream(dut):
+    await reset_midstream(dut, frame_rows, finish)
+
+
+@cocotb.test()
+@cocotb.parametrize(idle=["x", "z", "noise"])
+async def test_idle_inputs_ignored(dut, idle):
+    await idle_inputs(dut, frame_rows, finish, idle)
+
+
+@cocotb.test()
+async def test_coverage_and_float_error(dut):
+    """Last: print coverage (fail on an empty bin) and the angle error of all outputs."""
+    lines = ["functional coverage:"]
+    empty = []
+    for group, bins in COVERAGE.items():
+        hit = sum(1 for c in bins.values() if c)
+        empty += [f"{group}: {b}" for b, c in bins.items() if c == 0]
+        detail = "" if len(bins) > 16 else " (" + ", ".join(f"{b}={c}" for b, c in bins.items()) + ")"
+        lines.append(f"  {group}: {hit}/{len(bins)} bins hit{detail}")
+    dut._log.info("\n".join(lines))
+    assert not empty, f"{len(empty)} empty coverage bins: {empty[:8]}"
+    s = summarize(np.concatenate(ERRORS))
+    dut._log.info(
+        "RTL (tbn, %s) against float TBN: %d outputs, angle mean %.3g, p99.9 %.3g, max %.3g deg",
+        SPEC.tag,
+        s["n"],
+        s["mean"],
+        s["p999"],
+        s["max"],
+    )
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("spec_name", ["default", "narrow"])
+@pytest.mark.parametrize("sim", ["icarus", "verilator"])
+def test_tbn_rtl(sim, spec_name):
+    from tanspace.model.spec import parse_spec
+    from tanspace.simbuild import build, run_tests
+    from tanspace.variants import get_variant
+
+    v, spec = get_variant("tbn"), parse_spec(spec_name)
+    runner, bdir = build(sim, v, spec)
+    seed = int(os.environ["SEED"]) if os.environ.get("SEED") else None
+    run_tests(
+        runner,
+        sim,
+        v,
+        spec,
+        bdir,
+        "test_tbn",
+        seed=seed,
+        extra_env={"TS_VECTORS": os.environ.get("TS_VECTORS", "3000")},
+    )
