@@ -4,20 +4,23 @@
 
 `include "tanspace_spec.vh"
 
-// Bit-exact with model/f9_fixed.py, like f9_fig2. Every multiplier has a register
-// after it, so the longest path is one multiplier or one adder plus rounding.
+// Bit-exact with model/f9_fixed.py, like f9_fig2. A register follows every
+// multiplier and every exact sum, so the longest path is one multiplier, one
+// carry chain, or one rounding (add half, saturate).
 //
 //   stage | work                                         | registers
 //   ------+----------------------------------------------+-------------------------------
 //   s1    | operands from the skid; PROM address         | s1_ops, s1_addr (RG5)
 //   s2    | Ax*Nx, Ay*Ny, Az*Nz, Ax*Nz, Az*Nx; PROM read | s2_p1..s2_p5, s2_ar (RG10)
-//   s3    | A_N = sum, dx = difference, A'z (rounded)    | s3_an, s3_dx, s3_az
-//   s4    | A_N * Ny                                     | s4_p6
-//   s5    | dy = Ay - A_N Ny (rounded)                   | s5_dy
-//   s6    | dx * A_R, dy * A_R                           | s6_p7, s6_p8
+//   s3    | A_N = sum, dx = difference (exact)           | s3_dot, s3_dx
+//   s4    | A_N, dx, A'z rounded                         | s4_an, s4_dx, s4_az
+//   s5    | A_N * Ny                                     | s5_p6
+//   s6    | Ay - A_N Ny (exact)                          | s6_dy
+//   s7    | dy rounded                                   | s7_dy
+//   s8    | dx * A_R, dy * A_R                           | s8_p7, s8_p8
 //   out   | round A'x, A'y                               | out_data_q
 //
-// Latency 6 cycles from acceptance to out_valid. The whole pipeline holds while
+// Latency 8 cycles from acceptance to out_valid. The whole pipeline holds while
 // the output register is full, not read, and s6 has a result for it.
 module f9_pipe #(
     // W: bits per input/output component, sQ1.(W-2)
@@ -51,7 +54,7 @@ module f9_pipe #(
     localparam integer P6_W = WM + W;
     localparam integer P7_W = WM + ARS_W;
     localparam integer DY_W = WM + W + 1;
-    localparam integer STAGES = 6;
+    localparam integer STAGES = 8;
 
     generate
         if (W < 8 || W > 24 || G < 0 || G > FI || ROM_INT_BITS < 1 || ROM_INT_BITS >= ROM_WORD_BITS) begin : g_bad_params
@@ -147,95 +150,112 @@ module f9_pipe #(
         end
     end
 
-    // ---- s3: A_N, dx, A'z ---------------------------------------------------------------
-    // combinational arithmetic sits in always blocks throughout (see ts_rnd_sat.v: simulation speed)
-    reg signed [DOT_W-1:0] dot;
-    reg signed [PW:0] dx_full;
-
-    always @(*) begin
-        dot = {{2{s2_p1[PW-1]}}, s2_p1} + {{2{s2_p2[PW-1]}}, s2_p2} + {{2{s2_p3[PW-1]}}, s2_p3};  // exact
-        dx_full = {s2_p4[PW-1], s2_p4} - {s2_p5[PW-1], s2_p5};  // exact
-    end
-    wire signed [WM-1:0] an_d, dx_d;
-    wire signed [W-1:0] az_d;
-
-    ts_rnd_sat #(.IN_W(DOT_W), .SHIFT(FI - G), .OUT_W(WM)) u_rnd_an (.din(dot), .dout(an_d));
-    ts_rnd_sat #(.IN_W(DOT_W), .SHIFT(FI), .OUT_W(W)) u_rnd_az (.din(dot), .dout(az_d));
-    ts_rnd_sat #(.IN_W(PW + 1), .SHIFT(FI - G), .OUT_W(WM)) u_rnd_dx (.din(dx_full), .dout(dx_d));
-
-    reg signed [WM-1:0] s3_an, s3_dx;
-    reg signed [W-1:0] s3_az, s3_ay, s3_ny;
+    // ---- s3: the exact sums (combinational arithmetic sits in always blocks: see ts_rnd_sat.v) --
+    reg signed [DOT_W-1:0] s3_dot;
+    reg signed [PW:0] s3_dx;
+    reg signed [W-1:0] s3_ay, s3_ny;
     reg [ROM_WORD_BITS-1:0] s3_ar;
 
     always @(posedge clk) begin
         if (en) begin
-            s3_an <= an_d;
-            s3_dx <= dx_d;
-            s3_az <= az_d;
-            s3_ay <= s2_ay;
-            s3_ny <= s2_ny;
-            s3_ar <= s2_ar;
+            s3_dot <= {{2{s2_p1[PW-1]}}, s2_p1} + {{2{s2_p2[PW-1]}}, s2_p2} + {{2{s2_p3[PW-1]}}, s2_p3};
+            s3_dx  <= {s2_p4[PW-1], s2_p4} - {s2_p5[PW-1], s2_p5};
+            s3_ay  <= s2_ay;
+            s3_ny  <= s2_ny;
+            s3_ar  <= s2_ar;
         end
     end
 
-    // ---- s4: A_N * Ny ----------------------------------------------------------------
-    reg signed [P6_W-1:0] s4_p6;
-    reg signed [WM-1:0] s4_dx;
-    reg signed [W-1:0] s4_az, s4_ay;
+    // ---- s4: A_N, dx, A'z rounded ----------------------------------------------------------
+    wire signed [WM-1:0] an_d, dx_d;
+    wire signed [W-1:0] az_d;
+
+    ts_rnd_sat #(.IN_W(DOT_W), .SHIFT(FI - G), .OUT_W(WM)) u_rnd_an (.din(s3_dot), .dout(an_d));
+    ts_rnd_sat #(.IN_W(DOT_W), .SHIFT(FI), .OUT_W(W)) u_rnd_az (.din(s3_dot), .dout(az_d));
+    ts_rnd_sat #(.IN_W(PW + 1), .SHIFT(FI - G), .OUT_W(WM)) u_rnd_dx (.din(s3_dx), .dout(dx_d));
+
+    reg signed [WM-1:0] s4_an, s4_dx;
+    reg signed [W-1:0] s4_az, s4_ay, s4_ny;
     reg [ROM_WORD_BITS-1:0] s4_ar;
 
     always @(posedge clk) begin
         if (en) begin
-            s4_p6 <= s3_an * s3_ny;
-            s4_dx <= s3_dx;
-            s4_az <= s3_az;
+            s4_an <= an_d;
+            s4_dx <= dx_d;
+            s4_az <= az_d;
             s4_ay <= s3_ay;
+            s4_ny <= s3_ny;
             s4_ar <= s3_ar;
         end
     end
 
-    // ---- s5: dy ----------------------------------------------------------------------
-    reg signed [DY_W-1:0] dy_full;
-
-    always @(*) begin
-        // Ay aligned to FM+FI fraction bits, minus A_N Ny: exact
-        dy_full = ($signed({{(DY_W - W) {s4_ay[W-1]}}, s4_ay}) <<< (FI + G)) - {s4_p6[P6_W-1], s4_p6};
-    end
-    wire signed [WM-1:0] dy_d;
-
-    ts_rnd_sat #(.IN_W(DY_W), .SHIFT(FI), .OUT_W(WM)) u_rnd_dy (.din(dy_full), .dout(dy_d));
-
-    reg signed [WM-1:0] s5_dx, s5_dy;
-    reg signed [W-1:0] s5_az;
+    // ---- s5: A_N * Ny --------------------------------------------------------------------
+    reg signed [P6_W-1:0] s5_p6;
+    reg signed [WM-1:0] s5_dx;
+    reg signed [W-1:0] s5_az, s5_ay;
     reg [ROM_WORD_BITS-1:0] s5_ar;
 
     always @(posedge clk) begin
         if (en) begin
-            s5_dy <= dy_d;
+            s5_p6 <= s4_an * s4_ny;
             s5_dx <= s4_dx;
             s5_az <= s4_az;
+            s5_ay <= s4_ay;
             s5_ar <= s4_ar;
         end
     end
 
-    // ---- s6: the two products with A_R -------------------------------------------------
-    wire signed [ARS_W-1:0] ar_s = {1'b0, s5_ar};
-    reg signed [P7_W-1:0] s6_p7, s6_p8;
+    // ---- s6: Ay aligned to FM+FI fraction bits, minus A_N Ny (exact) ----------------------------
+    reg signed [DY_W-1:0] s6_dy;
+    reg signed [WM-1:0] s6_dx;
     reg signed [W-1:0] s6_az;
+    reg [ROM_WORD_BITS-1:0] s6_ar;
 
     always @(posedge clk) begin
         if (en) begin
-            s6_p7 <= s5_dx * ar_s;
-            s6_p8 <= s5_dy * ar_s;
+            s6_dy <= ($signed({{(DY_W - W) {s5_ay[W-1]}}, s5_ay}) <<< (FI + G)) - {s5_p6[P6_W-1], s5_p6};
+            s6_dx <= s5_dx;
             s6_az <= s5_az;
+            s6_ar <= s5_ar;
+        end
+    end
+
+    // ---- s7: dy rounded ------------------------------------------------------------------
+    wire signed [WM-1:0] dy_d;
+
+    ts_rnd_sat #(.IN_W(DY_W), .SHIFT(FI), .OUT_W(WM)) u_rnd_dy (.din(s6_dy), .dout(dy_d));
+
+    reg signed [WM-1:0] s7_dx, s7_dy;
+    reg signed [W-1:0] s7_az;
+    reg [ROM_WORD_BITS-1:0] s7_ar;
+
+    always @(posedge clk) begin
+        if (en) begin
+            s7_dy <= dy_d;
+            s7_dx <= s6_dx;
+            s7_az <= s6_az;
+            s7_ar <= s6_ar;
+        end
+    end
+
+    // ---- s8: the two products with A_R -------------------------------------------------
+    wire signed [ARS_W-1:0] ar_s = {1'b0, s7_ar};
+    reg signed [P7_W-1:0] s8_p7, s8_p8;
+    reg signed [W-1:0] s8_az;
+
+    always @(posedge clk) begin
+        if (en) begin
+            s8_p7 <= s7_dx * ar_s;
+            s8_p8 <= s7_dy * ar_s;
+            s8_az <= s7_az;
         end
     end
 
     // ---- output register ----------------------------------------------------------------
     wire signed [W-1:0] ox_d, oy_d;
 
-    ts_rnd_sat #(.IN_W(P7_W), .SHIFT(G + FR), .OUT_W(W)) u_rnd_x (.din(s6_p7), .dout(ox_d));
-    ts_rnd_sat #(.IN_W(P7_W), .SHIFT(G + FR), .OUT_W(W)) u_rnd_y (.din(s6_p8), .dout(oy_d));
+    ts_rnd_sat #(.IN_W(P7_W), .SHIFT(G + FR), .OUT_W(W)) u_rnd_x (.din(s8_p7), .dout(ox_d));
+    ts_rnd_sat #(.IN_W(P7_W), .SHIFT(G + FR), .OUT_W(W)) u_rnd_y (.din(s8_p8), .dout(oy_d));
 
     reg [3*W-1:0] out_data_q;
 
@@ -250,7 +270,7 @@ module f9_pipe #(
     end
 
     always @(posedge clk) begin
-        if (en && valid_q[STAGES]) out_data_q <= {s6_az, oy_d, ox_d};
+        if (en && valid_q[STAGES]) out_data_q <= {s8_az, oy_d, ox_d};
     end
 
     assign out_valid = out_valid_q;

@@ -15,11 +15,12 @@
 //   s3      | three sums, rounded to sQ1.(FI+G)         | s3_v
 //   s4      | squares of v                              | s4_sq
 //   s5      | s = |v|^2 (exact)                         | s5_s
-//   r1..r6  | 1/sqrt(s) = y 2^j (ts_rsqrt, Newton)      | inside ts_rsqrt (v, valid alongside)
+//   r1..r12 | 1/sqrt(s) = y 2^j (ts_rsqrt, Newton)      | inside ts_rsqrt (v, valid alongside)
 //   s6      | v * y                                     | s6_p
-//   out     | shift by j, round, saturate               | out_data_q
+//   s7      | shift left by j + 1 (exact)               | s7_shifted
+//   out     | round, saturate                           | out_data_q
 //
-// Latency 12 cycles from acceptance to out_valid.
+// Latency 20 cycles from acceptance to out_valid.
 module tbn_pipe #(
     // W: bits per input/output component, sQ1.(W-2)
     parameter integer W = `TS_W,
@@ -59,11 +60,11 @@ module tbn_pipe #(
 
     // ---- control ----------------------------------------------------------------------
     reg [STAGES:1] valid_q;
-    reg            s6_valid;
+    reg            s6_valid, s7_valid;
     reg            out_valid_q;
     wire           rs_valid;
 
-    wire stall = s6_valid & out_valid_q & ~out_ready;
+    wire stall = s7_valid & out_valid_q & ~out_ready;
     wire en = ~stall;
 
     wire            op_valid;
@@ -207,17 +208,28 @@ module tbn_pipe #(
         end
     end
 
-    // ---- out: (v y) 2^j to sQ1.FI: shift left by j+1 (exact), then a fixed rounding -----------
-    reg signed [SHIFTED_W-1:0] shifted[0:2];
-    wire signed [W-1:0] out_d[0:2];
-    always @(*) begin
-        for (k = 0; k < 3; k = k + 1) begin
-            shifted[k] = {{(SHIFTED_W - P6_W) {s6_p[k][P6_W-1]}}, s6_p[k]} <<< (s6_j + 8'sd1);
+    // ---- s7: (v y) 2^j aligned: shift left by j+1 (exact) ----------------------------------
+    reg signed [SHIFTED_W-1:0] s7_shifted[0:2];
+    always @(posedge clk) begin
+        if (rst) begin
+            s7_valid <= 1'b0;
+        end else if (en) begin
+            s7_valid <= s6_valid;
         end
     end
+    always @(posedge clk) begin
+        if (en) begin
+            for (k = 0; k < 3; k = k + 1) begin
+                s7_shifted[k] <= {{(SHIFTED_W - P6_W) {s6_p[k][P6_W-1]}}, s6_p[k]} <<< (s6_j + 8'sd1);
+            end
+        end
+    end
+
+    // ---- out: a fixed rounding to sQ1.FI ------------------------------------------------------
+    wire signed [W-1:0] out_d[0:2];
     generate
         for (gk = 0; gk < 3; gk = gk + 1) begin : g_out
-            ts_rnd_sat #(.IN_W(SHIFTED_W), .SHIFT(G + FR + 1), .OUT_W(W)) u_rnd_o (.din(shifted[gk]), .dout(out_d[gk]));
+            ts_rnd_sat #(.IN_W(SHIFTED_W), .SHIFT(G + FR + 1), .OUT_W(W)) u_rnd_o (.din(s7_shifted[gk]), .dout(out_d[gk]));
         end
     endgenerate
 
@@ -225,14 +237,14 @@ module tbn_pipe #(
     always @(posedge clk) begin
         if (rst) begin
             out_valid_q <= 1'b0;
-        end else if (en && s6_valid) begin
+        end else if (en && s7_valid) begin
             out_valid_q <= 1'b1;
         end else if (out_ready) begin
             out_valid_q <= 1'b0;
         end
     end
     always @(posedge clk) begin
-        if (en && s6_valid) out_data_q <= {out_d[2], out_d[1], out_d[0]};
+        if (en && s7_valid) out_data_q <= {out_d[2], out_d[1], out_d[0]};
     end
 
     assign out_valid = out_valid_q;
