@@ -98,6 +98,13 @@ def cmd_render(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from .report.build import run
+
+    run(args.out, quick=args.quick, long=args.long, log=_log)
+    return 0
+
+
 def cmd_bounds(args: argparse.Namespace) -> int:
     from .model.bounds import f9_band_bounds, rsqrt_newton_delta
     from .model.metrics import BANDS, band_label
@@ -159,6 +166,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("renders"))
     p.add_argument("--name", help="output folder under --out (default: <map>-<variant>)")
     p.set_defaults(func=cmd_render)
+
+    p = sub.add_parser("sweep", help="the speed-against-error sweep: writes <out>/report.md and its plots")
+    p.add_argument("--out", type=Path, default=Path("renders"))
+    form = p.add_mutually_exclusive_group()
+    form.add_argument("--quick", action="store_true", help="small sets, two widths, no synthesis (the regression's)")
+    form.add_argument("--long", action="store_true", help="every width in synthesis, ROMs up to 8192 (LONG=1)")
+    p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("bounds", help="print the derived error bounds per |Ny| band")
     p.add_argument("--spec", type=_spec_arg, default=parse_spec("default"))

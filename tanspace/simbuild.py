@@ -93,6 +93,7 @@ def run_tests(
     waves: bool = False,
     testcase: str | None = None,
     extra_env: dict[str, str] | None = None,
+    log_file: Path | None = None,
 ) -> Path:
     env = {
         "TS_SPEC": ",".join(f"{k}={v}" for k, v in spec.as_dict().items()),
@@ -118,6 +119,7 @@ def run_tests(
         waves=waves and sim == "icarus",
         testcase=testcase,
         test_args=test_args,
+        log_file=log_file,
     )
 
 

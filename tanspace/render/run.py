@@ -186,6 +186,17 @@ def render_scene(
     return stats
 
 
+def model_render(nmap: np.ndarray, scene: str, size: tuple[int, int], engine, spec: Spec) -> dict[str, float | str]:
+    """8-bit statistics of a render whose L', H' come from ``engine(inputs, spec)``
+    (a bit-exact model, say) against the float TBN render; no files written."""
+    geo = sc.make(scene, size, nmap.shape[:2])
+    n_ts = nmap.reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
+    inp = scene_inputs(geo)
+    ref = to_image(geo.mask, shade(n_ts, *split_lh(tbn_float(inp.a, inp.t, inp.b, inp.n))))
+    img = to_image(geo.mask, shade(n_ts, *split_lh(engine(inp, spec))))
+    return image_stats(img, ref, geo.mask)
+
+
 def stats_markdown(stats: dict[str, object]) -> str:
     rows = ["| key | value |", "|---|---|"]
     for key in (*STAT_KEYS, *[k for k in stats if k not in STAT_KEYS]):

@@ -1,0 +1,1 @@
+"""The speed-against-error report: ``tanspace sweep`` / ``make report``."""

@@ -1,0 +1,46 @@
+"""The report's quick form: it runs end to end, and its numbers are the
+models' numbers (one recomputed here independently)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from tanspace.model.f9_fixed import f9_fixed
+from tanspace.model.fixed import dequantize, quantize
+from tanspace.model.metrics import angle_deg
+from tanspace.model.spec import Spec
+from tanspace.report.build import run
+from tanspace.report.cost import pareto
+from tanspace.report.sweep import make_set
+
+
+@pytest.mark.sim
+def test_quick_report(tmp_path):
+    path = run(tmp_path, quick=True, log=lambda *_: None)
+    text = path.read_text()
+    for section in (
+        "## The datapaths at the default formats",
+        "## Accuracy over the sweep",
+        "## Error against |Ny|",
+        "## Simulation speed",
+        "## What the data support",
+    ):
+        assert section in text
+    for png in ("error_vs_ny.png", "error_vs_width.png"):
+        assert (tmp_path / "report" / png).stat().st_size > 1000
+    data = json.loads((tmp_path / "report" / "data.json").read_text())
+    row = next(r for r in data["f9"] if r["spec"]["width"] == 16 and r["spec"]["rom_sample"] == "mid")
+    # recompute the p99.9 of formula (9) at W=16 on the same seeded set
+    vs = make_set("sphere", 10_000, seed=100)
+    spec = Spec()
+    out = dequantize(f9_fixed(quantize(vs.a, spec), quantize(vs.n, spec), spec), spec.frac_bits)
+    p999 = float(np.percentile(angle_deg(out, vs.ref), 99.9))
+    assert row["stats"]["sphere"]["p999"] == pytest.approx(p999, rel=1e-12)
+    assert f"{p999:.3g}" in text
+    assert data["measured"]["pipe"]["cycles_per_vector"] < 1.01
+
+
+def test_pareto_front():
+    pts = np.array([[1.0, 5.0], [2.0, 1.0], [2.0, 6.0], [0.5, 9.0], [1.0, 5.0]])
+    np.testing.assert_equal(pareto(pts), [True, True, False, True, True])
