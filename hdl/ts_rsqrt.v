@@ -175,7 +175,10 @@ module ts_rsqrt #(
         .data_q(r4_y0)
     );
 
+    // Waiver: without the Newton step nothing reads the mantissa M (r4b_m).
+    /* verilator lint_off UNUSEDSIGNAL */
     reg [M_W-1:0] r4_m, r4b_m;
+    /* verilator lint_on UNUSEDSIGNAL */
     reg signed [7:0] r4_j, r4b_j;
     reg [WR-1:0] r4b_y0;
     always @(posedge clk) begin

@@ -117,9 +117,10 @@ def ar_address_float(ny: np.ndarray, spec: Spec) -> np.ndarray:
 # ---- normalised rsqrt table ---------------------------------------------------
 
 
-def rsqrt_values(spec: Spec) -> np.ndarray:
-    """The rsqrt table in float64: index = parity * 2**(S-1) + mantissa bits."""
-    half = spec.rsqrt_depth // 2
+def rsqrt_values(spec: Spec, bits: int | None = None) -> np.ndarray:
+    """The rsqrt table in float64 (``bits`` address bits, default the spec's):
+    index = parity * 2**(S-1) + mantissa bits."""
+    half = (1 << (bits or spec.rsqrt_addr_bits)) // 2
     k = np.arange(half, dtype=np.float64)
     out = []
     for parity in (0, 1):
@@ -131,16 +132,21 @@ def rsqrt_values(spec: Spec) -> np.ndarray:
     return np.concatenate(out)
 
 
-def rsqrt_rom(spec: Spec) -> np.ndarray:
-    """The rsqrt table words (int64, uQ1.(W+1))."""
-    return quantize_unsigned(rsqrt_values(spec), spec.rsqrt_frac, spec.rsqrt_word_bits)
+def rsqrt_rom(spec: Spec, bits: int | None = None) -> np.ndarray:
+    """The rsqrt table words (int64, uQ1.(W+1)); ``bits`` address bits (default the spec's)."""
+    return quantize_unsigned(rsqrt_values(spec, bits), spec.rsqrt_frac, spec.rsqrt_word_bits)
 
 
-def rsqrt_rom_rel_error(spec: Spec) -> np.ndarray:
+def robust_rsqrt_rom(spec: Spec) -> np.ndarray:
+    """The robust formula (9)'s rsqrt table (``robust_rsqrt_addr_bits``)."""
+    return rsqrt_rom(spec, spec.robust_rsqrt_addr_bits)
+
+
+def rsqrt_rom_rel_error(spec: Spec, bits: int | None = None) -> np.ndarray:
     """Per entry: max relative error of the quantised word over its mantissa interval."""
-    half = spec.rsqrt_depth // 2
+    half = (1 << (bits or spec.rsqrt_addr_bits)) // 2
     k = np.arange(half, dtype=np.float64)
-    q = rsqrt_rom(spec) * 2.0**-spec.rsqrt_frac
+    q = rsqrt_rom(spec, bits) * 2.0**-spec.rsqrt_frac
     lo = np.concatenate([1.0 + k / half, 2.0 * (1.0 + k / half)])
     hi = np.concatenate([1.0 + (k + 1) / half, 2.0 * (1.0 + (k + 1) / half)])
     return np.maximum(np.abs(q * np.sqrt(lo) - 1.0), np.abs(q * np.sqrt(hi) - 1.0))
@@ -156,17 +162,26 @@ def hex_image(words: np.ndarray, width: int, title: str) -> str:
     return f"// {title}\n{body}\n"
 
 
-def rom_paths(spec: Spec, out_dir: Path) -> tuple[Path, Path]:
-    """Where the A_R and rsqrt images of ``spec`` live under ``out_dir``."""
+def rom_paths(spec: Spec, out_dir: Path) -> dict[str, Path]:
+    """Where the images of ``spec`` live under ``out_dir``: keys ``ar``, ``rsqrt``
+    (the TBN's) and ``rsqrt_robust``."""
     ar_name = f"ar_w{spec.width}_r{spec.rom_addr_bits}_{spec.rom_sample}_q{spec.rom_int_bits}.{spec.rom_frac}.hex"
-    rs_name = f"rsqrt_w{spec.width}_s{spec.rsqrt_addr_bits}_{spec.rsqrt_sample}.hex"
-    return out_dir / ar_name, out_dir / rs_name
+
+    def rs(bits: int) -> str:
+        return f"rsqrt_w{spec.width}_s{bits}_{spec.rsqrt_sample}.hex"
+
+    return {
+        "ar": out_dir / ar_name,
+        "rsqrt": out_dir / rs(spec.rsqrt_addr_bits),
+        "rsqrt_robust": out_dir / rs(spec.robust_rsqrt_addr_bits),
+    }
 
 
-def write_roms(spec: Spec, out_dir: Path) -> tuple[Path, Path]:
-    """Write both images for ``spec`` (only when their content changed) and return the paths."""
+def write_roms(spec: Spec, out_dir: Path) -> dict[str, Path]:
+    """Write the images for ``spec`` (only when their content changed); return their paths."""
     out_dir.mkdir(parents=True, exist_ok=True)
-    ar_path, rs_path = rom_paths(spec, out_dir)
+    paths = rom_paths(spec, out_dir)
+    ar_path, rs_path, rb_path = paths["ar"], paths["rsqrt"], paths["rsqrt_robust"]
     images = {
         ar_path: hex_image(
             ar_rom(spec),
@@ -180,11 +195,17 @@ def write_roms(spec: Spec, out_dir: Path) -> tuple[Path, Path]:
             f"1/sqrt(m), {spec.rsqrt_depth} x uQ1.{spec.rsqrt_frac}, {spec.rsqrt_sample}; "
             "generated from model/spec.py, do not edit",
         ),
+        rb_path: hex_image(
+            robust_rsqrt_rom(spec),
+            spec.rsqrt_word_bits,
+            f"1/sqrt(m), {1 << spec.robust_rsqrt_addr_bits} x uQ1.{spec.rsqrt_frac}, {spec.rsqrt_sample}; "
+            "generated from model/spec.py, do not edit",
+        ),
     }
     for path, text in images.items():
         if not path.exists() or path.read_text() != text:
             path.write_text(text)
-    return ar_path, rs_path
+    return paths
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -194,13 +215,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--include", type=Path, help="also write the Verilog defaults include here")
     args = ap.parse_args(argv)
     spec = parse_spec(args.spec)
-    ar_path, rs_path = write_roms(spec, args.out)
+    paths = write_roms(spec, args.out)
     if args.include:
         args.include.parent.mkdir(parents=True, exist_ok=True)
-        text = verilog_defines(spec, str(ar_path.resolve()), str(rs_path.resolve()))
+        text = verilog_defines(spec, *(str(paths[k].resolve()) for k in ("ar", "rsqrt", "rsqrt_robust")))
         if not args.include.exists() or args.include.read_text() != text:
             args.include.write_text(text)
-    print(f"{ar_path}\n{rs_path}")
+    print("\n".join(str(p) for p in paths.values()))
     return 0
 
 

@@ -40,7 +40,7 @@ def rsqrt_fixed(
 ) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
     """(y, j, detail): 1/sqrt(x * 2**-frac) ~= y * 2**-(W+1) * 2**j, y in uQ1.(W+1)."""
     x = np.asarray(x, dtype=np.int64)
-    half_bits = spec.rsqrt_addr_bits - 1
+    half_bits = len(table).bit_length() - 2  # the table has 2**(half_bits + 1) entries
     p = leading_one(x)
     e = p - frac
     parity = e & 1

@@ -90,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
     runner, bdir = build("verilator", variant, spec, coverage=True)
     dat = bdir / "coverage.dat"
     dat.unlink(missing_ok=True)
-    module = "test_tbn" if variant.family == "tbn" else "test_f9"
+    module = {"tbn": "test_tbn", "robust": "test_robust"}.get(variant.family, "test_f9")
     from cocotb_tools.runner import get_results
 
     results = run_tests(runner, "verilator", variant, spec, bdir, module)

@@ -20,7 +20,7 @@ def lint_rtl() -> int:
     env = verilator_env()
     for variant in (v for v in VARIANTS.values() if v.rtl):
         for name, spec in NAMED.items():
-            _, _, inc_dir = generated(spec)
+            _, inc_dir = generated(spec)
             params = hdl_params(variant, spec)
             cmd = [
                 "verilator",

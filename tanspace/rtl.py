@@ -61,9 +61,13 @@ def _limbs(comps_q: np.ndarray, width: int) -> np.ndarray:
     return limbs
 
 
-def encode_hex(comps_q: np.ndarray, width: int) -> bytes:
-    """Rows of signed components to one hex word per line, component 0 in the low bits."""
+def encode_hex(comps_q: np.ndarray, width: int, flags: np.ndarray | None = None) -> bytes:
+    """Rows of signed components to one hex word per line, component 0 in the low
+    bits; ``flags`` (0/1 per row) becomes one more bit above the components."""
     comps_q = np.asarray(comps_q, dtype=np.int64)
+    if flags is not None:
+        # the flag is one more component of one bit: pack it through the limb path
+        return _encode_with_flag(comps_q, width, np.asarray(flags, dtype=np.int64).reshape(-1))
     m, k = comps_q.shape
     nhex = (k * width + 3) // 4
     chars = np.empty((m, nhex + 1), dtype=np.uint8)
@@ -79,6 +83,23 @@ def encode_hex(comps_q: np.ndarray, width: int) -> bytes:
     for d in range(nhex):  # digit d counts from the least significant end; none straddles a limb
         j, off = divmod(4 * d, 64)
         chars[:, nhex - 1 - d] = _HEX[((limbs[:, j] >> np.uint64(off)) & np.uint64(0xF)).astype(np.intp)]
+    return chars.tobytes()
+
+
+def _encode_with_flag(comps_q: np.ndarray, width: int, flags: np.ndarray) -> bytes:
+    m, k = comps_q.shape
+    total = k * width + 1
+    nhex = (total + 3) // 4
+    limbs = np.zeros((m, (nhex * 4 + 63) // 64), dtype=np.uint64)
+    base = _limbs(comps_q, width)
+    limbs[:, : base.shape[1]] = base
+    j, off = divmod(k * width, 64)
+    limbs[:, j] |= (flags.astype(np.uint64) & np.uint64(1)) << np.uint64(off)
+    chars = np.empty((m, nhex + 1), dtype=np.uint8)
+    for d in range(nhex):
+        jj, o = divmod(4 * d, 64)
+        chars[:, nhex - 1 - d] = _HEX[((limbs[:, jj] >> np.uint64(o)) & np.uint64(0xF)).astype(np.intp)]
+    chars[:, nhex] = ord("\n")
     return chars.tobytes()
 
 
@@ -137,9 +158,10 @@ def build_batch(variant: Variant, spec: Spec, sim: str) -> tuple[list[str], floa
     use(sim)
     bdir = build_dir(sim, variant, spec, "batch")
     bdir.mkdir(parents=True, exist_ok=True)
-    _, _, inc_dir = generated(spec)
+    _, inc_dir = generated(spec)
     params = dict(hdl_params(variant, spec))
     params["IN_COMPONENTS"] = variant.in_components
+    params["FLAG_BITS"] = variant.flag_bits
     params["MAX_VECTORS"] = MAX_VECTORS
     sources = [HDL / f for f in variant.sources] + [BATCH_TB]
     defines = [f"-DTS_DUT={variant.top}", f"-DTS_FAMILY_{variant.family.upper()}"]
@@ -218,13 +240,14 @@ def _run_chunk(
     tag: str,
     start: int,
     part: np.ndarray,
+    flags: np.ndarray | None,
     variant: Variant,
     sim: str,
     width: int,
     plusargs: list[str],
 ) -> _Run:
     stim, out = work / f"{tag}_{start}.in.hex", work / f"{tag}_{start}.out.hex"
-    stim.write_bytes(encode_hex(part, width))
+    stim.write_bytes(encode_hex(part, width, flags))
     t0 = time.perf_counter()
     res = subprocess.run(
         [*run_cmd, f"+stim={stim}", f"+out={out}", f"+n={len(part)}", *plusargs], capture_output=True, env=env
@@ -274,7 +297,9 @@ def run_batch(
     """
     from concurrent.futures import ThreadPoolExecutor
 
-    rows_q = np.concatenate(blocks, axis=1)
+    comps = [b for b in blocks if b.shape[1] == 3]
+    flags = np.concatenate([b for b in blocks if b.shape[1] == 1], axis=1)[:, 0] if variant.flag_bits else None
+    rows_q = np.concatenate(comps, axis=1)
     m = len(rows_q)
     if chunk is None:
         chunk = max(1 << 16, -(-m // max(1, jobs)))
@@ -296,6 +321,7 @@ def run_batch(
                 tag,
                 start,
                 rows_q[start : start + chunk],
+                None if flags is None else flags[start : start + chunk],
                 variant,
                 sim,
                 spec.width,

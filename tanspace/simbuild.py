@@ -24,25 +24,36 @@ TB = ROOT / "tb"
 BUILD = ROOT / "build"
 
 
-def generated(spec: Spec) -> tuple[Path, Path, Path]:
-    """Write (if changed) the ROM images and the defaults include; return their paths."""
-    ar_path, rs_path = write_roms(spec, BUILD / "rom")
+def generated(spec: Spec) -> tuple[dict[str, Path], Path]:
+    """Write (if changed) the ROM images of ``spec`` and the defaults include;
+    return the images (keys ``ar``, ``rsqrt``, ``rsqrt_robust``) and the include folder."""
+    roms = write_roms(spec, BUILD / "rom")
     inc_dir = BUILD / "gen"
     inc_dir.mkdir(parents=True, exist_ok=True)
     inc = inc_dir / "tanspace_spec.vh"
     # the include holds the *default* parameter values; other specs override them
-    d_ar, d_rs = write_roms(DEFAULT, BUILD / "rom")
-    text = verilog_defines(DEFAULT, str(d_ar), str(d_rs))
+    d = write_roms(DEFAULT, BUILD / "rom")
+    text = verilog_defines(DEFAULT, str(d["ar"]), str(d["rsqrt"]), str(d["rsqrt_robust"]))
     if not inc.exists() or inc.read_text() != text:
         inc.write_text(text)
-    return ar_path, rs_path, inc_dir
+    return roms, inc_dir
+
+
+def rom_files(variant: Variant, spec: Spec) -> list[Path]:
+    """The images ``variant`` reads at ``spec``."""
+    roms, _ = generated(spec)
+    return ([roms["ar"]] if variant.uses_ar_rom else []) + ([roms[variant.rsqrt_table]] if variant.uses_rsqrt else [])
 
 
 def hdl_params(variant: Variant, spec: Spec) -> dict[str, object]:
-    ar_path, rs_path, _ = generated(spec)
+    roms, _ = generated(spec)
     params = verilog_params(
-        spec, str(ar_path) if variant.uses_ar_rom else None, str(rs_path) if variant.uses_rsqrt else None
+        spec,
+        str(roms["ar"]) if variant.uses_ar_rom else None,
+        str(roms[variant.rsqrt_table]) if variant.uses_rsqrt else None,
+        variant.rsqrt_bits(spec),
     )
+    params.update(variant.extra_params)
     # strings reach the simulators' command lines literally: quote them
     return {k: (f'"{v}"' if isinstance(v, str) else v) for k, v in params.items()}
 
@@ -56,7 +67,7 @@ def build(sim: str, variant: Variant, spec: Spec, waves: bool = False, coverage:
     from cocotb_tools.runner import get_runner
 
     use(sim)
-    _, _, inc_dir = generated(spec)
+    _, inc_dir = generated(spec)
     runner = get_runner(sim)
     bdir = (
         build_dir(sim, variant, spec)
@@ -140,7 +151,7 @@ def main(argv: list[str] | None = None) -> int:
     except (ToolchainError, ValueError) as exc:
         print(f"make sim: error: {exc}", file=sys.stderr)
         return 2
-    module = "test_tbn" if variant.family == "tbn" else "test_f9"
+    module = {"tbn": "test_tbn", "robust": "test_robust"}.get(variant.family, "test_f9")
     results = run_tests(runner, args.sim, variant, spec, bdir, module, args.seed, args.waves, args.testcase)
     from cocotb_tools.runner import get_results
 

@@ -24,7 +24,7 @@ from importlib import metadata
 from pathlib import Path
 
 from .model.spec import Spec, parse_spec
-from .simbuild import BUILD, HDL, generated, hdl_params
+from .simbuild import BUILD, HDL, generated, hdl_params, rom_files
 from .variants import VARIANTS, Variant, get_variant
 
 DEVICE = ["--85k", "--package", "CABGA381"]
@@ -71,12 +71,11 @@ def _key(variant: Variant, spec: Spec, script: str) -> str:
 
 
 def _rom_paths(variant: Variant, spec: Spec) -> list[Path]:
-    ar, rs, _ = generated(spec)
-    return ([ar] if variant.uses_ar_rom else []) + ([rs] if variant.uses_rsqrt else [])
+    return rom_files(variant, spec)
 
 
 def yosys_script(variant: Variant, spec: Spec, out_json: Path, stat_json: Path) -> str:
-    _, _, inc = generated(spec)
+    _, inc = generated(spec)
     files = " ".join(str(HDL / f) for f in variant.sources)
     sets = []
     for k, v in hdl_params(variant, spec).items():

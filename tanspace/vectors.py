@@ -1,7 +1,8 @@
 """``tanspace vectors``: push a file of vectors through a model or the RTL.
 
 IN is a ``.npy`` float64 array of shape (M, 6) (``Ax Ay Az Nx Ny Nz``; the
-``tbn`` variant also takes (M, 12) with T and B). OUT is float64 (M, 3): A'
+``tbn`` variant also takes (M, 12) with T and B, the robust variants (M, 7)
+with the polar-axis bit, 0 for y or 1 for z). OUT is float64 (M, 3): A'
 dequantised from sQ1.FI. ``--raw`` also writes the int64 words to
 ``OUT`` with the suffix ``.raw.npy``.
 """
@@ -39,7 +40,7 @@ def load_rows(path: Path, variant: Variant) -> np.ndarray:
         raise InputError(f"{path}: not a NumPy .npy array ({exc})") from None
     if not isinstance(arr, np.ndarray) or arr.dtype.kind != "f":
         raise InputError(f"{path}: dtype {arr.dtype}: expected float64 values")
-    widths = (6, 12) if variant.family == "tbn" else (6,)
+    widths = {"tbn": (6, 12), "robust": (6, 7)}.get(variant.family, (6,))
     if arr.ndim != 2 or arr.shape[1] not in widths:
         want = " or ".join(f"(M, {w})" for w in widths)
         raise InputError(f"{path}: shape {arr.shape}: expected {want} for variant {variant.name}")
@@ -65,9 +66,17 @@ def run_vectors(
 ) -> dict[str, float]:
     """Run IN through ``engine`` (``model`` or ``rtl``), write OUT; return timings."""
     rows = load_rows(in_path, variant)
+    axis = None
+    if variant.flag_bits and rows.shape[1] == 7:
+        axis = rows[:, 6]
+        bad = ~np.isin(axis, (0.0, 1.0))
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            raise InputError(f"{in_path} row {row}, column 6: {float(axis[row])!r} is not an axis bit; expected 0 or 1")
+        rows = rows[:, :6]
     rows_q = quantize_rows(rows, spec, in_path)
     try:
-        blocks = split_inputs(rows_q, variant, spec)
+        blocks = split_inputs(rows_q, variant, spec, axis=axis)
     except RangeError as exc:
         raise InputError(f"{in_path}: {exc}") from None
     except ValueError as exc:

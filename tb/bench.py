@@ -29,14 +29,18 @@ W = SPEC.width
 CLOCK_NS = 10
 
 
-def pack(blocks_q: np.ndarray) -> list[int]:
-    """Rows of sQ1.FI components to stream words, component 0 in the low bits."""
-    u = to_unsigned(blocks_q, W)
+def pack(rows_q: np.ndarray, flag: np.ndarray | None = None) -> list[int]:
+    """Rows of sQ1.FI components to stream words, component 0 in the low bits;
+    ``flag`` (0/1 per row, the robust variants' axis bit) goes above them."""
+    u = to_unsigned(rows_q, W)
+    top = rows_q.shape[1] * W
     words = []
-    for row in u.tolist():
+    for i, row in enumerate(u.tolist()):
         word = 0
         for k, v in enumerate(row):
             word |= v << (k * W)
+        if flag is not None:
+            word |= int(flag[i]) << top
         words.append(word)
     return words
 
@@ -85,17 +89,23 @@ class Bench:
         await self.loop.reset(cycles=3)
 
     def submit(self, rows_q: np.ndarray) -> None:
-        """Queue rows (``Ax Ay Az Nx Ny Nz`` or with T, B) with their model outputs."""
+        """Queue rows (``Ax Ay Az Nx Ny Nz``, with T, B for tbn, with the axis bit
+        as a seventh column for the robust variants) with their model outputs."""
         rows_q = np.asarray(rows_q, dtype=np.int64)
-        blocks = [rows_q[:, i : i + 3] for i in range(0, rows_q.shape[1], 3)]
+        comps = VARIANT.in_components
+        flag = rows_q[:, comps] if VARIANT.flag_bits else None
+        blocks = [rows_q[:, i : i + 3] for i in range(0, comps, 3)]
+        if flag is not None:
+            blocks.append(flag.reshape(-1, 1))
         expect = pack(model_outputs(blocks, VARIANT, SPEC))
         start = sum(len(r) for r in self.rows)
         self.rows.append(rows_q)
-        for k, (word, exp) in enumerate(zip(pack(rows_q), expect, strict=True)):
+        for k, (word, exp) in enumerate(zip(pack(rows_q[:, :comps], flag), expect, strict=True)):
             self.driver.queue.append(Item(start + k, word, exp))
 
     def all_rows(self) -> np.ndarray:
-        return np.concatenate(self.rows) if self.rows else np.zeros((0, VARIANT.in_components), np.int64)
+        width = VARIANT.in_components + VARIANT.flag_bits
+        return np.concatenate(self.rows) if self.rows else np.zeros((0, width), np.int64)
 
     def checked(self) -> tuple[np.ndarray, np.ndarray]:
         """(input rows, RTL output rows) of every output that matched the model."""

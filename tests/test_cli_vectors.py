@@ -134,3 +134,23 @@ def test_rtl_engine_reports_a_mismatch(tmp_path, rows, capsys, monkeypatch):
     code = main(["vectors", str(tmp_path / "in.npy"), str(tmp_path / "o.npy"), "--engine", "rtl", "--sim", "verilator"])
     err = capsys.readouterr().err
     assert code == 1 and "1 of 500 outputs differ" in err and "row 123" in err
+
+
+def test_robust_axis_column(tmp_path, rows, capsys):
+    axis = (np.arange(len(rows)) % 2).astype(float)[:, None]
+    np.save(tmp_path / "in.npy", np.concatenate([rows, axis], axis=1))
+    assert main(["vectors", str(tmp_path / "in.npy"), str(tmp_path / "o.npy"), "--variant", "robust"]) == 0
+    capsys.readouterr()
+    (tmp_path / "o.npy").unlink()
+    bad = np.concatenate([rows, axis + 0.5], axis=1)
+    assert "row 0, column 6: 0.5 is not an axis bit" in _bad(tmp_path, capsys, bad, variant="robust")
+
+
+@pytest.mark.sim
+def test_robust_rtl_engine(tmp_path, rows):
+    axis = (np.arange(len(rows)) % 2).astype(float)[:, None]
+    np.save(tmp_path / "in.npy", np.concatenate([rows, axis], axis=1))
+    for engine in ("rtl", "model"):
+        args = ["vectors", str(tmp_path / "in.npy"), str(tmp_path / f"{engine}.npy"), "--variant", "robust", "--raw"]
+        assert main([*args, "--engine", engine, "--sim", "verilator"]) == 0
+    np.testing.assert_equal(np.load(tmp_path / "rtl.raw.npy"), np.load(tmp_path / "model.raw.npy"))

@@ -58,8 +58,10 @@ def test_rsqrt_table(spec):
 
 
 def test_images_round_trip(spec, tmp_path):
-    ar_path, rs_path = write_roms(spec, tmp_path)
-    for path, words in ((ar_path, ar_rom(spec)), (rs_path, rsqrt_rom(spec))):
+    paths = write_roms(spec, tmp_path)
+    ar_path = paths["ar"]
+    robust = rsqrt_rom(spec, spec.robust_rsqrt_addr_bits)
+    for path, words in ((ar_path, ar_rom(spec)), (paths["rsqrt"], rsqrt_rom(spec)), (paths["rsqrt_robust"], robust)):
         lines = path.read_text().splitlines()
         assert lines[0].startswith("//")
         np.testing.assert_equal([int(x, 16) for x in lines[1:]], words)

@@ -31,10 +31,14 @@ module ts_batch_tb;
     parameter RSQRT_FILE = "rsqrt.hex";
     // input components per vector: 6 (A, N) or 12 (A, T, B, N)
     parameter integer IN_COMPONENTS = 6;
+    // flag bits above the components (the robust variants' axis select)
+    parameter integer FLAG_BITS = 0;
+    // robust variants: divide by |N|
+    parameter integer NORMALIZE_N = 1;
     // the most vectors one run holds (tanspace/rtl.py splits larger files)
     parameter integer MAX_VECTORS = 1 << 20;
 
-    localparam integer IN_W = IN_COMPONENTS * W;
+    localparam integer IN_W = IN_COMPONENTS * W + FLAG_BITS;
     localparam integer OUT_W = 3 * W;
     localparam integer DRAIN = 64;
 
@@ -53,7 +57,7 @@ module ts_batch_tb;
     ) dut (
 `elsif TS_FAMILY_ROBUST
     `TS_DUT #(
-        .W(W), .G(G), .RSQRT_ADDR_BITS(RSQRT_ADDR_BITS), .RSQRT_FILE(RSQRT_FILE)
+        .W(W), .G(G), .RSQRT_ADDR_BITS(RSQRT_ADDR_BITS), .RSQRT_FILE(RSQRT_FILE), .NORMALIZE_N(NORMALIZE_N)
     ) dut (
 `else
     `TS_DUT #(

@@ -1,0 +1,184 @@
+"""cocotb tests of the robust formula (9) datapaths ``robust`` (|N| divided out)
+and ``robust_u`` (unit normals): every output against the bit-exact model
+(model/robust.py), the 0.02 degree target against the exact transform of the
+same inputs, the fallback frame at the exact pole, the polar-axis select,
+coverage, and the pytest regression."""
+
+from __future__ import annotations
+
+import os
+
+import cocotb
+import numpy as np
+import pytest
+
+from tanspace.model.f9 import implied_frame
+from tanspace.model.fixed import dequantize
+from tanspace.model.metrics import angle_deg, summarize
+from tanspace.model.robust import robust_fixed
+from tanspace.model.tbn import tbn_float
+
+from bench import N_RANDOM, SPEC, VARIANT, Bench
+from robust_cases import directed, local, random_set, rsqrt_sweep
+from suites import idle_inputs, reset_midstream, run_bench, stall_patterns
+
+TARGET_DEG = 0.02  # issue target at W = 16
+NORMALIZE = bool(VARIANT.extra_params.get("NORMALIZE_N", 1))
+COVERAGE: dict[str, dict[str, int]] = {
+    "rsqrt entry (c^2)": {str(i): 0 for i in range(1 << SPEC.robust_rsqrt_addr_bits)},
+    "exponent j of 1/c": {"0": 0, "1": 0, "2..FI-1": 0, "FI (c ~ 1 LSB)": 0},
+    "exact pole (fallback frame)": {"axis y": 0, "axis z": 0},
+    "axis select": {"y": 0, "z": 0},
+    "stall pattern": {"idle gap": 0, "backpressure": 0, "gap and backpressure": 0},
+}
+ERRORS: list[np.ndarray] = []
+
+
+def exact_local(rows: np.ndarray) -> np.ndarray:
+    """The exact transform of the quantised, swizzled inputs, frame of N/|N|."""
+    a, n = local(rows, SPEC)
+    norm = np.linalg.norm(n, axis=1, keepdims=True)
+    unit = n / np.where(norm > 0, norm, 1.0)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t, b = implied_frame(unit)
+    return tbn_float(a, t, b, unit), norm[:, 0], np.linalg.norm(a, axis=1)
+
+
+def finish(bench: Bench) -> None:
+    problems = bench.problems()
+    for p in problems:
+        bench.dut._log.error(p)
+    assert not problems, f"{bench.name}: {len(problems)} problems (first: {problems[0]})"
+    rows, outs = bench.checked()
+    axis = rows[:, 6].astype(bool)
+    model, det = robust_fixed(rows[:, :3], rows[:, 3:6], SPEC, axis_z=axis, normalize_n=NORMALIZE, detail=True)
+    np.testing.assert_equal(outs, model)
+    accepted = bench.all_rows()[np.array(bench.accepted, dtype=np.int64)]
+    acc_ax = accepted[:, 6].astype(bool)
+    _, d = robust_fixed(accepted[:, :3], accepted[:, 3:6], SPEC, axis_z=acc_ax, normalize_n=NORMALIZE, detail=True)
+    live = ~d["pole"]
+    for i in np.unique(d["idx"][live]):
+        COVERAGE["rsqrt entry (c^2)"][str(int(i))] += 1
+    j = d["j_c"][live]
+    fi = SPEC.frac_bits
+    for key, sel in (("0", j == 0), ("1", j == 1), ("2..FI-1", (j > 1) & (j < fi)), ("FI (c ~ 1 LSB)", j >= fi)):
+        COVERAGE["exponent j of 1/c"][key] += int(sel.sum())
+    COVERAGE["exact pole (fallback frame)"]["axis y"] += int((d["pole"] & ~acc_ax).sum())
+    COVERAGE["exact pole (fallback frame)"]["axis z"] += int((d["pole"] & acc_ax).sum())
+    COVERAGE["axis select"]["y"] += int((~acc_ax).sum())
+    COVERAGE["axis select"]["z"] += int(acc_ax.sum())
+    for key, count in bench.loop.patterns.items():
+        COVERAGE["stall pattern"][key] += count
+    # the target: against the exact transform of the same (quantised, swizzled) inputs
+    ref, n_norm, a_norm = exact_local(rows)
+    got = dequantize(outs, SPEC.frac_bits)
+    ang = angle_deg(got, ref)
+    fine = (~det["pole"]) & (np.abs(a_norm - 1) < 1e-3) & np.isfinite(ang)
+    # robust divides |N| out; robust_u assumes it is 1 up to quantisation (|N_q| - 1 <= sqrt(3)/2 LSB)
+    fine &= (np.abs(n_norm - 1) < 0.15) if NORMALIZE else (np.abs(n_norm - 1) < 2 * SPEC.lsb)
+    fine &= (np.abs(rows[:, :6]) < (1 << (SPEC.width - 1)) - 1).all(1)  # no saturated codes
+    if SPEC.width == 16 and fine.any():
+        worst = float(np.nanmax(ang[fine]))
+        assert worst <= TARGET_DEG, f"{bench.name}: max {worst:.4f} deg beyond the {TARGET_DEG} deg target"
+    s = summarize(ang[fine])
+    bench.dut._log.info(
+        "%s: against the exact transform, %d outputs in scope: mean %.3g max %.3g deg",
+        bench.name,
+        s["n"],
+        s["mean"],
+        s["max"],
+    )
+    ERRORS.append(ang[fine])
+
+
+@cocotb.test()
+async def test_directed(dut):
+    bench = Bench(dut, "robust_directed", gap=0.2, backpressure=0.2)
+    await bench.start()
+    cases = directed(SPEC, bench.np_rng)
+    dut._log.info("directed cases: %d groups, %d vectors", len(cases), sum(len(v) for v in cases.values()))
+    await run_bench(bench, np.concatenate(list(cases.values())), finish)
+
+
+@cocotb.test()
+async def test_rsqrt_sweep(dut):
+    bench = Bench(dut, "robust_rsqrt_sweep", gap=0.1, backpressure=0.1)
+    await bench.start()
+    await run_bench(bench, rsqrt_sweep(SPEC, bench.np_rng), finish)
+
+
+@cocotb.test()
+@cocotb.parametrize(vectors=["sphere", "pole", "nonunit", "n8"])
+async def test_random(dut, vectors):
+    bench = Bench(dut, f"robust_random_{vectors}", gap=0.1, backpressure=0.1)
+    await bench.start()
+    m = N_RANDOM if vectors in ("sphere", "pole") else max(N_RANDOM // 3, 300)
+    await run_bench(bench, random_set(vectors, m, SPEC, bench.np_rng), finish)
+
+
+def sphere_rows(bench: Bench, m: int) -> np.ndarray:
+    return random_set("sphere", m, SPEC, bench.np_rng)
+
+
+@cocotb.test()
+@cocotb.parametrize(stalls=[(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)])
+async def test_stall_patterns(dut, stalls):
+    await stall_patterns(dut, sphere_rows, finish, *stalls)
+
+
+@cocotb.test()
+async def test_reset_midstream(dut):
+    await reset_midstream(dut, sphere_rows, finish)
+
+
+@cocotb.test()
+@cocotb.parametrize(idle=["x", "z", "noise"])
+async def test_idle_inputs_ignored(dut, idle):
+    await idle_inputs(dut, sphere_rows, finish, idle)
+
+
+@cocotb.test()
+async def test_coverage_and_float_error(dut):
+    """Last: print coverage (fail on an empty bin) and the angle error of all outputs."""
+    lines, empty = ["functional coverage:"], []
+    for group, bins in COVERAGE.items():
+        hit = sum(1 for c in bins.values() if c)
+        empty += [f"{group}: {b}" for b, c in bins.items() if c == 0]
+        detail = "" if len(bins) > 16 else " (" + ", ".join(f"{b}={c}" for b, c in bins.items()) + ")"
+        lines.append(f"  {group}: {hit}/{len(bins)} bins hit{detail}")
+    dut._log.info("\n".join(lines))
+    assert not empty, f"{len(empty)} empty coverage bins: {empty[:8]}"
+    s = summarize(np.concatenate(ERRORS))
+    dut._log.info(
+        "RTL (%s, %s) against the exact transform: %d outputs, mean %.3g, p99.9 %.3g, max %.3g deg",
+        VARIANT.name,
+        SPEC.tag,
+        s["n"],
+        s["mean"],
+        s["p999"],
+        s["max"],
+    )
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("spec_name", ["default", "narrow"])
+@pytest.mark.parametrize("variant", ["robust", "robust_u"])
+@pytest.mark.parametrize("sim", ["icarus", "verilator"])
+def test_robust_rtl(sim, variant, spec_name):
+    from tanspace.model.spec import parse_spec
+    from tanspace.simbuild import build, run_tests
+    from tanspace.variants import get_variant
+
+    v, spec = get_variant(variant), parse_spec(spec_name)
+    runner, bdir = build(sim, v, spec)
+    seed = int(os.environ["SEED"]) if os.environ.get("SEED") else None
+    run_tests(
+        runner,
+        sim,
+        v,
+        spec,
+        bdir,
+        "test_robust",
+        seed=seed,
+        extra_env={"TS_VECTORS": os.environ.get("TS_VECTORS", "3000")},
+    )
