@@ -76,6 +76,8 @@ module f9_robust #(
         end
     endgenerate
 
+    integer k;
+
     // ---- control ----------------------------------------------------------------------
     reg  [STAGES:1] valid_q;
     wire            rs_valid;
@@ -113,21 +115,26 @@ module f9_robust #(
 
     // ---- s1: the axis select as wiring: (x, z, y), a reflection; s5 undoes its sign on Y' ---------
     wire axis_d = (AXIS_SELECT != 0) & op_data[6*W];
+    wire [6*W-1:0] swapped;
+    f9_axis_swap #(
+        .W(W)
+    ) u_axis (
+        .axis_z(axis_d),
+        .din   (op_data[6*W-1:0]),
+        .dout  (swapped)
+    );
     reg signed [W-1:0] sw_a[0:2];
     reg signed [W-1:0] sw_n[0:2];
     always @(*) begin
-        sw_a[0] = op_data[0*W+:W];
-        sw_n[0] = op_data[3*W+:W];
-        sw_a[1] = axis_d ? op_data[2*W+:W] : op_data[1*W+:W];
-        sw_a[2] = axis_d ? op_data[1*W+:W] : op_data[2*W+:W];
-        sw_n[1] = axis_d ? op_data[5*W+:W] : op_data[4*W+:W];
-        sw_n[2] = axis_d ? op_data[4*W+:W] : op_data[5*W+:W];
+        for (k = 0; k < 3; k = k + 1) begin
+            sw_a[k] = swapped[k*W+:W];
+            sw_n[k] = swapped[(3+k)*W+:W];
+        end
     end
 
     reg signed [W-1:0] s1_a[0:2];
     reg signed [W-1:0] s1_n[0:2];
     reg s1_axis, s2_axis, s3_axis, s4_axis;
-    integer k;
     always @(posedge clk) begin
         if (en && op_valid) begin  // X on idle inputs never enters
             for (k = 0; k < 3; k = k + 1) begin
@@ -205,7 +212,12 @@ module f9_robust #(
         end
     end
 
-    // ---- s5: Y' = Ay c^2 - Ny P, exact --------------------------------------------------------
+    // ---- s5: Y' = Ay c^2 - Ny P, exact; the operands swapped under the axis select, which
+    // undoes the reflection's sign (a multiplexer in front of one subtractor) -------------------
+    wire signed [YP_W-1:0] ayc2_w = {s4_ayc2[YP_W-2], s4_ayc2};
+    wire signed [YP_W-1:0] nyp_w = {s4_nyp[YP_W-2], s4_nyp};
+    wire signed [YP_W-1:0] yp_minuend = s4_axis ? nyp_w : ayc2_w;
+    wire signed [YP_W-1:0] yp_subtrahend = s4_axis ? ayc2_w : nyp_w;
     reg signed [YP_W-1:0] s5_yp;
     reg signed [PW:0] s5_dx;
     reg signed [SUM_W-1:0] s5_an;
@@ -217,9 +229,7 @@ module f9_robust #(
     reg s5_pole;
     always @(posedge clk) begin
         if (en) begin
-            // the reflection negated local y: reversing the subtraction undoes it on Y'
-            s5_yp   <= s4_axis ? {s4_nyp[YP_W-2], s4_nyp} - {s4_ayc2[YP_W-2], s4_ayc2}
-                               : {s4_ayc2[YP_W-2], s4_ayc2} - {s4_nyp[YP_W-2], s4_nyp};
+            s5_yp   <= yp_minuend - yp_subtrahend;
             s5_dx   <= s4_dx;
             s5_an   <= s4_an;
             s5_c2   <= s4_c2;

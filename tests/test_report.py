@@ -30,7 +30,7 @@ def test_quick_report(tmp_path):
     for png in ("error_vs_ny.png", "error_vs_width.png"):
         assert (tmp_path / "report" / png).stat().st_size > 1000
     data = json.loads((tmp_path / "report" / "data.json").read_text())
-    row = next(r for r in data["f9"] if r["spec"]["width"] == 16 and r["spec"]["rom_sample"] == "mid")
+    row = next(r for r in data["rows"]["f9"] if r["spec"]["width"] == 16 and r["spec"]["rom_sample"] == "mid")
     # recompute the p99.9 of formula (9) at W=16 on the same seeded set
     vs = make_set("sphere", 10_000, seed=100)
     spec = Spec()

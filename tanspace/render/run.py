@@ -70,13 +70,17 @@ def scene_inputs(geo: sc.Geometry) -> Inputs:
     lvec, hvec = geo.light_half()
     a = np.stack([lvec, hvec], axis=1).reshape(-1, 3)
     rep = lambda x: np.repeat(x, 2, axis=0)  # noqa: E731
-    return Inputs(a, rep(geo.n), rep(geo.t), rep(geo.b))
+    axis = np.full(len(a), 1 if geo.pole == "z" else 0, dtype=np.int64)
+    return Inputs(a, rep(geo.n), rep(geo.t), rep(geo.b), {"axis": axis})
 
 
 def rtl_blocks(inp: Inputs, variant: Variant, spec: Spec) -> list[np.ndarray]:
+    """The RTL's operand blocks; the robust variants also get the scene's polar axis."""
     q = lambda x, what: quantize(x, spec, what)  # noqa: E731
     if variant.family == "tbn":
         return [q(inp.a, "A"), q(inp.t, "T"), q(inp.b, "B"), q(inp.n, "N")]
+    if variant.family == "robust":
+        return [q(inp.a, "A"), q(inp.n, "N"), inp.extra["axis"][:, None]]
     return [q(inp.a, "A"), q(inp.n, "N")]
 
 

@@ -37,7 +37,7 @@ class Geometry:
     view: np.ndarray  # (3,) unit vector to the (orthographic) camera
     light: np.ndarray  # (3,) point light position
     texel_exact: bool  # True: one texel per pixel, sample without filtering
-    pole: str  # "y": formula (9)'s polar axis as the paper has it
+    pole: str  # the polar axis the scene asks for: "y" (the paper's), "z" for the floor (axis select)
 
     @property
     def pixels(self) -> int:
@@ -125,7 +125,7 @@ def floor(width: int, height: int) -> Geometry:
         np.array([0.0, 1.0, 0.0]),
         np.array([-0.7, 1.4, -0.8]),
         True,
-        "y",
+        "z",  # the floor asks for the z polar axis: robust variants select it
     )
 
 

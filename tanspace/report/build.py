@@ -3,10 +3,11 @@
 Nothing in the report is typed by hand: every number is computed in this run
 (accuracy from the bit-exact models on fixed, seeded vector sets; cycles and
 latency from RTL simulation, with every RTL output checked against the model;
-area and Fmax from Yosys and nextpnr; simulation speeds measured).
+area and Fmax from Yosys and nextpnr; renders through the RTL; simulation
+speeds measured).
 
 Forms: ``--quick`` (the regression's: small sets, two widths, no synthesis),
-default (under 20 minutes), ``--long`` (every width for synthesis, larger ROMs).
+default (under 20 minutes), ``--long`` (every width in synthesis, more ROM sizes).
 """
 
 from __future__ import annotations
@@ -14,8 +15,9 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
+import shutil
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import matplotlib
@@ -26,10 +28,11 @@ import numpy as np
 
 from ..model.f9_fixed import f9_fixed
 from ..model.fixed import dequantize, quantize
+from ..model.robust import robust_fixed
 from ..model.spec import DEFAULT, Spec
 from ..model.tbn import tbn_fixed
 from ..render.maps import default_map
-from ..render.run import model_render
+from ..render.run import model_render, render_scene
 from ..variants import VARIANTS, get_variant
 from .cost import measure, pareto, synthesis
 from .sweep import Accuracy, accuracy, ny_profile, vector_sets
@@ -40,6 +43,14 @@ SET_LABEL = {
     "n8": "8-bit normals",
     "nonunit": "|N| in [0.9, 1.1]",
 }
+DESIGN_LABEL = {
+    "f9": "formula (9), uniform A_R ROM (fig2, fig2_ii2, pipe)",
+    "ny_limit": "formula (9) with the exact A_R(Ny), float (the limit of any Ny-indexed ROM)",
+    "robust_u": "robust_u: A_R = 1/sqrt(Nx^2+Nz^2), unit normals",
+    "robust": "robust: robust_u plus |N| divided out",
+    "tbn": "TBN + renormalisation (rsqrt table + Newton)",
+}
+TARGET_DEG = 0.02
 
 
 @dataclass
@@ -47,134 +58,51 @@ class Plan:
     widths: tuple[int, ...]
     rom_bits: tuple[int, ...]
     samples: tuple[str, ...]
+    robust_bits: tuple[int, ...]
     synth_widths: tuple[int, ...]
     synth: bool
     sim_speed_vectors: int
     render_size: tuple[int, int]
+    map_size: tuple[int, int]
 
 
 def plan(quick: bool, long: bool) -> Plan:
     if quick:
-        return Plan((12, 16), (10,), ("left", "mid"), (), False, 2000, (96, 96))
+        return Plan((12, 16), (10,), ("left", "mid"), (11,), (), False, 2000, (96, 96), (64, 64))
     return Plan(
         (10, 12, 14, 16, 18),
         (8, 9, 10, 11, 12) if not long else (8, 9, 10, 11, 12, 13),
         ("left", "mid", "minimax"),
+        (10, 11, 12),
         (10, 12, 14, 16, 18) if long else (12, 16, 18),
         True,
         100_000,
+        (256, 256),
         (256, 256),
     )
 
 
 def engine_for(design: str):
-    def f9(inp, spec):
-        out = f9_fixed(quantize(inp.a, spec), quantize(inp.n, spec), spec)
+    def run(inp, spec):
+        a_q, n_q = quantize(inp.a, spec), quantize(inp.n, spec)
+        if design == "f9":
+            out = f9_fixed(a_q, n_q, spec)
+        elif design == "tbn":
+            out = tbn_fixed(a_q, quantize(inp.t, spec), quantize(inp.b, spec), n_q, spec)
+        else:
+            axis = inp.extra["axis"].astype(bool)
+            out = robust_fixed(a_q, n_q, spec, axis_z=axis, normalize_n=design == "robust")
         return dequantize(out, spec.frac_bits)
 
-    def tbn(inp, spec):
-        q = [quantize(x, spec) for x in (inp.a, inp.t, inp.b, inp.n)]
-        return dequantize(tbn_fixed(*q, spec), spec.frac_bits)
-
-    return {"f9": f9, "tbn": tbn}[design]
+    return run
 
 
-def fmt(x: float, digits: int = 3) -> str:
+def fmt(x, digits: int = 3) -> str:
     if isinstance(x, str):
         return x
     if x is None or not np.isfinite(x):
         return "-"
     return f"{x:.{digits}g}"
-
-
-def run(out_dir: Path, quick: bool = False, long: bool = False, log=print) -> Path:
-    t_start = time.perf_counter()
-    p = plan(quick, long)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    img_dir = out_dir / "report"
-    img_dir.mkdir(exist_ok=True)
-    sets = vector_sets(quick)
-    nmap = default_map(128, 128) if quick else default_map(256, 256)
-
-    # ---- accuracy sweep -----------------------------------------------------------------
-    log(f"sweep: {len(p.widths)} widths x {len(p.rom_bits)} ROM sizes x {len(p.samples)} sample points")
-    f9_rows: list[Accuracy] = []
-    for w in p.widths:
-        for r in p.rom_bits:
-            for sample in p.samples:
-                spec = Spec(width=w, rom_addr_bits=r, rom_sample=sample)
-                acc = accuracy("f9", spec, sets)
-                acc.render = model_render(nmap, "sphere", p.render_size, engine_for("f9"), spec)
-                f9_rows.append(acc)
-    tbn_rows: list[Accuracy] = []
-    for w in p.widths:
-        spec = Spec(width=w)
-        acc = accuracy("tbn", spec, sets)
-        acc.render = model_render(nmap, "sphere", p.render_size, engine_for("tbn"), spec)
-        tbn_rows.append(acc)
-    log(f"sweep: {len(f9_rows) + len(tbn_rows)} designs measured ({time.perf_counter() - t_start:.0f} s)")
-
-    # ---- cost at the default formats ---------------------------------------------------------
-    rtl_names = [v.name for v in VARIANTS.values() if v.rtl]
-    measured = {n: measure(get_variant(n), DEFAULT, sets["sphere"]) for n in rtl_names}
-    log(f"RTL: {', '.join(f'{n} {m.cycles_per_vector:.2f} cycles/vector' for n, m in measured.items())}")
-    synth = {}
-    if p.synth:
-        specs = [DEFAULT] + [Spec(width=w) for w in p.synth_widths if w != DEFAULT.width]
-        synth = synthesis(rtl_names, [DEFAULT])
-        synth.update(synthesis(["pipe", "tbn"], specs))
-        log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
-
-    # ---- simulation speed -----------------------------------------------------------------------
-    from ..simspeed import all_rates
-
-    a_q, n_q = (
-        quantize(sets["sphere"].a[: p.sim_speed_vectors], DEFAULT),
-        quantize(sets["sphere"].n[: p.sim_speed_vectors], DEFAULT),
-    )
-    speeds = all_rates(get_variant("pipe"), DEFAULT, np.concatenate([a_q, n_q], axis=1))
-
-    # ---- |Ny| profile ------------------------------------------------------------------------
-    edges = np.logspace(-6, 0, 25)
-    profiles = {}
-    for label, design, spec in (
-        ("f9, R=10 left (the paper)", "f9", Spec(rom_sample="left")),
-        ("f9, R=10 mid", "f9", Spec(rom_sample="mid")),
-        ("f9, R=10 minimax", "f9", Spec(rom_sample="minimax")),
-        ("f9, R=12 mid", "f9", Spec(rom_addr_bits=12) if 12 in p.rom_bits else Spec()),
-        ("tbn", "tbn", Spec()),
-    ):
-        profiles[label] = ny_profile(design, spec, sets, edges)
-
-    # ---- plots --------------------------------------------------------------------------------
-    plots = write_plots(img_dir, f9_rows, tbn_rows, measured, synth, profiles, edges, p)
-
-    # ---- the report ---------------------------------------------------------------------------
-    text = report_text(
-        f9_rows, tbn_rows, measured, synth, speeds, plots, p, sets, quick, long, time.perf_counter() - t_start
-    )
-    path = out_dir / "report.md"
-    path.write_text(text)
-    (img_dir / "data.json").write_text(json.dumps(_data(f9_rows, tbn_rows, measured, synth, speeds), indent=1))
-    log(f"report: {path} ({time.perf_counter() - t_start:.0f} s)")
-    return path
-
-
-def _acc_dict(a: Accuracy) -> dict:
-    below = {k: {str(t): v for t, v in d.items()} for k, d in a.below.items()}
-    return {"design": a.design, "spec": a.spec.as_dict(), "stats": a.stats, "below": below, "render": a.render}
-
-
-def _data(f9_rows, tbn_rows, measured, synth, speeds) -> dict:
-    from dataclasses import asdict
-
-    return {
-        "f9": [_acc_dict(a) for a in f9_rows],
-        "tbn": [_acc_dict(a) for a in tbn_rows],
-        "measured": {k: asdict(v) for k, v in measured.items()},
-        "synth": {f"{k[0]}@{k[1]}": asdict(v) for k, v in synth.items()},
-        "speeds": speeds,
-    }
 
 
 def _find(rows: list[Accuracy], **kw) -> Accuracy | None:
@@ -184,36 +112,154 @@ def _find(rows: list[Accuracy], **kw) -> Accuracy | None:
     return None
 
 
-def write_plots(img_dir, f9_rows, tbn_rows, measured, synth, profiles, edges, p) -> dict[str, str]:
+def default_of(rows: dict[str, list[Accuracy]], design: str) -> Accuracy | None:
+    """The design at the default formats."""
+    return _find(
+        rows.get(design, []),
+        width=DEFAULT.width,
+        rom_addr_bits=DEFAULT.rom_addr_bits,
+        rom_sample=DEFAULT.rom_sample,
+        robust_rsqrt_addr_bits=DEFAULT.robust_rsqrt_addr_bits,
+    )
+
+
+def run(out_dir: Path, quick: bool = False, long: bool = False, log=print) -> Path:
+    t_start = time.perf_counter()
+    p = plan(quick, long)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    img_dir = out_dir / "report"
+    img_dir.mkdir(exist_ok=True)
+    sets = vector_sets(quick)
+    nmap = default_map(*p.map_size)
+
+    # ---- accuracy sweep -------------------------------------------------------------------
+    specs: dict[str, list[Spec]] = {
+        "f9": [Spec(width=w, rom_addr_bits=r, rom_sample=s) for w in p.widths for r in p.rom_bits for s in p.samples],
+        "tbn": [Spec(width=w) for w in p.widths],
+        "robust": [Spec(width=w, robust_rsqrt_addr_bits=b) for w in p.widths for b in p.robust_bits],
+        "robust_u": [Spec(width=w, robust_rsqrt_addr_bits=b) for w in p.widths for b in p.robust_bits],
+        "ny_limit": [Spec(width=w) for w in p.widths],
+    }
+    rows: dict[str, list[Accuracy]] = {}
+    for design, design_specs in specs.items():
+        rows[design] = []
+        for spec in design_specs:
+            acc = accuracy(design, spec, sets)
+            if design != "ny_limit":
+                acc.render = model_render(nmap, "sphere", p.render_size, engine_for(design), spec)
+            rows[design].append(acc)
+    log(f"sweep: {sum(len(v) for v in rows.values())} designs measured ({time.perf_counter() - t_start:.0f} s)")
+
+    # ---- cost at the default formats: simulation, then synthesis -------------------------------
+    rtl_names = [v.name for v in VARIANTS.values() if v.rtl and not v.synth_only]
+    measured = {n: measure(get_variant(n), DEFAULT, sets["sphere"]) for n in rtl_names}
+    log(f"RTL: {', '.join(f'{n} {m.cycles_per_vector:.2f} cycles/vector' for n, m in measured.items())}")
+    synth = {}
+    swap_cells: dict[str, int] = {}
+    if p.synth:
+        from ..synth import synthesize_module
+
+        swap_cells = synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": DEFAULT.width})
+        synth = synthesis([*rtl_names, "robust_noaxis"], [DEFAULT])
+        others = [Spec(width=w) for w in p.synth_widths if w != DEFAULT.width]
+        synth.update(synthesis(["pipe", "tbn", "robust"], others))
+        log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
+
+    # ---- renders through the RTL: fig2 beside robust -------------------------------------------
+    renders = {}
+    for variant in ("fig2", "robust"):
+        for scene in ("sphere", "floor"):
+            d = img_dir / "renders" / f"{variant}_{scene}"
+            renders[(variant, scene)] = render_scene(
+                nmap, scene, p.render_size, get_variant(variant), "verilator", DEFAULT, d, log=lambda *_: None
+            )
+    log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
+
+    # ---- simulation speed ---------------------------------------------------------------------
+    from ..simspeed import all_rates
+
+    k = p.sim_speed_vectors
+    a_q, n_q = quantize(sets["sphere"].a[:k], DEFAULT), quantize(sets["sphere"].n[:k], DEFAULT)
+    speeds = all_rates(get_variant("pipe"), DEFAULT, np.concatenate([a_q, n_q], axis=1))
+
+    # ---- |Ny| profile (against the quantised inputs' exact transform) -----------------------------
+    edges = np.logspace(-6, 0, 25)
+    profiles = {}
+    for label, design, spec in (
+        ("f9, 1024 left (the paper)", "f9", Spec(rom_sample="left")),
+        ("f9, 1024 mid", "f9", Spec()),
+        ("f9, 1024 minimax", "f9", Spec(rom_sample="minimax")),
+        ("f9, exact A_R(Ny) in float", "ny_limit", Spec()),
+        ("robust_u", "robust_u", Spec()),
+        ("robust", "robust", Spec()),
+        ("tbn", "tbn", Spec()),
+    ):
+        profiles[label] = ny_profile(design, spec, sets, edges)
+
+    plots = write_plots(img_dir, rows, synth, profiles, edges, p)
+    text = report_text(
+        rows, measured, synth, renders, speeds, plots, p, sets, quick, long, time.perf_counter() - t_start, swap_cells
+    )
+    path = out_dir / "report.md"
+    path.write_text(text)
+    data = {
+        "rows": {d: [_acc_dict(a) for a in v] for d, v in rows.items()},
+        "measured": {k: asdict(v) for k, v in measured.items()},
+        "synth": {f"{k[0]}@{k[1]}": asdict(v) for k, v in synth.items()},
+        "renders": {f"{k[0]}@{k[1]}": v for k, v in renders.items()},
+        "speeds": speeds,
+    }
+    (img_dir / "data.json").write_text(json.dumps(data, indent=1, default=str))
+    log(f"report: {path} ({time.perf_counter() - t_start:.0f} s)")
+    return path
+
+
+def _acc_dict(a: Accuracy) -> dict:
+    below = {k: {str(t): v for t, v in d.items()} for k, d in a.below.items()}
+    return {
+        "design": a.design,
+        "spec": a.spec.as_dict(),
+        "stats": a.stats,
+        "stats_q": a.stats_q,
+        "below": below,
+        "render": a.render,
+    }
+
+
+# ---- plots --------------------------------------------------------------------------------------
+
+
+def write_plots(img_dir, rows, synth, profiles, edges, p) -> dict[str, str]:
     plots = {}
-    # error against |Ny|
-    fig, ax = plt.subplots(figsize=(7, 4.2), dpi=110)
+    fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=110)
     centers = np.sqrt(edges[1:] * edges[:-1])
     for label, prof in profiles.items():
-        ax.loglog(centers, prof, marker="o", ms=3, label=label)
+        ax.loglog(centers, np.maximum(prof, 1e-5), marker="o", ms=3, label=label)
+    ax.axhline(TARGET_DEG, color="k", lw=0.8, ls=":", label=f"{TARGET_DEG} deg (robust target)")
     ax.set_xlabel("1 - |Ny| (the pole is at the left)")
-    ax.set_ylabel("max angle of A' against the exact transform, degrees")
-    ax.set_title("Error against |Ny| at W = 16 (uniform and pole-crowded sets)")
+    ax.set_ylabel("max angle, degrees")
+    ax.set_title("Error against |Ny|, W = 16: A' against the exact transform of the same inputs", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(img_dir / "error_vs_ny.png")
     plt.close(fig)
     plots["error_vs_ny"] = "report/error_vs_ny.png"
 
-    # error against width and ROM size (accuracy sweep)
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), dpi=110)
+    fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), dpi=110)
     for r in p.rom_bits:
-        rows = [_find(f9_rows, width=w, rom_addr_bits=r, rom_sample="mid") for w in p.widths]
-        axes[0].semilogy(p.widths, [a.stats["sphere"]["p999"] for a in rows], marker="o", label=f"f9, {1 << r} mid")
-        axes[1].semilogy(p.widths, [a.away["pole"] for a in rows], marker="o", label=f"f9, {1 << r} mid")
-    for ax, key in ((axes[0], "p999"), (axes[1], "away")):
-        vals = [(a.stats["sphere"]["p999"] if key == "p999" else a.away["pole"]) for a in tbn_rows]
-        ax.semilogy(p.widths, vals, "k--s", label="tbn")
+        sel = [_find(rows["f9"], width=w, rom_addr_bits=r, rom_sample="mid") for w in p.widths]
+        axes[0].semilogy(p.widths, [a.stats["sphere"]["p999"] for a in sel], marker="o", ms=3, label=f"f9 {1 << r} mid")
+        axes[1].semilogy(p.widths, [a.stats_q["pole"]["max"] for a in sel], marker="o", ms=3, label=f"f9 {1 << r} mid")
+    for design, style in (("tbn", "k--s"), ("robust", "m-^"), ("robust_u", "c-v")):
+        sel = [a for a in rows[design] if a.spec.robust_rsqrt_addr_bits == DEFAULT.robust_rsqrt_addr_bits]
+        axes[0].semilogy([a.spec.width for a in sel], [a.stats["sphere"]["p999"] for a in sel], style, label=design)
+        axes[1].semilogy([a.spec.width for a in sel], [a.stats_q["pole"]["max"] for a in sel], style, label=design)
+    axes[0].set_ylabel("p99.9 angle, uniform sphere (float inputs), degrees")
+    axes[1].set_ylabel("max angle, pole-crowded set (same inputs), degrees")
+    for ax in axes:
         ax.set_xlabel("word width W")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel("p99.9 angle, uniform sphere, degrees")
-    axes[1].set_ylabel("max angle, |Ny| < 0.999 (pole-crowded set), degrees")
     axes[0].legend(fontsize=7)
     fig.suptitle("Accuracy over the sweep (bit-exact models)")
     fig.tight_layout()
@@ -222,35 +268,39 @@ def write_plots(img_dir, f9_rows, tbn_rows, measured, synth, profiles, edges, p)
     plots["error_vs_width"] = "report/error_vs_width.png"
 
     if synth:
-        pts = _cost_points(f9_rows, tbn_rows, synth)
-        # error against hardware cost
-        fig, axes = plt.subplots(1, 2, figsize=(10, 4), dpi=110)
-        for name, marker in (("fig2", "v"), ("fig2_ii2", "^"), ("pipe", "o"), ("tbn", "s")):
+        pts = cost_points(rows, synth)
+        fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), dpi=110)
+        for name, marker in (
+            ("fig2", "v"),
+            ("fig2_ii2", "^"),
+            ("pipe", "o"),
+            ("tbn", "s"),
+            ("robust", "D"),
+            ("robust_u", "P"),
+        ):
             sel = [q for q in pts if q["variant"] == name]
-            if not sel:
-                continue
-            axes[0].scatter([q["logic"] for q in sel], [q["p999"] for q in sel], marker=marker, label=name)
-            axes[1].scatter([q["mult18"] for q in sel], [q["p999"] for q in sel], marker=marker, label=name)
-            for q in sel:
-                axes[0].annotate(f"W={q['w']}", (q["logic"], q["p999"]), fontsize=7)
+            if sel:
+                axes[0].scatter([q["logic"] for q in sel], [q["p999"] for q in sel], marker=marker, label=name)
+                axes[1].scatter([q["mult18"] for q in sel], [q["p999"] for q in sel], marker=marker, label=name)
+                for q in sel:
+                    axes[0].annotate(f"W={q['w']}", (q["logic"], q["p999"]), fontsize=6)
         axes[0].set_xlabel("logic: LUT4 + 2 x CCU2C")
         axes[1].set_xlabel("MULT18X18D")
         for ax in axes:
             ax.set_yscale("log")
             ax.set_ylabel("p99.9 angle, uniform sphere, degrees")
             ax.grid(True, which="both", alpha=0.3)
-        axes[0].legend(fontsize=8)
+        axes[0].legend(fontsize=7)
         fig.suptitle("Error against hardware cost (ECP5)")
         fig.tight_layout()
         fig.savefig(img_dir / "error_vs_cost.png")
         plt.close(fig)
         plots["error_vs_cost"] = "report/error_vs_cost.png"
 
-        # throughput against error
-        fig, ax = plt.subplots(figsize=(7, 4.2), dpi=110)
+        fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=110)
         for q in pts:
-            ax.scatter(q["p999"], q["mvps"], marker="o" if q["variant"] != "tbn" else "s")
-            ax.annotate(f"{q['variant']} W={q['w']}", (q["p999"], q["mvps"]), fontsize=7)
+            ax.scatter(q["p999"], q["mvps"])
+            ax.annotate(f"{q['variant']} W={q['w']}", (q["p999"], q["mvps"]), fontsize=6)
         ax.set_xscale("log")
         ax.set_xlabel("p99.9 angle, uniform sphere, degrees")
         ax.set_ylabel("throughput, Mvectors/s (Fmax / cycles per vector)")
@@ -263,12 +313,20 @@ def write_plots(img_dir, f9_rows, tbn_rows, measured, synth, profiles, edges, p)
     return plots
 
 
-def _cost_points(f9_rows, tbn_rows, synth) -> list[dict]:
+def cost_points(rows, synth) -> list[dict]:
+    design_of = {"fig2": "f9", "fig2_ii2": "f9", "pipe": "f9", "tbn": "tbn", "robust": "robust", "robust_u": "robust_u"}
     pts = []
     for (variant, tag), r in synth.items():
+        if variant not in design_of:
+            continue
         w = int(tag.split("_")[0][1:])
-        rows = tbn_rows if variant == "tbn" else f9_rows
-        acc = _find(rows, width=w, rom_addr_bits=10, rom_sample="mid") if variant != "tbn" else _find(rows, width=w)
+        acc = _find(
+            rows[design_of[variant]],
+            width=w,
+            rom_addr_bits=DEFAULT.rom_addr_bits,
+            rom_sample="mid",
+            robust_rsqrt_addr_bits=DEFAULT.robust_rsqrt_addr_bits,
+        )
         if acc is None:
             continue
         pts.append(
@@ -278,21 +336,25 @@ def _cost_points(f9_rows, tbn_rows, synth) -> list[dict]:
                 "logic": r.lut4 + 2 * r.ccu2c,
                 "mult18": r.mult18,
                 "ff": r.ff,
+                "ram": r.dp16kd,
                 "fmax": r.fmax_mhz,
                 "mvps": r.mvectors_per_s,
                 "p999": acc.stats["sphere"]["p999"],
-                "pole_away": acc.away["pole"],
+                "pole_q": acc.stats_q["pole"]["max"],
                 "n8_max": acc.stats["n8"]["max"],
+                "nonunit_q": acc.stats_q["nonunit"]["max"],
             }
         )
     return pts
 
 
-def report_text(f9_rows, tbn_rows, measured, synth, speeds, plots, p, sets, quick, long, seconds) -> str:
+# ---- the text --------------------------------------------------------------------------------------
+
+
+def report_text(rows, measured, synth, renders, speeds, plots, p, sets, quick, long, seconds, swap_cells) -> str:
     form = "quick form (the regression's)" if quick else ("long form (LONG=1)" if long else "default form")
     now = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
-    L = []
-    L.append("# tanspace: speed against error\n")
+    L = ["# tanspace: speed against error\n"]
     L.append(
         f"Written by `tanspace sweep` (`make report`), {form}, {now}, in {seconds:.0f} s on "
         f"{os.cpu_count()} cores. Every number here was computed by that run; nothing is typed by hand.\n"
@@ -302,101 +364,110 @@ def report_text(f9_rows, tbn_rows, measured, synth, speeds, plots, p, sets, quic
     sizes = ", ".join(f"{SET_LABEL[k]} ({len(v.a):,})" for k, v in sets.items())
     L.append(f"- Vector sets (A uniform on the sphere in all): {sizes}; seeded, the same for every design.")
     L.append(
-        "- Error: angle between A' and the exact tangent-space transform of the unquantised float inputs "
-        "(float TBN with the frame formula (9) implies for N/|N|), in degrees; input quantisation included."
+        "- Error: the angle between A' and the exact tangent-space transform (float TBN with the frame formula "
+        "(9) implies for N/|N|), in degrees, against two references: the *float* inputs (what a user sees, "
+        "input quantisation included) and the *same* W-bit inputs the datapath receives (its own error). Near "
+        "the pole the frame turns by about an LSB / sqrt(Nx^2 + Nz^2), so the first cannot be small there for "
+        "any W-bit datapath; the robust design's target is stated against the second."
     )
     L.append(
-        "- Accuracy comes from the bit-exact models (the RTL equals them bit for bit: the regression, and the "
-        f"{len(sets['sphere'].a):,} sphere vectors below pushed through every RTL datapath here)."
+        "- Accuracy comes from the bit-exact models; the RTL equals them bit for bit (the regression, and the "
+        f"{len(sets['sphere'].a):,} sphere vectors pushed through every RTL datapath below)."
     )
     L.append(
-        "- Sphere render: the lat-long sphere scene of `tanspace render` through the model, against the "
-        f"float TBN render (8-bit), {p.render_size[0]}x{p.render_size[1]}.\n"
+        f"- Model renders: the sphere scene of `tanspace render` at {p.render_size[0]}x{p.render_size[1]}, "
+        "through each model, against the float TBN render (8-bit).\n"
     )
 
-    # -- default formats, side by side
+    # -- default formats
     L.append("## The datapaths at the default formats\n")
     L.append(
         "| datapath | multipliers | cycles/vector (sim) | latency (sim) | RTL outputs checked | LUT4 | CCU2C "
         "| MULT18X18D | FF | DP16KD | Fmax MHz | Mvectors/s | max deg, abs(Ny) < 0.9 | p99.9 deg (sphere) "
-        "| max deg (sphere) "
-        "| max deg, pole set, abs(Ny) < 0.999 | max deg (pole set) | max deg (8-bit N) | render PSNR dB "
-        "| render max LSB |"
+        "| max deg, pole set, same inputs | max deg (8-bit N) | render PSNR dB | render max LSB |"
     )
-    L.append("|" + "---|" * 20)
-    f9d = _find(f9_rows, width=16, rom_addr_bits=10, rom_sample="mid")
-    tbd = _find(tbn_rows, width=16)
+    L.append("|" + "---|" * 18)
+    design_of = {"fig2": "f9", "fig2_ii2": "f9", "pipe": "f9", "tbn": "tbn", "robust": "robust", "robust_u": "robust_u"}
     for name, m in measured.items():
         v = get_variant(name)
-        acc = tbd if v.family == "tbn" else f9d
+        acc = default_of(rows, design_of[name])
         s = synth.get((name, DEFAULT.tag))
         syn = (
             f"{s.lut4} | {s.ccu2c} | {s.mult18} | {s.ff} | {s.dp16kd} | {s.fmax_mhz:.1f} | {s.mvectors_per_s:.1f}"
             if s
             else "- | - | - | - | - | - | -"
         )
-        if acc is None:
-            continue
         L.append(
             f"| {name} | {v.multipliers} | {m.cycles_per_vector:.3f} | {m.latency} | {m.vectors:,} | {syn} "
             f"| {fmt(acc.below['sphere'][0.9])} | {fmt(acc.stats['sphere']['p999'])} "
-            f"| {fmt(acc.stats['sphere']['max'])} | {fmt(acc.away['pole'])} "
-            f"| {fmt(acc.stats['pole']['max'])} | {fmt(acc.stats['n8']['max'])} "
+            f"| {fmt(acc.stats_q['pole']['max'])} | {fmt(acc.stats['n8']['max'])} "
             f"| {fmt(acc.render['psnr_db'], 4)} | {acc.render['max_abs_lsb']} |"
         )
     if not synth:
         L.append("\n(Synthesis is skipped in the quick form; `make report` runs it.)")
     L.append(
-        "\nCycles per vector and latency (acceptance to output handshake) come from a full-rate run on the "
-        "batch path; multipliers are counted in the RTL (tbn: 9 + 3 squares + 3 Newton + 3 scale).\n"
+        "\nCycles per vector and latency (acceptance to output handshake) come from a full-rate run on the batch "
+        "path; multipliers are counted in the RTL (tbn: 9 + 3 squares + 3 Newton + 3 scale; robust: 11 + Ny^2 + "
+        "2 for 1/|N|).\n"
     )
 
-    # -- accuracy sweep
+    # -- robust
+    L.extend(robust_section(rows, synth, renders, sets, swap_cells))
+
+    # -- sweep
     L.append("## Accuracy over the sweep\n")
     L.append(f"![error against width]({plots['error_vs_width']})\n")
+    L.append("Against the float inputs (sphere, 8-bit N) and against the same inputs (pole set, non-unit N).\n")
     L.append(
-        "| design | W | ROM | sample | mean deg | p99.9 deg | max deg (sphere) | max, abs(Ny) < 0.999 "
-        "| max deg (pole) | p99.9 (8-bit N) | max (8-bit N) | max (non-unit N) | PSNR dB | max LSB |"
+        "| design | W | table | sample | mean deg | p99.9 deg | max deg (sphere) | max, abs(Ny) < 0.999 "
+        "| max deg, pole, same inputs | max (8-bit N) | max, non-unit N, same inputs | PSNR dB | max LSB |"
     )
-    L.append("|" + "---|" * 14)
-    for a in f9_rows + tbn_rows:
-        st = a.stats
-        rom = f"{1 << a.spec.rom_addr_bits}" if a.design != "tbn" else f"rsqrt {a.spec.rsqrt_depth}"
-        sample = a.spec.rom_sample if a.design != "tbn" else a.spec.rsqrt_sample
-        L.append(
-            f"| {a.design} | {a.spec.width} | {rom} | {sample} | {fmt(st['sphere']['mean'])} "
-            f"| {fmt(st['sphere']['p999'])} | {fmt(st['sphere']['max'])} | {fmt(a.away['pole'])} "
-            f"| {fmt(st['pole']['max'])} | {fmt(st['n8']['p999'])} | {fmt(st['n8']['max'])} "
-            f"| {fmt(st['nonunit']['max'])} | {fmt(a.render['psnr_db'], 4)} | {a.render['max_abs_lsb']} |"
-        )
+    L.append("|" + "---|" * 13)
+    for design in ("f9", "ny_limit", "robust_u", "robust", "tbn"):
+        for a in rows[design]:
+            st = a.stats
+            if design == "f9":
+                table, sample = f"A_R {1 << a.spec.rom_addr_bits}", a.spec.rom_sample
+            elif design in ("robust", "robust_u"):
+                table, sample = f"rsqrt {1 << a.spec.robust_rsqrt_addr_bits}", a.spec.rsqrt_sample
+            elif design == "tbn":
+                table, sample = f"rsqrt {a.spec.rsqrt_depth} + Newton", a.spec.rsqrt_sample
+            else:
+                table, sample = "exact", "-"
+            render = a.render or {"psnr_db": float("nan"), "max_abs_lsb": "-"}
+            L.append(
+                f"| {design} | {a.spec.width} | {table} | {sample} | {fmt(st['sphere']['mean'])} "
+                f"| {fmt(st['sphere']['p999'])} | {fmt(st['sphere']['max'])} | {fmt(a.away['pole'])} "
+                f"| {fmt(a.stats_q['pole']['max'])} | {fmt(st['n8']['max'])} "
+                f"| {fmt(a.stats_q['nonunit']['max'])} | {fmt(render['psnr_db'], 4)} | {render['max_abs_lsb']} |"
+            )
     L.append("")
     L.append("## Error against |Ny|\n")
     L.append(f"![error against Ny]({plots['error_vs_ny']})\n")
 
     if synth:
-        pts = _cost_points(f9_rows, tbn_rows, synth)
+        pts = cost_points(rows, synth)
         L.append("## Error against hardware cost, throughput against error\n")
         L.append(f"![error against cost]({plots['error_vs_cost']})\n")
         L.append(f"![throughput against error]({plots['throughput_vs_error']})\n")
         L.append("## Pareto front\n")
-        arr = np.array([[q["p999"], q["logic"], q["mult18"], 1.0 / q["mvps"]] for q in pts])
+        arr = np.array([[q["p999"], q["pole_q"], q["logic"], q["mult18"], 1.0 / q["mvps"]] for q in pts])
         front = pareto(arr)
         L.append(
-            "Designs synthesised (ROM 1024 mid for formula (9)); a design is on the front when no other is at "
-            "least as good in all of p99.9 error (sphere), logic (LUT4 + 2 CCU2C), MULT18X18D and throughput, "
-            "and better in one.\n"
+            "Synthesised designs (formula (9): 1024-entry midpoint ROM; robust: 2048-entry table). A design is on "
+            "the front when no other is at least as good in every one of: p99.9 error on the uniform sphere, max "
+            "error on the pole set, logic (LUT4 + 2 CCU2C), MULT18X18D, and throughput; and better in one.\n"
         )
         L.append(
-            "| design | W | p99.9 deg | max deg, abs(Ny) < 0.999 | max deg (8-bit N) | logic | MULT18X18D | FF "
-            "| Fmax MHz | Mvectors/s | on the front |"
+            "| design | W | p99.9 deg (sphere) | max deg, pole, same inputs | max deg (8-bit N) | logic | MULT18X18D "
+            "| DP16KD | FF | Fmax MHz | Mvectors/s | on the front |"
         )
-        L.append("|" + "---|" * 11)
-        order = np.lexsort((arr[:, 1], arr[:, 0]))
-        for i in order:
+        L.append("|" + "---|" * 12)
+        for i in np.lexsort((arr[:, 2], arr[:, 0])):
             q = pts[i]
             L.append(
-                f"| {q['variant']} | {q['w']} | {fmt(q['p999'])} | {fmt(q['pole_away'])} | {fmt(q['n8_max'])} "
-                f"| {q['logic']} | {q['mult18']} | {q['ff']} | {q['fmax']:.1f} | {q['mvps']:.1f} "
+                f"| {q['variant']} | {q['w']} | {fmt(q['p999'])} | {fmt(q['pole_q'])} | {fmt(q['n8_max'])} "
+                f"| {q['logic']} | {q['mult18']} | {q['ram']} | {q['ff']} | {q['fmax']:.1f} | {q['mvps']:.1f} "
                 f"| {'yes' if front[i] else ''} |"
             )
         L.append("")
@@ -413,108 +484,212 @@ def report_text(f9_rows, tbn_rows, measured, synth, speeds, plots, p, sets, quic
         L.append(f"| {name} | {rate:,.0f} |")
     L.append("")
     L.append("## What the data support\n")
-    L.append(conclusions(f9_rows, tbn_rows, measured, synth, sets))
+    L.append(conclusions(rows, synth, renders, sets))
     return "\n".join(L) + "\n"
 
 
-def equal_error_text(pts: list[dict]) -> str:
-    """For each TBN design: the cheapest formula (9) design at equal or lower p99.9 error."""
-    lines = ["At equal error (p99.9 on the uniform sphere), against each synthesised TBN design:\n"]
-    f9 = [q for q in pts if q["variant"] == "pipe"]
-    for t in sorted((q for q in pts if q["variant"] == "tbn"), key=lambda q: q["w"]):
-        ok = [q for q in f9 if q["p999"] <= t["p999"]]
-        if not ok:
-            lines.append(f"- tbn W={t['w']} (p99.9 {fmt(t['p999'])} deg): no synthesised pipe design is as accurate.")
-            continue
-        best = min(ok, key=lambda q: (q["logic"], q["mult18"]))
-        lines.append(
-            f"- tbn W={t['w']} (p99.9 {fmt(t['p999'])} deg, logic {t['logic']}, {t['mult18']} MULT18X18D, "
-            f"{t['mvps']:.1f} Mvectors/s) against pipe W={best['w']} (p99.9 {fmt(best['p999'])} deg, logic "
-            f"{best['logic']}, {best['mult18']} MULT18X18D, {best['mvps']:.1f} Mvectors/s): "
-            f"{t['logic'] / best['logic']:.1f}x the logic, "
-            f"{t['mult18'] / max(best['mult18'], 1):.1f}x the multipliers, "
-            f"{best['mvps'] / t['mvps']:.2f}x the throughput for pipe; but pipe's max error with abs(Ny) < 0.999 is "
-            f"{fmt(best['pole_away'])} deg against {fmt(t['pole_away'])} deg."
+def robust_section(rows, synth, renders, sets, swap_cells) -> list[str]:
+    L = ["## The robust formula (9)\n"]
+    rob, robu = default_of(rows, "robust"), default_of(rows, "robust_u")
+    worst = max(rob.stats_q["sphere"]["max"], rob.stats_q["pole"]["max"])
+    worst_u = max(robu.stats_q["sphere"]["max"], robu.stats_q["pole"]["max"])
+    n_s, n_p = rob.stats_q["sphere"]["n"], rob.stats_q["pole"]["n"]
+    verdict = "holds" if worst <= TARGET_DEG else "does NOT hold"
+    L.append(
+        f"Target at W = 16: max {TARGET_DEG} degrees against the exact transform over the whole sphere, "
+        f"abs(Ny) >= 0.999 included. On {n_s:,} uniform and {n_p:,} pole-crowded vectors (1 - abs(Ny) "
+        f"log-uniform in [1e-6, 1e-1]) the max is **{fmt(worst, 4)} degrees for robust** and "
+        f"{fmt(worst_u, 4)} degrees for robust_u, against the exact transform of the same inputs: the target "
+        f"{verdict}" + (" for both." if worst_u <= TARGET_DEG and worst <= TARGET_DEG else ".") + " Against the "
+        f"float inputs the max is {fmt(rob.stats['pole']['max'])} degrees, of which input quantisation alone "
+        f"(the exact transform of the quantised inputs against that of the float ones) accounts for "
+        f"{fmt(_quantisation_only(sets), 3)} degrees: no datapath with W = 16 inputs can do better there.\n"
+    )
+    L.append("The designs, at W = 16 (errors against the same inputs unless marked):\n")
+    L.append(
+        "| design | multipliers | tables | max deg, sphere | max deg, pole set | max deg, non-unit N "
+        "| undefined (pole set) | max deg, pole set, float inputs | LUT4 | CCU2C | MULT18X18D | DP16KD | Fmax MHz |"
+    )
+    L.append("|" + "---|" * 13)
+    entries = (
+        ("f9", "pipe", "8", "A_R 1024"),
+        ("ny_limit", None, "8", "exact A_R(Ny)"),
+        ("robust_u", "robust_u", "11", "rsqrt 2048"),
+        ("robust", "robust", "14", "rsqrt 2048 x 2"),
+        ("tbn", "tbn", "18", "rsqrt 1024 + Newton"),
+    )
+    for design, variant, mults, tables in entries:
+        a = default_of(rows, design) if design != "ny_limit" else _find(rows[design], width=16)
+        s = synth.get((variant, DEFAULT.tag)) if variant else None
+        syn = f"{s.lut4} | {s.ccu2c} | {s.mult18} | {s.dp16kd} | {s.fmax_mhz:.1f}" if s else "- | - | - | - | -"
+        L.append(
+            f"| {DESIGN_LABEL[design]} | {mults} | {tables} | {fmt(a.stats_q['sphere']['max'])} "
+            f"| {fmt(a.stats_q['pole']['max'])} | {fmt(a.stats_q['nonunit']['max'])} "
+            f"| {a.stats_q['pole']['nan']:,} | {fmt(a.stats['pole']['max'])} | {syn} |"
         )
+    L.append("")
+    L.append("Table size of the robust designs (W = 16, max degrees against the same inputs, pole set / non-unit N):\n")
+    L.append("| table entries | robust_u | robust |")
+    L.append("|---|---|---|")
+    for bits in sorted({a.spec.robust_rsqrt_addr_bits for a in rows["robust"]}):
+        u = _find(rows["robust_u"], width=16, robust_rsqrt_addr_bits=bits)
+        r = _find(rows["robust"], width=16, robust_rsqrt_addr_bits=bits)
+        L.append(
+            f"| {1 << bits} | {fmt(u.stats_q['pole']['max'])} / {fmt(u.stats_q['nonunit']['max'])} "
+            f"| {fmt(r.stats_q['pole']['max'])} / {fmt(r.stats_q['nonunit']['max'])} |"
+        )
+    L.append("")
+    if ("robust", DEFAULT.tag) in synth and ("robust_noaxis", DEFAULT.tag) in synth:
+        a, b = synth[("robust", DEFAULT.tag)], synth[("robust_noaxis", DEFAULT.tag)]
+        L.append(
+            f"Polar-axis select, in synthesis (robust with and without it): {a.lut4 - b.lut4:+d} LUT4, "
+            f"{a.ccu2c - b.ccu2c:+d} CCU2C, {a.ff - b.ff:+d} FF, {a.mult18 - b.mult18:+d} MULT18X18D, "
+            f"{a.dp16kd - b.dp16kd:+d} DP16KD: no carry chain, multiplier or memory, only multiplexers (the "
+            "y/z swap, the reversed subtraction's operands) and the axis bit's pipeline registers. The swap on its "
+            f"own synthesises to {swap_cells.get('LUT4', 0)} LUT4 and nothing else; the rest of the LUT4 difference "
+            "is the subtraction's operand multiplexers and ABC mapping the neighbouring logic differently.\n"
+        )
+    L.append("Renders through the RTL (Verilator), against float TBN:\n")
+    L.append("| scene | variant | PSNR dB | max LSB | mean LSB | pixels > 1 LSB | A' max deg | RTL/model mismatches |")
+    L.append("|---|---|---|---|---|---|---|---|")
+    for (variant, scene), st in sorted(renders.items(), key=lambda kv: (kv[0][1], kv[0][0])):
+        L.append(
+            f"| {scene} | {variant} | {fmt(st['psnr_db'], 4)} | {st['max_abs_lsb']} | {st['mean_abs_lsb']:.3g} "
+            f"| {100 * st['frac_gt_1lsb']:.2f}% | {fmt(st['max_ang_deg'])} | {st['mismatches']} |"
+        )
+    L.append("")
+    for scene in ("sphere", "floor"):
+        for variant in ("fig2", "robust"):
+            L.append(f"![{scene}, {variant}](report/renders/{variant}_{scene}/compare.png)\n")
+    return L
+
+
+def _quantisation_only(sets) -> float:
+    from ..model.metrics import angle_deg as _ang
+
+    vs = sets["pole"]
+    _, _, ref_q = vs.quantised(DEFAULT)
+    ok = np.isfinite(ref_q).all(1)
+    return float(np.nanmax(_ang(ref_q[ok], vs.ref[ok])))
+
+
+def equal_error_text(pts: list[dict]) -> str:
+    """For each TBN design: the cheapest formula (9) design (pipe, robust) at equal or lower error."""
+    lines = ["At equal error, against each synthesised TBN design:\n"]
+    for t in sorted((q for q in pts if q["variant"] == "tbn"), key=lambda q: q["w"]):
+        for family, key, what in (
+            ("pipe", "p999", "p99.9 on the uniform sphere"),
+            ("robust", "pole_q", "max on the pole set"),
+        ):
+            cands = [q for q in pts if q["variant"] == family and q[key] <= t[key]]
+            if not cands:
+                lines.append(
+                    f"- tbn W={t['w']} ({what} {fmt(t[key])} deg): no synthesised {family} design is as accurate."
+                )
+                continue
+            best = min(cands, key=lambda q: (q["logic"], q["mult18"]))
+            lines.append(
+                f"- tbn W={t['w']} ({what} {fmt(t[key])} deg; logic {t['logic']}, {t['mult18']} MULT18X18D, "
+                f"{t['mvps']:.1f} Mvectors/s) against {family} W={best['w']} ({fmt(best[key])} deg; logic "
+                f"{best['logic']}, {best['mult18']} MULT18X18D, {best['mvps']:.1f} Mvectors/s)."
+            )
     return "\n".join(lines) + "\n"
 
 
-def conclusions(f9_rows, tbn_rows, measured, synth, sets) -> str:
-    f9 = _find(f9_rows, width=16, rom_addr_bits=10, rom_sample="mid")
-    left = _find(f9_rows, width=16, rom_addr_bits=10, rom_sample="left")
-    mini = _find(f9_rows, width=16, rom_addr_bits=10, rom_sample="minimax")
-    tbn = _find(tbn_rows, width=16)
+def conclusions(rows, synth, renders, sets) -> str:
+    f9, tbn = default_of(rows, "f9"), default_of(rows, "tbn")
+    rob, lim = default_of(rows, "robust"), _find(rows["ny_limit"], width=16)
+    left, mini = (
+        _find(rows["f9"], width=16, rom_addr_bits=10, rom_sample="left"),
+        _find(rows["f9"], width=16, rom_addr_bits=10, rom_sample="minimax"),
+    )
     out = []
-    if f9 and tbn:
-        ratio = f9.stats["sphere"]["p999"] / tbn.stats["sphere"]["p999"]
-        verdict = (
-            "about as accurate as"
-            if 0.8 <= ratio <= 1.25
-            else (f"{ratio:.1f}x less accurate than" if ratio > 1 else f"{1 / ratio:.1f}x more accurate than")
-        )
+    for t in (0.9, 0.99):
+        a, b = f9.below["sphere"][t], tbn.below["sphere"][t]
+        share = 100 * float(np.mean(np.abs(sets["sphere"].ny) < t))
         out.append(
-            f"- On the uniform sphere, formula (9) at W=16 (1024-entry midpoint ROM) is {verdict} the TBN baseline "
-            f"at the same width: p99.9 {fmt(f9.stats['sphere']['p999'])} deg against "
-            f"{fmt(tbn.stats['sphere']['p999'])} deg; sphere render PSNR {fmt(f9.render['psnr_db'], 4)} dB against "
-            f"{fmt(tbn.render['psnr_db'], 4)} dB."
+            f"- With abs(Ny) < {t} ({share:.0f}% of the uniform sphere) formula (9) at W = 16 reaches a max error "
+            f"of {fmt(a)} degrees against {fmt(b)} for TBN ({a / b:.1f}x): its piecewise-constant A_R ROM, not "
+            "its word width, sets its accuracy."
         )
-        if f9.stats["pole"]["max"] > 2 * tbn.stats["pole"]["max"]:
-            out.append(
-                f"- Formula (9) loses at the pole: on the pole-crowded set its max error is "
-                f"{fmt(f9.stats['pole']['max'])} deg ({fmt(f9.away['pole'])} deg with abs(Ny) < 0.999) against "
-                f"{fmt(tbn.stats['pole']['max'])} deg for TBN."
-            )
-        if f9.stats["n8"]["max"] > 2 * tbn.stats["n8"]["max"]:
-            out.append(
-                f"- It loses with non-unit normals, having no renormalisation: 8-bit normals give a max error of "
-                f"{fmt(f9.stats['n8']['max'])} deg against {fmt(tbn.stats['n8']['max'])} deg for TBN; |N| in "
-                f"[0.9, 1.1] gives {fmt(f9.stats['nonunit']['max'])} deg against "
-                f"{fmt(tbn.stats['nonunit']['max'])} deg."
-            )
-    if f9 and tbn:
-        share = float(np.mean(np.abs(sets["sphere"].ny) >= 0.99))
-        for t in (0.9, 0.99):
-            a, b = f9.below["sphere"][t], tbn.below["sphere"][t]
-            out.append(
-                f"- Restricted to abs(Ny) < {t} ({100 * float(np.mean(np.abs(sets['sphere'].ny) < t)):.0f}% of the "
-                f"uniform sphere), the max error is {fmt(a)} deg for formula (9) against {fmt(b)} deg for TBN "
-                f"({a / b:.1f}x)."
-            )
+    if f9.stats["pole"]["max"] > 2 * tbn.stats["pole"]["max"]:
         out.append(
-            f"- The p99.9 over the whole sphere is set by the {100 * share:.1f}% of normals with abs(Ny) >= 0.99, "
-            f"where the uniform ROM cannot follow A_R's (1 - Ny^2)^(-3/2) slope: the error grows from band to band "
-            f"towards the pole (the plot above)."
+            f"- Formula (9) loses at the pole: {fmt(f9.stats_q['pole']['max'])} degrees on the pole set against "
+            f"{fmt(tbn.stats_q['pole']['max'])} for TBN (same inputs); its p99.9 over the whole sphere is "
+            f"{fmt(f9.stats['sphere']['p999'])} against {fmt(tbn.stats['sphere']['p999'])} degrees."
         )
-    if left and mini and f9:
-        vals = {"left edge (the paper's)": left, "midpoint": f9, "minimax": mini}
-        parts = ", ".join(
-            f"{k} {fmt(v.below['sphere'][0.99])} / {fmt(v.away['pole'])} / {fmt(v.render['psnr_db'], 4)} dB"
-            for k, v in vals.items()
-        )
+    if f9.stats["n8"]["max"] > 2 * tbn.stats["n8"]["max"]:
         out.append(
-            f"- ROM sample point (1024 entries, W=16), as max error for abs(Ny) < 0.99 (sphere) / max error for "
-            f"abs(Ny) < 0.999 (pole set) / sphere render PSNR: {parts}."
+            f"- It loses with non-unit normals, having no renormalisation: 8-bit normals give "
+            f"{fmt(f9.stats['n8']['max'])} degrees against {fmt(tbn.stats['n8']['max'])} for TBN."
         )
-    if synth and ("pipe", DEFAULT.tag) in synth and ("tbn", DEFAULT.tag) in synth:
-        pp, tb = synth[("pipe", DEFAULT.tag)], synth[("tbn", DEFAULT.tag)]
+    if lim is not None:
         out.append(
-            f"- In hardware, at the default formats: pipe uses {pp.mult18} MULT18X18D and {pp.lut4 + 2 * pp.ccu2c} "
-            f"logic (LUT4 + 2 CCU2C) against {tb.mult18} and {tb.lut4 + 2 * tb.ccu2c} for tbn, and runs at "
-            f"{pp.fmax_mhz:.0f} MHz against {tb.fmax_mhz:.0f} MHz, one vector per cycle each: "
-            f"{tb.mult18 / pp.mult18:.1f}x the multiplier blocks, where the paper's operation count (8 against 15 "
-            f"multiplications, plus a square root and a division) gives {15 / 8:.1f}x."
+            f"- A better ROM alone cannot fix the pole: formula (9) with the exact A_R(Ny) in float reaches "
+            f"{fmt(lim.stats_q['pole']['max'])} degrees on the pole set with W = 16 inputs (and is undefined for "
+            f"{lim.stats_q['pole']['nan']:,} of its vectors, where the quantised abs(Ny) reaches 1), because 1 - Ny^2 "
+            "differs from Nx^2 + Nz^2 by |N|^2 - 1 (about 1e-4 for quantised unit normals), more than c^2 itself "
+            "near the pole. The robust design uses Nx^2 + Nz^2 for that reason."
+        )
+    if rob and tbn:
+        out.append(
+            f"- Where formula (9) still loses, even robust: against the float inputs near the pole its error is "
+            f"{fmt(rob.stats['pole']['max'])} degrees (a quantised N fixes the frame's azimuth only to about an "
+            f"LSB / c), while TBN, handed T and B, stays at {fmt(tbn.stats['pole']['max'])} degrees. Formula (9) "
+            "rebuilds the frame from N, and at the pole N does not carry it."
+        )
+    if left and mini:
+        out.append(
+            f"- The ROM sample point, as max error with abs(Ny) < 0.99 (sphere): {fmt(left.below['sphere'][0.99])} "
+            f"(left edge, the paper's), {fmt(f9.below['sphere'][0.99])} (midpoint), "
+            f"{fmt(mini.below['sphere'][0.99])} (minimax) degrees."
+        )
+    if rob:
+        worst = max(rob.stats_q["sphere"]["max"], rob.stats_q["pole"]["max"])
+        out.append(
+            f"- The robust design meets the 0.02 degree target ({fmt(worst, 4)} degrees, whole sphere, "
+            f"same inputs) and keeps the direction for |N| in [0.9, 1.1] ({fmt(rob.stats_q['nonunit']['max'])} "
+            "degrees)."
+            if worst <= TARGET_DEG
+            else f"- The robust design misses the target ({fmt(worst, 4)} deg)."
+        )
+    if ("robust", "floor") in renders and ("fig2", "floor") in renders:
+        r, f = renders[("robust", "floor")], renders[("fig2", "floor")]
+        out.append(
+            f"- Floor (N = +y): robust with the axis select renders within {r['max_abs_lsb']} LSB of float TBN at "
+            f"every pixel; fig2 is off by up to {f['max_abs_lsb']} LSB there (PSNR {fmt(f['psnr_db'], 4)} dB)."
+        )
+    if synth and all((v, DEFAULT.tag) in synth for v in ("pipe", "tbn", "robust")):
+        pp, tb, rb = (synth[(v, DEFAULT.tag)] for v in ("pipe", "tbn", "robust"))
+        out.append(
+            f"- In hardware at the default formats: pipe {pp.mult18} MULT18X18D, {pp.lut4 + 2 * pp.ccu2c} logic, "
+            f"{pp.fmax_mhz:.0f} MHz; robust {rb.mult18}, {rb.lut4 + 2 * rb.ccu2c}, {rb.fmax_mhz:.0f} MHz; tbn "
+            f"{tb.mult18}, {tb.lut4 + 2 * tb.ccu2c}, {tb.fmax_mhz:.0f} MHz; all one vector per cycle. The "
+            f"paper's count (8 against 15 multiplications plus a square root and a division) gives "
+            f"{15 / 8:.2f}x; the multiplier blocks give {tb.mult18 / pp.mult18:.2f}x for pipe and "
+            f"{tb.mult18 / rb.mult18:.2f}x for robust."
         )
     if synth and ("fig2", DEFAULT.tag) in synth:
-        f2 = synth[("fig2", DEFAULT.tag)]
-        ii2 = synth.get(("fig2_ii2", DEFAULT.tag))
+        f2, ii2 = synth[("fig2", DEFAULT.tag)], synth.get(("fig2_ii2", DEFAULT.tag))
         text = (
-            f"- Fig. 2 as drawn (5 multipliers, 4 cycles per vector) reaches {f2.mvectors_per_s:.1f} Mvectors/s; "
-            f"its unpipelined cycle (multiplier, adder and rounding in one clock) limits it to {f2.fmax_mhz:.0f} MHz."
+            f"- Fig. 2 as drawn (5 multipliers, 4 cycles per vector): {f2.mvectors_per_s:.1f} Mvectors/s at "
+            f"{f2.fmax_mhz:.0f} MHz, its cycle holding a multiplier, an adder and a rounding."
         )
         if ii2:
             text += (
-                f" The same 5 multipliers on a modulo schedule (fig2_ii2) give {ii2.mvectors_per_s:.1f} "
-                f"Mvectors/s for {ii2.lut4 - f2.lut4:+d} LUT4."
+                f" The same 5 multipliers on a modulo schedule (fig2_ii2): {ii2.mvectors_per_s:.1f} Mvectors/s, "
+                f"{ii2.lut4 - f2.lut4:+d} LUT4."
             )
         out.append(text)
     return "\n".join(out) + "\n"
+
+
+def copy_figures(report_dir: Path, dest: Path) -> list[Path]:
+    """Copy the report's PNGs elsewhere (the README's docs/), keeping their names."""
+    dest.mkdir(parents=True, exist_ok=True)
+    out = []
+    for png in sorted((report_dir / "report").rglob("*.png")):
+        target = dest / png.relative_to(report_dir / "report").as_posix().replace("/", "_")
+        shutil.copyfile(png, target)
+        out.append(target)
+    return out

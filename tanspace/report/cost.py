@@ -29,6 +29,8 @@ def measure(variant: Variant, spec: Spec, vs: VectorSet, sim: str = "verilator")
     a_q, n_q = quantize(vs.a, spec), quantize(vs.n, spec)
     if variant.family == "tbn":
         blocks = [a_q, quantize(vs.t, spec), quantize(vs.b, spec), n_q]
+    elif variant.family == "robust":
+        blocks = [a_q, n_q, np.zeros((len(a_q), 1), dtype=np.int64)]
     else:
         blocks = [a_q, n_q]
     res = run_batch(blocks, variant, spec, sim=sim, jobs=1, chunk=1 << 20)

@@ -1,14 +1,25 @@
 """Accuracy of every design over the format sweep, on fixed vector sets.
 
 A *design* is a bit-exact model family: ``f9`` (the fig2, fig2_ii2 and pipe
-datapaths compute one function), ``tbn``, and later ``robust``. Its accuracy
-depends only on the spec, so it is swept with the NumPy model; the RTL is held
-to the same model bit for bit (the regression, and :mod:`tanspace.report.cost`
-on the report's own vectors).
+datapaths compute one function), ``tbn``, ``robust`` and ``robust_u``; and one
+float reference design, ``ny_limit``: formula (9) with the *exact* A_R(Ny) in
+float64 on the same W-bit inputs, the best any ROM indexed by Ny (uniform or
+not) could do. Accuracy depends only on the spec, so it is swept with the
+NumPy models; the RTL is held to the same models bit for bit (the regression,
+and :mod:`tanspace.report.cost` on the report's own vectors).
 
-Reference: the exact tangent-space transform of the *unquantised* float
-vectors, i.e. float TBN with the frame formula (9) implies for N/|N|: the error
-a user sees, input quantisation included. Angles in degrees.
+Two references, both the exact tangent-space transform (float TBN with the
+frame formula (9) implies for N/|N|), angles in degrees:
+
+* ``stats``: of the unquantised float vectors: the error a user sees, input
+  quantisation included (near the pole the frame turns by about one LSB / c, so
+  no W-bit datapath can be exact there);
+* ``stats_q``: of the quantised vectors the datapath receives (for TBN: its
+  quantised A, T, B, N): the datapath's own error (the robust design's 0.02
+  degree target is stated against this).
+
+Non-finite outputs (only the float ``ny_limit``, where |Ny_q| >= 1) are left out
+of the summaries and counted (``nan``).
 """
 
 from __future__ import annotations
@@ -17,16 +28,24 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.f9 import implied_frame
+from ..model.f9 import f9_float, implied_frame
 from ..model.f9_fixed import f9_fixed
 from ..model.fixed import dequantize, quantize
 from ..model.metrics import angle_deg, summarize
+from ..model.robust import robust_fixed
 from ..model.spec import Spec
 from ..model.tbn import tbn_fixed, tbn_float
 from ..vectorsets import pairs
 
-DESIGNS = ("f9", "tbn")
+DESIGNS = ("f9", "tbn", "robust", "robust_u", "ny_limit")
 THRESHOLDS = (0.9, 0.99, 0.999)  # |Ny| limits of the "away from the pole" maxima
+
+
+def exact(a: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """The exact transform of A in the frame formula (9) implies for N/|N|, |A| kept."""
+    unit = n / np.linalg.norm(n, axis=1, keepdims=True)
+    t, b = implied_frame(unit)
+    return tbn_float(a, t, b, unit) * np.linalg.norm(a, axis=1, keepdims=True)
 
 
 @dataclass
@@ -37,10 +56,23 @@ class VectorSet:
     ref: np.ndarray  # exact transform of (a, n / |n|)
     t: np.ndarray  # implied frame of n / |n| (the TBN baseline's T, B)
     b: np.ndarray
+    _qref: dict = field(default_factory=dict)
 
     @property
     def ny(self) -> np.ndarray:
         return self.n[:, 1] / np.linalg.norm(self.n, axis=1)
+
+    def quantised(self, spec: Spec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(A_q, N_q, exact transform of the quantised vectors), cached per width."""
+        if spec.width not in self._qref:
+            a_q, n_q = quantize(self.a, spec, "A"), quantize(self.n, spec, "N")
+            ad, nd = dequantize(a_q, spec.frac_bits), dequantize(n_q, spec.frac_bits)
+            ok = np.linalg.norm(nd, axis=1) > 0
+            ok &= np.hypot(nd[:, 0], nd[:, 2]) > 0  # the exact pole has no frame to compare against
+            ref = np.full_like(ad, np.nan)
+            ref[ok] = exact(ad[ok], nd[ok])
+            self._qref[spec.width] = (a_q, n_q, ref)
+        return self._qref[spec.width]
 
 
 def make_set(name: str, m: int, seed: int) -> VectorSet:
@@ -53,20 +85,36 @@ def make_set(name: str, m: int, seed: int) -> VectorSet:
 
 
 def vector_sets(quick: bool) -> dict[str, VectorSet]:
-    """Uniform sphere (1e6), crowded at the pole (1e5), 8-bit normals (1e5),
+    """Uniform sphere (1e6), crowded at the pole (1e6), 8-bit normals (1e5),
     |N| in [0.9, 1.1] (1e5); a hundredth of that in the quick form."""
     scale = 100 if quick else 1
-    sizes = {"sphere": 1_000_000, "pole": 100_000, "n8": 100_000, "nonunit": 100_000}
+    sizes = {"sphere": 1_000_000, "pole": 1_000_000, "n8": 100_000, "nonunit": 100_000}
     return {k: make_set(k, m // scale, seed=100 + i) for i, (k, m) in enumerate(sizes.items())}
+
+
+def design_reference_q(design: str, vs: VectorSet, spec: Spec) -> np.ndarray:
+    """The exact result for the inputs the design receives: for TBN its quantised
+    A, T, B, N (T and B carry the frame); for the others the quantised A, N."""
+    if design != "tbn":
+        return vs.quantised(spec)[2]
+    a_q, n_q, _ = vs.quantised(spec)
+    d = lambda x: dequantize(x, spec.frac_bits)  # noqa: E731
+    t_q, b_q = quantize(vs.t, spec, "T"), quantize(vs.b, spec, "B")
+    return tbn_float(d(a_q), d(t_q), d(b_q), d(n_q)) * np.linalg.norm(d(a_q), axis=1, keepdims=True)
 
 
 def design_output(design: str, vs: VectorSet, spec: Spec) -> np.ndarray:
     """The design's A' (float, dequantised) for a vector set at ``spec``."""
-    a_q, n_q = quantize(vs.a, spec, "A"), quantize(vs.n, spec, "N")
+    a_q, n_q, _ = vs.quantised(spec)
     if design == "f9":
         out = f9_fixed(a_q, n_q, spec)
     elif design == "tbn":
         out = tbn_fixed(a_q, quantize(vs.t, spec, "T"), quantize(vs.b, spec, "B"), n_q, spec)
+    elif design in ("robust", "robust_u"):
+        out = robust_fixed(a_q, n_q, spec, normalize_n=design == "robust")
+    elif design == "ny_limit":
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            return f9_float(dequantize(a_q, spec.frac_bits), dequantize(n_q, spec.frac_bits))
     else:
         raise ValueError(f"design {design!r}: expected one of {DESIGNS}")
     return dequantize(out, spec.frac_bits)
@@ -76,7 +124,8 @@ def design_output(design: str, vs: VectorSet, spec: Spec) -> np.ndarray:
 class Accuracy:
     design: str
     spec: Spec
-    stats: dict[str, dict[str, float]] = field(default_factory=dict)  # set -> mean/p99/p999/max
+    stats: dict[str, dict[str, float]] = field(default_factory=dict)  # set -> mean/p99/p999/max (float ref)
+    stats_q: dict[str, dict[str, float]] = field(default_factory=dict)  # against the quantised inputs' exact
     away: dict[str, float] = field(default_factory=dict)  # set -> max angle for |Ny| < 0.999
     below: dict[str, dict[float, float]] = field(default_factory=dict)  # set -> {t: max angle for |Ny| < t}
     render: dict[str, float] = field(default_factory=dict)
@@ -85,8 +134,13 @@ class Accuracy:
 def accuracy(design: str, spec: Spec, sets: dict[str, VectorSet]) -> Accuracy:
     acc = Accuracy(design, spec)
     for name, vs in sets.items():
-        ang = angle_deg(design_output(design, vs, spec), vs.ref)
+        out = design_output(design, vs, spec)
+        with np.errstate(invalid="ignore"):
+            # non-finite outputs (the Ny limit where 1 - Ny^2 <= 0) count as NaN in the summaries
+            ang = angle_deg(out, vs.ref)
+            ang_q = angle_deg(out, design_reference_q(design, vs, spec))
         acc.stats[name] = summarize(ang)
+        acc.stats_q[name] = summarize(ang_q)
         acc.below[name] = {}
         for t in THRESHOLDS:
             sel = np.abs(vs.ny) < t
@@ -96,17 +150,21 @@ def accuracy(design: str, spec: Spec, sets: dict[str, VectorSet]) -> Accuracy:
 
 
 def ny_profile(design: str, spec: Spec, sets: dict[str, VectorSet], edges: np.ndarray) -> np.ndarray:
-    """Max angle per bin of 1 - |Ny| (``edges`` ascending), over the sphere and pole sets."""
+    """Max angle (against the quantised inputs' exact transform) per bin of
+    1 - |Ny| (``edges`` ascending), over the sphere and pole sets."""
     gaps, angs = [], []
     for name in ("sphere", "pole"):
         vs = sets[name]
-        angs.append(angle_deg(design_output(design, vs, spec), vs.ref))
+        out = design_output(design, vs, spec)
+        with np.errstate(invalid="ignore"):
+            ang = angle_deg(out, design_reference_q(design, vs, spec))
+        angs.append(ang)
         gaps.append(1.0 - np.abs(vs.ny))
     gap, ang = np.concatenate(gaps), np.concatenate(angs)
     idx = np.digitize(gap, edges) - 1
     out = np.full(len(edges) - 1, np.nan)
     for i in range(len(edges) - 1):
         sel = idx == i
-        if sel.any():
+        if sel.any() and np.isfinite(ang[sel]).any():
             out[i] = np.nanmax(ang[sel])
     return out

@@ -35,6 +35,8 @@ module ts_batch_tb;
     parameter integer FLAG_BITS = 0;
     // robust variants: divide by |N|
     parameter integer NORMALIZE_N = 1;
+    // robust variants: the polar-axis select is wired in
+    parameter integer AXIS_SELECT = 1;
     // the most vectors one run holds (tanspace/rtl.py splits larger files)
     parameter integer MAX_VECTORS = 1 << 20;
 
@@ -57,7 +59,8 @@ module ts_batch_tb;
     ) dut (
 `elsif TS_FAMILY_ROBUST
     `TS_DUT #(
-        .W(W), .G(G), .RSQRT_ADDR_BITS(RSQRT_ADDR_BITS), .RSQRT_FILE(RSQRT_FILE), .NORMALIZE_N(NORMALIZE_N)
+        .W(W), .G(G), .RSQRT_ADDR_BITS(RSQRT_ADDR_BITS), .RSQRT_FILE(RSQRT_FILE), .NORMALIZE_N(NORMALIZE_N),
+        .AXIS_SELECT(AXIS_SELECT)
     ) dut (
 `else
     `TS_DUT #(
