@@ -9,12 +9,15 @@ PYTHON=${PYTHON:-python3}
 
 # ---- system packages ---------------------------------------------------------
 # iverilog: Icarus Verilog 11+; g++, make, perl: Verilator's generated C++ is
-# compiled on the fly; python3-venv: Debian ships venv separately.
+# compiled on the fly; liblz4-dev, zlib1g-dev: Verilator's FST writer (WAVES=1);
+# python3-venv: Debian ships venv separately.
 missing=()
 command -v iverilog >/dev/null 2>&1 || missing+=(iverilog)
 command -v g++ >/dev/null 2>&1 || missing+=(g++)
 command -v make >/dev/null 2>&1 || missing+=(make)
 command -v perl >/dev/null 2>&1 || missing+=(perl)
+[ -f /usr/include/lz4.h ] || missing+=(liblz4-dev)
+[ -f /usr/include/zlib.h ] || missing+=(zlib1g-dev)
 command -v "$PYTHON" >/dev/null 2>&1 || missing+=(python3)
 if command -v "$PYTHON" >/dev/null 2>&1 && ! "$PYTHON" -c 'import venv, ensurepip' >/dev/null 2>&1; then
   missing+=(python3-venv)

@@ -87,7 +87,8 @@ def build(sim: str, variant: Variant, spec: Spec, waves: bool = False, coverage:
         parameters=hdl_params(variant, spec),
         build_dir=bdir,
         build_args=args,
-        waves=waves and sim == "icarus",
+        # Verilator: the runner's waves flag also sets VM_TRACE for make; --trace-fst picks FST
+        waves=waves,
         always=False,
     )
     return runner, bdir
@@ -119,7 +120,7 @@ def run_tests(
     if str(TB) not in sys.path:
         sys.path.insert(0, str(TB))
     env.update(extra_env or {})
-    test_args = ["--trace"] if (waves and sim == "verilator") else []
+    test_args: list[str] = []
     return runner.test(
         test_module=module,
         hdl_toplevel=variant.top,
@@ -127,7 +128,7 @@ def run_tests(
         test_dir=bdir,
         seed=seed,
         extra_env=env,
-        waves=waves and sim == "icarus",
+        waves=waves,
         testcase=testcase,
         test_args=test_args,
         log_file=log_file,

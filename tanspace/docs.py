@@ -1,0 +1,186 @@
+"""``tanspace docs`` (``make docs``): refresh the README's generated blocks and
+the committed figures in docs/ from what `make render` and `make report` wrote.
+
+The README keeps no hand-typed figure: each block between
+``<!-- name:begin -->`` and ``<!-- name:end -->`` is rewritten here from
+renders/<name>/<scene>/stats.json, renders/report.md, or the output of
+``tanspace bounds``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import re
+import shutil
+import sys
+from contextlib import redirect_stdout
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from PIL import Image
+
+from .render.figures import DIFF_RANGE, diff_map
+
+ROOT = Path(__file__).resolve().parent.parent
+STAT_ROWS = (
+    "pixels",
+    "mismatches",
+    "psnr_db",
+    "max_abs_lsb",
+    "mean_abs_lsb",
+    "frac_gt_1lsb",
+    "mean_ang_deg",
+    "max_ang_deg",
+    "pixels_per_s",
+    "wall_s",
+)
+
+
+class DocsError(RuntimeError):
+    pass
+
+
+def replace_block(text: str, name: str, body: str) -> str:
+    pattern = re.compile(rf"(<!-- {name}:begin -->\n).*?(<!-- {name}:end -->)", re.S)
+    if not pattern.search(text):
+        raise DocsError(f"README.md has no <!-- {name}:begin --> ... <!-- {name}:end --> block")
+    return pattern.sub(lambda m: m.group(1) + body.rstrip() + "\n" + m.group(2), text)
+
+
+def _stats(renders: Path, name: str, scene: str) -> dict:
+    path = renders / name / scene / "stats.json"
+    if not path.exists():
+        raise DocsError(f"{path}: missing; run `make render` first")
+    return json.loads(path.read_text())
+
+
+def side_by_side(renders: Path, scene: str, names: list[str], out: Path) -> None:
+    """rtl.png of each name beside the float TBN reference, with |diff| heat maps."""
+    ref = np.asarray(Image.open(renders / names[0] / scene / "tbn_float.png"))
+    imgs = [np.asarray(Image.open(renders / n / scene / "rtl.png")) for n in names]
+    stats = [_stats(renders, n, scene) for n in names]
+    k = len(names)
+    fig, axes = plt.subplots(2, k + 1, figsize=(3.3 * (k + 1), 6.8), dpi=110)
+    axes[0, 0].imshow(ref)
+    axes[0, 0].set_title("tbn_float (reference)", fontsize=9)
+    axes[1, 0].axis("off")
+    for i, (img, st) in enumerate(zip(imgs, stats, strict=True), start=1):
+        psnr = st["psnr_db"] if isinstance(st["psnr_db"], str) else f"{st['psnr_db']:.1f}"
+        axes[0, i].imshow(img)
+        axes[0, i].set_title(f"{st['variant']} RTL ({st['sim']}): PSNR {psnr} dB", fontsize=9)
+        im = axes[1, i].imshow(diff_map(img, ref), cmap="inferno", vmin=0, vmax=DIFF_RANGE)
+        axes[1, i].set_title(f"|{st['variant']} - tbn_float|: max {st['max_abs_lsb']} LSB", fontsize=9)
+        fig.colorbar(im, ax=axes[1, i], fraction=0.046, pad=0.03)
+    for ax in axes.ravel():
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.suptitle(
+        f"{scene}: the paper's formula (9) beside the robust variant; heat maps saturate at {DIFF_RANGE} LSB",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out)
+    plt.close(fig)
+
+
+def renders_block(renders: Path, docs: Path, names: list[str]) -> str:
+    lines = []
+    for scene in ("sphere", "floor"):
+        fig = docs / "img" / f"{scene}-fig2-vs-robust.png"
+        side_by_side(renders, scene, names, fig)
+        lines.append(f"![{scene}: fig2 beside robust](docs/img/{fig.name})\n")
+        for n in names:
+            src = renders / n / scene / "compare.png"
+            dst = docs / "img" / f"{n}-{scene}-compare.png"
+            shutil.copyfile(src, dst)
+            lines.append(f"![{scene}, {n}](docs/img/{dst.name})\n")
+    lines.append("Figures from each run's `stats.md` (`renders/<name>/<scene>/stats.md`), against `tbn_float.png`:\n")
+    header = "| key | " + " | ".join(f"{n} {s}" for s in ("sphere", "wall", "floor") for n in names) + " |"
+    lines.append(header)
+    lines.append("|" + "---|" * (1 + 3 * len(names)))
+    table = {(n, s): _stats(renders, n, s) for s in ("sphere", "wall", "floor") for n in names}
+    for key in ("variant", "sim", "width", "height", *STAT_ROWS):
+        cells = []
+        for s in ("sphere", "wall", "floor"):
+            for n in names:
+                v = table[(n, s)][key]
+                cells.append(f"{v:.4g}" if isinstance(v, float) else str(v))
+        lines.append(f"| {key} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def report_block(report: Path, docs: Path) -> str:
+    if not report.exists():
+        raise DocsError(f"{report}: missing; run `make report` first")
+    text = report.read_text()
+    # the committed copy of the report, its images beside it
+    (docs / "report").mkdir(parents=True, exist_ok=True)
+    for png in (report.parent / "report").rglob("*.png"):
+        rel = png.relative_to(report.parent / "report")
+        dst = docs / "report" / rel
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copyfile(png, dst)
+    (docs / "report.md").write_text(text)
+    head = text.splitlines()[2]
+    sections = {}
+    for name in ("The datapaths at the default formats", "The robust formula (9)", "What the data support"):
+        m = re.search(rf"## {re.escape(name)}\n\n(.*?)(?=\n## )", text + "\n## ", re.S)
+        sections[name] = m.group(1).strip() if m else ""
+    robust_lead = sections["The robust formula (9)"].split("\n\n")[0]
+    return (
+        f"From [docs/report.md](docs/report.md) ({head.split(',')[1].strip()}; refreshed by `make docs`):\n\n"
+        f"{sections['The datapaths at the default formats']}\n\n{robust_lead}\n\n"
+        f"{sections['What the data support']}\n"
+    )
+
+
+def cycles_block() -> str:
+    """The cycle tables of the Fig. 2 cores, as their headers have them."""
+    out = []
+    for name in ("f9_fig2", "f9_fig2_ii2"):
+        lines = (ROOT / "hdl" / f"{name}.v").read_text().splitlines()
+        table = [ln[3:] for ln in lines if ln.startswith("//  ") and "|" in ln]
+        out.append(f"`hdl/{name}.v`:\n\n```\n" + "\n".join(table) + "\n```\n")
+    return "\n".join(out)
+
+
+def bounds_block() -> str:
+    from .cli import main
+
+    buf = io.StringIO()
+    with redirect_stdout(buf):
+        main(["bounds"])
+    return "```\n$ tanspace bounds\n" + buf.getvalue().rstrip() + "\n```\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--renders", type=Path, default=ROOT / "renders")
+    ap.add_argument("--docs", type=Path, default=ROOT / "docs")
+    ap.add_argument("--readme", type=Path, default=ROOT / "README.md")
+    ap.add_argument("--names", nargs="+", default=["bricks-fig2", "bricks-robust"])
+    args = ap.parse_args(argv)
+    try:
+        text = args.readme.read_text()
+        (args.docs / "img").mkdir(parents=True, exist_ok=True)
+        text = replace_block(text, "renders", renders_block(args.renders, args.docs, args.names))
+        text = replace_block(text, "report", report_block(args.renders / "report.md", args.docs))
+        text = replace_block(text, "bounds", bounds_block())
+        text = replace_block(text, "cycles", cycles_block())
+    except DocsError as exc:
+        print(f"docs: error: {exc}", file=sys.stderr)
+        return 1
+    args.readme.write_text(text)
+    print(f"docs: {args.readme} and {args.docs} refreshed")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
