@@ -37,7 +37,19 @@ def write_diff(path: Path, img: np.ndarray, ref: np.ndarray, title: str) -> None
     plt.close(fig)
 
 
+def _thumb(img: np.ndarray, limit: int = 512) -> np.ndarray:
+    """Every k-th pixel, so that the side is at most ``limit`` (the panels are small)."""
+    k = max(1, -(-max(img.shape[:2]) // limit))
+    return img[::k, ::k]
+
+
 def write_compare(path: Path, panels: list[tuple[str, np.ndarray]], diff: np.ndarray, caption: str) -> None:
+    # the heat map is max-pooled, not strided, so that no difference goes missing
+    k = max(1, -(-max(diff.shape) // 512))
+    if k > 1:
+        h, w = (diff.shape[0] // k) * k, (diff.shape[1] // k) * k
+        diff = diff[:h, :w].reshape(h // k, k, w // k, k).max(axis=(1, 3))
+    panels = [(name, _thumb(img)) for name, img in panels]
     n = len(panels) + 1
     h, w = panels[0][1].shape[:2]
     fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 3.2 * h / w + 0.9), dpi=120)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -104,19 +105,21 @@ def render_scene(
     inp = scene_inputs(geo)
     vectors = len(inp.a)
 
-    # references
-    ref = tbn_float(inp.a, inp.t, inp.b, inp.n)
-    q = [quantize(x, spec) for x in (inp.a, inp.t, inp.b, inp.n)]
-    tbn_q = dequantize(tbn_fixed(*q, spec), spec.frac_bits)
-    with np.errstate(invalid="ignore", over="ignore"):
-        f9_f = f9_float(inp.a, inp.n)
-
-    # the RTL, checked against the model
+    # the RTL runs (in simulator processes) while the references are computed here
     blocks = rtl_blocks(inp, variant, spec)
     bar = Progress(f"{scene}: {vectors:,} vectors through {variant.name} on {sim}", vectors)
-    res = run_batch(blocks, variant, spec, sim=sim, check=False, chunk=1 << 18, progress=lambda k: bar.advance(k))
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        rtl_run = pool.submit(
+            run_batch, blocks, variant, spec, sim=sim, check=False, chunk=1 << 18, progress=lambda k: bar.advance(k)
+        )
+        ref = tbn_float(inp.a, inp.t, inp.b, inp.n)
+        q = [quantize(x, spec) for x in (inp.a, inp.t, inp.b, inp.n)]
+        tbn_q = dequantize(tbn_fixed(*q, spec), spec.frac_bits)
+        with np.errstate(invalid="ignore", over="ignore"):
+            f9_f = f9_float(inp.a, inp.n)
+        expect = model_outputs(blocks, variant, spec)
+        res = rtl_run.result()
     bar.close()
-    expect = model_outputs(blocks, variant, spec)
     bad = (res.outputs != expect).any(1)
     mismatches = int(bad.sum())
     rtl = dequantize(res.outputs, spec.frac_bits)
