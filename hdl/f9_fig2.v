@@ -67,10 +67,10 @@ module f9_fig2 #(
     // ---- control --------------------------------------------------------------
     reg [1:0] phase_q;
     reg       slot_valid_q;  // ops_q holds a vector (else a bubble)
-    reg       out_valid_q;
 
     wire last_valid = slot_valid_q & (phase_q == LAST);
-    wire stall = last_valid & out_valid_q & ~out_ready;
+    wire out_busy;  // the output register is full and not being read
+    wire stall = last_valid & out_busy;
     wire en = ~stall;
     wire take = en & (phase_q == LAST);
 
@@ -210,24 +210,18 @@ module f9_fig2 #(
     end
 
     // ---- output register (C3) ------------------------------------------------------------
-    reg [3*W-1:0] out_data_q;
-
-    always @(posedge clk) begin
-        if (rst) begin
-            out_valid_q <= 1'b0;
-        end else if (en && last_valid) begin
-            out_valid_q <= 1'b1;
-        end else if (out_ready) begin
-            out_valid_q <= 1'b0;
-        end
-    end
-
-    always @(posedge clk) begin
-        if (en && last_valid) out_data_q <= {az_q, prod_d, ax_q};
-    end
-
-    assign out_valid = out_valid_q;
-    assign out_data  = out_data_q;
+    ts_out_reg #(
+        .DATA_W(3 * W)
+    ) u_out (
+        .clk      (clk),
+        .rst      (rst),
+        .load     (en && last_valid),
+        .data_d   ({az_q, prod_d, ax_q}),
+        .busy     (out_busy),
+        .out_valid(out_valid),
+        .out_ready(out_ready),
+        .out_data (out_data)
+    );
 endmodule
 
 `default_nettype wire

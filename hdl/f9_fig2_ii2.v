@@ -63,10 +63,10 @@ module f9_fig2_ii2 #(
     reg odd_q;
     reg slot_valid_q;  // ops_q holds vector i (E_i/O_i)
     reg late_valid_q;  // vector i-1 is in its A_R pair
-    reg out_valid_q;
 
     wire last_valid = late_valid_q & odd_q;
-    wire stall = last_valid & out_valid_q & ~out_ready;
+    wire out_busy;  // the output register is full and not being read
+    wire stall = last_valid & out_busy;
     wire en = ~stall;
     wire take = en & odd_q;
 
@@ -197,24 +197,18 @@ module f9_fig2_ii2 #(
     end
 
     // ---- output register (end of O_{i+1}) ---------------------------------------------
-    reg [3*W-1:0] out_data_q;
-
-    always @(posedge clk) begin
-        if (rst) begin
-            out_valid_q <= 1'b0;
-        end else if (en && last_valid) begin
-            out_valid_q <= 1'b1;
-        end else if (out_ready) begin
-            out_valid_q <= 1'b0;
-        end
-    end
-
-    always @(posedge clk) begin
-        if (en && last_valid) out_data_q <= {az_late_q, ay_q, prod_d};
-    end
-
-    assign out_valid = out_valid_q;
-    assign out_data  = out_data_q;
+    ts_out_reg #(
+        .DATA_W(3 * W)
+    ) u_out (
+        .clk      (clk),
+        .rst      (rst),
+        .load     (en && last_valid),
+        .data_d   ({az_late_q, ay_q, prod_d}),
+        .busy     (out_busy),
+        .out_valid(out_valid),
+        .out_ready(out_ready),
+        .out_data (out_data)
+    );
 endmodule
 
 `default_nettype wire

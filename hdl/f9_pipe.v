@@ -18,7 +18,7 @@
 //   s6    | Ay - A_N Ny (exact)                          | s6_dy
 //   s7    | dy rounded                                   | s7_dy
 //   s8    | dx * A_R, dy * A_R                           | s8_p7, s8_p8
-//   out   | round A'x, A'y                               | out_data_q
+//   out   | round A'x, A'y                               | u_out (ts_out_reg)
 //
 // Latency 8 cycles from acceptance to out_valid. The whole pipeline holds while
 // the output register is full, not read, and s6 has a result for it.
@@ -65,9 +65,9 @@ module f9_pipe #(
 
     // ---- control ------------------------------------------------------------------
     reg [STAGES:1] valid_q;  // valid_q[k]: stage k holds a vector
-    reg            out_valid_q;
 
-    wire stall = valid_q[STAGES] & out_valid_q & ~out_ready;
+    wire out_busy;  // the output register is full and not being read
+    wire stall = valid_q[STAGES] & out_busy;
     wire en = ~stall;
 
     wire           op_valid;
@@ -257,24 +257,18 @@ module f9_pipe #(
     ts_rnd_sat #(.IN_W(P7_W), .SHIFT(G + FR), .OUT_W(W)) u_rnd_x (.din(s8_p7), .dout(ox_d));
     ts_rnd_sat #(.IN_W(P7_W), .SHIFT(G + FR), .OUT_W(W)) u_rnd_y (.din(s8_p8), .dout(oy_d));
 
-    reg [3*W-1:0] out_data_q;
-
-    always @(posedge clk) begin
-        if (rst) begin
-            out_valid_q <= 1'b0;
-        end else if (en && valid_q[STAGES]) begin
-            out_valid_q <= 1'b1;
-        end else if (out_ready) begin
-            out_valid_q <= 1'b0;
-        end
-    end
-
-    always @(posedge clk) begin
-        if (en && valid_q[STAGES]) out_data_q <= {s8_az, oy_d, ox_d};
-    end
-
-    assign out_valid = out_valid_q;
-    assign out_data  = out_data_q;
+    ts_out_reg #(
+        .DATA_W(3 * W)
+    ) u_out (
+        .clk      (clk),
+        .rst      (rst),
+        .load     (en && valid_q[STAGES]),
+        .data_d   ({s8_az, oy_d, ox_d}),
+        .busy     (out_busy),
+        .out_valid(out_valid),
+        .out_ready(out_ready),
+        .out_data (out_data)
+    );
 endmodule
 
 `default_nettype wire

@@ -28,7 +28,7 @@
 //   t2      | round d_x, Y' (sQ2.(FI+G-1)), y_c y_n, A_N              | t2_*
 //   t3      | d_x y_c, Y' y_c (or y_c y_n), A_N y_n                   | t3_*
 //   t4      | << (j_n + 1)                                            | t4_*
-//   out     | round, saturate                                         | out_data_q
+//   out     | round, saturate                                         | u_out (ts_out_reg)
 module f9_robust #(
     // W: bits per input/output component, sQ1.(W-2)
     parameter integer W = `TS_W,
@@ -82,9 +82,9 @@ module f9_robust #(
     reg  [STAGES:1] valid_q;
     wire            rs_valid;
     reg             t1_v, t2_v, t3_v, t4_v;
-    reg             out_valid_q;
 
-    wire stall = t4_v & out_valid_q & ~out_ready;
+    wire out_busy;  // the output register is full and not being read
+    wire stall = t4_v & out_busy;
     wire en = ~stall;
 
     wire         op_valid;
@@ -373,22 +373,18 @@ module f9_robust #(
     ts_rnd_sat #(.IN_W(P4_W), .SHIFT(FM + FR - FI + 1), .OUT_W(W)) u_rnd_oz (.din(t4_pz), .dout(oz_d));
     ts_rnd_sat #(.IN_W(SUM_W), .SHIFT(FI), .OUT_W(W)) u_rnd_ozu (.din(t4_an), .dout(oz_unit_d));
 
-    reg [3*W-1:0] out_data_q;
-    always @(posedge clk) begin
-        if (rst) begin
-            out_valid_q <= 1'b0;
-        end else if (en && t4_v) begin
-            out_valid_q <= 1'b1;
-        end else if (out_ready) begin
-            out_valid_q <= 1'b0;
-        end
-    end
-    always @(posedge clk) begin
-        if (en && t4_v) out_data_q <= {((NORMALIZE_N != 0) ? oz_d : oz_unit_d), oy_d, ox_d};
-    end
-
-    assign out_valid = out_valid_q;
-    assign out_data  = out_data_q;
+    ts_out_reg #(
+        .DATA_W(3 * W)
+    ) u_out (
+        .clk      (clk),
+        .rst      (rst),
+        .load     (en && t4_v),
+        .data_d   ({((NORMALIZE_N != 0) ? oz_d : oz_unit_d), oy_d, ox_d}),
+        .busy     (out_busy),
+        .out_valid(out_valid),
+        .out_ready(out_ready),
+        .out_data (out_data)
+    );
 endmodule
 
 `default_nettype wire

@@ -18,7 +18,7 @@
 //   r1..r12 | 1/sqrt(s) = y 2^j (ts_rsqrt, Newton)      | inside ts_rsqrt (v, valid alongside)
 //   s6      | v * y                                     | s6_p
 //   s7      | shift left by j + 1 (exact)               | s7_shifted
-//   out     | round, saturate                           | out_data_q
+//   out     | round, saturate                           | u_out (ts_out_reg)
 //
 // Latency 20 cycles from acceptance to out_valid.
 module tbn_pipe #(
@@ -61,10 +61,10 @@ module tbn_pipe #(
     // ---- control ----------------------------------------------------------------------
     reg [STAGES:1] valid_q;
     reg            s6_valid, s7_valid;
-    reg            out_valid_q;
     wire           rs_valid;
 
-    wire stall = s7_valid & out_valid_q & ~out_ready;
+    wire out_busy;  // the output register is full and not being read
+    wire stall = s7_valid & out_busy;
     wire en = ~stall;
 
     wire            op_valid;
@@ -233,22 +233,18 @@ module tbn_pipe #(
         end
     endgenerate
 
-    reg [3*W-1:0] out_data_q;
-    always @(posedge clk) begin
-        if (rst) begin
-            out_valid_q <= 1'b0;
-        end else if (en && s7_valid) begin
-            out_valid_q <= 1'b1;
-        end else if (out_ready) begin
-            out_valid_q <= 1'b0;
-        end
-    end
-    always @(posedge clk) begin
-        if (en && s7_valid) out_data_q <= {out_d[2], out_d[1], out_d[0]};
-    end
-
-    assign out_valid = out_valid_q;
-    assign out_data  = out_data_q;
+    ts_out_reg #(
+        .DATA_W(3 * W)
+    ) u_out (
+        .clk      (clk),
+        .rst      (rst),
+        .load     (en && s7_valid),
+        .data_d   ({out_d[2], out_d[1], out_d[0]}),
+        .busy     (out_busy),
+        .out_valid(out_valid),
+        .out_ready(out_ready),
+        .out_data (out_data)
+    );
 endmodule
 
 `default_nettype wire

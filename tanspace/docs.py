@@ -26,20 +26,9 @@ import numpy as np
 from PIL import Image
 
 from .render.figures import DIFF_RANGE, diff_map
+from .render.run import STAT_KEYS
 
 ROOT = Path(__file__).resolve().parent.parent
-STAT_ROWS = (
-    "pixels",
-    "mismatches",
-    "psnr_db",
-    "max_abs_lsb",
-    "mean_abs_lsb",
-    "frac_gt_1lsb",
-    "mean_ang_deg",
-    "max_ang_deg",
-    "pixels_per_s",
-    "wall_s",
-)
 
 
 class DocsError(RuntimeError):
@@ -106,7 +95,7 @@ def renders_block(renders: Path, docs: Path, names: list[str]) -> str:
     lines.append(header)
     lines.append("|" + "---|" * (1 + 3 * len(names)))
     table = {(n, s): _stats(renders, n, s) for s in ("sphere", "wall", "floor") for n in names}
-    for key in ("variant", "sim", "width", "height", *STAT_ROWS):
+    for key in STAT_KEYS[1:]:  # the scene heads the columns
         cells = []
         for s in ("sphere", "wall", "floor"):
             for n in names:

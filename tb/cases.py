@@ -10,7 +10,7 @@ import numpy as np
 
 from tanspace.model.fixed import quantize
 from tanspace.model.spec import Spec
-from tanspace.vectorsets import normals_8bit, pole_crowded, scaled, unit_sphere
+from tanspace.vectorsets import normals_8bit, pairs, unit_sphere
 
 
 def _normal_with_ny(ny_q: np.ndarray, spec: Spec, rng: np.random.Generator) -> np.ndarray:
@@ -90,15 +90,7 @@ def rom_sweep(spec: Spec, rng: np.random.Generator) -> np.ndarray:
 
 
 def random_set(name: str, m: int, spec: Spec, rng: np.random.Generator) -> np.ndarray:
-    """``sphere``: A and N uniform on the sphere; ``pole``: N crowded at the pole
-    (1 - |Ny| log-uniform in [1e-6, 1e-1]); ``nonunit``: |N| in [0.9, 1.1]."""
-    a = unit_sphere(m, rng)
-    if name == "sphere":
-        n = unit_sphere(m, rng)
-    elif name == "pole":
-        n = pole_crowded(m, rng)
-    elif name == "nonunit":
-        n = scaled(unit_sphere(m, rng), rng)
-    else:
-        raise ValueError(f"random set {name!r}")
+    """A named set of tanspace.vectorsets (``sphere``, ``pole``: 1 - |Ny| log-uniform in
+    [1e-6, 1e-1], ``nonunit``: |N| in [0.9, 1.1]), quantised; seeded from ``rng``."""
+    a, n = pairs(name, m, seed=int(rng.integers(1 << 31)))
     return _rows(quantize(a, spec), quantize(n, spec))

@@ -61,3 +61,15 @@ class Coverage:
                 body = ", ".join(f"{b}={c}" for b, c in bins.items())
                 lines.append(f"  {g}: {hit}/{len(bins)} bins hit ({body})")
         return "\n".join(lines)
+
+
+def check_groups(log, groups: dict[str, dict[str, int]]) -> None:
+    """Log every coverage group and fail on an empty bin (the TBN and robust benches)."""
+    lines, empty = ["functional coverage:"], []
+    for group, bins in groups.items():
+        hit = sum(1 for c in bins.values() if c)
+        empty += [f"{group}: {b}" for b, c in bins.items() if c == 0]
+        detail = "" if len(bins) > 16 else " (" + ", ".join(f"{b}={c}" for b, c in bins.items()) + ")"
+        lines.append(f"  {group}: {hit}/{len(bins)} bins hit{detail}")
+    log.info("\n".join(lines))
+    assert not empty, f"{len(empty)} empty coverage bins: {empty[:8]}"

@@ -5,8 +5,6 @@ builds each (simulator, variant, format set) in its own folder."""
 
 from __future__ import annotations
 
-import os
-
 import cocotb
 import numpy as np
 import pytest
@@ -21,6 +19,7 @@ from tanspace.model.tbn import tbn_float
 from bench import N_RANDOM, SPEC, VARIANT, Bench
 from cases import directed, random_set, rom_sweep
 from funcov import Coverage
+from regress import run_regression
 from suites import idle_inputs, reset_midstream, run_bench, stall_patterns
 
 COVERAGE = Coverage(SPEC)
@@ -148,28 +147,10 @@ async def test_coverage_and_float_error(dut):
 
 # ---- the pytest regression -------------------------------------------------------
 
-FORMATS = {"default": "default", "narrow": "narrow"}
-
 
 @pytest.mark.sim
-@pytest.mark.parametrize("spec_name", list(FORMATS))
+@pytest.mark.parametrize("spec_name", ["default", "narrow"])
 @pytest.mark.parametrize("variant", ["fig2", "fig2_ii2", "pipe"])
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
 def test_f9_rtl(sim, variant, spec_name):
-    from tanspace.model.spec import parse_spec
-    from tanspace.simbuild import build, run_tests
-    from tanspace.variants import get_variant
-
-    v, spec = get_variant(variant), parse_spec(FORMATS[spec_name])
-    runner, bdir = build(sim, v, spec)
-    seed = int(os.environ["SEED"]) if os.environ.get("SEED") else None
-    run_tests(
-        runner,
-        sim,
-        v,
-        spec,
-        bdir,
-        "test_f9",
-        seed=seed,
-        extra_env={"TS_VECTORS": os.environ.get("TS_VECTORS", "3000")},
-    )
+    run_regression(sim, variant, spec_name, "test_f9")

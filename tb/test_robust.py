@@ -6,8 +6,6 @@ coverage, and the pytest regression."""
 
 from __future__ import annotations
 
-import os
-
 import cocotb
 import numpy as np
 import pytest
@@ -19,6 +17,8 @@ from tanspace.model.robust import robust_fixed
 from tanspace.model.tbn import tbn_float
 
 from bench import N_RANDOM, SPEC, VARIANT, Bench
+from funcov import check_groups
+from regress import run_regression
 from robust_cases import directed, local, random_set, rsqrt_sweep
 from suites import idle_inputs, reset_midstream, run_bench, stall_patterns
 
@@ -140,14 +140,7 @@ async def test_idle_inputs_ignored(dut, idle):
 @cocotb.test()
 async def test_coverage_and_float_error(dut):
     """Last: print coverage (fail on an empty bin) and the angle error of all outputs."""
-    lines, empty = ["functional coverage:"], []
-    for group, bins in COVERAGE.items():
-        hit = sum(1 for c in bins.values() if c)
-        empty += [f"{group}: {b}" for b, c in bins.items() if c == 0]
-        detail = "" if len(bins) > 16 else " (" + ", ".join(f"{b}={c}" for b, c in bins.items()) + ")"
-        lines.append(f"  {group}: {hit}/{len(bins)} bins hit{detail}")
-    dut._log.info("\n".join(lines))
-    assert not empty, f"{len(empty)} empty coverage bins: {empty[:8]}"
+    check_groups(dut._log, COVERAGE)
     s = summarize(np.concatenate(ERRORS))
     dut._log.info(
         "RTL (%s, %s) against the exact transform: %d outputs, mean %.3g, p99.9 %.3g, max %.3g deg",
@@ -165,20 +158,4 @@ async def test_coverage_and_float_error(dut):
 @pytest.mark.parametrize("variant", ["robust", "robust_u"])
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
 def test_robust_rtl(sim, variant, spec_name):
-    from tanspace.model.spec import parse_spec
-    from tanspace.simbuild import build, run_tests
-    from tanspace.variants import get_variant
-
-    v, spec = get_variant(variant), parse_spec(spec_name)
-    runner, bdir = build(sim, v, spec)
-    seed = int(os.environ["SEED"]) if os.environ.get("SEED") else None
-    run_tests(
-        runner,
-        sim,
-        v,
-        spec,
-        bdir,
-        "test_robust",
-        seed=seed,
-        extra_env={"TS_VECTORS": os.environ.get("TS_VECTORS", "3000")},
-    )
+    run_regression(sim, variant, spec_name, "test_robust")

@@ -5,8 +5,6 @@ regression over both simulators and both format sets."""
 
 from __future__ import annotations
 
-import os
-
 import cocotb
 import numpy as np
 import pytest
@@ -17,6 +15,8 @@ from tanspace.model.metrics import angle_deg, summarize
 from tanspace.model.tbn import tbn_fixed, tbn_float
 
 from bench import N_RANDOM, SPEC, Bench
+from funcov import check_groups
+from regress import run_regression
 from suites import idle_inputs, reset_midstream, run_bench, stall_patterns
 from tbn_cases import directed, random_set
 
@@ -119,15 +119,7 @@ async def test_idle_inputs_ignored(dut, idle):
 @cocotb.test()
 async def test_coverage_and_float_error(dut):
     """Last: print coverage (fail on an empty bin) and the angle error of all outputs."""
-    lines = ["functional coverage:"]
-    empty = []
-    for group, bins in COVERAGE.items():
-        hit = sum(1 for c in bins.values() if c)
-        empty += [f"{group}: {b}" for b, c in bins.items() if c == 0]
-        detail = "" if len(bins) > 16 else " (" + ", ".join(f"{b}={c}" for b, c in bins.items()) + ")"
-        lines.append(f"  {group}: {hit}/{len(bins)} bins hit{detail}")
-    dut._log.info("\n".join(lines))
-    assert not empty, f"{len(empty)} empty coverage bins: {empty[:8]}"
+    check_groups(dut._log, COVERAGE)
     s = summarize(np.concatenate(ERRORS))
     dut._log.info(
         "RTL (tbn, %s) against float TBN: %d outputs, angle mean %.3g, p99.9 %.3g, max %.3g deg",
@@ -143,20 +135,4 @@ async def test_coverage_and_float_error(dut):
 @pytest.mark.parametrize("spec_name", ["default", "narrow"])
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
 def test_tbn_rtl(sim, spec_name):
-    from tanspace.model.spec import parse_spec
-    from tanspace.simbuild import build, run_tests
-    from tanspace.variants import get_variant
-
-    v, spec = get_variant("tbn"), parse_spec(spec_name)
-    runner, bdir = build(sim, v, spec)
-    seed = int(os.environ["SEED"]) if os.environ.get("SEED") else None
-    run_tests(
-        runner,
-        sim,
-        v,
-        spec,
-        bdir,
-        "test_tbn",
-        seed=seed,
-        extra_env={"TS_VECTORS": os.environ.get("TS_VECTORS", "3000")},
-    )
+    run_regression(sim, "tbn", spec_name, "test_tbn")
