@@ -37,7 +37,7 @@ import numpy as np
 
 from .fixed import dequantize
 from .rom import a_r, ar_address, ar_rom, ar_rom_rel_error, rsqrt_rom
-from .rsqrt import rsqrt_fixed
+from .rsqrt import newton_step, rsqrt_fixed
 from .spec import Spec
 
 
@@ -133,22 +133,13 @@ def rsqrt_newton_delta(spec: Spec) -> float:
     # start of an interval can still carry the previous entry.
     idx = det["idx"]
     prev = np.where(np.diff(idx, prepend=idx[0]) != 0)[0]
-    yp = _newton_from(table[idx[prev - 1]], x[prev], fn, spec)
+    yp = newton_step(table[idx[prev - 1]], x[prev], spec)
     jp = 2.0 ** j[prev - 1].astype(np.float64)
     worst_prev = np.abs(yp * 2.0**-spec.rsqrt_frac * jp * np.sqrt(x[prev] * 2.0**-fn) - 1)
     exhaustive = max(worst.max(), worst_prev.max() if worst_prev.size else 0.0)
     # A finer x is first rounded to M: |M - m| <= 2^-(FN+1) moves 1/sqrt by at most
     # a relative 2^-(FN+2).
     return float((1 + exhaustive) * (1 + 2.0 ** -(fn + 2)) - 1)
-
-
-def _newton_from(y0: np.ndarray, m: np.ndarray, fn: int, spec: Spec) -> np.ndarray:
-    from .fixed import round_shift
-
-    fr = spec.rsqrt_frac
-    y0s = round_shift(y0 * y0, 2 * fr - fn)
-    t = round_shift(m * y0s, fn)
-    return np.clip(round_shift(y0 * ((3 << fn) - t), fn + 1), 0, (1 << spec.rsqrt_word_bits) - 1)
 
 
 def tbn_bound_lsb(v_q: np.ndarray, ref: np.ndarray, spec: Spec, delta: float) -> np.ndarray:

@@ -53,11 +53,15 @@ def rsqrt_fixed(
     detail = {"idx": idx, "j": j, "y0": y0}
     if not newton:
         return y0, j, detail
+    m = round_shift(x, frac - 2 * j - spec.newton_frac)
+    y = newton_step(y0, m, spec)
+    detail.update(m=m)
+    return y, j, detail
+
+
+def newton_step(y0: np.ndarray, m: np.ndarray, spec: Spec) -> np.ndarray:
+    """y = sat(rnd(y0 (3 - rnd(m rnd(y0^2))) / 2)): y0 uQ1.(W+1), m uQ2.FN; FN = W + 2."""
     fn, fr = spec.newton_frac, spec.rsqrt_frac
-    m = round_shift(x, frac - 2 * j - fn)
     y0s = round_shift(y0 * y0, 2 * fr - fn)
     t = round_shift(m * y0s, fn)
-    h = (3 << fn) - t
-    y = np.clip(round_shift(y0 * h, fn + 1), 0, (1 << spec.rsqrt_word_bits) - 1)
-    detail.update(m=m, t=t)
-    return y, j, detail
+    return np.clip(round_shift(y0 * ((3 << fn) - t), fn + 1), 0, (1 << spec.rsqrt_word_bits) - 1)

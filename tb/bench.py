@@ -74,7 +74,7 @@ class Bench:
         self.driver = StreamDriver(Port(dut.in_valid), Port(dut.in_data), self.rng, gap, idle_data)
         self.sink = StreamSink(Port(dut.out_ready), self.rng, backpressure)
         self.board = Scoreboard(name)
-        self.loop = ClockedLoop(dut, self.driver, self.sink, self.board, model=None, watch_x=(idle != "hold"))
+        self.loop = ClockedLoop(dut, self.driver, self.sink, self.board, watch_x=(idle != "hold"))
         self.rows: list[np.ndarray] = []
         self.expect_words: list[int] = []
         self.accepted: list[int] = []

@@ -224,11 +224,9 @@ class ClockedLoop:
         driver: StreamDriver,
         sink: StreamSink,
         board: Scoreboard,
-        model: Callable[[int], int],
         watch_x: bool = False,
     ) -> None:
         self.dut, self.driver, self.sink, self.board = dut, driver, sink, board
-        self.model = model
         self.fall = FallingEdge(dut.clk)
         self.cycles = 0
         self.in_reset = False

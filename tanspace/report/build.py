@@ -15,7 +15,6 @@ from __future__ import annotations
 import datetime as _dt
 import json
 import os
-import shutil
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -682,14 +681,3 @@ def conclusions(rows, synth, renders, sets) -> str:
             )
         out.append(text)
     return "\n".join(out) + "\n"
-
-
-def copy_figures(report_dir: Path, dest: Path) -> list[Path]:
-    """Copy the report's PNGs elsewhere (the README's docs/), keeping their names."""
-    dest.mkdir(parents=True, exist_ok=True)
-    out = []
-    for png in sorted((report_dir / "report").rglob("*.png")):
-        target = dest / png.relative_to(report_dir / "report").as_posix().replace("/", "_")
-        shutil.copyfile(png, target)
-        out.append(target)
-    return out
