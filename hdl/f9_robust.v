@@ -76,8 +76,6 @@ module f9_robust #(
         end
     endgenerate
 
-    integer k;
-
     // ---- control ----------------------------------------------------------------------
     reg  [STAGES:1] valid_q;
     wire            rs_valid;
@@ -125,7 +123,8 @@ module f9_robust #(
     );
     reg signed [W-1:0] sw_a[0:2];
     reg signed [W-1:0] sw_n[0:2];
-    always @(*) begin
+    always @(*) begin : s1_split
+        integer k;
         for (k = 0; k < 3; k = k + 1) begin
             sw_a[k] = swapped[k*W+:W];
             sw_n[k] = swapped[(3+k)*W+:W];
@@ -135,7 +134,8 @@ module f9_robust #(
     reg signed [W-1:0] s1_a[0:2];
     reg signed [W-1:0] s1_n[0:2];
     reg s1_axis, s2_axis, s3_axis, s4_axis;
-    always @(posedge clk) begin
+    always @(posedge clk) begin : s1_regs
+        integer k;
         if (en && op_valid) begin  // X on idle inputs never enters
             for (k = 0; k < 3; k = k + 1) begin
                 s1_a[k] <= sw_a[k];

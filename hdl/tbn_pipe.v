@@ -99,8 +99,8 @@ module tbn_pipe #(
 
     // ---- s2: the 9 products (row r of T, B, N times A) ----------------------------------
     reg signed [PW-1:0] s2_p[0:8];
-    integer r, c;
-    always @(posedge clk) begin
+    always @(posedge clk) begin : s2_products
+        integer r, c;
         if (en) begin
             for (r = 0; r < 3; r = r + 1) begin
                 for (c = 0; c < 3; c = c + 1) begin
@@ -113,8 +113,8 @@ module tbn_pipe #(
     // ---- s3: the three dot products, rounded ----------------------------------------------
     reg  signed [DOT_W-1:0] dot[0:2];
     wire signed [   WM-1:0] v_d[0:2];
-    integer k;
-    always @(*) begin
+    always @(*) begin : s3_dots
+        integer k;
         for (k = 0; k < 3; k = k + 1) begin
             dot[k] = {{2{s2_p[3*k][PW-1]}}, s2_p[3*k]} + {{2{s2_p[3*k+1][PW-1]}}, s2_p[3*k+1]}
                    + {{2{s2_p[3*k+2][PW-1]}}, s2_p[3*k+2]};
@@ -141,10 +141,12 @@ module tbn_pipe #(
     reg signed [SW-1:0] v_wide[0:2];
     reg [SW-1:0] s4_sq[0:2];
     reg signed [WM-1:0] s4_v[0:2];
-    always @(*) begin
+    always @(*) begin : s4_widen
+        integer k;
         for (k = 0; k < 3; k = k + 1) v_wide[k] = {{WM{s3_v[k][WM-1]}}, s3_v[k]};
     end
-    always @(posedge clk) begin
+    always @(posedge clk) begin : s4_regs
+        integer k;
         if (en) begin
             for (k = 0; k < 3; k = k + 1) begin
                 s4_sq[k] <= $unsigned(v_wide[k] * v_wide[k]);  // 2 WM bits: exact
@@ -156,7 +158,8 @@ module tbn_pipe #(
     // ---- s5: s = |v|^2 -------------------------------------------------------------------
     reg [SW-1:0] s5_s;
     reg signed [WM-1:0] s5_v[0:2];
-    always @(posedge clk) begin
+    always @(posedge clk) begin : s5_regs
+        integer k;
         if (en) begin
             s5_s <= s4_sq[0] + s4_sq[1] + s4_sq[2];
             for (k = 0; k < 3; k = k + 1) s5_v[k] <= s4_v[k];
@@ -199,7 +202,8 @@ module tbn_pipe #(
             s6_valid <= rs_valid;
         end
     end
-    always @(posedge clk) begin
+    always @(posedge clk) begin : s6_regs
+        integer k;
         if (en) begin
             for (k = 0; k < 3; k = k + 1) begin
                 s6_p[k] <= $signed(rs_payload[k*WM+:WM]) * $signed({1'b0, y});
@@ -217,7 +221,8 @@ module tbn_pipe #(
             s7_valid <= s6_valid;
         end
     end
-    always @(posedge clk) begin
+    always @(posedge clk) begin : s7_regs
+        integer k;
         if (en) begin
             for (k = 0; k < 3; k = k + 1) begin
                 s7_shifted[k] <= {{(SHIFTED_W - P6_W) {s6_p[k][P6_W-1]}}, s6_p[k]} <<< (s6_j + 8'sd1);

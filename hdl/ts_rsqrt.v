@@ -79,7 +79,6 @@ module ts_rsqrt #(
     // ---- valid bits, and the payload, one register per stage ------------------------------
     reg [STAGES:1] v_q;
     reg [PAYLOAD_W-1:0] pl_q[1:STAGES];
-    integer k;
     always @(posedge clk) begin
         if (rst) begin
             v_q <= {STAGES{1'b0}};
@@ -87,7 +86,8 @@ module ts_rsqrt #(
             v_q <= {v_q[STAGES-1:1], valid};
         end
     end
-    always @(posedge clk) begin
+    always @(posedge clk) begin : payload_regs
+        integer k;
         if (en) begin
             pl_q[1] <= payload;
             for (k = 2; k <= STAGES; k = k + 1) pl_q[k] <= pl_q[k-1];
@@ -98,8 +98,8 @@ module ts_rsqrt #(
 
     // ---- r1: leading one ----------------------------------------------------------------
     reg [P_W-1:0] p_d;
-    integer i;
-    always @(*) begin
+    always @(*) begin : leading_one
+        integer i;
         p_d = {P_W{1'b0}};
         for (i = 0; i < X_W; i = i + 1) begin
             if (x[i]) p_d = i[P_W-1:0];
