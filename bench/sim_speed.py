@@ -32,8 +32,10 @@ def main() -> None:
     rows = np.concatenate([quantize(a, spec), quantize(n, spec)], axis=1)
     results = [(name, args.m, rate) for name, rate in all_rates(variant, spec, rows[: args.m])]
     results.append(("batch path, Verilator", args.batch_m, batch_rate("verilator", variant, spec, rows)))
-    print(f"{variant.name} ({variant.cycles_per_vector} cycle/vector), {spec.tag}, {os.cpu_count()} cores; "
-          "every output checked against the model")
+    print(
+        f"{variant.name} ({variant.cycles_per_vector} cycle/vector), {spec.tag}, {os.cpu_count()} cores; "
+        "every output checked against the model"
+    )
     print(f"{'path':34s} {'vectors':>9s} {'vectors/s':>12s}")
     for name, m, rate in results:
         print(f"{name:34s} {m:9,d} {rate:12,.0f}")

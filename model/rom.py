@@ -24,6 +24,7 @@ does) to write the ``$readmemh`` images and the generated Verilog include.
 from __future__ import annotations
 
 import argparse
+import os
 from pathlib import Path
 
 import numpy as np
@@ -204,8 +205,16 @@ def write_roms(spec: Spec, out_dir: Path) -> dict[str, Path]:
     }
     for path, text in images.items():
         if not path.exists() or path.read_text() != text:
-            path.write_text(text)
+            write_atomic(path, text)
     return paths
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and a rename, so a
+    simulator started by another process never reads half an image."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -220,7 +229,7 @@ def main(argv: list[str] | None = None) -> int:
         args.include.parent.mkdir(parents=True, exist_ok=True)
         text = verilog_defines(spec, *(str(paths[k].resolve()) for k in ("ar", "rsqrt", "rsqrt_robust")))
         if not args.include.exists() or args.include.read_text() != text:
-            args.include.write_text(text)
+            write_atomic(args.include, text)
     print("\n".join(str(p) for p in paths.values()))
     return 0
 

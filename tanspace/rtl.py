@@ -9,6 +9,7 @@ Builds are cached per (simulator, variant, format set) under build/sim/.
 from __future__ import annotations
 
 import hashlib
+import os
 import re
 import subprocess
 import time
@@ -19,7 +20,7 @@ import numpy as np
 
 from .model.fixed import from_unsigned, to_unsigned
 from .model.spec import Spec
-from .simbuild import BUILD, HDL, TB, build_dir, generated, hdl_params
+from .simbuild import BUILD, HDL, TB, build_dir, build_lock, generated, hdl_params
 from .toolchain import use, verilator_env
 from .variants import Variant, model_outputs
 
@@ -206,12 +207,14 @@ def build_batch(variant: Variant, spec: Spec, sim: str) -> tuple[list[str], floa
     stamp = bdir / "stamp"
     key = _stamp(cmd, [*sources, *_rom_files(params)])
     t0 = time.perf_counter()
-    if not (exe.exists() and stamp.exists() and stamp.read_text() == key):
-        res = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=bdir)
-        if res.returncode != 0:
-            tail = "\n".join((res.stdout + res.stderr).strip().splitlines()[-20:])
-            raise RtlCheckFailed(f"building the {sim} batch testbench for {variant.name} failed:\n{tail}")
-        stamp.write_text(key)
+    with build_lock(bdir):
+        if not (exe.exists() and stamp.exists() and stamp.read_text() == key):
+            stamp.unlink(missing_ok=True)
+            res = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=bdir)
+            if res.returncode != 0:
+                tail = "\n".join((res.stdout + res.stderr).strip().splitlines()[-20:])
+                raise RtlCheckFailed(f"building the {sim} batch testbench for {variant.name} failed:\n{tail}")
+            stamp.write_text(key)
     return run, time.perf_counter() - t0
 
 
@@ -307,7 +310,7 @@ def run_batch(
     run_cmd, build_s = build_batch(variant, spec, sim)
     work = BUILD / "sim" / "runs"
     work.mkdir(parents=True, exist_ok=True)
-    tag = f"{sim}_{variant.name}_{spec.tag}_{time.time_ns()}"
+    tag = f"{sim}_{variant.name}_{spec.tag}_{os.getpid()}_{time.time_ns()}"
     env = verilator_env() if sim == "verilator" else None
     plusargs = [f"+gap={gap}", f"+bp={backpressure}", f"+seed={seed}"]
     t0 = time.perf_counter()

@@ -9,11 +9,14 @@ set, so parameter sets never share a build.
 from __future__ import annotations
 
 import argparse
+import fcntl
 import os
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
-from .model.rom import write_roms
+from .model.rom import write_atomic, write_roms
 from .model.spec import DEFAULT, Spec, parse_spec, verilog_defines, verilog_params
 from .toolchain import ToolchainError, use
 from .variants import Variant, get_variant
@@ -35,7 +38,7 @@ def generated(spec: Spec) -> tuple[dict[str, Path], Path]:
     d = write_roms(DEFAULT, BUILD / "rom")
     text = verilog_defines(DEFAULT, str(d["ar"]), str(d["rsqrt"]), str(d["rsqrt_robust"]))
     if not inc.exists() or inc.read_text() != text:
-        inc.write_text(text)
+        write_atomic(inc, text)
     return roms, inc_dir
 
 
@@ -62,6 +65,16 @@ def build_dir(sim: str, variant: Variant, spec: Spec, kind: str = "cocotb") -> P
     return BUILD / "sim" / f"{kind}_{sim}_{variant.name}_{spec.tag}"
 
 
+@contextmanager
+def build_lock(bdir: Path) -> Iterator[None]:
+    """Hold an exclusive lock on build folder ``bdir``: pytest workers and parallel
+    renders that need the same build wait for one compile instead of racing in it."""
+    bdir.mkdir(parents=True, exist_ok=True)
+    with open(bdir / ".lock", "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        yield
+
+
 def build(sim: str, variant: Variant, spec: Spec, waves: bool = False, coverage: bool = False):
     """Compile the DUT for ``sim``; return (runner, build folder)."""
     from cocotb_tools.runner import get_runner
@@ -80,17 +93,18 @@ def build(sim: str, variant: Variant, spec: Spec, waves: bool = False, coverage:
             args += ["--trace-fst", "--trace-structs"]
         if coverage:
             args += ["--coverage"]
-    runner.build(
-        sources=[HDL / f for f in variant.sources],
-        hdl_toplevel=variant.top,
-        includes=[inc_dir, HDL],
-        parameters=hdl_params(variant, spec),
-        build_dir=bdir,
-        build_args=args,
-        # Verilator: the runner's waves flag also sets VM_TRACE for make; --trace-fst picks FST
-        waves=waves,
-        always=False,
-    )
+    with build_lock(bdir):
+        runner.build(
+            sources=[HDL / f for f in variant.sources],
+            hdl_toplevel=variant.top,
+            includes=[inc_dir, HDL],
+            parameters=hdl_params(variant, spec),
+            build_dir=bdir,
+            build_args=args,
+            # Verilator: the runner's waves flag also sets VM_TRACE for make; --trace-fst picks FST
+            waves=waves,
+            always=False,
+        )
     return runner, bdir
 
 
