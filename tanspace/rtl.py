@@ -155,7 +155,8 @@ def _stamp(cmd: list[str], files: list[Path]) -> str:
 
 
 def build_batch(variant: Variant, spec: Spec, sim: str) -> tuple[list[str], float]:
-    """Compile the batch testbench (if its inputs changed); return (run command, seconds)."""
+    """Compile the batch testbench (if its inputs changed); return (run command, seconds).
+    The seconds include any wait for another process building the same folder."""
     use(sim)
     bdir = build_dir(sim, variant, spec, "batch")
     bdir.mkdir(parents=True, exist_ok=True)
