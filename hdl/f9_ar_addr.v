@@ -6,33 +6,72 @@ module f9_ar_addr #(
     // input width W, sQ1.(W-2)
     parameter integer W = 16,
     // ROM address bits R
-    parameter integer ROM_ADDR_BITS = 10
+    parameter integer ROM_ADDR_BITS = 10,
+    // 1: the inversion, |Ny| and the clamp each end in a register (latency 3); 0: combinational
+    parameter integer PIPELINED = 0
 ) (
-    input  wire signed [            W-1:0] ny,
-    output reg         [ROM_ADDR_BITS-1:0] addr
+    input  wire                         clk,
+    input  wire                         en,    // the registers load (PIPELINED = 1)
+    input  wire signed [         W-1:0] ny,
+    output wire        [ROM_ADDR_BITS-1:0] addr
 );
     localparam integer FI = W - 2;  // fraction bits of Ny
     localparam integer R = ROM_ADDR_BITS;
 
-    // |Ny| fits W bits unsigned, the most negative code included (2**(W-1)).
+    generate
+        if (PIPELINED != 0 && PIPELINED != 1) begin : g_bad_params
+            initial $fatal(1, "f9_ar_addr: PIPELINED=%0d: expected 0 or 1", PIPELINED);
+        end
+    endgenerate
+
+    // |Ny| = (Ny ^ s) + s with s the sign; it fits W bits unsigned, the most negative
+    // code included (2**(W-1)). Pipelined, the inversion, the carry chain of the +s
+    // and the clamp each end in a register.
+    wire sign = ny[W-1];
+    wire [W-1:0] inv_d = ny ^ {W{sign}};
+    wire [W-1:0] mag;
+    generate
+        if (PIPELINED != 0) begin : g_mag_reg
+            reg [W-1:0] inv_q, mag_q;
+            reg sign_q;
+            always @(posedge clk) begin
+                if (en) begin
+                    inv_q  <= inv_d;
+                    sign_q <= sign;
+                    mag_q  <= inv_q + {{(W - 1) {1'b0}}, sign_q};
+                end
+            end
+            assign mag = mag_q;
+        end else begin : g_mag_comb
+            assign mag = inv_d + {{(W - 1) {1'b0}}, sign};
+        end
+    endgenerate
+
     // Waiver: the bits below the ROM index are dropped by design (floor).
     /* verilator lint_off UNUSEDSIGNAL */
-    reg [W-1:0] mag;
+    wire [W-1:0] mag_all = mag;
     /* verilator lint_on UNUSEDSIGNAL */
-
+    reg [R-1:0] addr_d;
     generate
         if (FI >= R) begin : g_shift_right
-            always @(*) begin
-                mag = ny[W-1] ? (~ny + 1'b1) : ny;
-                // |Ny| >= 1 (the pole, or a non-unit normal) reads the last entry
-                addr = (|mag[W-1:FI]) ? {R{1'b1}} : mag[FI-1:FI-R];
-            end
+            // |Ny| >= 1 (the pole, or a non-unit normal) reads the last entry
+            always @(*) addr_d = (|mag_all[W-1:FI]) ? {R{1'b1}} : mag_all[FI-1:FI-R];
         end else begin : g_shift_left
             // narrow inputs reach every 2**(R-FI)-th entry only
-            always @(*) begin
-                mag = ny[W-1] ? (~ny + 1'b1) : ny;
-                addr = (|mag[W-1:FI]) ? {R{1'b1}} : {mag[FI-1:0], {(R - FI) {1'b0}}};
+            always @(*) addr_d = (|mag_all[W-1:FI]) ? {R{1'b1}} : {mag_all[FI-1:0], {(R - FI) {1'b0}}};
+        end
+        if (PIPELINED != 0) begin : g_addr_reg
+            reg [R-1:0] addr_q;
+            always @(posedge clk) begin
+                if (en) addr_q <= addr_d;
             end
+            assign addr = addr_q;
+        end else begin : g_addr_comb
+            // Waiver: combinational, so no clock.
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire unused = clk ^ en;
+            /* verilator lint_on UNUSEDSIGNAL */
+            assign addr = addr_d;
         end
     endgenerate
 endmodule

@@ -109,6 +109,8 @@ module f9_fig2 #(
         .W            (W),
         .ROM_ADDR_BITS(ROM_ADDR_BITS)
     ) u_addr (
+        .clk (clk),
+        .en  (1'b0),
         .ny  (op_data[4*W+:W]),
         .addr(addr_d)
     );

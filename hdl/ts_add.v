@@ -1,0 +1,89 @@
+`timescale 1ns / 1ps
+`default_nettype none
+// ts_add: a registered W-bit sum or difference, carried over `TS_ADD_LAT(W) stages of at most `TS_ADD_CHUNK bits.
+
+`include "ts_lat.vh"
+
+// s = a + b (SUB = 0) or a - b (SUB = 1), modulo 2**W: the caller sign-extends the
+// operands to W bits. Stage k adds chunk k of the operands and the carry (or
+// borrow) out of stage k-1; the chunks above wait in registers, the sums below are carried along,
+// so no cycle holds a carry chain longer than `TS_ADD_CHUNK bits (about 20 bits
+// reach 200 MHz at speed grade 6 with room for routing).
+module ts_add #(
+    // width of the operands and the sum, bits
+    parameter integer W = 36,
+    // 1: a - b; 0: a + b
+    parameter integer SUB = 0
+) (
+    input  wire         clk,
+    input  wire         en,    // every stage loads
+    input  wire [W-1:0] a,
+    input  wire [W-1:0] b,
+    output wire [W-1:0] s
+);
+    localparam integer C = `TS_ADD_CHUNK;
+    localparam integer K = `TS_ADD_LAT(W);  // stages
+
+    generate
+        if (W < 1 || (SUB != 0 && SUB != 1)) begin : g_bad_params
+            initial $fatal(1, "ts_add: W=%0d SUB=%0d: expected W >= 1, SUB 0 or 1", W, SUB);
+        end
+    endgenerate
+
+    // Row k of these (bits [k*W +: W]) is what enters stage k: row 0 the ports.
+    // Waiver: a stage reads only its own chunk of the operand rows and the bits
+    // below it of the sum row; the rest is dropped (Yosys removes it).
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire [(K+1)*W-1:0] a_row, b_row, s_row;
+    wire [K:0] c_row;
+    /* verilator lint_on UNUSEDSIGNAL */
+    assign a_row[W-1:0] = a;
+    assign b_row[W-1:0] = b;
+    assign s_row[W-1:0] = {W{1'b0}};
+    assign c_row[0] = 1'b0;  // no carry (sum) or borrow (difference) into the first chunk
+
+    genvar k;
+    generate
+        for (k = 1; k <= K; k = k + 1) begin : g_stage
+            localparam integer LO = (k - 1) * C;
+            localparam integer HI = (k * C < W) ? k * C : W;  // this stage's chunk: bits [HI-1:LO]
+            wire [W-1:0] a_in = a_row[(k-1)*W+:W];
+            wire [W-1:0] b_in = b_row[(k-1)*W+:W];
+            wire [W-1:0] s_in = s_row[(k-1)*W+:W];
+            // The carry (or borrow) in rides below the chunk as an extra bit pair, so each
+            // chunk is one two-operand adder or subtractor, one carry chain with no LUT
+            // before or after it:
+            //   sum:        {a, 1} + {b, c} = 2 (a + b + c) + 1, carry out the top bit
+            //   difference: {a, 0} - {b, c} = 2 (a - b - c) + c, borrow out the sign
+            // Waiver: bit 0 of the widened result only carries the carry in.
+            /* verilator lint_off UNUSEDSIGNAL */
+            reg  [HI-LO+1:0] wide;
+            /* verilator lint_on UNUSEDSIGNAL */
+            always @(*) begin
+                if (SUB != 0) wide = {1'b0, a_in[HI-1:LO], 1'b0} - {1'b0, b_in[HI-1:LO], c_row[k-1]};
+                else wide = {1'b0, a_in[HI-1:LO], 1'b1} + {1'b0, b_in[HI-1:LO], c_row[k-1]};
+            end
+            wire [HI-LO-1:0] chunk = wide[HI-LO:1];
+            wire carry = wide[HI-LO+1];
+            reg [W-1:0] a_q, b_q, s_q;
+            reg c_q;
+            always @(posedge clk) begin
+                if (en) begin
+                    a_q <= a_in;
+                    b_q <= b_in;
+                    s_q <= s_in;
+                    s_q[HI-1:LO] <= chunk;
+                    c_q <= carry;
+                end
+            end
+            assign a_row[k*W+:W] = a_q;
+            assign b_row[k*W+:W] = b_q;
+            assign s_row[k*W+:W] = s_q;
+            assign c_row[k] = c_q;
+        end
+    endgenerate
+
+    assign s = s_row[K*W+:W];
+endmodule
+
+`default_nettype wire

@@ -1,0 +1,132 @@
+`timescale 1ns / 1ps
+`default_nettype none
+// ts_shell: the stream front and back of every core: operand register, valid bits, credit, output FIFO.
+
+// A core is a datapath of DEPTH register stages behind this shell: the operand
+// register (stage 1, `ops`) loads once every II cycles, when `phase` is II-1 and a
+// vector is there; the result (`res`, a function of stage DEPTH's registers) is
+// taken when the vector that made it reaches stage DEPTH. `phase` tells a
+// time-shared datapath which of its II cycles it is in (0 right after a load).
+//
+// The datapath never stalls: every vector it holds will fit in the output FIFO,
+// because in_ready is a credit check (vectors accepted and not yet read, against
+// the FIFO's room), so no enable has to reach the datapath's registers (at about
+// 1700 loads, such an enable alone took longer to route than a 200 MHz cycle).
+// in_ready, out_valid and out_data come from flip-flops, so no combinational path
+// crosses a core. A vector that arrives while an II > 1 datapath is mid-vector
+// waits in a one-entry skid.
+module ts_shell #(
+    // width of one input vector, bits
+    parameter integer IN_W = 96,
+    // width of one result, bits
+    parameter integer OUT_W = 48,
+    // register stages from the operand register (1) to the stage that holds the result, >= 2
+    parameter integer DEPTH = 8,
+    // clock cycles per vector, 1..8
+    parameter integer II = 1
+) (
+    input  wire             clk,
+    input  wire             rst,        // synchronous, active high
+    input  wire             in_valid,
+    output wire             in_ready,
+    input  wire [ IN_W-1:0] in_data,
+    output wire             out_valid,
+    input  wire             out_ready,
+    output wire [OUT_W-1:0] out_data,
+    // ---- the datapath's side -----------------------------------------------------------------
+    output wire [      2:0] phase,      // cycle of the current vector within its II cycles
+    output wire [ IN_W-1:0] ops,        // stage 1: the operand register
+    input  wire [OUT_W-1:0] res         // the result of the vector at stage DEPTH
+);
+    // Vectors between acceptance and the sink's read at full rate: DEPTH + 1 cycles
+    // at one vector per II, plus the skid and the credit's one-cycle lag.
+    localparam integer IN_FLIGHT = (DEPTH + 1 + II - 1) / II + 3;
+    localparam integer MEM_AW = $clog2(IN_FLIGHT);  // the FIFO's memory: 2**MEM_AW words
+    // vectors the core may hold: what the FIFO holds (its memory, read register and queue)
+    localparam integer CAP = (1 << MEM_AW) + 3;
+
+    generate
+        if (IN_W < 1 || OUT_W < 1 || DEPTH < 2 || II < 1 || II > 8) begin : g_bad_params
+            initial $fatal(1, "ts_shell: IN_W=%0d OUT_W=%0d DEPTH=%0d II=%0d: expected widths >= 1, DEPTH >= 2, II 1..8",
+                           IN_W, OUT_W, DEPTH, II);
+        end
+    endgenerate
+
+    // ---- phase: the operand register loads in the last cycle of II -----------------------------
+    localparam integer LAST_I = II - 1;
+    localparam [2:0] LAST = LAST_I[2:0];
+    reg  [2:0] phase_q;
+    wire       take = phase_q == LAST;
+
+    always @(posedge clk) begin
+        if (rst) phase_q <= LAST;  // the first vector loads right after reset
+        else phase_q <= take ? 3'd0 : phase_q + 3'd1;
+    end
+
+    // ---- acceptance, the skid, the operand register -----------------------------------------------
+    reg             in_ready_q;
+    reg             skid_valid_q;
+    reg  [IN_W-1:0] skid_q;
+    reg  [IN_W-1:0] ops_q;
+    wire            accept = in_valid & in_ready_q;
+    wire            op_valid = skid_valid_q | accept;
+    wire            skid_valid_d = ~take & op_valid;
+
+    always @(posedge clk) begin
+        if (rst) skid_valid_q <= 1'b0;
+        else skid_valid_q <= skid_valid_d;
+    end
+
+    // data only moves with a vector: X on in_data while in_valid is low never enters
+    always @(posedge clk) begin
+        if (accept && !take) skid_q <= in_data;
+        if (take && op_valid) ops_q <= skid_valid_q ? skid_q : in_data;
+    end
+
+    // ---- valid bits: valid_q[k] = stage k holds a vector in its first cycle there ----------------
+    reg [DEPTH:1] valid_q;
+    always @(posedge clk) begin
+        if (rst) valid_q <= {DEPTH{1'b0}};
+        else valid_q <= {valid_q[DEPTH-1:1], take & op_valid};
+    end
+    wire push = valid_q[DEPTH];
+
+    // ---- output FIFO ----------------------------------------------------------------------------------
+    ts_fifo #(
+        .DATA_W   (OUT_W),
+        .ADDR_BITS(MEM_AW)
+    ) u_fifo (
+        .clk      (clk),
+        .rst      (rst),
+        .push     (push),
+        .din      (res),
+        .out_valid(out_valid),
+        .out_ready(out_ready),
+        .out_data (out_data)
+    );
+    wire pop = out_valid & out_ready;
+
+    // ---- credit: vectors accepted and not yet read never exceed what the FIFO holds -----------------
+    reg [CAP-1:0] used_q;  // thermometer: bit k set when more than k vectors are inside
+    reg [CAP-1:0] used_d;
+    always @(*) begin
+        if (accept && !pop) used_d = {used_q[CAP-2:0], 1'b1};
+        else if (pop && !accept) used_d = {1'b0, used_q[CAP-1:1]};
+        else used_d = used_q;
+    end
+    always @(posedge clk) begin
+        if (rst) begin
+            used_q     <= {CAP{1'b0}};
+            in_ready_q <= 1'b0;
+        end else begin
+            used_q     <= used_d;
+            in_ready_q <= ~skid_valid_d & ~used_d[CAP-1];
+        end
+    end
+
+    assign in_ready = in_ready_q;
+    assign phase = phase_q;
+    assign ops = ops_q;
+endmodule
+
+`default_nettype wire
