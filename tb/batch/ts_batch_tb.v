@@ -13,35 +13,13 @@
 // Inputs and outputs match one to one, in order, by position in the two files.
 // After the n-th output it watches DRAIN more cycles for stray outputs.
 module ts_batch_tb;
-    // DUT parameters, passed through (see model/spec.py)
-    parameter integer W = 16;
-    // guard bits
-    parameter integer G = 2;
-    // A_R ROM address bits
-    parameter integer ROM_ADDR_BITS = 10;
-    // A_R ROM word width
-    parameter integer ROM_WORD_BITS = 18;
-    // A_R ROM integer bits
-    parameter integer ROM_INT_BITS = 5;
-    // A_R ROM image
-    parameter ROM_FILE = "ar.hex";
-    // rsqrt table address bits (tbn, robust)
-    parameter integer RSQRT_ADDR_BITS = 10;
-    // rsqrt table image (tbn, robust)
-    parameter RSQRT_FILE = "rsqrt.hex";
-    // input components per vector: 6 (A, N) or 12 (A, T, B, N)
-    parameter integer IN_COMPONENTS = 6;
-    // flag bits above the components (the robust variants' axis select)
-    parameter integer FLAG_BITS = 0;
-    // robust variants: divide by |N|
-    parameter integer NORMALIZE_N = 1;
-    // robust variants: the polar-axis select is wired in
-    parameter integer AXIS_SELECT = 1;
+    // bits of one input vector on the stream (components and flag bits)
+    parameter integer IN_W = 96;
+    // bits of one output vector
+    parameter integer OUT_W = 48;
     // the most vectors one run holds (tanspace/rtl.py splits larger files)
     parameter integer MAX_VECTORS = 1 << 20;
 
-    localparam integer IN_W = IN_COMPONENTS * W + FLAG_BITS;
-    localparam integer OUT_W = 3 * W;
     localparam integer DRAIN = 64;
 
     reg              clk = 1'b0;
@@ -53,21 +31,9 @@ module ts_batch_tb;
     reg              out_ready = 1'b0;
     wire [OUT_W-1:0] out_data;
 
-`ifdef TS_FAMILY_TBN
-    `TS_DUT #(
-        .W(W), .G(G), .RSQRT_ADDR_BITS(RSQRT_ADDR_BITS), .RSQRT_FILE(RSQRT_FILE)
-    ) dut (
-`elsif TS_FAMILY_ROBUST
-    `TS_DUT #(
-        .W(W), .G(G), .RSQRT_ADDR_BITS(RSQRT_ADDR_BITS), .RSQRT_FILE(RSQRT_FILE), .NORMALIZE_N(NORMALIZE_N),
-        .AXIS_SELECT(AXIS_SELECT)
-    ) dut (
-`else
-    `TS_DUT #(
-        .W(W), .G(G), .ROM_ADDR_BITS(ROM_ADDR_BITS), .ROM_WORD_BITS(ROM_WORD_BITS),
-        .ROM_INT_BITS(ROM_INT_BITS), .ROM_FILE(ROM_FILE)
-    ) dut (
-`endif
+    // the core under test, with its parameters, or its gate-level netlist: a wrapper
+    // that tanspace/rtl.py generates per build
+    ts_batch_dut dut (
         .clk      (clk),
         .rst      (rst),
         .in_valid (in_valid),
