@@ -135,6 +135,7 @@ module f9_fig2 #(
     ts_rom #(
         .ADDR_BITS(ROM_ADDR_BITS),
         .WORD_BITS(ROM_WORD_BITS),
+        .OUTREG   (0),
         .ROM_FILE (ROM_FILE)
     ) u_prom (
         .clk   (clk),

@@ -10,8 +10,11 @@
 // register: no logic sits between the pointer, the memory and a register, which is
 // what limits a plain LUT-RAM FIFO to about 210 MHz at speed grade 6 on an ECP5.
 //
-// The writer must never push into a full FIFO (tanspace's cores hold a credit: see
-// ts_shell.v); DEPTH = 2**ADDR_BITS + 3 words fit (memory, read register, queue).
+// The writer must never push more than 2**ADDR_BITS + 1 words that have not been
+// read (tanspace's cores hold a credit: see ts_shell.v). That many always fit: while
+// the memory holds a word, the read register or the queue holds one too (a read is
+// issued whenever the queue will have room), so the memory never holds more than
+// 2**ADDR_BITS.
 module ts_fifo #(
     // width of one word, bits
     parameter integer DATA_W = 48,

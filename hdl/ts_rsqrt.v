@@ -167,6 +167,7 @@ module ts_rsqrt #(
     ts_rom #(
         .ADDR_BITS(S),
         .WORD_BITS(WR),
+        .OUTREG   (0),
         .ROM_FILE (RSQRT_FILE)
     ) u_table (
         .clk   (clk),

@@ -42,8 +42,9 @@ module ts_shell #(
     // at one vector per II, plus the skid and the credit's one-cycle lag.
     localparam integer IN_FLIGHT = (DEPTH + 1 + II - 1) / II + 3;
     localparam integer MEM_AW = $clog2(IN_FLIGHT);  // the FIFO's memory: 2**MEM_AW words
-    // vectors the core may hold: what the FIFO holds (its memory, read register and queue)
-    localparam integer CAP = (1 << MEM_AW) + 3;
+    // Vectors the core may hold. The FIFO's memory never overflows at this: while the
+    // memory holds a word, the read register or the queue holds at least one more.
+    localparam integer CAP = (1 << MEM_AW) + 1;
 
     generate
         if (IN_W < 1 || OUT_W < 1 || DEPTH < 2 || II < 1 || II > 8) begin : g_bad_params
@@ -56,11 +57,16 @@ module ts_shell #(
     localparam integer LAST_I = II - 1;
     localparam [2:0] LAST = LAST_I[2:0];
     reg  [2:0] phase_q;
-    wire       take = phase_q == LAST;
+    reg        take;  // phase_q == LAST, kept as a flip-flop of its own: it gates the operand register
 
     always @(posedge clk) begin
-        if (rst) phase_q <= LAST;  // the first vector loads right after reset
-        else phase_q <= take ? 3'd0 : phase_q + 3'd1;
+        if (rst) begin
+            phase_q <= LAST;  // the first vector loads right after reset
+            take    <= 1'b1;
+        end else begin
+            phase_q <= take ? 3'd0 : phase_q + 3'd1;
+            take    <= (II == 1) || (!take && phase_q + 3'd1 == LAST);
+        end
     end
 
     // ---- acceptance, the skid, the operand register -----------------------------------------------
@@ -77,9 +83,11 @@ module ts_shell #(
         else skid_valid_q <= skid_valid_d;
     end
 
-    // data only moves with a vector: X on in_data while in_valid is low never enters
+    // The skid copies the port whenever it is empty (it only counts when skid_valid_q
+    // says so); the operand register loads only with a vector, so X on in_data while
+    // in_valid is low never enters the datapath.
     always @(posedge clk) begin
-        if (accept && !take) skid_q <= in_data;
+        if (!skid_valid_q) skid_q <= in_data;
         if (take && op_valid) ops_q <= skid_valid_q ? skid_q : in_data;
     end
 

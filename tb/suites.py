@@ -49,7 +49,8 @@ async def reset_midstream(dut, rows: Rows, finish: Finish) -> None:
     await bench.loop.reset(cycles=2)
     flushed = bench.board.flushed_by_reset
     assert flushed == in_flight
-    assert flushed <= 24, f"{flushed} vectors in flight: more than the DUT can hold"
+    capacity = int(dut.u_shell.CAP.value)  # the shell's credit: what the core may hold
+    assert flushed <= capacity, f"{flushed} vectors in flight: more than the core's capacity ({capacity})"
     await bench.loop.run()
     dut._log.info("reset flushed %d in-flight vectors", flushed)
     finish(bench)
