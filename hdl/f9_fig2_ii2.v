@@ -37,7 +37,7 @@
 //   plus the top bit's term                  | L_DY + M + A
 //   A'x, A'y rounded: the result             | L_DY + M + A + N
 //
-// M = `TS_MUL_LAT, Q = `TS_ROM_LAT, N = `TS_NARROW_LAT, A = stages of a ts_add (2).
+// M = `TS_MUL_LAT, Q = `TS_ROM_LAT, N = `TS_NARROW_LAT, A = `TS_ADD_LAT.
 module f9_fig2_ii2 #(
     // W: bits per input/output component, sQ1.(W-2)
     parameter integer W = `TS_W,
@@ -77,17 +77,14 @@ module f9_fig2_ii2 #(
     localparam integer M = `TS_MUL_LAT;
     localparam integer Q = `TS_ROM_LAT;
     localparam integer N = `TS_NARROW_LAT;
-    localparam integer A_DOT = `TS_ADD_LAT(DOT_W);
-    localparam integer A_DX = `TS_ADD_LAT(PW + 1);
-    localparam integer A_DY = `TS_ADD_LAT(DY_W);
-    localparam integer A_P7 = `TS_ADD_LAT(P7_W);
+    localparam integer A = `TS_ADD_LAT;
     localparam integer L_AR = 3 + Q;
-    localparam integer L_DX = M + A_DX + N;
-    localparam integer L_AN = M + 2 * A_DOT + N;
+    localparam integer L_DX = M + A + N;
+    localparam integer L_AN = M + 2 * A + N;
     localparam integer L_P6 = L_AN | 1;  // the next odd slot
-    localparam integer L_DY = L_P6 + M + A_DY + N;
+    localparam integer L_DY = L_P6 + M + A + N;
     localparam integer L_P7 = L_DY + M;
-    localparam integer L_RES = L_P7 + A_P7 + N;
+    localparam integer L_RES = L_P7 + A + N;
 
     generate
         if (W < 8 || W > 24 || G < 0 || G > FI || ROM_INT_BITS < 1 || ROM_INT_BITS >= ROM_WORD_BITS
@@ -103,7 +100,10 @@ module f9_fig2_ii2 #(
     wire en = 1'b1;  // the datapath never stalls (ts_shell.v: credit and output FIFO)
     wire [6*W-1:0] ops;
     wire [3*W-1:0] res;
+    // Waiver: two cycles per vector: only the phase's low bit tells them apart.
+    /* verilator lint_off UNUSEDSIGNAL */
     wire [2:0] phase;
+    /* verilator lint_on UNUSEDSIGNAL */
 
     ts_shell #(
         .IN_W (6 * W),
@@ -174,7 +174,11 @@ module f9_fig2_ii2 #(
         m3_b = odd ? {{(MB_W - ARL_W) {1'b0}}, arl} : {{(MB_W - W) {nz[W-1]}}, nz};
     end
 
-    wire signed [MP_W-1:0] mul1, mul2, mul3;
+    // Waiver: MUL1's products (Ax*Nx, A_N*Ny) never need its top bits.
+    /* verilator lint_off UNUSEDSIGNAL */
+    wire signed [MP_W-1:0] mul1;
+    /* verilator lint_on UNUSEDSIGNAL */
+    wire signed [MP_W-1:0] mul2, mul3;
     wire signed [PW-1:0] mul4, mul5;
     ts_mul #(.A_W(MA_W), .B_W(MB_W)) u_mul1 (.clk(clk), .en(en), .a(m1_a), .b(m1_b), .p(mul1));
     ts_mul #(.A_W(MA_W), .B_W(MB_W)) u_mul2 (.clk(clk), .en(en), .a(m2_a), .b(m2_b), .p(mul2));
@@ -190,7 +194,7 @@ module f9_fig2_ii2 #(
     wire signed [PW-1:0] p3_s12;
     wire signed [PW:0] dx_full;
     ts_add #(.W(DOT_W)) u_s12 (.clk(clk), .en(en), .a({{2{p1[PW-1]}}, p1}), .b({{2{p2[PW-1]}}, p2}), .s(s12));
-    ts_delay #(.DATA_W(PW), .DEPTH(A_DOT)) u_p3_s12 (.clk(clk), .en(en), .din(p3), .dout(p3_s12));
+    ts_delay #(.DATA_W(PW), .DEPTH(A)) u_p3_s12 (.clk(clk), .en(en), .din(p3), .dout(p3_s12));
     ts_add #(.W(DOT_W)) u_dot (.clk(clk), .en(en), .a(s12), .b({{2{p3_s12[PW-1]}}, p3_s12}), .s(dot));
     ts_add #(.W(PW + 1), .SUB(1)) u_dx (.clk(clk), .en(en), .a({mul4[PW-1], mul4}), .b({mul5[PW-1], mul5}), .s(dx_full));
     ts_narrow #(.IN_W(DOT_W), .SHIFT(FI - G), .OUT_W(WM)) u_rnd_an (.clk(clk), .en(en), .din(dot), .dout(an));

@@ -8,11 +8,11 @@
 // Bit-exact with model/f9_fixed.py, like f9_fig2. Every multiplier is a registered
 // block (ts_mul), the PROM is read through the block RAM's output register (ts_rom),
 // every narrowing takes a rounding stage and a saturation stage (ts_narrow), and
-// every exact sum is carried over stages of at most `TS_ADD_CHUNK bits (ts_add): no
+// every exact sum is carried over stages of at most two stages (ts_add): no
 // stage holds more than one multiplier, one carry chain of about 20 bits or one
 // saturation. Levels count clock edges after the operand register (level 0, the
-// shell's stage 1); M = `TS_MUL_LAT, Q = `TS_ROM_LAT, N = `TS_NARROW_LAT, A = the
-// stages of a ts_add of that width:
+// shell's stage 1); M = `TS_MUL_LAT, Q = `TS_ROM_LAT, N = `TS_NARROW_LAT,
+// A = `TS_ADD_LAT:
 //
 //   value                                  | ready at level          | default
 //   ---------------------------------------+-------------------------+--------
@@ -67,14 +67,12 @@ module f9_pipe #(
     localparam integer M = `TS_MUL_LAT;
     localparam integer Q = `TS_ROM_LAT;
     localparam integer N = `TS_NARROW_LAT;
-    localparam integer A_DOT = `TS_ADD_LAT(DOT_W);
-    localparam integer A_DX = `TS_ADD_LAT(PW + 1);
-    localparam integer A_DY = `TS_ADD_LAT(DY_W);
+    localparam integer A = `TS_ADD_LAT;
     localparam integer L_AR = 3 + Q;  // A_R
-    localparam integer L_DX = M + A_DX + N;  // dx rounded
-    localparam integer L_AN = M + 2 * A_DOT + N;  // A_N and A'z rounded
+    localparam integer L_DX = M + A + N;  // dx rounded
+    localparam integer L_AN = M + 2 * A + N;  // A_N and A'z rounded
     localparam integer L_P6 = L_AN + M;  // A_N * Ny
-    localparam integer L_DY = L_P6 + A_DY + N;  // dy rounded
+    localparam integer L_DY = L_P6 + A + N;  // dy rounded
     localparam integer L_RES = L_DY + M + N;  // A'x, A'y rounded
 
     generate
@@ -158,7 +156,7 @@ module f9_pipe #(
     wire signed [PW-1:0] p3_s12;
     wire signed [PW:0] dx_full;
     ts_add #(.W(DOT_W)) u_s12 (.clk(clk), .en(en), .a({{2{p1[PW-1]}}, p1}), .b({{2{p2[PW-1]}}, p2}), .s(s12));
-    ts_delay #(.DATA_W(PW), .DEPTH(A_DOT)) u_p3_s12 (.clk(clk), .en(en), .din(p3), .dout(p3_s12));
+    ts_delay #(.DATA_W(PW), .DEPTH(A)) u_p3_s12 (.clk(clk), .en(en), .din(p3), .dout(p3_s12));
     ts_add #(.W(DOT_W)) u_dot (.clk(clk), .en(en), .a(s12), .b({{2{p3_s12[PW-1]}}, p3_s12}), .s(dot));
     ts_add #(.W(PW + 1), .SUB(1)) u_dx (.clk(clk), .en(en), .a({p4[PW-1], p4}), .b({p5[PW-1], p5}), .s(dx_full));
 

@@ -3,18 +3,24 @@
 // ts_fifo: first-word-fall-through FIFO whose out_valid and out_data come from flip-flops; every path is short.
 
 // Three parts in order: a memory of 2**ADDR_BITS words (LUT RAM: written at the
-// edge, read without a clock), a read register behind it, and a two-entry queue of
-// registers whose head is the output. A word enters the queue straight from the
-// input when nothing is ahead of it (no added latency), else it waits in the memory.
-// The memory's read address is a flip-flop and its word always lands in the read
-// register: no logic sits between the pointer, the memory and a register, which is
-// what limits a plain LUT-RAM FIFO to about 210 MHz at speed grade 6 on an ECP5.
+// edge, read without a clock, in banks of 16 words), a register behind each bank,
+// and a queue of three places whose head, a register, is the output. A word enters the queue straight from the
+// input when nothing is ahead of it and the queue has room (no added latency), else
+// it waits in the memory. The queue is the head register and a two-place ring.
+//
+// What limits a plain LUT-RAM FIFO to about 185 MHz at speed grade 6 on an ECP5 is
+// the sink's ready reaching the memory's pointers and occupancy (a fanout of tens of
+// flip-flops) in one cycle. Here the memory side never looks at out_ready: a read
+// is issued, and a word bypasses the memory, only when the queue has room for it
+// even if nothing is read this cycle; with three places in the queue that still
+// moves one word per cycle. Each bank's read address is a flip-flop of its own and
+// its word always lands in a register, so no logic sits between a pointer, the
+// memory and a register either.
 //
 // The writer must never push more than 2**ADDR_BITS + 1 words that have not been
 // read (tanspace's cores hold a credit: see ts_shell.v). That many always fit: while
-// the memory holds a word, the read register or the queue holds one too (a read is
-// issued whenever the queue will have room), so the memory never holds more than
-// 2**ADDR_BITS.
+// the memory holds a word, the read register or the queue holds one too, or a read
+// is issued in that very cycle, so the memory never holds more than 2**ADDR_BITS.
 module ts_fifo #(
     // width of one word, bits
     parameter integer DATA_W = 48,
@@ -38,62 +44,120 @@ module ts_fifo #(
     endgenerate
 
     // ---- state ------------------------------------------------------------------------------------
-    reg [DATA_W-1:0] mem[0:MEM_D-1];
     reg [ADDR_BITS-1:0] wptr_q, rptr_q;
     reg [MEM_D-1:0] occ_q;  // thermometer: bit k set when the memory holds more than k words
     reg rd_valid_q;  // the read register holds the word read last cycle
-    reg [DATA_W-1:0] rd_q;
-    reg head_valid_q, tail_valid_q;
-    reg [DATA_W-1:0] head_q, tail_q;
+    reg [DATA_W-1:0] rd_q;  // the word read last cycle (from the banks' registers)
+    reg [2:0] v_q;  // thermometer: queue entries held (v_q[k]: more than k)
+    reg [DATA_W-1:0] e0_q;  // the queue's head
 
-    // ---- this cycle -------------------------------------------------------------------------------
-    wire pop = head_valid_q & out_ready;
-    wire queue_full = head_valid_q & tail_valid_q;
-    // the queue after this cycle's pop, before any arrival: 0, 1 or 2 entries
-    wire left_empty = ~head_valid_q | (pop & ~tail_valid_q);
-    wire left_two = queue_full & ~pop;
-    wire landing = rd_valid_q;  // a word from the memory enters the queue
+    // ---- the memory side: flip-flops and push only ----------------------------------------------------
     wire mem_empty = ~occ_q[0];
-    // straight to the queue: nothing waits ahead of the word, and there is room
-    wire bypass = push & mem_empty & ~rd_valid_q & ~left_two;
+    wire landing = rd_valid_q;  // the word read last cycle enters the queue now
+    // room for one more arrival next cycle without a read: at most two entries after
+    // this cycle's arrival
+    wire issue = ~mem_empty & ~v_q[2] & ~(v_q[1] & landing);
+    // straight to the queue: nothing waits ahead of the word, and it has room now
+    wire bypass = push & mem_empty & ~landing & ~v_q[2];
     wire mem_wr = push & ~bypass;
-    // read the memory when its word will find room next cycle: the queue holds at most
-    // one entry after this cycle's arrivals
-    wire issue = ~mem_empty & (left_empty | (~left_two & ~landing));
-    wire arrive = landing | bypass;
-    wire [DATA_W-1:0] arrival = landing ? rd_q : din;
 
     always @(posedge clk) begin
         if (rst) begin
-            wptr_q       <= {ADDR_BITS{1'b0}};
-            rptr_q       <= {ADDR_BITS{1'b0}};
-            occ_q        <= {MEM_D{1'b0}};
-            rd_valid_q   <= 1'b0;
-            head_valid_q <= 1'b0;
-            tail_valid_q <= 1'b0;
+            wptr_q     <= {ADDR_BITS{1'b0}};
+            rptr_q     <= {ADDR_BITS{1'b0}};
+            occ_q      <= {MEM_D{1'b0}};
+            rd_valid_q <= 1'b0;
         end else begin
             if (mem_wr) wptr_q <= wptr_q + 1'b1;
             if (issue) rptr_q <= rptr_q + 1'b1;
             if (mem_wr && !issue) occ_q <= {occ_q[MEM_D-2:0], 1'b1};
             else if (issue && !mem_wr) occ_q <= {1'b0, occ_q[MEM_D-1:1]};
             rd_valid_q <= issue;
-            head_valid_q <= ~left_empty | arrive;
-            tail_valid_q <= left_two | (~left_empty & arrive);
+        end
+    end
+
+    // The memory in banks of 16 words (one LUT RAM cell holds 16 x 4 bits), each with
+    // its own copy of the read address (kept: Yosys would merge identical copies), so
+    // no address bit has to reach every cell of a deep memory.
+    localparam integer BANK_AW = (ADDR_BITS < 4) ? ADDR_BITS : 4;
+    localparam integer BANKS = MEM_D >> BANK_AW;
+    localparam integer BSEL_W = (BANKS > 1) ? ADDR_BITS - BANK_AW : 1;
+    wire [BANKS*DATA_W-1:0] bank_rd;
+    genvar gb;
+    generate
+        for (gb = 0; gb < BANKS; gb = gb + 1) begin : g_bank
+            reg [DATA_W-1:0] bank[0:(1 << BANK_AW)-1];
+            reg [BANK_AW-1:0] raddr_q;
+            // written on every push into its bank, kept only when the pointer moves: the
+            // write enable is the push flip-flop and the address, not logic fanned out
+            wire hit;
+            if (BANKS > 1) begin : g_hit
+                assign hit = wptr_q[ADDR_BITS-1:BANK_AW] == gb;
+            end else begin : g_all
+                assign hit = 1'b1;
+            end
+            always @(posedge clk) begin
+                if (push && hit) bank[wptr_q[BANK_AW-1:0]] <= din;
+            end
+            (* keep *)
+            always @(posedge clk) begin
+                if (rst) raddr_q <= {BANK_AW{1'b0}};
+                else if (issue) raddr_q <= raddr_q + 1'b1;
+            end
+            assign bank_rd[gb*DATA_W+:DATA_W] = bank[raddr_q];
+        end
+    endgenerate
+    // every bank's word lands in a register of its own; the bank read last cycle is
+    // then picked in front of the queue
+    reg [BANKS*DATA_W-1:0] bank_q;
+    reg [BSEL_W-1:0] bsel_q;
+    always @(posedge clk) begin
+        bank_q <= bank_rd;  // always: only a landing word is ever used
+    end
+    generate
+        if (BANKS > 1) begin : g_bsel
+            always @(posedge clk) bsel_q <= rptr_q[ADDR_BITS-1:BANK_AW];
+        end else begin : g_one_bank
+            always @(posedge clk) bsel_q <= 1'b0;
+        end
+    endgenerate
+    always @(*) rd_q = bank_q[bsel_q*DATA_W+:DATA_W];
+
+    // ---- the queue: the head register and a two-place ring behind it ---------------------------------
+    // An arriving word is written into the ring's tail place whatever happens (it
+    // stays there only if the tail moves), so the ring's load enables come from
+    // flip-flops alone; only the head register and the small pointers see out_ready.
+    wire pop = v_q[0] & out_ready;
+    wire arrive = landing | bypass;
+    wire [DATA_W-1:0] arrival = landing ? rd_q : din;
+    reg [DATA_W-1:0] ring_q[0:1];
+    reg ring_head_q, ring_tail_q;
+    wire ring_empty = v_q[0] ? ~v_q[1] : 1'b1;  // the ring holds what the head does not
+    wire head_free = ~v_q[0] | pop;
+    wire head_from_ring = head_free & ~ring_empty;
+    wire head_from_arrival = head_free & ring_empty & arrive;
+    wire [2:0] left = pop ? {1'b0, v_q[2:1]} : v_q;  // entries after this cycle's read
+
+    always @(posedge clk) begin
+        if (rst) begin
+            v_q         <= 3'b000;
+            ring_head_q <= 1'b0;
+            ring_tail_q <= 1'b0;
+        end else begin
+            v_q <= arrive ? {left[1:0], 1'b1} : left;
+            if (head_from_ring) ring_head_q <= ~ring_head_q;
+            if (arrive && !head_from_arrival) ring_tail_q <= ~ring_tail_q;
         end
     end
 
     always @(posedge clk) begin
-        // written on every push, kept only when the pointer moves: the write enable is
-        // the push flip-flop itself, not logic fanned out to every memory cell
-        if (push) mem[wptr_q] <= din;
-        rd_q <= mem[rptr_q];  // always: only a landing word is ever used
-        if (left_empty) head_q <= arrival;
-        else if (pop) head_q <= tail_q;
-        if (~left_empty && !left_two) tail_q <= arrival;
+        if (arrive) ring_q[ring_tail_q] <= arrival;
+        if (head_from_ring) e0_q <= ring_q[ring_head_q];
+        else if (head_from_arrival) e0_q <= arrival;
     end
 
-    assign out_valid = head_valid_q;
-    assign out_data = head_q;
+    assign out_valid = v_q[0];
+    assign out_data = e0_q;
 endmodule
 
 `default_nettype wire

@@ -10,8 +10,17 @@
 `define TS_ROM_LAT 2
 // ts_narrow: the rounding add, then the saturation
 `define TS_NARROW_LAT 2
-// ts_add: carry chains of at most `TS_ADD_CHUNK bits, one per stage, so a W-bit sum
-// takes `TS_ADD_LAT(W) cycles
-`define TS_ADD_CHUNK 18
-`define TS_ADD_LAT(w) (((w) + `TS_ADD_CHUNK - 1) / `TS_ADD_CHUNK)
+// ts_add (STAGES left at its default): the sum's carry chain split in two, one half per stage
+`define TS_ADD_LAT 2
+// ts_narrow_var: its own input registers, two shift stages, the rounding add (a ts_add),
+// the saturation in two (the range check in groups, then the choice)
+`define TS_NARROW_VAR_LAT (5 + `TS_ADD_LAT)
+// ts_mulw: ts_mul on the low and high parts of the wider operand, then two ts_adds
+`define TS_MULW_LAT (`TS_MUL_LAT + 2 * `TS_ADD_LAT)
+// ts_norm: group flags, the leading group, the coarse shift, the fine shift
+`define TS_NORM_LAT 4
+// ts_rsqrt: normalisation, the table address, the table; with the Newton step
+// y0^2, M y0^2, 3 - t and y0 (3 - t), each product and rounding registered
+`define TS_RSQRT_LAT_TABLE (`TS_NORM_LAT + 1 + `TS_ROM_LAT)
+`define TS_RSQRT_LAT_NEWTON (`TS_RSQRT_LAT_TABLE + `TS_MUL_LAT + 3 * `TS_NARROW_LAT + 2 * `TS_MULW_LAT + `TS_ADD_LAT + 1)
 `endif

@@ -67,9 +67,10 @@ def check_gate(variant: Variant, spec: Spec, m: int, seed: int = 1, log=print, j
     netlist = work_dir(variant, spec) / "netlist.v"
     blocks = gate_vectors(variant, spec, m, seed)
     res = run_batch(blocks, variant, spec, sim="verilator", netlist=netlist, gap=5, backpressure=10, jobs=jobs)
+    built = f", built in {res.build_seconds:.0f} s" if res.build_seconds > 1 else ""
     log(
         f"gate {variant.name} ({spec.tag}): {m} vectors through the netlist, bit-exact with the model, "
-        f"{res.sim_seconds:.1f} s simulated" + (f", built in {res.build_seconds:.0f} s" if res.build_seconds > 1 else "")
+        f"{res.sim_seconds:.1f} s simulated{built}"
     )
     return res.sim_seconds
 

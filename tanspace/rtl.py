@@ -19,10 +19,10 @@ from pathlib import Path
 import numpy as np
 
 from .model.fixed import from_unsigned, to_unsigned
-from .model.spec import Spec
 from .model.rom import write_atomic
+from .model.spec import Spec
 from .simbuild import BUILD, HDL, TB, build_dir, build_lock, generated, hdl_params, rom_files
-from .toolchain import VERILATOR_FIX_ARGS, use, verilator_env
+from .toolchain import use, verilator_env
 from .variants import Variant, model_outputs
 
 BATCH_TB = TB / "batch" / "ts_batch_tb.v"
@@ -247,7 +247,6 @@ def build_batch(variant: Variant, spec: Spec, sim: str, netlist: Path | None = N
             "--noassert",
             "-CFLAGS",
             "-std=c++20 -O2",
-            *VERILATOR_FIX_ARGS,
             "--top-module",
             "ts_batch_tb",
             "-Mdir",

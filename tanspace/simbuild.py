@@ -18,7 +18,7 @@ from pathlib import Path
 
 from .model.rom import write_atomic, write_roms
 from .model.spec import DEFAULT, Spec, parse_spec, verilog_defines, verilog_params
-from .toolchain import VERILATOR_FIX_ARGS, ToolchainError, use
+from .toolchain import ToolchainError, use, with_pch_fix
 from .variants import Variant, get_variant
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -89,7 +89,8 @@ def build(sim: str, variant: Variant, spec: Spec, waves: bool = False, coverage:
     )
     args: list[str] = []
     if sim == "verilator":
-        args += VERILATOR_FIX_ARGS
+        # cocotb's runner runs make with this process's environment
+        os.environ["MAKEFLAGS"] = with_pch_fix(os.environ.get("MAKEFLAGS", ""))
         if waves:
             args += ["--trace-fst", "--trace-structs"]
         if coverage:

@@ -1,0 +1,281 @@
+"""The registered building blocks of hdl/ on their own, against NumPy, on Icarus:
+ts_add, ts_mul, ts_mulw, ts_narrow, ts_norm, ts_delay. Each gets random and
+extreme operands, one per clock, and every output is compared, at the block's
+latency as hdl/ts_lat.vh states it (so a block whose structure and define
+disagree fails here)."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+from tanspace.model.fixed import from_unsigned, round_shift, saturate, to_unsigned
+from tanspace.model.rsqrt import leading_one
+from tanspace.simbuild import HDL
+
+LAT = {
+    m.group(1): m.group(2)
+    for m in re.finditer(r"`define (TS_\w+LAT\w*)\s+(.+)", (HDL / "ts_lat.vh").read_text())
+}
+
+
+def latency(name: str) -> int:
+    """A latency define of ts_lat.vh, evaluated (defines may refer to others)."""
+    expr = LAT[name]
+    while "`" in expr:
+        expr = re.sub(r"`(TS_\w+LAT\w*)", lambda m: f"({LAT[m.group(1)]})", expr)
+    return int(eval(expr, {"__builtins__": {}}))  # only integers and + * of the defines
+
+
+def run_block(tmp_path, module: str, params: dict, inputs: dict, outputs: dict, files: list[str]) -> dict:
+    """Drive ``inputs`` (name -> (width, int array)) one row per clock into ``module``
+    with ``params``; return each output (name -> width) sampled every cycle, as
+    unsigned ints: row t is the output sampled after clock edge t (input row t is
+    applied before that edge)."""
+    n = len(next(iter(inputs.values()))[1])
+    lines = ["`timescale 1ns / 1ps", "module tb;", "    reg clk = 0;"]
+    for name, (w, vals) in inputs.items():
+        (tmp_path / f"{name}.hex").write_text("\n".join(f"{int(v):x}" for v in to_unsigned(vals, w)) + "\n")
+        lines += [f"    reg [{w - 1}:0] {name}_mem[0:{n - 1}];", f"    reg [{w - 1}:0] {name} = 0;"]
+    for name, w in outputs.items():
+        lines += [f"    wire [{w - 1}:0] {name};", f"    reg [{w - 1}:0] {name}_mem[0:{n - 1}];"]
+    ports = ", ".join(f".{k}({k})" for k in [*inputs, *outputs])
+    plist = ", ".join(f".{k}({v})" for k, v in params.items())
+    lines.append(f"    {module} #({plist}) dut (.clk(clk), .en(1'b1), {ports});")
+    lines.append("    integer t;")
+    lines.append("    initial begin")
+    for name in inputs:
+        lines.append(f'        $readmemh("{tmp_path}/{name}.hex", {name}_mem);')
+    lines.append(f"        for (t = 0; t < {n}; t = t + 1) begin")
+    for name in inputs:
+        lines.append(f"            {name} = {name}_mem[t];")
+    lines.append("            #5 clk = 1; #1;")
+    for name in outputs:
+        lines.append(f"            {name}_mem[t] = {name};")
+    lines.append("            #4 clk = 0;")
+    lines.append("        end")
+    for name in outputs:
+        lines.append(f'        $writememh("{tmp_path}/{name}.out", {name}_mem);')
+    lines += ["        $finish;", "    end", "endmodule"]
+    (tmp_path / "tb.v").write_text("\n".join(lines) + "\n")
+    exe = tmp_path / "tb.vvp"
+    cmd = ["iverilog", "-g2012", "-o", str(exe), "-s", "tb", f"-I{HDL}", str(tmp_path / "tb.v")]
+    cmd += [str(HDL / f) for f in files]
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    subprocess.run(["vvp", "-n", str(exe)], check=True, capture_output=True, text=True)
+    out = {}
+    for name in outputs:
+        lines_out = (tmp_path / f"{name}.out").read_text().splitlines()
+        text = [ln.strip() for ln in lines_out if ln.strip() and not ln.startswith(("//", "@"))]
+        # X or Z (a stage not yet filled) reads as -1, which no result equals
+        out[name] = np.array([int(x, 16) if re.fullmatch(r"[0-9a-f]+", x) else -1 for x in text], dtype=object)
+    return out
+
+
+def signed(u: np.ndarray, w: int) -> np.ndarray:
+    return from_unsigned(u, w)
+
+
+def rand_ints(rng, n: int, w: int, signed_: bool) -> np.ndarray:
+    """Uniform codes plus the extremes (most negative, -1, 0, 1, most positive)."""
+    lo, hi = (-(1 << (w - 1)), (1 << (w - 1)) - 1) if signed_ else (0, (1 << w) - 1)
+    edge = np.array([lo, hi, 0, 1, lo + 1, hi - 1] + ([-1] if signed_ else []), dtype=np.int64)
+    vals = rng.integers(lo, hi + 1, size=n, dtype=np.int64)
+    vals[: len(edge)] = edge
+    return vals
+
+
+def check_delayed(got: np.ndarray, expect: np.ndarray, lat: int) -> None:
+    """A block of ``lat`` register stages: row t is sampled after clock edge t, so the
+    input applied before edge t has come through when row t + lat - 1 is sampled
+    (a wire, lat = 0, shows it in row t)."""
+    k = max(lat - 1, 0)
+    assert [int(v) for v in got[k:]] == [int(v) for v in expect[: len(expect) - k]]
+
+
+N = 600
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("w,sub", [(34, 0), (35, 1), (36, 1), (7, 0), (1, 1)])
+def test_ts_add(tmp_path, w, sub):
+    rng = np.random.default_rng(w + 100 * sub)
+    a, b = rand_ints(rng, N, w, True), rand_ints(rng, N, w, True)
+    rng.shuffle(b)
+    got = run_block(tmp_path, "ts_add", {"W": w, "SUB": sub}, {"a": (w, a), "b": (w, b)}, {"s": w}, ["ts_add.v"])
+    expect = to_unsigned(a - b if sub else a + b, w)
+    check_delayed(got["s"], expect, latency("TS_ADD_LAT"))
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize(
+    "aw,asg,bw,bsg", [(16, 1, 16, 1), (18, 1, 18, 0), (18, 0, 18, 0), (18, 0, 18, 1), (3, 0, 18, 0), (20, 1, 16, 1)]
+)
+def test_ts_mul(tmp_path, aw, asg, bw, bsg):
+    rng = np.random.default_rng(aw * 7 + bw)
+    a, b = rand_ints(rng, N, aw, bool(asg)), rand_ints(rng, N, bw, bool(bsg))
+    rng.shuffle(b)
+    params = {"A_W": aw, "A_SIGNED": asg, "B_W": bw, "B_SIGNED": bsg}
+    got = run_block(tmp_path, "ts_mul", params, {"a": (aw, a), "b": (bw, b)}, {"p": aw + bw}, ["ts_mul.v"])
+    check_delayed(got["p"], to_unsigned(a * b, aw + bw), latency("TS_MUL_LAT"))
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize(
+    "aw,asg,bw,bsg",
+    [(33, 0, 16, 1), (33, 1, 16, 1), (21, 0, 19, 0), (22, 1, 18, 0), (17, 0, 15, 0), (16, 1, 19, 0), (36, 1, 18, 1)],
+)
+def test_ts_mulw(tmp_path, aw, asg, bw, bsg):
+    rng = np.random.default_rng(aw * 11 + bw)
+    a, b = rand_ints(rng, N, aw, bool(asg)), rand_ints(rng, N, bw, bool(bsg))
+    rng.shuffle(b)
+    params = {"A_W": aw, "A_SIGNED": asg, "B_W": bw, "B_SIGNED": bsg}
+    got = run_block(tmp_path, "ts_mulw", params, {"a": (aw, a), "b": (bw, b)}, {"p": aw + bw},
+                    ["ts_mulw.v", "ts_mul.v", "ts_add.v", "ts_delay.v"])
+    # the exact product (Python ints: it may exceed 64 bits before the wrap)
+    expect = np.array([(int(x) * int(y)) % (1 << (aw + bw)) for x, y in zip(a, b, strict=True)], dtype=object)
+    check_delayed(got["p"], expect, latency("TS_MULW_LAT"))
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("in_w,shift,out_w", [(34, 12, 18), (36, 15, 16), (37, 16, 20), (20, 0, 16), (12, 3, 16)])
+def test_ts_narrow(tmp_path, in_w, shift, out_w):
+    rng = np.random.default_rng(in_w * 3 + shift)
+    x = rand_ints(rng, N, in_w, True)
+    got = run_block(tmp_path, "ts_narrow", {"IN_W": in_w, "SHIFT": shift, "OUT_W": out_w}, {"din": (in_w, x)},
+                    {"dout": out_w}, ["ts_narrow.v"])
+    expect = to_unsigned(saturate(round_shift(x, shift), out_w), out_w)
+    check_delayed(got["dout"], expect, latency("TS_NARROW_LAT"))
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("x_w", [36, 33, 34, 13])
+def test_ts_norm(tmp_path, x_w):
+    rng = np.random.default_rng(x_w)
+    # every leading-one position, then random words
+    x = np.concatenate([np.array([0], dtype=np.int64), np.int64(1) << np.arange(x_w, dtype=np.int64),
+                        rng.integers(0, 1 << x_w, size=N, dtype=np.int64) >> rng.integers(0, x_w, size=N)])
+    p_w = int(np.ceil(np.log2(x_w)))
+    got = run_block(tmp_path, "ts_norm", {"X_W": x_w}, {"x": (x_w, x)}, {"p": p_w, "xn": x_w}, ["ts_norm.v"])
+    p = leading_one(x)
+    xn = np.where(x > 0, x << (x_w - 1 - p), 0)
+    lat = latency("TS_NORM_LAT")
+    check_delayed(got["p"], p, lat)
+    check_delayed(got["xn"], xn, lat)
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("depth", [0, 1, 5])
+def test_ts_delay(tmp_path, depth):
+    rng = np.random.default_rng(depth)
+    x = rng.integers(0, 1 << 20, size=200, dtype=np.int64)
+    got = run_block(tmp_path, "ts_delay", {"DATA_W": 20, "DEPTH": depth}, {"din": (20, x)}, {"dout": 20},
+                    ["ts_delay.v"])
+    if depth == 0:
+        # a wire: the output right after each edge is the input applied before it
+        check_delayed(got["dout"], x, 0)
+    else:
+        check_delayed(got["dout"], x, depth)
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("newton,x_w,x_frac,table", [(1, 36, 32, "rsqrt"), (0, 33, 28, "rsqrt_robust"),
+                                                    (0, 34, 28, "rsqrt_robust"), (1, 28, 24, "narrow")])
+def test_ts_rsqrt(tmp_path, newton, x_w, x_frac, table):
+    from tanspace.model.rom import robust_rsqrt_rom, rsqrt_rom, write_roms
+    from tanspace.model.rsqrt import rsqrt_fixed
+    from tanspace.model.spec import DEFAULT, NARROW
+
+    spec = NARROW if table == "narrow" else DEFAULT
+    key = "rsqrt_robust" if table == "rsqrt_robust" else "rsqrt"
+    image = write_roms(spec, tmp_path / "rom")[key]
+    words = robust_rsqrt_rom(spec) if key == "rsqrt_robust" else rsqrt_rom(spec)
+    bits = len(words).bit_length() - 1
+    rng = np.random.default_rng(x_w + newton)
+    x = np.concatenate([np.array([0, 1, 2, 3], dtype=np.int64), np.int64(1) << np.arange(x_w, dtype=np.int64),
+                        rng.integers(1, 1 << x_w, size=N, dtype=np.int64) >> rng.integers(0, x_w, size=N)])
+    x[-1] = (1 << x_w) - 1
+    params = {"W": spec.width, "X_W": x_w, "X_FRAC": x_frac, "ADDR_BITS": bits, "NEWTON": newton,
+              "RSQRT_FILE": f'"{image}"'}
+    files = ["ts_rsqrt.v", "ts_norm.v", "ts_rom.v", "ts_narrow.v", "ts_mul.v", "ts_mulw.v", "ts_add.v", "ts_delay.v"]
+    got = run_block(tmp_path, "ts_rsqrt", params, {"x": (x_w, x)}, {"y": spec.rsqrt_word_bits, "j": 8}, files)
+    y, j, _ = rsqrt_fixed(x, x_frac, spec, words, bool(newton))
+    lat = latency("TS_RSQRT_LAT_NEWTON" if newton else "TS_RSQRT_LAT_TABLE")
+    check_delayed(got["y"], y, lat)
+    check_delayed(got["j"], to_unsigned(j, 8), lat)
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("in_w,sh_min,rng_,out_w", [(36, 3, 17, 16), (33, -1, 16, 18), (50, 12, 16, 18), (20, 1, 3, 8)])
+def test_ts_narrow_var(tmp_path, in_w, sh_min, rng_, out_w):
+    rng = np.random.default_rng(in_w + rng_)
+    x = rand_ints(rng, N, in_w, True)
+    k = rng.integers(0, rng_ + 1, size=N, dtype=np.int64)
+    k[:8] = [0, rng_, 0, rng_, 0, rng_, 0, rng_]
+    k_w = max(3, int(rng_).bit_length())
+    params = {"IN_W": in_w, "SH_MIN": sh_min, "RANGE": rng_, "OUT_W": out_w, "K_W": k_w}
+    got = run_block(tmp_path, "ts_narrow_var", params, {"din": (in_w, x), "k": (k_w, k)}, {"dout": out_w},
+                    ["ts_narrow_var.v", "ts_add.v"])
+    expect = [int(v) % (1 << out_w) for v in saturate(round_shift(x, sh_min + k), out_w)]
+    check_delayed(got["dout"], np.array(expect, dtype=object), latency("TS_NARROW_VAR_LAT"))
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize(
+    "addr_bits,push_pct,ready_pct,lag",
+    [(4, 90, 30, 0), (4, 50, 50, 7), (5, 95, 95, 3), (2, 70, 10, 0), (6, 80, 40, 20)],
+)
+def test_ts_fifo_order_under_credit(tmp_path, addr_bits, push_pct, ready_pct, lag):
+    """Words 0, 1, 2, ... pushed (through a delay of ``lag`` cycles, as a pipeline
+    would) whenever the writer holds a credit (2**ADDR_BITS + 1 words not yet read),
+    read with random backpressure: every word comes out once, in order."""
+    cap = (1 << addr_bits) + 1
+    n = 3000
+    tb = f"""`timescale 1ns / 1ps
+module tb;
+    reg clk = 0, rst = 1;
+    reg [15:0] next_q = 0;
+    integer used = 0, got = 0, bad = 0, cyc = 0, seed = {push_pct * 7 + ready_pct}, max_used = 0;
+    reg [{lag}:0] pv_q = 0;
+    reg [16*({lag}+1)-1:0] pd_q = 0;
+    reg out_ready = 0, want = 0;
+    wire out_valid;
+    wire [15:0] out_data;
+    wire send = !rst && want && used < {cap} && next_q < {n};
+    ts_fifo #(.DATA_W(16), .ADDR_BITS({addr_bits})) dut (.clk(clk), .rst(rst), .push(pv_q[{lag}]),
+        .din(pd_q[16*{lag}+:16]), .out_valid(out_valid), .out_ready(out_ready), .out_data(out_data));
+    always #5 clk = ~clk;
+    always @(posedge clk) begin
+        cyc <= cyc + 1;
+        if (cyc == 3) rst <= 0;
+        pv_q <= {{pv_q, send}};
+        pd_q <= {{pd_q, next_q}};
+        if (send) next_q <= next_q + 1;
+        used <= used + send - (out_valid && out_ready);
+        if (used > max_used) max_used <= used;
+        if (out_valid && out_ready) begin
+            if (out_data != got) bad <= bad + 1;
+            got <= got + 1;
+        end
+        out_ready <= ($unsigned($random(seed)) % 100) < {ready_pct};
+        want <= ($unsigned($random(seed)) % 100) < {push_pct};
+        if (got == {n} || cyc > 200000) begin
+            $display("RESULT got=%0d bad=%0d max_used=%0d", got, bad, max_used);
+            $finish;
+        end
+    end
+endmodule
+"""
+    (tmp_path / "tb.v").write_text(tb)
+    exe = tmp_path / "tb.vvp"
+    subprocess.run(["iverilog", "-g2012", "-o", str(exe), "-s", "tb", str(tmp_path / "tb.v"), str(HDL / "ts_fifo.v")],
+                   check=True, capture_output=True, text=True)
+    out = subprocess.run(["vvp", "-n", str(exe)], check=True, capture_output=True, text=True).stdout
+    m = re.search(r"RESULT got=(\d+) bad=(\d+) max_used=(\d+)", out)
+    assert m, out
+    got, bad, max_used = (int(x) for x in m.groups())
+    assert (got, bad) == (n, 0)
+    assert max_used == cap  # the credit was reached: the FIFO was full at least once
