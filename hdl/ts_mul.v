@@ -107,6 +107,10 @@ module ts_mul #(
         end
         assign p = p_q;
     end else begin : g_comb
+        // Waiver: a combinational block has no clock.
+        /* verilator lint_off UNUSEDSIGNAL */
+        wire unused = clk ^ en;
+        /* verilator lint_on UNUSEDSIGNAL */
         assign p = product(a, b);
     end
 endmodule

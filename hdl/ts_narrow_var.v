@@ -9,9 +9,9 @@
 // model/fixed.py's round_shift has it). The variable shift is a barrel shifter,
 // then the rounding add and the saturation, spread over seven register stages:
 //   0. din and k registered here: k selects a multiplexer for every bit, so each
-//      instance keeps a copy of its own (Yosys would merge identical copies: the
-//      block's always is marked keep) rather than share one with a fanout of hundreds;
-//   1. shift right by whole groups of four of the k bits (a small multiplexer);
+//      instance keeps a copy of its own, decoded (Yosys would merge identical copies:
+//      the block's always is marked keep), rather than share one with a fanout of hundreds;
+//   1. shift right by whole groups of four (an AND-OR over the one-hot groups);
 //   2. shift right by the rest (a 4-to-1 multiplexer): t = floor(din / 2**(shift-1));
 //   3, 4. t + 1 (ts_add: a carry chain split in two);
 //   5. halve; whether the bits above the output's sign are all ones, all zeros, in
@@ -53,15 +53,20 @@ module ts_narrow_var #(
         end
     endgenerate
 
-    // ---- 0: this instance's copies of din and k -------------------------------------------------------
+    // ---- 0: this instance's copies of din and of k, the coarse part decoded one-hot ----------------------
     reg signed [IN_W-1:0] din_q;
-    reg [K_W-1:0] k_q;
+    reg [COARSE-1:0] coarse_q;
+    reg [1:0] fine_q;
     always @(posedge clk) begin
         if (en) din_q <= din;
     end
     (* keep *)
-    always @(posedge clk) begin
-        if (en) k_q <= k;
+    always @(posedge clk) begin : s0_k
+        integer g;
+        if (en) begin
+            for (g = 0; g < COARSE; g = g + 1) coarse_q[g] <= {{(32 - K_W + 2) {1'b0}}, k[K_W-1:2]} == g;
+            fine_q <= k[1:0];
+        end
     end
 
     // the input widened and shifted right by the fixed part, S1 - 1 (wiring)
@@ -79,12 +84,13 @@ module ts_narrow_var #(
     wire signed [T_W-1:0] t0 = x_all[X_W-1:S1-1];
 
     // ---- 1: by 4 (k / 4) ----------------------------------------------------------------------------
-    reg signed [T_W-1:0] c_d;
+    reg signed [T_W-1:0] c_d, shifted;
     always @(*) begin : s1_coarse
         integer g;
-        c_d = t0;
-        for (g = 1; g < COARSE; g = g + 1) begin
-            if ({{(32 - K_W + 2) {1'b0}}, k_q[K_W-1:2]} == g) c_d = t0 >>> (4 * g);
+        c_d = {T_W{1'b0}};
+        for (g = 0; g < COARSE; g = g + 1) begin
+            shifted = t0 >>> (4 * g);  // signed on its own: inside the AND it would shift logically
+            c_d = c_d | ({T_W{coarse_q[g]}} & shifted);
         end
     end
     reg signed [T_W-1:0] c_q;
@@ -92,7 +98,7 @@ module ts_narrow_var #(
     always @(posedge clk) begin
         if (en) begin
             c_q    <= c_d;
-            k_lo_q <= k_q[1:0];
+            k_lo_q <= fine_q;
         end
     end
 

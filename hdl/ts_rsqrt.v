@@ -81,7 +81,11 @@ module ts_rsqrt #(
 
     // ---- leading one and normalisation: level P ---------------------------------------------------
     wire [P_W-1:0] p;
+    // Waiver: without the Newton step only the bits after the leading one that index
+    // the table are read.
+    /* verilator lint_off UNUSEDSIGNAL */
     wire [X_W-1:0] xn;
+    /* verilator lint_on UNUSEDSIGNAL */
     ts_norm #(.X_W(X_W)) u_norm (.clk(clk), .en(en), .x(x), .p(p), .xn(xn));
 
     // ---- parity, j, the table address: level P + 1 ----------------------------------------------------

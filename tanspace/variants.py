@@ -41,8 +41,8 @@ class Variant:
         common = ["ts_fifo.v", "ts_shell.v", "ts_delay.v", "ts_add.v", "ts_mul.v", "ts_narrow.v", "ts_rom.v"]
         rsqrt = ["ts_norm.v", "ts_mulw.v", "ts_narrow_var.v", "ts_rsqrt.v"]
         family = {
-            "f9": ["f9_ar_addr.v", "ts_skid.v", "ts_out_reg.v", "ts_rnd_sat.v"],
-            "robust": [*rsqrt, "f9_axis_swap.v", "ts_skid.v", "ts_out_reg.v", "ts_rnd_sat.v"],
+            "f9": ["f9_ar_addr.v", "ts_rnd_sat.v"],
+            "robust": [*rsqrt, "f9_axis_swap.v"],
         }.get(self.family, rsqrt)
         return [*common, *family, f"{self.top}.v"]
 
