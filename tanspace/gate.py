@@ -23,7 +23,7 @@ import numpy as np
 from .model.fixed import quantize
 from .model.spec import Spec, parse_spec
 from .rtl import RtlCheckFailed, run_batch
-from .synth import SynthError, synthesize, work_dir
+from .synth import SynthError, netlist
 from .variants import VARIANTS, Variant, get_variant, split_inputs
 from .vectorsets import pole_crowded, unit_sphere
 
@@ -61,12 +61,11 @@ def gate_vectors(variant: Variant, spec: Spec, m: int, seed: int) -> list[np.nda
 
 
 def check_gate(variant: Variant, spec: Spec, m: int, seed: int = 1, log=print, jobs: int = 2) -> float:
-    """Synthesise (cached), then push ``m`` vectors through the netlist; raises
-    RtlCheckFailed on any difference from the model. Returns the simulation seconds."""
-    synthesize(variant, spec)
-    netlist = work_dir(variant, spec) / "netlist.v"
+    """Synthesise with Yosys (cached), then push ``m`` vectors through the netlist;
+    raises RtlCheckFailed on any difference from the model. Returns the simulation seconds."""
+    gates = netlist(variant, spec)
     blocks = gate_vectors(variant, spec, m, seed)
-    res = run_batch(blocks, variant, spec, sim="verilator", netlist=netlist, gap=5, backpressure=10, jobs=jobs)
+    res = run_batch(blocks, variant, spec, sim="verilator", netlist=gates, gap=5, backpressure=10, jobs=jobs)
     built = f", built in {res.build_seconds:.0f} s" if res.build_seconds > 1 else ""
     log(
         f"gate {variant.name} ({spec.tag}): {m} vectors through the netlist, bit-exact with the model, "

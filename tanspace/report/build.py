@@ -32,6 +32,7 @@ from ..model.spec import DEFAULT, Spec
 from ..model.tbn import tbn_fixed
 from ..render.maps import default_map
 from ..render.run import model_render, render_scene
+from ..synth import SPEED_GRADES
 from ..variants import VARIANTS, get_variant
 from .cost import measure, pareto, synthesis
 from .sweep import Accuracy, accuracy, ny_profile, vector_sets
@@ -159,9 +160,9 @@ def run(out_dir: Path, quick: bool = False, long: bool = False, log=print) -> Pa
         from ..synth import synthesize_module
 
         swap_cells = synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": DEFAULT.width})
-        synth = synthesis([*rtl_names, "robust_noaxis"], [DEFAULT])
+        synth = synthesis([*rtl_names, "robust_noaxis"], [DEFAULT], log=log)
         others = [Spec(width=w) for w in p.synth_widths if w != DEFAULT.width]
-        synth.update(synthesis(["pipe", "tbn", "robust"], others))
+        synth.update(synthesis(["pipe", "tbn", "robust"], others, log=log))
         log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- renders through the RTL: fig2 beside robust -------------------------------------------
@@ -204,7 +205,7 @@ def run(out_dir: Path, quick: bool = False, long: bool = False, log=print) -> Pa
     data = {
         "rows": {d: [_acc_dict(a) for a in v] for d, v in rows.items()},
         "measured": {k: asdict(v) for k, v in measured.items()},
-        "synth": {f"{k[0]}@{k[1]}": asdict(v) for k, v in synth.items()},
+        "synth": {f"{k[0]}@{k[1]}": v.to_json() for k, v in synth.items()},
         "renders": {f"{k[0]}@{k[1]}": v for k, v in renders.items()},
         "speeds": speeds,
     }
@@ -336,7 +337,7 @@ def cost_points(rows, synth) -> list[dict]:
                 "mult18": r.mult18,
                 "ff": r.ff,
                 "ram": r.dp16kd,
-                "fmax": r.fmax_mhz,
+                "fmax": r.fmax,
                 "mvps": r.mvectors_per_s,
                 "p999": acc.stats["sphere"]["p999"],
                 "pole_q": acc.stats_q["pole"]["max"],
@@ -380,24 +381,28 @@ def report_text(rows, measured, synth, renders, speeds, plots, p, sets, quick, l
 
     # -- default formats
     L.append("## The datapaths at the default formats\n")
+    g0, g8 = SPEED_GRADES[0], SPEED_GRADES[-1]
     L.append(
-        "| datapath | multipliers | cycles/vector (sim) | latency (sim) | RTL outputs checked | LUT4 | CCU2C "
-        "| MULT18X18D | FF | DP16KD | Fmax MHz | Mvectors/s | max deg, abs(Ny) < 0.9 | p99.9 deg (sphere) "
+        "| datapath | multipliers | input words/vector | cycles/vector (sim) | latency (sim) | RTL outputs checked "
+        f"| LUT4 | CCU2C | MULT18X18D | FF | DP16KD | Fmax MHz (grade {g0}) | Fmax MHz (grade {g8}) | Mvectors/s "
+        "| Mvectors/s per MULT18X18D | max deg, abs(Ny) < 0.9 | p99.9 deg (sphere) "
         "| max deg, pole set, same inputs | max deg (8-bit N) | render PSNR dB | render max LSB |"
     )
-    L.append("|" + "---|" * 18)
+    L.append("|" + "---|" * 21)
     design_of = {"fig2": "f9", "fig2_ii2": "f9", "pipe": "f9", "tbn": "tbn", "robust": "robust", "robust_u": "robust_u"}
     for name, m in measured.items():
         v = get_variant(name)
         acc = default_of(rows, design_of[name])
         s = synth.get((name, DEFAULT.tag))
         syn = (
-            f"{s.lut4} | {s.ccu2c} | {s.mult18} | {s.ff} | {s.dp16kd} | {s.fmax_mhz:.1f} | {s.mvectors_per_s:.1f}"
+            f"{s.lut4} | {s.ccu2c} | {s.mult18} | {s.ff} | {s.dp16kd} | {s.fmax_mhz[g0]:.1f} | {s.fmax_mhz[g8]:.1f} "
+            f"| {s.mvectors_per_s:.1f} | {s.mvectors_per_s / max(s.mult18, 1):.1f}"
             if s
-            else "- | - | - | - | - | - | -"
+            else "- | - | - | - | - | - | - | - | -"
         )
         L.append(
-            f"| {name} | {v.multipliers} | {m.cycles_per_vector:.3f} | {m.latency} | {m.vectors:,} | {syn} "
+            f"| {name} | {v.multipliers} | {v.in_components} | {m.cycles_per_vector:.3f} | {m.latency} "
+            f"| {m.vectors:,} | {syn} "
             f"| {fmt(acc.below['sphere'][0.9])} | {fmt(acc.stats['sphere']['p999'])} "
             f"| {fmt(acc.stats_q['pole']['max'])} | {fmt(acc.stats['n8']['max'])} "
             f"| {fmt(acc.render['psnr_db'], 4)} | {acc.render['max_abs_lsb']} |"
@@ -407,8 +412,26 @@ def report_text(rows, measured, synth, renders, speeds, plots, p, sets, quick, l
     L.append(
         "\nCycles per vector and latency (acceptance to output handshake) come from a full-rate run on the batch "
         "path; multipliers are counted in the RTL (tbn: 9 + 3 squares + 3 Newton + 3 scale; robust: 11 + Ny^2 + "
-        "2 for 1/|N|).\n"
+        "2 for 1/|N|). Input words per vector are the components a renderer reads per transform (formula (9): A "
+        "and N; TBN: A, T, B and N): the memory bandwidth it pays. Synthesis: ECP5 LFE5U-85F, Yosys synth_ecp5 "
+        f"and nextpnr-ecp5 out of context, seed 1; speed grade {g0} is the target (nextpnr's default, the part on "
+        f"the common open boards), grade {g8} the fastest. Mvectors/s = Fmax at grade {g0} / cycles per vector.\n"
     )
+    if synth:
+        L.append(f"Critical paths at speed grade {g0} (nextpnr's names of its first and last cells):\n")
+        L.append("| datapath | Fmax MHz | from | to | ns | logic ns | routing ns | logic cells |")
+        L.append("|---|---|---|---|---|---|---|---|")
+        for name in measured:
+            s = synth.get((name, DEFAULT.tag))
+            if s is None:
+                continue
+            c = s.critical[g0]
+            L.append(
+                f"| {name} | {s.fmax:.1f} | `{c.source}` | `{c.sink}` | {c.logic_ns + c.routing_ns:.2f} "
+                f"| {c.logic_ns:.2f} | {c.routing_ns:.2f} | {c.cells} |"
+            )
+        L.append("")
+        L.append(critical_text(synth, measured))
 
     # -- robust
     L.extend(robust_section(rows, synth, renders, sets, swap_cells))
@@ -520,7 +543,7 @@ def robust_section(rows, synth, renders, sets, swap_cells) -> list[str]:
     for design, variant, mults, tables in entries:
         a = default_of(rows, design) if design != "ny_limit" else _find(rows[design], width=16)
         s = synth.get((variant, DEFAULT.tag)) if variant else None
-        syn = f"{s.lut4} | {s.ccu2c} | {s.mult18} | {s.dp16kd} | {s.fmax_mhz:.1f}" if s else "- | - | - | - | -"
+        syn = f"{s.lut4} | {s.ccu2c} | {s.mult18} | {s.dp16kd} | {s.fmax:.1f}" if s else "- | - | - | - | -"
         L.append(
             f"| {DESIGN_LABEL[design]} | {mults} | {tables} | {fmt(a.stats_q['sphere']['max'])} "
             f"| {fmt(a.stats_q['pole']['max'])} | {fmt(a.stats_q['nonunit']['max'])} "
@@ -570,6 +593,35 @@ def _quantisation_only(sets) -> float:
     _, _, ref_q = vs.quantised(DEFAULT)
     ok = np.isfinite(ref_q).all(1)
     return float(np.nanmax(_ang(ref_q[ok], vs.ref[ok])))
+
+
+def critical_text(synth, measured) -> str:
+    """What sets each design's Fmax, in words, from its critical path."""
+    out = []
+    target = 200.0
+    for name in measured:
+        s = synth.get((name, DEFAULT.tag))
+        if s is None:
+            continue
+        c = s.critical[s.target_grade]
+        share = c.routing_ns / max(c.logic_ns + c.routing_ns, 1e-9)
+        if name == "fig2":
+            out.append(
+                f"- fig2 ({s.fmax:.1f} MHz) is Fig. 2 as drawn: a cycle holds the table read or a multiplier, an "
+                f"adder and a rounding in series ({c.cells} logic cells on its critical path, {c.logic_ns:.1f} ns "
+                "of logic), so it is kept unregistered on purpose."
+            )
+        elif s.fmax >= target:
+            out.append(
+                f"- {name} reaches {s.fmax:.1f} MHz: its slowest path is {c.cells} logic cells, "
+                f"{100 * share:.0f}% of its {c.logic_ns + c.routing_ns:.2f} ns routing."
+            )
+        else:
+            out.append(
+                f"- {name} stays below {target:.0f} MHz ({s.fmax:.1f}): its critical path runs from `{c.source}` to "
+                f"`{c.sink}`, {c.cells} logic cells and {c.routing_ns:.2f} ns of routing."
+            )
+    return "\n".join(out) + "\n"
 
 
 def equal_error_text(pts: list[dict]) -> str:
@@ -661,9 +713,12 @@ def conclusions(rows, synth, renders, sets) -> str:
     if synth and all((v, DEFAULT.tag) in synth for v in ("pipe", "tbn", "robust")):
         pp, tb, rb = (synth[(v, DEFAULT.tag)] for v in ("pipe", "tbn", "robust"))
         out.append(
-            f"- In hardware at the default formats: pipe {pp.mult18} MULT18X18D, {pp.lut4 + 2 * pp.ccu2c} logic, "
-            f"{pp.fmax_mhz:.0f} MHz; robust {rb.mult18}, {rb.lut4 + 2 * rb.ccu2c}, {rb.fmax_mhz:.0f} MHz; tbn "
-            f"{tb.mult18}, {tb.lut4 + 2 * tb.ccu2c}, {tb.fmax_mhz:.0f} MHz; all one vector per cycle. The "
+            f"- In hardware at the default formats (speed grade {pp.target_grade}): pipe {pp.mult18} MULT18X18D, "
+            f"{pp.logic} logic, {pp.fmax:.0f} MHz; robust {rb.mult18}, {rb.logic}, {rb.fmax:.0f} MHz; tbn "
+            f"{tb.mult18}, {tb.logic}, {tb.fmax:.0f} MHz; all one vector per cycle, so throughput per multiplier "
+            f"block is {pp.mvectors_per_s / pp.mult18:.1f}, {rb.mvectors_per_s / rb.mult18:.1f} and "
+            f"{tb.mvectors_per_s / tb.mult18:.1f} Mvectors/s, and formula (9) reads 6 input words per vector "
+            "against TBN's 12. The "
             f"paper's count (8 against 15 multiplications plus a square root and a division) gives "
             f"{15 / 8:.2f}x; the multiplier blocks give {tb.mult18 / pp.mult18:.2f}x for pipe and "
             f"{tb.mult18 / rb.mult18:.2f}x for robust."
@@ -672,12 +727,13 @@ def conclusions(rows, synth, renders, sets) -> str:
         f2, ii2 = synth[("fig2", DEFAULT.tag)], synth.get(("fig2_ii2", DEFAULT.tag))
         text = (
             f"- Fig. 2 as drawn (5 multipliers, 4 cycles per vector): {f2.mvectors_per_s:.1f} Mvectors/s at "
-            f"{f2.fmax_mhz:.0f} MHz, its cycle holding a multiplier, an adder and a rounding."
+            f"{f2.fmax:.0f} MHz, its cycle holding a multiplier, an adder and a rounding."
         )
         if ii2:
             text += (
-                f" The same 5 multipliers on a modulo schedule (fig2_ii2): {ii2.mvectors_per_s:.1f} Mvectors/s, "
-                f"{ii2.lut4 - f2.lut4:+d} LUT4."
+                f" The same 5 multipliers on a pipelined modulo schedule (fig2_ii2): {ii2.mvectors_per_s:.1f} "
+                f"Mvectors/s at {ii2.fmax:.0f} MHz ({ii2.mvectors_per_s / f2.mvectors_per_s:.1f}x), "
+                f"{ii2.logic - f2.logic:+d} logic cells and {ii2.ff - f2.ff:+d} FF."
             )
         out.append(text)
     return "\n".join(out) + "\n"

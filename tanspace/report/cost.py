@@ -37,10 +37,11 @@ def measure(variant: Variant, spec: Spec, vs: VectorSet, sim: str = "verilator")
     return Measured(variant.name, len(a_q), res.cycles / len(a_q), res.latency, sim)
 
 
-def synthesis(names: list[str], specs: list[Spec]) -> dict[tuple[str, str], SynthResult]:
+def synthesis(names: list[str], specs: list[Spec], log=None) -> dict[tuple[str, str], SynthResult]:
+    """Every design of ``names`` at every spec (cached); ``log`` gets a line as each starts and ends."""
     out = {}
     for spec in specs:
-        for r in synthesize_all(names, spec):
+        for r in synthesize_all(names, spec, log=log):
             out[(r.variant, spec.tag)] = r
     return out
 
