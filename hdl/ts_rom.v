@@ -63,21 +63,26 @@ module ts_rom #(
                        ROM_FILE);
     end
 
-    // INITVAL row r of block b: slot s (20 bits) holds 18 bits, words s*18/MODE_W.. in order
+    // INITVAL row r of block b: slot s (20 bits) holds 18 bits, words s*18/MODE_W.. in order.
+    // Whole slices, not bit by bit: Yosys evaluates this 64 times per block.
+    localparam integer TOTAL = DEPTH * WORD_BITS;
+    localparam [TOTAL+MODE_W-1:0] INIT_PAD = {{MODE_W{1'b0}}, INIT};  // a slice past the end reads zeros
     function automatic [319:0] initval(input integer b, input integer r);
-        integer k, word, bit_i, pos;
+        integer k, word, pos, have;
+        reg [MODE_W-1:0] slice;
         begin
             initval = 320'd0;
+            have = (WORD_BITS - b * MODE_W < MODE_W) ? WORD_BITS - b * MODE_W : MODE_W;  // block b's bits of a word
             for (k = 0; k < WORDS_PER_ROW; k = k + 1) begin
                 word = r * WORDS_PER_ROW + k;
                 pos = (k * MODE_W / 18) * 20 + (k * MODE_W) % 18;
-                for (bit_i = 0; bit_i < MODE_W; bit_i = bit_i + 1) begin
-                    if (word < DEPTH && b * MODE_W + bit_i < WORD_BITS) initval[pos+bit_i] = INIT[word*WORD_BITS+b*MODE_W+bit_i];
+                if (word < DEPTH) begin
+                    slice = INIT_PAD[word*WORD_BITS+b*MODE_W+:MODE_W] & ~({MODE_W{1'b1}} << have);
+                    initval[pos+:MODE_W] = slice;
                 end
             end
         end
     endfunction
-
     wire [13:0] pin_addr = {{(14 - ADDR_LSB - ADDR_BITS) {1'b0}}, addr, {ADDR_LSB{1'b0}}};
     wire [BLOCKS*MODE_W-1:0] wide_q;
     genvar gb;
