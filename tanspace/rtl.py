@@ -246,7 +246,9 @@ def build_batch(variant: Variant, spec: Spec, sim: str, netlist: Path | None = N
             "fast",
             "--noassert",
             "-CFLAGS",
-            "-std=c++20 -O2",
+            # a netlist is simulated for correctness, on few vectors: unoptimised C++ compiles
+            # in a third of the time (Verilator's own -O3 keeps the C++ small)
+            "-std=c++20 -O0" if netlist else "-std=c++20 -O2",
             "--top-module",
             "ts_batch_tb",
             "-Mdir",

@@ -2,7 +2,7 @@
 gaps, a sink with random backpressure, a monitor, and an in-order scoreboard.
 
 Every tanspace core drives ``in_ready``, ``out_valid`` and ``out_data`` from
-flip-flops (see hdl/ts_skid.v). So in the middle of a clock cycle (the falling
+flip-flops (see hdl/ts_shell.v). So in the middle of a clock cycle (the falling
 edge) these outputs already hold the values the next rising edge will use:
 one falling-edge sample per cycle sees every handshake exactly, and the parts
 can all be stepped from a single :class:`ClockedLoop` with one ``await`` per
