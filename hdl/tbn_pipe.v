@@ -20,7 +20,7 @@
 //   v^2; s = |v|^2 (exact)                       | L_V + M; + 2A      | 10; 14
 //   y 2^j = 1/sqrt(s)                            | L_R = L_S + R      | 44
 //   v * y; this vector's shift from j            | L_R + M            | 46
-//   A' = v y 2^j rounded and saturated: result   | L_R + M + V        | 51
+//   A' = v y 2^j rounded and saturated: result   | L_R + M + V        | 53
 module tbn_pipe #(
     // W: bits per input/output component, sQ1.(W-2)
     parameter integer W = `TS_W,

@@ -52,7 +52,6 @@ module ts_rom #(
     localparam integer MODE_W = (ADDR_BITS <= 10) ? 18 : 9;
     localparam integer ADDR_LSB = (ADDR_BITS <= 10) ? 4 : 3;
     localparam integer BLOCKS = (WORD_BITS + MODE_W - 1) / MODE_W;
-    localparam integer PHYS_DEPTH = (ADDR_BITS <= 10) ? 1024 : 2048;
     localparam integer WORDS_PER_ROW = 320 / 20 * 18 / MODE_W;  // an INITVAL row: 16 slots of 20 bits, 18 used
 
     if (ADDR_BITS > 11) begin : g_too_deep
@@ -67,6 +66,8 @@ module ts_rom #(
     // Whole slices, not bit by bit: Yosys evaluates this 64 times per block.
     localparam integer TOTAL = DEPTH * WORD_BITS;
     localparam [TOTAL+MODE_W-1:0] INIT_PAD = {{MODE_W{1'b0}}, INIT};  // a slice past the end reads zeros
+    // Waiver: the integers here index rows of 320 bits; their upper bits are never set.
+    /* verilator lint_off UNUSEDSIGNAL */
     function automatic [319:0] initval(input integer b, input integer r);
         integer k, word, pos, have;
         reg [MODE_W-1:0] slice;
@@ -83,11 +84,15 @@ module ts_rom #(
             end
         end
     endfunction
+    /* verilator lint_on UNUSEDSIGNAL */
     wire [13:0] pin_addr = {{(14 - ADDR_LSB - ADDR_BITS) {1'b0}}, addr, {ADDR_LSB{1'b0}}};
     wire [BLOCKS*MODE_W-1:0] wide_q;
     genvar gb;
     for (gb = 0; gb < BLOCKS; gb = gb + 1) begin : g_block
+        // Waiver: a 9-bit port drives only DOA[8:0].
+        /* verilator lint_off UNUSEDSIGNAL */
         wire [17:0] doa;
+        /* verilator lint_on UNUSEDSIGNAL */
         DP16KD #(
             .DATA_WIDTH_A(MODE_W), .DATA_WIDTH_B(MODE_W),
             .REGMODE_A((OUTREG != 0) ? "OUTREG" : "NOREG"), .REGMODE_B("NOREG"),

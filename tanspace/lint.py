@@ -1,7 +1,10 @@
 """``make lint``: Verilator ``--lint-only -Wall`` on every datapath at every
-regression format set (a gate: any warning fails), then ruff on the Python.
+regression format set, and on its ECP5 synthesis path (``TS_ECP5``: the
+instantiated MULT18X18D and DP16KD) at the default one (a gate: any warning
+fails), then ruff on the Python.
 
-Waivers live in the sources, each next to the reason it is safe.
+Waivers live in the sources, each next to the reason it is safe; the ECP5 path's
+few (the primitives' models and their open cascade ports) in tanspace/ecp5/lint.vlt.
 """
 
 from __future__ import annotations
@@ -14,31 +17,27 @@ from .simbuild import HDL, ROOT, generated, hdl_params
 from .toolchain import ToolchainError, use_verilator, verilator_env
 from .variants import VARIANTS
 
+ECP5 = ROOT / "tanspace" / "ecp5"
+
 
 def lint_rtl() -> int:
     failures = 0
     env = verilator_env()
-    for variant in (v for v in VARIANTS.values() if v.rtl):
-        for name, spec in NAMED.items():
-            _, inc_dir = generated(spec)
-            params = hdl_params(variant, spec)
-            cmd = [
-                "verilator",
-                "--lint-only",
-                "-Wall",
-                f"-I{inc_dir}",
-                f"-I{HDL}",
-                "--top-module",
-                variant.top,
-            ]
-            cmd += [f"-G{k}={v}" for k, v in params.items()] + [str(HDL / f) for f in variant.sources]
-            res = subprocess.run(cmd, capture_output=True, text=True, env=env)
-            out = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.startswith("%")]
-            ok = res.returncode == 0 and not out
-            print(f"lint {variant.top:14s} {name:8s} {'clean' if ok else 'FAILED'}")
-            if not ok:
-                failures += 1
-                print("\n".join(out[:40]))
+    runs = [(v, name, spec, False) for v in VARIANTS.values() if v.rtl for name, spec in NAMED.items()]
+    runs += [(v, "ecp5", NAMED["default"], True) for v in VARIANTS.values() if v.rtl]
+    for variant, name, spec, ecp5 in runs:
+        _, inc_dir = generated(spec)
+        cmd = ["verilator", "--lint-only", "-Wall", f"-I{inc_dir}", f"-I{HDL}", "--top-module", variant.top]
+        if ecp5:
+            cmd += ["-DTS_ECP5", str(ECP5 / "lint.vlt"), str(ECP5 / "MULT18X18D.v"), str(ECP5 / "DP16KD.v")]
+        cmd += [f"-G{k}={v}" for k, v in hdl_params(variant, spec).items()] + [str(HDL / f) for f in variant.sources]
+        res = subprocess.run(cmd, capture_output=True, text=True, env=env)
+        out = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.startswith("%")]
+        ok = res.returncode == 0 and not out
+        print(f"lint {variant.top:14s} {name:8s} {'clean' if ok else 'FAILED'}")
+        if not ok:
+            failures += 1
+            print("\n".join(out[:40]))
     return failures
 
 

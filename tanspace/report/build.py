@@ -64,11 +64,13 @@ class Plan:
     sim_speed_vectors: int
     render_size: tuple[int, int]
     map_size: tuple[int, int]
+    # the simulator of the RTL runs: the quick form's few vectors build faster on Icarus than they run
+    sim: str = "verilator"
 
 
 def plan(quick: bool, long: bool) -> Plan:
     if quick:
-        return Plan((12, 16), (10,), ("left", "mid"), (11,), (), False, 2000, (96, 96), (64, 64))
+        return Plan((12, 16), (10,), ("left", "mid"), (11,), (), False, 2000, (96, 96), (64, 64), sim="icarus")
     return Plan(
         (10, 12, 14, 16, 18),
         (8, 9, 10, 11, 12) if not long else (8, 9, 10, 11, 12, 13),
@@ -152,7 +154,7 @@ def run(out_dir: Path, quick: bool = False, long: bool = False, log=print) -> Pa
 
     # ---- cost at the default formats: simulation, then synthesis -------------------------------
     rtl_names = [v.name for v in VARIANTS.values() if v.rtl and not v.synth_only]
-    measured = {n: measure(get_variant(n), DEFAULT, sets["sphere"]) for n in rtl_names}
+    measured = {n: measure(get_variant(n), DEFAULT, sets["sphere"], sim=p.sim) for n in rtl_names}
     log(f"RTL: {', '.join(f'{n} {m.cycles_per_vector:.2f} cycles/vector' for n, m in measured.items())}")
     synth = {}
     swap_cells: dict[str, int] = {}
@@ -171,7 +173,7 @@ def run(out_dir: Path, quick: bool = False, long: bool = False, log=print) -> Pa
         for scene in ("sphere", "floor"):
             d = img_dir / "renders" / f"{variant}_{scene}"
             renders[(variant, scene)] = render_scene(
-                nmap, scene, p.render_size, get_variant(variant), "verilator", DEFAULT, d, log=lambda *_: None
+                nmap, scene, p.render_size, get_variant(variant), p.sim, DEFAULT, d, log=lambda *_: None
             )
     log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
 
