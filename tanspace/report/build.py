@@ -64,13 +64,13 @@ class Plan:
     sim_speed_vectors: int
     render_size: tuple[int, int]
     map_size: tuple[int, int]
-    # the simulator of the RTL runs: the quick form's few vectors build faster on Icarus than they run
+    # the simulator of the RTL runs
     sim: str = "verilator"
 
 
 def plan(quick: bool, long: bool) -> Plan:
     if quick:
-        return Plan((12, 16), (10,), ("left", "mid"), (11,), (), False, 2000, (96, 96), (64, 64), sim="icarus")
+        return Plan((12, 16), (10,), ("left", "mid"), (11,), (), False, 2000, (96, 96), (64, 64))
     return Plan(
         (10, 12, 14, 16, 18),
         (8, 9, 10, 11, 12) if not long else (8, 9, 10, 11, 12, 13),
