@@ -41,7 +41,7 @@ roms: bootstrap
 	@$(PY) -m tanspace.model.rom --spec narrow --out build/rom >/dev/null
 
 lint: roms
-	@$(PY) -m tanspace.lint
+	@$(PY) -m tanspace.sim.lint
 
 test: lint
 	$(PY) -m pytest -n $(JOBS) tests tb
@@ -54,11 +54,11 @@ test-rtl: roms
 
 # make sim SIM=icarus|verilator VARIANT=fig2|fig2_ii2|pipe [SPEC=narrow] [SEED=n] [WAVES=1]
 sim: roms
-	@SIM=$(SIM) VARIANT=$(VARIANT) SPEC=$(SPEC) SEED=$(SEED) WAVES=$(WAVES) $(PY) -m tanspace.simbuild
+	@SIM=$(SIM) VARIANT=$(VARIANT) SPEC=$(SPEC) SEED=$(SEED) WAVES=$(WAVES) $(PY) -m tanspace.sim.build
 
 # Line and toggle coverage from Verilator --coverage, summarised per file.
 cov: roms
-	@SIM=verilator VARIANT=$(VARIANT) SPEC=$(SPEC) $(PY) -m tanspace.coverage
+	@SIM=verilator VARIANT=$(VARIANT) SPEC=$(SPEC) $(PY) -m tanspace.sim.coverage
 
 # The built-in bricks map, all three scenes, through the paper's datapath and the robust one.
 render: roms
@@ -67,7 +67,7 @@ render: roms
 
 # Refresh the README's generated blocks and docs/ from fresh renders and a fresh report.
 docs: render report
-	$(PY) -m tanspace.docs
+	$(PY) -m tanspace.report.docs
 
 bench: roms
 	$(PY) bench/model_speed.py
@@ -75,11 +75,11 @@ bench: roms
 
 # ECP5 figures at speed grades 6 (the target) and 8, cached under build/synth/.
 synth: roms
-	$(PY) -m tanspace.synth $(ONE_VARIANT)
+	$(PY) -m tanspace.synth.ecp5 $(ONE_VARIANT)
 
 # Every core's synthesised netlist simulated against the bit-exact model (100,000 vectors each).
 gate: roms
-	$(PY) -m tanspace.gate $(ONE_VARIANT)
+	$(PY) -m tanspace.synth.gate $(ONE_VARIANT)
 
 report: roms
 	$(PY) -m tanspace.cli sweep --out renders $(if $(filter 1,$(LONG)),--long,)

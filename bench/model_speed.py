@@ -19,7 +19,7 @@ from tanspace.model.fixed import quantize
 from tanspace.model.rom import ar_rom, rsqrt_rom
 from tanspace.model.spec import parse_spec
 from tanspace.model.tbn import tbn_fixed, tbn_float
-from tanspace.vectorsets import pairs
+from tanspace.model.vectorsets import pairs
 
 
 def best_rate(fn, m: int, repeat: int) -> float:

@@ -15,9 +15,9 @@ import numpy as np
 
 from tanspace.model.fixed import quantize
 from tanspace.model.spec import parse_spec
-from tanspace.simspeed import all_rates, batch_rate
-from tanspace.variants import get_variant
-from tanspace.vectorsets import pairs
+from tanspace.model.vectorsets import pairs
+from tanspace.registry import get_design
+from tanspace.sim.speed import all_rates, batch_rate
 
 
 def main() -> None:
@@ -27,7 +27,7 @@ def main() -> None:
     ap.add_argument("--m", type=int, default=100_000, help="vectors per path")
     ap.add_argument("--batch-m", type=int, default=1_000_000, help="vectors for the large Verilator batch run")
     args = ap.parse_args()
-    variant, spec = get_variant(args.variant), parse_spec(args.spec)
+    variant, spec = get_design(args.variant), parse_spec(args.spec)
     a, n = pairs("sphere", max(args.m, args.batch_m), seed=5)
     rows = np.concatenate([quantize(a, spec), quantize(n, spec)], axis=1)
     results = [(name, args.m, rate) for name, rate in all_rates(variant, spec, rows[: args.m])]

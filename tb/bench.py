@@ -1,7 +1,7 @@
 """The bench around one DUT: clock, reset, packing of vectors into the stream
 words, and the parts of streams.py wired to the bit-exact model.
 
-Configuration comes from the environment the runner sets (tanspace/simbuild.py):
+Configuration comes from the environment the runner sets (tanspace/sim/build.py):
 ``TS_SPEC``, ``TS_VARIANT``, ``TS_SIM``, ``TS_VECTORS``.
 """
 
@@ -15,39 +15,22 @@ import cocotb
 import numpy as np
 from cocotb.clock import Clock
 
-from tanspace.model.fixed import from_unsigned, to_unsigned
 from tanspace.model.spec import parse_spec
-from tanspace.variants import get_variant, model_outputs
-
-from streams import ClockedLoop, Item, Port, Scoreboard, StreamDriver, StreamSink
+from tanspace.registry import get_design
+from tanspace.sim.words import input_words, output_words, unpack_word
+from tb.streams import ClockedLoop, Item, Port, Scoreboard, StreamDriver, StreamSink
 
 SPEC = parse_spec(os.environ.get("TS_SPEC", "default"))
-VARIANT = get_variant(os.environ.get("TS_VARIANT", "fig2"))
+VARIANT = get_design(os.environ.get("TS_VARIANT", "fig2"))
 SIM = os.environ.get("TS_SIM", "icarus")
 N_RANDOM = int(os.environ.get("TS_VECTORS", "3000"))
 W = SPEC.width
 CLOCK_NS = 10
 
 
-def pack(rows_q: np.ndarray, flag: np.ndarray | None = None) -> list[int]:
-    """Rows of sQ1.FI components to stream words, component 0 in the low bits;
-    ``flag`` (0/1 per row, the robust variants' axis bit) goes above them."""
-    u = to_unsigned(rows_q, W)
-    top = rows_q.shape[1] * W
-    words = []
-    for i, row in enumerate(u.tolist()):
-        word = 0
-        for k, v in enumerate(row):
-            word |= v << (k * W)
-        if flag is not None:
-            word |= int(flag[i]) << top
-        words.append(word)
-    return words
-
-
-def unpack(word: int, count: int = 3) -> tuple[int, ...]:
-    mask = (1 << W) - 1
-    return tuple(int(from_unsigned(np.int64((word >> (k * W)) & mask), W)) for k in range(count))
+def unpack(word: int) -> tuple[int, ...]:
+    """An output word's A'x, A'y, A'z."""
+    return unpack_word(word, SPEC)
 
 
 def rng_for(name: str) -> tuple[random.Random, np.random.Generator]:
@@ -92,19 +75,17 @@ class Bench:
         """Queue rows (``Ax Ay Az Nx Ny Nz``, with T, B for tbn, with the axis bit
         as a seventh column for the robust variants) with their model outputs."""
         rows_q = np.asarray(rows_q, dtype=np.int64)
-        comps = VARIANT.in_components
-        flag = rows_q[:, comps] if VARIANT.flag_bits else None
-        blocks = [rows_q[:, i : i + 3] for i in range(0, comps, 3)]
-        if flag is not None:
-            blocks.append(flag.reshape(-1, 1))
-        expect = pack(model_outputs(blocks, VARIANT, SPEC))
+        comps = VARIANT.components
+        axis = rows_q[:, comps] if VARIANT.flag_bits else None
+        vectors = VARIANT.vectors_from_rows(rows_q[:, :comps], SPEC, axis=axis)
+        expect = output_words(VARIANT.outputs(vectors, SPEC), SPEC)
         start = sum(len(r) for r in self.rows)
         self.rows.append(rows_q)
-        for k, (word, exp) in enumerate(zip(pack(rows_q[:, :comps], flag), expect, strict=True)):
+        for k, (word, exp) in enumerate(zip(input_words(vectors, VARIANT, SPEC), expect, strict=True)):
             self.driver.queue.append(Item(start + k, word, exp))
 
     def all_rows(self) -> np.ndarray:
-        width = VARIANT.in_components + VARIANT.flag_bits
+        width = VARIANT.components + VARIANT.flag_bits
         return np.concatenate(self.rows) if self.rows else np.zeros((0, width), np.int64)
 
     def checked(self) -> tuple[np.ndarray, np.ndarray]:

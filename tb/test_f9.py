@@ -15,12 +15,11 @@ from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, format_bands, summarize_bands
 from tanspace.model.tbn import tbn_float
-
-from bench import N_RANDOM, SPEC, VARIANT, Bench
-from cases import directed, random_set, rom_sweep
-from funcov import Coverage
-from regress import run_regression
-from suites import idle_inputs, reset_midstream, run_bench, stall_patterns
+from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
+from tb.coverage import Coverage
+from tb.f9_stimulus import directed, random_set, rom_sweep
+from tb.runner import run_regression
+from tb.shared_tests import idle_inputs, reset_midstream, run_bench, stall_patterns
 
 COVERAGE = Coverage(SPEC)
 CHECKED: list[tuple[np.ndarray, np.ndarray]] = []  # (rows, RTL outputs) of every test
@@ -153,4 +152,4 @@ async def test_coverage_and_float_error(dut):
 @pytest.mark.parametrize("variant", ["fig2", "fig2_ii2", "pipe"])
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
 def test_f9_rtl(sim, variant, spec_name):
-    run_regression(sim, variant, spec_name, "test_f9")
+    run_regression(sim, variant, spec_name)

@@ -15,15 +15,14 @@ from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
 from tanspace.model.robust import robust_fixed
 from tanspace.model.tbn import tbn_float
-
-from bench import N_RANDOM, SPEC, VARIANT, Bench
-from funcov import check_groups
-from regress import run_regression
-from robust_cases import directed, local, random_set, rsqrt_sweep
-from suites import idle_inputs, reset_midstream, run_bench, stall_patterns
+from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
+from tb.coverage import check_groups
+from tb.robust_stimulus import directed, local, random_set, rsqrt_sweep
+from tb.runner import run_regression
+from tb.shared_tests import idle_inputs, reset_midstream, run_bench, stall_patterns
 
 TARGET_DEG = 0.02  # issue target at W = 16
-NORMALIZE = bool(VARIANT.extra_params.get("NORMALIZE_N", 1))
+NORMALIZE = bool(dict(VARIANT.params).get("NORMALIZE_N", 1))
 COVERAGE: dict[str, dict[str, int]] = {
     "rsqrt entry (c^2)": {str(i): 0 for i in range(1 << SPEC.robust_rsqrt_addr_bits)},
     "exponent j of 1/c": {"0": 0, "1": 0, "2..FI-1": 0, "FI (c ~ 1 LSB)": 0},
@@ -158,4 +157,4 @@ async def test_coverage_and_float_error(dut):
 @pytest.mark.parametrize("variant", ["robust", "robust_u"])
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
 def test_robust_rtl(sim, variant, spec_name):
-    run_regression(sim, variant, spec_name, "test_robust")
+    run_regression(sim, variant, spec_name)

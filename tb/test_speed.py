@@ -13,7 +13,7 @@ import time
 import cocotb
 import numpy as np
 
-from bench import Bench
+from tb.bench import Bench
 
 
 @cocotb.test()

@@ -13,12 +13,11 @@ from tanspace.model.bounds import rsqrt_newton_delta, tbn_bound_lsb
 from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
 from tanspace.model.tbn import tbn_fixed, tbn_float
-
-from bench import N_RANDOM, SPEC, Bench
-from funcov import check_groups
-from regress import run_regression
-from suites import idle_inputs, reset_midstream, run_bench, stall_patterns
-from tbn_cases import directed, random_set
+from tb.bench import N_RANDOM, SPEC, Bench
+from tb.coverage import check_groups
+from tb.runner import run_regression
+from tb.shared_tests import idle_inputs, reset_midstream, run_bench, stall_patterns
+from tb.tbn_stimulus import directed, random_set
 
 # declared coverage: every rsqrt table entry, every exponent the unit can produce
 # for the tested inputs, and the three stall patterns
@@ -135,4 +134,4 @@ async def test_coverage_and_float_error(dut):
 @pytest.mark.parametrize("spec_name", ["default", "narrow"])
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
 def test_tbn_rtl(sim, spec_name):
-    run_regression(sim, "tbn", spec_name, "test_tbn")
+    run_regression(sim, "tbn", spec_name)

@@ -14,7 +14,7 @@ import pytest
 
 from tanspace.model.fixed import from_unsigned, round_shift, saturate, to_unsigned
 from tanspace.model.rsqrt import leading_one
-from tanspace.simbuild import HDL
+from tanspace.sim.build import HDL
 
 LAT = {
     m.group(1): m.group(2)

@@ -1,11 +1,11 @@
 """Two processes that need the same build folder take turns: the second enters only
-after the first has left (tanspace.simbuild.build_lock)."""
+after the first has left (tanspace.sim.build.build_lock)."""
 
 import multiprocessing as mp
 import time
 from pathlib import Path
 
-from tanspace.simbuild import build_lock
+from tanspace.sim.build import build_lock
 
 
 def _hold(bdir: str, log: str, name: str, started) -> None:

@@ -11,7 +11,7 @@ from tanspace.cli import main
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize, quantize
 from tanspace.model.spec import DEFAULT
-from tanspace.vectorsets import pairs
+from tanspace.model.vectorsets import pairs
 
 
 @pytest.fixture
@@ -120,16 +120,17 @@ def test_rtl_engine_matches_the_model(tmp_path, rows, sim, variant):
 @pytest.mark.sim
 def test_rtl_engine_reports_a_mismatch(tmp_path, rows, capsys, monkeypatch):
     """The batch check is real: a model that disagrees in one row fails the run."""
-    import tanspace.rtl as rtl
+    from tanspace.registry import Design
 
-    real = rtl.model_outputs
+    real = Design.outputs
 
-    def off_by_one(blocks, variant, spec):
-        out = real(blocks, variant, spec).copy()
-        out[123, 1] += 1
+    def off_by_one(self, vectors, spec):
+        out = real(self, vectors, spec).copy()
+        if len(out) > 123:
+            out[123, 1] += 1
         return out
 
-    monkeypatch.setattr(rtl, "model_outputs", off_by_one)
+    monkeypatch.setattr(Design, "outputs", off_by_one)
     np.save(tmp_path / "in.npy", rows)
     code = main(["vectors", str(tmp_path / "in.npy"), str(tmp_path / "o.npy"), "--engine", "rtl", "--sim", "verilator"])
     err = capsys.readouterr().err

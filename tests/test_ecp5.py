@@ -1,5 +1,5 @@
 """The ECP5 side on its own: the simulation models of the two primitives Yosys ships
-only as black boxes (tanspace/ecp5/MULT18X18D.v, DP16KD.v), ts_rom's packing of a
+only as black boxes (tanspace/synth/models/MULT18X18D.v, DP16KD.v), ts_rom's packing of a
 table into DP16KD INITVALs against Yosys's own, and synthesis from a folder under
 /tmp (the WebAssembly tools cannot open absolute paths there)."""
 
@@ -15,10 +15,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tanspace import synth
-from tanspace.gate import ECP5_MODELS
 from tanspace.model.fixed import from_unsigned, to_unsigned
-from tanspace.simbuild import HDL
+from tanspace.sim.build import HDL
+from tanspace.synth import ecp5 as synth
+from tanspace.synth.gate import ECP5_MODELS
 
 pytestmark = pytest.mark.sim
 

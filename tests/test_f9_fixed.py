@@ -9,7 +9,7 @@ from tanspace.model.f9 import f9_float, f9_float_rom
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize, quantize
 from tanspace.model.rom import ar_address, ar_rom
-from tanspace.vectorsets import normals_8bit, pole_crowded, unit_sphere
+from tanspace.model.vectorsets import normals_8bit, pole_crowded, unit_sphere
 
 
 def _run(a, n, spec):

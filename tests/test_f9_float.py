@@ -4,7 +4,7 @@ import numpy as np
 
 from tanspace.model.f9 import f9_float, implied_frame, swizzle_z
 from tanspace.model.tbn import tbn_float
-from tanspace.vectorsets import pole_crowded, unit_sphere
+from tanspace.model.vectorsets import pole_crowded, unit_sphere
 
 EPS = np.finfo(np.float64).eps
 

@@ -6,14 +6,14 @@ from __future__ import annotations
 
 import pytest
 
-from tanspace.gate import check_gate
 from tanspace.model.spec import DEFAULT
-from tanspace.variants import get_variant
+from tanspace.registry import get_design
+from tanspace.synth.gate import check_gate
 
 
 @pytest.mark.sim
 @pytest.mark.parametrize("variant", ["pipe", "tbn", "robust"])
 def test_netlist_matches_the_model(variant):
     lines: list[str] = []
-    check_gate(get_variant(variant), DEFAULT, 3000, seed=5, log=lines.append, jobs=1)
+    check_gate(get_design(variant), DEFAULT, 3000, seed=5, log=lines.append, jobs=1)
     assert "bit-exact" in lines[-1]

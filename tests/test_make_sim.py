@@ -2,7 +2,7 @@
 
 import pytest
 
-from tanspace.simbuild import BUILD, main
+from tanspace.sim.build import BUILD, main
 
 
 @pytest.mark.sim

@@ -11,7 +11,7 @@ from tanspace.model.robust import robust_fixed, signed_swizzle
 from tanspace.model.rom import rsqrt_rom_rel_error
 from tanspace.model.spec import DEFAULT
 from tanspace.model.tbn import tbn_float
-from tanspace.vectorsets import pairs, unit_sphere
+from tanspace.model.vectorsets import pairs, unit_sphere
 
 TARGET = 0.02
 

@@ -1,12 +1,7 @@
 """The scoreboard itself: it must see drops, duplicates, reordering and wrong
 values, and count what a reset flushes (tb/streams.py, pure Python)."""
 
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tb"))
-
-from streams import Item, Scoreboard
+from tb.streams import Item, Scoreboard
 
 
 def board_with(n: int) -> Scoreboard:

@@ -8,7 +8,7 @@ from tanspace.model.fixed import dequantize, quantize
 from tanspace.model.rom import rsqrt_rom
 from tanspace.model.rsqrt import rsqrt_fixed
 from tanspace.model.tbn import tbn_fixed, tbn_float
-from tanspace.vectorsets import normals_8bit, unit_sphere
+from tanspace.model.vectorsets import normals_8bit, unit_sphere
 
 
 def _frames(n):

@@ -19,18 +19,18 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from ..model.f9 import f9_float
-from ..model.fixed import dequantize, quantize
-from ..model.metrics import angle_deg
-from ..model.spec import Spec
-from ..model.tbn import tbn_fixed, tbn_float
-from ..progress import Progress
-from ..rtl import run_batch
-from ..variants import Variant, model_outputs
-from . import scenes as sc
-from .figures import diff_map, write_compare, write_diff
-from .maps import sample_bilinear
-from .shade import image_stats, shade, to_image
+from tanspace.cli.progress import Progress
+from tanspace.model.f9 import f9_float
+from tanspace.model.fixed import dequantize, quantize
+from tanspace.model.metrics import angle_deg
+from tanspace.model.spec import Spec
+from tanspace.model.tbn import tbn_fixed, tbn_float
+from tanspace.registry import Design, Vectors
+from tanspace.render import scenes as sc
+from tanspace.render.figures import diff_map, write_compare, write_diff
+from tanspace.render.maps import sample_bilinear
+from tanspace.render.shade import image_stats, shade, to_image
+from tanspace.sim.batch import run_batch
 
 STAT_KEYS = (
     "scene",
@@ -75,14 +75,13 @@ def scene_inputs(geo: sc.Geometry) -> Inputs:
     return Inputs(a, rep(geo.n), rep(geo.t), rep(geo.b), {"axis": axis})
 
 
-def rtl_blocks(inp: Inputs, variant: Variant, spec: Spec) -> list[np.ndarray]:
-    """The RTL's operand blocks; the robust variants also get the scene's polar axis."""
-    q = lambda x, what: quantize(x, spec, what)  # noqa: E731
-    if variant.family == "tbn":
-        return [q(inp.a, "A"), q(inp.t, "T"), q(inp.b, "B"), q(inp.n, "N")]
-    if variant.family == "robust":
-        return [q(inp.a, "A"), q(inp.n, "N"), inp.extra["axis"][:, None]]
-    return [q(inp.a, "A"), q(inp.n, "N")]
+def rtl_vectors(inp: Inputs, variant: Design, spec: Spec) -> Vectors:
+    """The blocks ``variant`` takes, quantised; an axis block gets the scene's polar axis."""
+    have = {"A": inp.a, "T": inp.t, "B": inp.b, "N": inp.n}
+    out: Vectors = {}
+    for name in variant.blocks:
+        out[name] = inp.extra["axis"] if name == "axis" else quantize(have[name], spec, name)
+    return out
 
 
 def split_lh(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -93,7 +92,7 @@ def render_scene(
     nmap: np.ndarray,
     scene: str,
     size: tuple[int, int],
-    variant: Variant,
+    variant: Design,
     sim: str,
     spec: Spec,
     out_dir: Path,
@@ -103,21 +102,21 @@ def render_scene(
     geo = sc.make(scene, size, nmap.shape[:2])
     n_ts = nmap.reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
     inp = scene_inputs(geo)
-    vectors = len(inp.a)
+    count = len(inp.a)
 
     # the RTL runs (in simulator processes) while the references are computed here
-    blocks = rtl_blocks(inp, variant, spec)
-    bar = Progress(f"{scene}: {vectors:,} vectors through {variant.name} on {sim}", vectors)
+    rtl_in = rtl_vectors(inp, variant, spec)
+    bar = Progress(f"{scene}: {count:,} vectors through {variant.name} on {sim}", count)
     with ThreadPoolExecutor(max_workers=1) as pool:
         rtl_run = pool.submit(
-            run_batch, blocks, variant, spec, sim=sim, check=False, chunk=1 << 18, progress=lambda k: bar.advance(k)
+            run_batch, rtl_in, variant, spec, sim=sim, check=False, chunk=1 << 18, progress=lambda k: bar.advance(k)
         )
         ref = tbn_float(inp.a, inp.t, inp.b, inp.n)
         q = [quantize(x, spec) for x in (inp.a, inp.t, inp.b, inp.n)]
         tbn_q = dequantize(tbn_fixed(*q, spec), spec.frac_bits)
         with np.errstate(invalid="ignore", over="ignore"):
             f9_f = f9_float(inp.a, inp.n)
-        expect = model_outputs(blocks, variant, spec)
+        expect = variant.outputs(rtl_in, spec)
         res = rtl_run.result()
     bar.close()
     bad = (res.outputs != expect).any(1)
@@ -137,7 +136,7 @@ def render_scene(
         "width": geo.width,
         "height": geo.height,
         "pixels": geo.pixels,
-        "vectors": vectors,
+        "vectors": count,
         "mismatches": mismatches,
         **image_stats(images["rtl"], images["tbn_float"], geo.mask),
         "mean_ang_deg": float(np.nanmean(ang)),
@@ -187,7 +186,7 @@ def render_scene(
     if mismatches:
         i = int(np.flatnonzero(bad)[0])
         raise RenderFailed(
-            f"{scene}: {mismatches} of {vectors} RTL outputs differ from the model (first: vector {i}, "
+            f"{scene}: {mismatches} of {count} RTL outputs differ from the model (first: vector {i}, "
             f"RTL {res.outputs[i].tolist()}, model {expect[i].tolist()}); stats in {out_dir / 'stats.json'}"
         )
     return stats

@@ -25,17 +25,17 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from ..model.f9_fixed import f9_fixed
-from ..model.fixed import dequantize, quantize
-from ..model.robust import robust_fixed
-from ..model.spec import DEFAULT, Spec
-from ..model.tbn import tbn_fixed
-from ..render.maps import default_map
-from ..render.run import model_render, render_scene
-from ..synth import SPEED_GRADES
-from ..variants import VARIANTS, get_variant
-from .cost import measure, pareto, synthesis
-from .sweep import Accuracy, accuracy, ny_profile, vector_sets
+from tanspace.model.f9_fixed import f9_fixed
+from tanspace.model.fixed import dequantize, quantize
+from tanspace.model.robust import robust_fixed
+from tanspace.model.spec import DEFAULT, Spec
+from tanspace.model.tbn import tbn_fixed
+from tanspace.registry import CORES, get_design
+from tanspace.render.maps import default_map
+from tanspace.render.run import model_render, render_scene
+from tanspace.report.cost import measure, pareto, synthesis
+from tanspace.report.sweep import Accuracy, accuracy, ny_profile, vector_sets
+from tanspace.synth.ecp5 import SPEED_GRADES
 
 SET_LABEL = {
     "sphere": "uniform sphere",
@@ -153,13 +153,13 @@ def run(out_dir: Path, quick: bool = False, long: bool = False, log=print) -> Pa
     log(f"sweep: {sum(len(v) for v in rows.values())} designs measured ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- cost at the default formats: simulation, then synthesis -------------------------------
-    rtl_names = [v.name for v in VARIANTS.values() if v.rtl and not v.synth_only]
-    measured = {n: measure(get_variant(n), DEFAULT, sets["sphere"], sim=p.sim) for n in rtl_names}
+    rtl_names = list(CORES)
+    measured = {n: measure(get_design(n), DEFAULT, sets["sphere"], sim=p.sim) for n in rtl_names}
     log(f"RTL: {', '.join(f'{n} {m.cycles_per_vector:.2f} cycles/vector' for n, m in measured.items())}")
     synth = {}
     swap_cells: dict[str, int] = {}
     if p.synth:
-        from ..synth import synthesize_module
+        from tanspace.synth.ecp5 import synthesize_module
 
         swap_cells = synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": DEFAULT.width})
         synth = synthesis([*rtl_names, "robust_noaxis"], [DEFAULT], log=log)
@@ -173,16 +173,16 @@ def run(out_dir: Path, quick: bool = False, long: bool = False, log=print) -> Pa
         for scene in ("sphere", "floor"):
             d = img_dir / "renders" / f"{variant}_{scene}"
             renders[(variant, scene)] = render_scene(
-                nmap, scene, p.render_size, get_variant(variant), p.sim, DEFAULT, d, log=lambda *_: None
+                nmap, scene, p.render_size, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None
             )
     log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- simulation speed ---------------------------------------------------------------------
-    from ..simspeed import all_rates
+    from tanspace.sim.speed import all_rates
 
     k = p.sim_speed_vectors
     a_q, n_q = quantize(sets["sphere"].a[:k], DEFAULT), quantize(sets["sphere"].n[:k], DEFAULT)
-    speeds = all_rates(get_variant("pipe"), DEFAULT, np.concatenate([a_q, n_q], axis=1))
+    speeds = all_rates(get_design("pipe"), DEFAULT, np.concatenate([a_q, n_q], axis=1))
 
     # ---- |Ny| profile (against the quantised inputs' exact transform) -----------------------------
     edges = np.logspace(-6, 0, 25)
@@ -393,7 +393,7 @@ def report_text(rows, measured, synth, renders, speeds, plots, p, sets, quick, l
     L.append("|" + "---|" * 21)
     design_of = {"fig2": "f9", "fig2_ii2": "f9", "pipe": "f9", "tbn": "tbn", "robust": "robust", "robust_u": "robust_u"}
     for name, m in measured.items():
-        v = get_variant(name)
+        v = get_design(name)
         acc = default_of(rows, design_of[name])
         s = synth.get((name, DEFAULT.tag))
         syn = (
@@ -403,7 +403,7 @@ def report_text(rows, measured, synth, renders, speeds, plots, p, sets, quick, l
             else "- | - | - | - | - | - | - | - | -"
         )
         L.append(
-            f"| {name} | {v.multipliers} | {v.in_components} | {m.cycles_per_vector:.3f} | {m.latency} "
+            f"| {name} | {v.multipliers} | {v.components} | {m.cycles_per_vector:.3f} | {m.latency} "
             f"| {m.vectors:,} | {syn} "
             f"| {fmt(acc.below['sphere'][0.9])} | {fmt(acc.stats['sphere']['p999'])} "
             f"| {fmt(acc.stats_q['pole']['max'])} | {fmt(acc.stats['n8']['max'])} "
@@ -589,7 +589,7 @@ def robust_section(rows, synth, renders, sets, swap_cells) -> list[str]:
 
 
 def _quantisation_only(sets) -> float:
-    from ..model.metrics import angle_deg as _ang
+    from tanspace.model.metrics import angle_deg as _ang
 
     vs = sets["pole"]
     _, _, ref_q = vs.quantised(DEFAULT)

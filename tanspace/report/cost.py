@@ -7,12 +7,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.fixed import quantize
-from ..model.spec import Spec
-from ..rtl import run_batch
-from ..synth import SynthResult, synthesize_all
-from ..variants import Variant, get_variant
-from .sweep import VectorSet
+from tanspace.model.fixed import quantize
+from tanspace.model.spec import Spec
+from tanspace.registry import Design, get_design
+from tanspace.report.sweep import VectorSet
+from tanspace.sim.batch import run_batch
+from tanspace.synth.ecp5 import SynthResult, synthesize_all
 
 
 @dataclass
@@ -24,17 +24,13 @@ class Measured:
     sim: str
 
 
-def measure(variant: Variant, spec: Spec, vs: VectorSet, sim: str = "verilator") -> Measured:
+def measure(variant: Design, spec: Spec, vs: VectorSet, sim: str = "verilator") -> Measured:
     """Full-rate batch run: every output checked against the model (raises otherwise)."""
-    a_q, n_q = quantize(vs.a, spec), quantize(vs.n, spec)
-    if variant.family == "tbn":
-        blocks = [a_q, quantize(vs.t, spec), quantize(vs.b, spec), n_q]
-    elif variant.family == "robust":
-        blocks = [a_q, n_q, np.zeros((len(a_q), 1), dtype=np.int64)]
-    else:
-        blocks = [a_q, n_q]
-    res = run_batch(blocks, variant, spec, sim=sim, jobs=1, chunk=1 << 20)
-    return Measured(variant.name, len(a_q), res.cycles / len(a_q), res.latency, sim)
+    have = {"A": vs.a, "T": vs.t, "B": vs.b, "N": vs.n}
+    m = len(vs.a)
+    vectors = {b: np.zeros(m, dtype=np.int64) if b == "axis" else quantize(have[b], spec, b) for b in variant.blocks}
+    res = run_batch(vectors, variant, spec, sim=sim, jobs=1, chunk=1 << 20)
+    return Measured(variant.name, m, res.cycles / m, res.latency, sim)
 
 
 def synthesis(names: list[str], specs: list[Spec], log=None) -> dict[tuple[str, str], SynthResult]:
@@ -46,8 +42,8 @@ def synthesis(names: list[str], specs: list[Spec], log=None) -> dict[tuple[str, 
     return out
 
 
-def variants(names: list[str]) -> list[Variant]:
-    return [get_variant(n) for n in names]
+def variants(names: list[str]) -> list[Design]:
+    return [get_design(n, include_synth_only=True) for n in names]
 
 
 def pareto(points: np.ndarray) -> np.ndarray:

@@ -28,14 +28,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..model.f9 import f9_float, implied_frame
-from ..model.f9_fixed import f9_fixed
-from ..model.fixed import dequantize, quantize
-from ..model.metrics import angle_deg, summarize
-from ..model.robust import robust_fixed
-from ..model.spec import Spec
-from ..model.tbn import tbn_fixed, tbn_float
-from ..vectorsets import pairs
+from tanspace.model.f9 import f9_float, implied_frame
+from tanspace.model.f9_fixed import f9_fixed
+from tanspace.model.fixed import dequantize, quantize
+from tanspace.model.metrics import angle_deg, summarize
+from tanspace.model.robust import robust_fixed
+from tanspace.model.spec import Spec
+from tanspace.model.tbn import tbn_fixed, tbn_float
+from tanspace.model.vectorsets import pairs
 
 DESIGNS = ("f9", "tbn", "robust", "robust_u", "ny_limit")
 THRESHOLDS = (0.9, 0.99, 0.999)  # |Ny| limits of the "away from the pole" maxima

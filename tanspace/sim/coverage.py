@@ -16,9 +16,10 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
-from .model.spec import parse_spec
-from .simbuild import BUILD, build, run_tests
-from .variants import get_variant
+from tanspace.model.spec import parse_spec
+from tanspace.registry import get_design
+from tanspace.sim.build import BUILD, TestbenchFailed, build_dir, count_results, run_testbench
+from tanspace.sim.toolchain import ToolchainError
 
 _LINE = re.compile(r"^C '(.*)' (\d+)$")
 
@@ -86,17 +87,26 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variant", default=os.environ.get("VARIANT", "fig2"))
     ap.add_argument("--spec", default=os.environ.get("SPEC", "default"))
     args = ap.parse_args(argv)
-    variant, spec = get_variant(args.variant), parse_spec(args.spec)
-    runner, bdir = build("verilator", variant, spec, coverage=True)
+    try:
+        variant, spec = get_design(args.variant), parse_spec(args.spec)
+        variant.check(spec)
+    except ValueError as exc:
+        print(f"make cov: error: {exc}", file=sys.stderr)
+        return 2
+    bdir = build_dir("verilator", variant, spec, "cocotb-cov")
     dat = bdir / "coverage.dat"
     dat.unlink(missing_ok=True)
-    module = {"tbn": "test_tbn", "robust": "test_robust"}.get(variant.family, "test_f9")
-    from cocotb_tools.runner import get_results
-
-    results = run_tests(runner, "verilator", variant, spec, bdir, module)
-    total, failed = get_results(results)
+    problem = ""
+    try:
+        results = run_testbench("verilator", variant, spec, coverage=True)
+    except TestbenchFailed as exc:
+        results, problem = bdir / "results.xml", str(exc)
+    except ToolchainError as exc:
+        print(f"make cov: error: {exc}", file=sys.stderr)
+        return 2
+    total, failed = count_results(results) if results.exists() else (0, 0)
     if not dat.exists():
-        print(f"cov: {dat} was not written", file=sys.stderr)
+        print(f"make cov: {dat} was not written", file=sys.stderr)
         return 1
     text, _ = summarise(parse(dat))
     report = BUILD / "cov" / f"{variant.name}_{spec.tag}.txt"
@@ -105,7 +115,9 @@ def main(argv: list[str] | None = None) -> int:
     report.write_text(head + text + "\n")
     print(head + text)
     print(f"-> {report} (raw: {dat})")
-    return 1 if failed else 0
+    if problem:
+        print(f"make cov: {problem}", file=sys.stderr)
+    return 1 if failed or problem else 0
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from bench import VARIANT, Bench
+from tb.bench import VARIANT, Bench
 
 Rows = Callable[[Bench, int], np.ndarray]
 Finish = Callable[[Bench], None]

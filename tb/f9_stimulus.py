@@ -10,7 +10,7 @@ import numpy as np
 
 from tanspace.model.fixed import quantize
 from tanspace.model.spec import Spec
-from tanspace.vectorsets import normals_8bit, pairs, unit_sphere
+from tanspace.model.vectorsets import normals_8bit, pairs, unit_sphere
 
 
 def _normal_with_ny(ny_q: np.ndarray, spec: Spec, rng: np.random.Generator) -> np.ndarray:
@@ -90,7 +90,7 @@ def rom_sweep(spec: Spec, rng: np.random.Generator) -> np.ndarray:
 
 
 def random_set(name: str, m: int, spec: Spec, rng: np.random.Generator) -> np.ndarray:
-    """A named set of tanspace.vectorsets (``sphere``, ``pole``: 1 - |Ny| log-uniform in
+    """A named set of tanspace.model.vectorsets (``sphere``, ``pole``: 1 - |Ny| log-uniform in
     [1e-6, 1e-1], ``nonunit``: |N| in [0.9, 1.1]), quantised; seeded from ``rng``."""
     a, n = pairs(name, m, seed=int(rng.integers(1 << 31)))
     return _rows(quantize(a, spec), quantize(n, spec))

@@ -4,7 +4,7 @@ instantiated MULT18X18D and DP16KD) at the default one (a gate: any warning
 fails), then ruff on the Python.
 
 Waivers live in the sources, each next to the reason it is safe; the ECP5 path's
-few (the primitives' models and their open cascade ports) in tanspace/ecp5/lint.vlt.
+few (the primitives' models and their open cascade ports) in tanspace/synth/models/lint.vlt.
 """
 
 from __future__ import annotations
@@ -12,19 +12,18 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from .model.spec import NAMED
-from .simbuild import HDL, ROOT, generated, hdl_params
-from .toolchain import ToolchainError, use_verilator, verilator_env
-from .variants import VARIANTS
-
-ECP5 = ROOT / "tanspace" / "ecp5"
+from tanspace.model.spec import NAMED
+from tanspace.registry import DESIGNS
+from tanspace.sim.build import HDL, ROOT, generated, hdl_params
+from tanspace.sim.toolchain import ToolchainError, use_verilator, verilator_env
+from tanspace.synth.gate import ECP5_MODELS as ECP5
 
 
 def lint_rtl() -> int:
     failures = 0
     env = verilator_env()
-    runs = [(v, name, spec, False) for v in VARIANTS.values() if v.rtl for name, spec in NAMED.items()]
-    runs += [(v, "ecp5", NAMED["default"], True) for v in VARIANTS.values() if v.rtl]
+    runs = [(v, name, spec, False) for v in DESIGNS.values() for name, spec in NAMED.items()]
+    runs += [(v, "ecp5", NAMED["default"], True) for v in DESIGNS.values()]
     for variant, name, spec, ecp5 in runs:
         _, inc_dir = generated(spec)
         cmd = ["verilator", "--lint-only", "-Wall", f"-I{inc_dir}", f"-I{HDL}", "--top-module", variant.top]

@@ -14,16 +14,16 @@ from pathlib import Path
 
 import numpy as np
 
-from .model.fixed import RangeError, dequantize, quantize
-from .model.spec import Spec
-from .variants import Variant, model_outputs, split_inputs
+from tanspace.model.fixed import RangeError, dequantize, quantize
+from tanspace.model.spec import Spec
+from tanspace.registry import Design
 
 
 class InputError(ValueError):
     """Bad user input: the message is one line naming the file, row or value."""
 
 
-def load_rows(path: Path, variant: Variant) -> np.ndarray:
+def load_rows(path: Path, variant: Design) -> np.ndarray:
     """Load and check IN; raise :class:`InputError` with a one-line message."""
     try:
         with open(path, "rb") as fh:
@@ -40,7 +40,7 @@ def load_rows(path: Path, variant: Variant) -> np.ndarray:
         raise InputError(f"{path}: not a NumPy .npy array ({exc})") from None
     if not isinstance(arr, np.ndarray) or arr.dtype.kind != "f":
         raise InputError(f"{path}: dtype {arr.dtype}: expected float64 values")
-    widths = {"tbn": (6, 12), "robust": (6, 7)}.get(variant.family, (6,))
+    widths = variant.row_widths()
     if arr.ndim != 2 or arr.shape[1] not in widths:
         want = " or ".join(f"(M, {w})" for w in widths)
         raise InputError(f"{path}: shape {arr.shape}: expected {want} for variant {variant.name}")
@@ -57,7 +57,7 @@ def quantize_rows(rows: np.ndarray, spec: Spec, path: Path | str) -> np.ndarray:
 def run_vectors(
     in_path: Path,
     out_path: Path,
-    variant: Variant,
+    variant: Design,
     spec: Spec,
     engine: str,
     raw: bool = False,
@@ -76,19 +76,19 @@ def run_vectors(
         rows = rows[:, :6]
     rows_q = quantize_rows(rows, spec, in_path)
     try:
-        blocks = split_inputs(rows_q, variant, spec, axis=axis)
+        vectors = variant.vectors_from_rows(rows_q, spec, axis=axis)
     except RangeError as exc:
         raise InputError(f"{in_path}: {exc}") from None
     except ValueError as exc:
         raise InputError(f"{in_path}: {exc}") from None
     t0 = time.perf_counter()
     if engine == "model":
-        out_q = model_outputs(blocks, variant, spec)
+        out_q = variant.outputs(vectors, spec)
         stats = {"vectors": len(rows), "seconds": time.perf_counter() - t0}
     elif engine == "rtl":
-        from .rtl import run_batch
+        from tanspace.sim.batch import run_batch
 
-        result = run_batch(blocks, variant, spec, sim=sim, log=log)
+        result = run_batch(vectors, variant, spec, sim=sim, log=log)
         out_q = result.outputs
         stats = {"vectors": len(rows), "seconds": result.sim_seconds, "cycles": result.cycles}
     else:

@@ -7,7 +7,7 @@ import numpy as np
 from tanspace.model.f9 import implied_frame
 from tanspace.model.fixed import quantize
 from tanspace.model.spec import Spec
-from tanspace.vectorsets import normals_8bit, unit_sphere
+from tanspace.model.vectorsets import normals_8bit, unit_sphere
 
 
 def random_rotations(m: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

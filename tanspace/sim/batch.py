@@ -1,6 +1,7 @@
 """The batch path: vectors through the RTL without Python per vector.
 
-A stimulus file (``$readmemh``) is played by tb/batch/ts_batch_tb.v, the outputs
+A stimulus file (``$readmemh``) is played by ts_batch_tb.v (beside this module) through
+a per-core wrapper generated here from the registry, the outputs
 are dumped with ``$writememh`` and checked once, in NumPy, against the bit-exact
 model. Used by ``tanspace vectors --engine rtl``, the renders and the sweep.
 Builds are cached per (simulator, variant, format set) under build/sim/.
@@ -18,19 +19,15 @@ from pathlib import Path
 
 import numpy as np
 
-from .model.fixed import from_unsigned, to_unsigned
-from .model.rom import write_atomic
-from .model.spec import Spec
-from .simbuild import BUILD, HDL, TB, build_dir, build_lock, generated, hdl_params, rom_files
-from .toolchain import use, verilator_env
-from .variants import Variant, model_outputs
+from tanspace.model.rom import write_atomic
+from tanspace.model.spec import Spec
+from tanspace.registry import Design, Vectors
+from tanspace.sim.build import BUILD, HDL, build_dir, build_lock, generated, hdl_params, rom_files
+from tanspace.sim.toolchain import use, verilator_env
+from tanspace.sim.words import WordError, decode_hex, input_hex
 
-BATCH_TB = TB / "batch" / "ts_batch_tb.v"
+BATCH_TB = Path(__file__).resolve().parent / "ts_batch_tb.v"
 MAX_VECTORS = 1 << 20  # per simulator run; larger inputs are split
-_HEX = np.frombuffer(b"0123456789abcdef", dtype=np.uint8)
-_UNHEX = np.full(256, 255, dtype=np.uint8)  # hex digit -> value; 255 for anything else (x, z)
-for _i, _c in enumerate(b"0123456789abcdef"):
-    _UNHEX[_c] = _UNHEX[ord(chr(_c).upper())] = _i
 
 
 class RtlCheckFailed(RuntimeError):
@@ -46,105 +43,6 @@ class BatchResult:
     latency: int  # cycles from the first acceptance to the first output (first run)
 
 
-# ---- $readmemh / $writememh words ------------------------------------------------
-
-
-def _limbs(comps_q: np.ndarray, width: int) -> np.ndarray:
-    """Pack rows of signed components into little-endian 64-bit limbs (component 0 lowest)."""
-    m, k = comps_q.shape
-    u = to_unsigned(comps_q, width).astype(np.uint64)
-    limbs = np.zeros((m, (k * width + 63) // 64), dtype=np.uint64)
-    for c in range(k):
-        lo = c * width
-        j, off = divmod(lo, 64)
-        limbs[:, j] |= u[:, c] << np.uint64(off)
-        if off + width > 64:  # the component straddles two limbs
-            limbs[:, j + 1] |= u[:, c] >> np.uint64(64 - off)
-    return limbs
-
-
-def encode_hex(comps_q: np.ndarray, width: int, flags: np.ndarray | None = None) -> bytes:
-    """Rows of signed components to one hex word per line, component 0 in the low
-    bits; ``flags`` (0/1 per row) becomes one more bit above the components."""
-    comps_q = np.asarray(comps_q, dtype=np.int64)
-    if flags is not None:
-        # the flag is one more component of one bit: pack it through the limb path
-        return _encode_with_flag(comps_q, width, np.asarray(flags, dtype=np.int64).reshape(-1))
-    m, k = comps_q.shape
-    nhex = (k * width + 3) // 4
-    chars = np.empty((m, nhex + 1), dtype=np.uint8)
-    chars[:, nhex] = ord("\n")
-    if width % 4 == 0:  # each component is whole hex digits: no limbs needed
-        per = width // 4
-        u = to_unsigned(comps_q, width)
-        for c in range(k):
-            for d in range(per):
-                chars[:, nhex - 1 - (c * per + d)] = _HEX[(u[:, c] >> (4 * d)) & 0xF]
-        return chars.tobytes()
-    limbs = _limbs(comps_q, width)
-    for d in range(nhex):  # digit d counts from the least significant end; none straddles a limb
-        j, off = divmod(4 * d, 64)
-        chars[:, nhex - 1 - d] = _HEX[((limbs[:, j] >> np.uint64(off)) & np.uint64(0xF)).astype(np.intp)]
-    return chars.tobytes()
-
-
-def _encode_with_flag(comps_q: np.ndarray, width: int, flags: np.ndarray) -> bytes:
-    m, k = comps_q.shape
-    total = k * width + 1
-    nhex = (total + 3) // 4
-    limbs = np.zeros((m, (nhex * 4 + 63) // 64), dtype=np.uint64)
-    base = _limbs(comps_q, width)
-    limbs[:, : base.shape[1]] = base
-    j, off = divmod(k * width, 64)
-    limbs[:, j] |= (flags.astype(np.uint64) & np.uint64(1)) << np.uint64(off)
-    chars = np.empty((m, nhex + 1), dtype=np.uint8)
-    for d in range(nhex):
-        jj, o = divmod(4 * d, 64)
-        chars[:, nhex - 1 - d] = _HEX[((limbs[:, jj] >> np.uint64(o)) & np.uint64(0xF)).astype(np.intp)]
-    chars[:, nhex] = ord("\n")
-    return chars.tobytes()
-
-
-def decode_hex(text: bytes, count: int, width: int) -> np.ndarray:
-    """Inverse of :func:`encode_hex` for ``count`` components per word; comment and
-    address lines of ``$writememh`` are skipped."""
-    nhex = (count * width + 3) // 4
-    if b"/" in text[:4096] or b"@" in text[:4096] or b"\r" in text[:4096]:
-        lines = [ln.strip() for ln in text.split(b"\n")]
-        text = b"\n".join(ln for ln in lines if ln and not ln.startswith((b"//", b"@"))) + b"\n"
-    if not text.strip():
-        return np.zeros((0, count), dtype=np.int64)
-    raw = np.frombuffer(text, dtype=np.uint8)
-    if raw.size % (nhex + 1):
-        raise RtlCheckFailed(f"RTL output dump: {raw.size} bytes is not a whole number of {nhex}-digit lines")
-    chars = raw.reshape(-1, nhex + 1)
-    if not (chars[:, nhex] == ord("\n")).all():
-        raise RtlCheckFailed(f"RTL output dump: lines are not {nhex} hex digits long")
-    digits = _UNHEX[chars[:, :nhex]]
-    if (digits == 255).any():
-        raise RtlCheckFailed("RTL output holds X or Z bits (non-hex digits in the dump)")
-    m = len(chars)
-    if width % 4 == 0:
-        per = width // 4
-        powers = np.int64(1) << (4 * np.arange(per - 1, -1, -1, dtype=np.int64))
-        groups = digits[:, nhex - count * per :].reshape(m, count, per)[:, ::-1, :]
-        return from_unsigned(groups.astype(np.int64) @ powers, width)
-    val = digits.astype(np.uint64)
-    limbs = np.zeros((m, (nhex * 4 + 63) // 64), dtype=np.uint64)
-    for d in range(nhex):
-        j, off = divmod(4 * d, 64)
-        limbs[:, j] |= val[:, nhex - 1 - d] << np.uint64(off)
-    mask = np.uint64((1 << width) - 1)
-    comps = np.empty((m, count), dtype=np.int64)
-    for c in range(count):
-        j, off = divmod(c * width, 64)
-        part = limbs[:, j] >> np.uint64(off)
-        if off + width > 64:
-            part |= limbs[:, j + 1] << np.uint64(64 - off)
-        comps[:, c] = (part & mask).astype(np.int64)
-    return from_unsigned(comps, width)
-
-
 # ---- building ------------------------------------------------------------------
 
 
@@ -155,11 +53,10 @@ def _stamp(cmd: list[str], files: list[Path]) -> str:
     return h.hexdigest()
 
 
-def dut_wrapper(variant: Variant, spec: Spec, gate: bool = False) -> str:
+def dut_wrapper(variant: Design, spec: Spec, gate: bool = False) -> str:
     """Verilog of ``ts_batch_dut``, the batch testbench's DUT: ``variant``'s top with
     its parameters at ``spec``, or (``gate``) its synthesised netlist, which has none."""
-    in_w = variant.in_components * spec.width + variant.flag_bits
-    out_w = 3 * spec.width
+    in_w, out_w = variant.in_width(spec), variant.out_width(spec)
     if gate:
         params = ""
     else:
@@ -194,10 +91,10 @@ endmodule
 """
 
 
-def build_batch(variant: Variant, spec: Spec, sim: str, netlist: Path | None = None) -> tuple[list[str], float]:
+def build_batch(variant: Design, spec: Spec, sim: str, netlist: Path | None = None) -> tuple[list[str], float]:
     """Compile the batch testbench (if its inputs changed); return (run command, seconds).
     With ``netlist`` (a Yosys ``write_verilog`` of ``variant`` at ``spec``), the DUT is
-    that gate-level netlist, simulated with the ECP5 cell models (tanspace.gate).
+    that gate-level netlist, simulated with the ECP5 cell models (tanspace.synth.gate).
     The seconds include any wait for another process building the same folder."""
     use(sim)
     bdir = build_dir(sim, variant, spec, "gate" if netlist else "batch")
@@ -208,15 +105,15 @@ def build_batch(variant: Variant, spec: Spec, sim: str, netlist: Path | None = N
     if not wrapper.exists() or wrapper.read_text() != text:
         write_atomic(wrapper, text)
     params = {
-        "IN_W": variant.in_components * spec.width + variant.flag_bits,
-        "OUT_W": 3 * spec.width,
+        "IN_W": variant.in_width(spec),
+        "OUT_W": variant.out_width(spec),
         "MAX_VECTORS": MAX_VECTORS,
     }
     if netlist is None:
         sources = [HDL / f for f in variant.sources]
         includes = [f"-I{inc_dir}", f"-I{HDL}"]
     else:
-        from .gate import cell_models, yosys_share
+        from tanspace.synth.gate import cell_models, yosys_share
 
         sources = [netlist, *cell_models()]
         includes = [f"-I{yosys_share()}"]
@@ -294,18 +191,18 @@ def _run_chunk(
     work: Path,
     tag: str,
     start: int,
-    part: np.ndarray,
-    flags: np.ndarray | None,
-    variant: Variant,
+    part: Vectors,
+    variant: Design,
     sim: str,
-    width: int,
+    spec: Spec,
     plusargs: list[str],
 ) -> _Run:
+    n = len(part["A"])
     stim, out = work / f"{tag}_{start}.in.hex", work / f"{tag}_{start}.out.hex"
-    stim.write_bytes(encode_hex(part, width, flags))
+    stim.write_bytes(input_hex(part, variant, spec))
     t0 = time.perf_counter()
     res = subprocess.run(
-        [*run_cmd, f"+stim={stim}", f"+out={out}", f"+n={len(part)}", *plusargs], capture_output=True, env=env
+        [*run_cmd, f"+stim={stim}", f"+out={out}", f"+n={n}", *plusargs], capture_output=True, env=env
     )
     seconds = time.perf_counter() - t0
     found = _LINE.search(res.stdout)
@@ -314,22 +211,24 @@ def _run_chunk(
             tail = (res.stdout + res.stderr).decode(errors="replace").strip().splitlines()[-10:]
             raise RtlCheckFailed(f"{sim} batch run of {variant.name} ended without a result line:\n" + "\n".join(tail))
         n_in, n_out, extra, n_cyc, f_in, f_out = (int(x) for x in found.groups())
-        got = decode_hex(out.read_bytes(), 3, width) if n_out else np.zeros((0, 3), np.int64)
+        got = decode_hex(out.read_bytes(), 3, spec.width) if n_out else np.zeros((0, 3), np.int64)
+    except WordError as exc:
+        raise RtlCheckFailed(f"{variant.name} on {sim}: {exc}") from None
     finally:
         stim.unlink(missing_ok=True)
         out.unlink(missing_ok=True)
-    if n_out != len(part) or extra or len(got) != n_out:
-        lost = f"{len(part) - n_out} missing from row {start + n_out}" if n_out < len(part) else "duplicates"
+    if n_out != n or extra or len(got) != n_out:
+        lost = f"{n - n_out} missing from row {start + n_out}" if n_out < n else "duplicates"
         raise RtlCheckFailed(
-            f"{variant.name} on {sim}: {len(part)} vectors in (rows {start}..{start + len(part) - 1}), "
+            f"{variant.name} on {sim}: {n} vectors in (rows {start}..{start + n - 1}), "
             f"{n_in} accepted, {n_out} outputs, {extra} extra: {lost}"
         )
     return _Run(start, got, n_cyc, seconds, f_out - f_in)
 
 
 def run_batch(
-    blocks: list[np.ndarray],
-    variant: Variant,
+    vectors: Vectors,
+    variant: Design,
     spec: Spec,
     sim: str = "verilator",
     gap: int = 0,
@@ -342,10 +241,10 @@ def run_batch(
     jobs: int = 2,
     netlist: Path | None = None,
 ) -> BatchResult:
-    """Push rows through the RTL of ``variant``; with ``check``, raise
-    :class:`RtlCheckFailed` on any mismatch with the model or any lost output.
+    """Push ``vectors`` (the registry's blocks, sQ1.FI) through the RTL of ``variant``;
+    with ``check``, raise :class:`RtlCheckFailed` on any mismatch with the model or
+    any lost output.
 
-    ``blocks`` are the (M, 3) sQ1.FI operand blocks ([A, N] or [A, T, B, N]);
     ``gap`` and ``backpressure`` are percentages of idle input / stalled output cycles.
     ``chunk`` vectors go through each simulator run (default: the rows split over
     ``jobs`` runs, at least 64k each), ``jobs`` runs at a time; ``progress(n)`` is
@@ -353,10 +252,7 @@ def run_batch(
     """
     from concurrent.futures import ThreadPoolExecutor
 
-    comps = [b for b in blocks if b.shape[1] == 3]
-    flags = np.concatenate([b for b in blocks if b.shape[1] == 1], axis=1)[:, 0] if variant.flag_bits else None
-    rows_q = np.concatenate(comps, axis=1)
-    m = len(rows_q)
+    m = len(vectors["A"])
     if chunk is None:
         chunk = max(1 << 16, -(-m // max(1, jobs)))
     chunk = max(1, min(chunk, MAX_VECTORS))
@@ -376,11 +272,10 @@ def run_batch(
                 work,
                 tag,
                 start,
-                rows_q[start : start + chunk],
-                None if flags is None else flags[start : start + chunk],
+                {k: v[start : start + chunk] for k, v in vectors.items()},
                 variant,
                 sim,
-                spec.width,
+                spec,
                 plusargs,
             )
             for start in range(0, m, chunk)
@@ -395,13 +290,14 @@ def run_batch(
     cycles = sum(r.cycles for r in runs)
     latency = runs[0].latency if runs else -1
     if check:
-        expect = model_outputs(blocks, variant, spec)
+        expect = variant.outputs(vectors, spec)
         bad = np.flatnonzero((outputs != expect).any(1))
         if bad.size:
             i = int(bad[0])
+            given = {k: np.asarray(v[i]).tolist() for k, v in vectors.items()}
             raise RtlCheckFailed(
                 f"{variant.name} on {sim}: {bad.size} of {m} outputs differ from the model; first at row {i}: "
-                f"inputs {rows_q[i].tolist()}, RTL {outputs[i].tolist()}, model {expect[i].tolist()}"
+                f"inputs {given}, RTL {outputs[i].tolist()}, model {expect[i].tolist()}"
             )
     if log:
         log(

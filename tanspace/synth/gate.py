@@ -1,11 +1,11 @@
 """``make gate``: every core's synthesised netlist, simulated, against the bit-exact model.
 
-The netlist is the one ``tanspace.synth`` has Yosys write after ``synth_ecp5``
+The netlist is the one ``tanspace.synth.ecp5`` has Yosys write after ``synth_ecp5``
 (``build/synth/<design>/netlist.v``): LUT4, CCU2C, PFUMX, L6MUX21, TRELLIS_FF and
 TRELLIS_DPR16X4 cells, simulated with Yosys's own models (share/lattice/common_sim.vh,
 ccu2c_sim.vh), plus MULT18X18D and DP16KD, for which Yosys ships only black boxes,
-simulated with this package's models (tanspace/ecp5/, each tested on its own). The
-vectors go through the batch path (tanspace.rtl) on Verilator and every output is
+simulated with this package's models (tanspace/synth/models/, each tested on its own). The
+vectors go through the batch path (tanspace.sim.batch) on Verilator and every output is
 compared with the model: this catches tables mapped into INITVALs wrongly,
 signedness lost in the DSP mapping, and latency that differs between the
 behavioural multiplier and the primitive's registers.
@@ -20,14 +20,14 @@ from pathlib import Path
 
 import numpy as np
 
-from .model.fixed import quantize
-from .model.spec import Spec, parse_spec
-from .rtl import RtlCheckFailed, run_batch
-from .synth import SynthError, netlist
-from .variants import VARIANTS, Variant, get_variant, split_inputs
-from .vectorsets import pole_crowded, unit_sphere
+from tanspace.model.fixed import quantize
+from tanspace.model.spec import Spec, parse_spec
+from tanspace.model.vectorsets import pole_crowded, unit_sphere
+from tanspace.registry import CORES, Design, Vectors, get_design
+from tanspace.sim.batch import RtlCheckFailed, run_batch
+from tanspace.synth.ecp5 import SynthError, netlist
 
-ECP5_MODELS = Path(__file__).resolve().parent / "ecp5"
+ECP5_MODELS = Path(__file__).resolve().parent / "models"
 
 
 def yosys_share() -> Path:
@@ -42,30 +42,31 @@ def cell_models() -> list[Path]:
     return [share / "common_sim.vh", share / "ccu2c_sim.vh", ECP5_MODELS / "MULT18X18D.v", ECP5_MODELS / "DP16KD.v"]
 
 
-def gate_vectors(variant: Variant, spec: Spec, m: int, seed: int) -> list[np.ndarray]:
+def gate_vectors(variant: Design, spec: Spec, m: int, seed: int) -> Vectors:
     """``m`` vectors for ``variant``: unit A and N on the sphere, a fifth crowded at the
-    pole, every tenth with the axis bit set (robust): the blocks of tanspace.variants."""
+    pole, every tenth with the axis bit set (robust), a generic frame T, B around N (tbn)."""
     rng = np.random.default_rng(seed)
     k = m // 5
     a = unit_sphere(m, rng)
     n = np.concatenate([pole_crowded(k, rng), unit_sphere(m - k, rng)])
     rows = np.concatenate([quantize(a, spec), quantize(n, spec)], axis=1)
-    if variant.family == "tbn":
+    vectors: Vectors = {"A": rows[:, :3], "N": rows[:, 3:]}
+    if "T" in variant.blocks:
         # T, B of a generic frame around N (not the implied one: that is undefined at the pole)
         t = np.cross(n, unit_sphere(m, rng))
         t /= np.linalg.norm(t, axis=1, keepdims=True)
-        b = np.cross(n, t)
-        return [rows[:, :3], quantize(t, spec), quantize(b, spec), rows[:, 3:]]
-    axis = (np.arange(m) % 10 == 0).astype(np.int64)
-    return split_inputs(rows, variant, spec, axis)
+        vectors["T"], vectors["B"] = quantize(t, spec), quantize(np.cross(n, t), spec)
+    if "axis" in variant.blocks:
+        vectors["axis"] = (np.arange(m) % 10 == 0).astype(np.int64)
+    return vectors
 
 
-def check_gate(variant: Variant, spec: Spec, m: int, seed: int = 1, log=print, jobs: int = 2) -> float:
+def check_gate(variant: Design, spec: Spec, m: int, seed: int = 1, log=print, jobs: int = 2) -> float:
     """Synthesise with Yosys (cached), then push ``m`` vectors through the netlist;
     raises RtlCheckFailed on any difference from the model. Returns the simulation seconds."""
     gates = netlist(variant, spec)
-    blocks = gate_vectors(variant, spec, m, seed)
-    res = run_batch(blocks, variant, spec, sim="verilator", netlist=gates, gap=5, backpressure=10, jobs=jobs)
+    vectors = gate_vectors(variant, spec, m, seed)
+    res = run_batch(vectors, variant, spec, sim="verilator", netlist=gates, gap=5, backpressure=10, jobs=jobs)
     built = f", built in {res.build_seconds:.0f} s" if res.build_seconds > 1 else ""
     log(
         f"gate {variant.name} ({spec.tag}): {m} vectors through the netlist, bit-exact with the model, "
@@ -82,8 +83,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args(argv)
     try:
-        names = args.variant or [v.name for v in VARIANTS.values() if v.rtl and not v.synth_only]
-        variants = [get_variant(n) for n in names]
+        names = args.variant or CORES
+        variants = [get_design(n) for n in names]
         spec = parse_spec(args.spec)
     except ValueError as exc:
         print(f"gate: error: {exc}", file=sys.stderr)

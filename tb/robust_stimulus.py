@@ -7,9 +7,8 @@ import numpy as np
 
 from tanspace.model.fixed import quantize
 from tanspace.model.spec import Spec
-from tanspace.vectorsets import normals_8bit, pole_crowded, scaled, unit_sphere
-
-from cases import directed as f9_directed
+from tanspace.model.vectorsets import normals_8bit, pole_crowded, scaled, unit_sphere
+from tb.f9_stimulus import directed as f9_directed
 
 
 def with_axis(rows: np.ndarray, axis) -> np.ndarray:

@@ -25,10 +25,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 from PIL import Image
 
-from .render.figures import DIFF_RANGE, diff_map
-from .render.run import STAT_KEYS
+from tanspace.render.figures import DIFF_RANGE, diff_map
+from tanspace.render.run import STAT_KEYS
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 class DocsError(RuntimeError):
@@ -141,7 +141,7 @@ def cycles_block() -> str:
 
 
 def bounds_block() -> str:
-    from .cli import main
+    from tanspace.cli import main
 
     buf = io.StringIO()
     with redirect_stdout(buf):

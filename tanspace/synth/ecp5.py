@@ -38,9 +38,9 @@ from dataclasses import asdict, dataclass, field
 from importlib import metadata
 from pathlib import Path
 
-from .model.spec import Spec, parse_spec
-from .simbuild import BUILD, HDL, generated, hdl_params, rom_files
-from .variants import VARIANTS, Variant, get_variant
+from tanspace.model.spec import Spec, parse_spec
+from tanspace.registry import DESIGNS, Design, get_design
+from tanspace.sim.build import BUILD, HDL, generated, hdl_params, rom_files
 
 DEVICE = ["--85k", "--package", "CABGA381"]
 TARGET_MHZ = 250
@@ -145,20 +145,18 @@ def read_image(path: Path, word_bits: int) -> tuple[int, int]:
     return value, len(words)
 
 
-def init_params(variant: Variant, spec: Spec) -> dict[str, str]:
+def init_params(variant: Design, spec: Spec) -> dict[str, str]:
     """The tables' contents as Verilog constants, for ts_rom's ECP5 block RAM (``*_INIT``)."""
     roms, _ = generated(spec)
     out = {}
-    if variant.uses_ar_rom:
-        value, n = read_image(roms["ar"], spec.rom_word_bits)
-        out["ROM_INIT"] = f"{n * spec.rom_word_bits}'h{value:x}"
-    if variant.uses_rsqrt:
-        value, n = read_image(roms[variant.rsqrt_table], spec.rsqrt_word_bits)
-        out["RSQRT_INIT"] = f"{n * spec.rsqrt_word_bits}'h{value:x}"
+    for table in variant.tables:
+        bits = variant.table_words(table, spec)
+        value, n = read_image(roms[table], bits)
+        out[variant.table_param(table)] = f"{n * bits}'h{value:x}"
     return out
 
 
-def yosys_script(variant: Variant, spec: Spec, work: Path, top: str | None = None) -> str:
+def yosys_script(variant: Design, spec: Spec, work: Path, top: str | None = None) -> str:
     """The Yosys script of ``variant`` at ``spec``, paths relative to ``work``."""
     _, inc = generated(spec)
     top = top or variant.top
@@ -175,7 +173,7 @@ def yosys_script(variant: Variant, spec: Spec, work: Path, top: str | None = Non
             *sets,
             f"synth_ecp5 -top {top} -json netlist.json",
             "tee -q -o stat.json stat -json",
-            # the gate-level netlist (tanspace.gate simulates it with Yosys's ECP5 cell models)
+            # the gate-level netlist (tanspace.synth.gate simulates it with Yosys's ECP5 cell models)
             "write_verilog -noattr netlist.v",
             "",
         ]
@@ -204,7 +202,7 @@ def _run(cmd: list[str], work: Path, what: str) -> None:
         raise SynthError(f"{what} failed (log in {work}): {(res.stdout + res.stderr)[-2000:]}")
 
 
-def _key(variant: Variant, spec: Spec, script: str) -> str:
+def _key(variant: Design, spec: Spec, script: str) -> str:
     h = hashlib.sha256(script.encode())
     for name in variant.sources:
         h.update((HDL / name).read_bytes())
@@ -218,11 +216,11 @@ def _key(variant: Variant, spec: Spec, script: str) -> str:
     return h.hexdigest()[:16]
 
 
-def work_dir(variant: Variant, spec: Spec) -> Path:
+def work_dir(variant: Design, spec: Spec) -> Path:
     return SYNTH_DIR / f"{variant.name}_{spec.tag}"
 
 
-def netlist(variant: Variant, spec: Spec, force: bool = False) -> Path:
+def netlist(variant: Design, spec: Spec, force: bool = False) -> Path:
     """Yosys's gate-level netlist of ``variant`` at ``spec`` (``write_verilog`` after
     ``synth_ecp5``), made if its inputs changed; its folder also holds the JSON netlist
     nextpnr reads and Yosys's cell counts."""
@@ -240,7 +238,7 @@ def netlist(variant: Variant, spec: Spec, force: bool = False) -> Path:
     return out
 
 
-def synthesize(variant: Variant, spec: Spec, force: bool = False) -> SynthResult:
+def synthesize(variant: Design, spec: Spec, force: bool = False) -> SynthResult:
     """Synthesise and place ``variant`` at ``spec`` at every speed grade (cached)."""
     work = work_dir(variant, spec)
     work.mkdir(parents=True, exist_ok=True)
@@ -327,7 +325,7 @@ def synthesize_all(
 ) -> list[SynthResult]:
     """Every design of ``names`` at ``spec``, ``jobs`` at a time; ``log`` gets a line
     as each design starts and as it ends, with its time."""
-    variants = [get_variant(n) for n in names]
+    variants = [get_design(n, include_synth_only=True) for n in names]
     generated(spec)  # the images and the include, written once before any thread reads them
     lock = threading.Lock()
     t_all = time.perf_counter()
@@ -337,7 +335,7 @@ def synthesize_all(
             with lock:
                 log(text)
 
-    def one(v: Variant) -> SynthResult:
+    def one(v: Design) -> SynthResult:
         t0 = time.perf_counter()
         say(f"synth: {v.name} ({spec.tag}) started")
         res = synthesize(v, spec, force)
@@ -376,9 +374,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args(argv)
     try:
-        names = args.variant or [v.name for v in VARIANTS.values() if v.rtl]
+        names = args.variant or list(DESIGNS)
         for n in names:
-            get_variant(n)
+            get_design(n, include_synth_only=True)
         spec = parse_spec(args.spec)
     except ValueError as exc:
         print(f"synth: error: {exc}", file=sys.stderr)

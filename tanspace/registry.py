@@ -1,0 +1,298 @@
+"""The design registry: one entry per core, owning every fact about it that a tool
+needs. Simulation builds, the batch path, the cocotb benches, synthesis, the gate
+level, the renders, the report, lint and the CLI all read these entries; adding a
+core is one entry here, its HDL in hdl/, its model in model/ and its tests
+(docs/adding_a_core.md).
+
+A core takes vectors made of *blocks*: ``A``, ``T``, ``B``, ``N`` (three sQ1.FI
+components each, int64 (M, 3)) and ``axis`` (the robust cores' polar-axis bit, int64
+(M,) of 0 or 1). A design's ``blocks`` list its blocks in stream order: the
+components of the blocks of three in order, component 0 in the lowest bits of the
+input word, then the one-bit blocks above them (tanspace.sim.words packs them).
+Vectors travel as a :data:`Vectors` dict keyed by block name.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from tanspace.model.f9 import implied_frame
+from tanspace.model.f9_fixed import f9_fixed
+from tanspace.model.fixed import dequantize, quantize
+from tanspace.model.robust import robust_fixed
+from tanspace.model.spec import Spec, SpecError
+from tanspace.model.tbn import tbn_fixed
+
+Vectors = dict[str, np.ndarray]
+
+#: components per block: three W-bit components, or one bit (a flag above the components)
+BLOCK_COMPONENTS = {"A": 3, "T": 3, "B": 3, "N": 3, "axis": 0}
+
+
+@dataclass(frozen=True)
+class Limits:
+    """The formats a core accepts (its RTL's elaboration checks are generated from
+    these: tanspace.model.spec.verilog_defines)."""
+
+    width: tuple[int, int] = (8, 24)  # W, inclusive
+    guard: tuple[int, int | None] = (0, None)  # G, inclusive; None: up to W - 2
+    rom_word_bits_max: int | None = None  # the A_R ROM word, when the core cannot take wider
+
+    def problems(self, spec: Spec) -> list[str]:
+        out = []
+        lo, hi = self.width
+        if not lo <= spec.width <= hi:
+            out.append(f"width={spec.width}: expected {lo}..{hi}")
+        g_lo, g_hi = self.guard
+        g_hi = spec.width - 2 if g_hi is None else g_hi
+        if not g_lo <= spec.guard <= g_hi:
+            out.append(f"guard={spec.guard}: expected {g_lo}..{g_hi}")
+        if self.rom_word_bits_max is not None and spec.rom_word_bits > self.rom_word_bits_max:
+            out.append(f"rom_word_bits={spec.rom_word_bits}: expected at most {self.rom_word_bits_max}")
+        return out
+
+
+@dataclass(frozen=True)
+class Design:
+    """One core: its RTL, its stream layout, its model and its tests."""
+
+    name: str
+    top: str  # the RTL module in hdl/
+    summary: str
+    sources: tuple[str, ...]  # files under hdl/, the top's last
+    blocks: tuple[str, ...]  # the input vector's blocks, in stream order
+    tables: tuple[str, ...]  # the ROM images it reads (keys of tanspace.model.rom.rom_paths)
+    model: Callable[[Vectors, Spec], np.ndarray]  # the bit-exact model: int64 (M, 3) sQ1.FI
+    cycles_per_vector: int  # by construction (measured in simulation too)
+    multipliers: int  # multiplications per vector, counted in the RTL
+    testbench: str  # the cocotb test module (tb.<name>)
+    limits: Limits = Limits()
+    params: tuple[tuple[str, int], ...] = ()  # fixed RTL parameters of this design
+    synth_only: bool = False  # built for synthesis figures only (no testbench of its own)
+
+    # ---- the stream ------------------------------------------------------------------------------
+    @property
+    def components(self) -> int:
+        """W-bit components per input vector."""
+        return sum(BLOCK_COMPONENTS[b] for b in self.blocks)
+
+    @property
+    def flag_bits(self) -> int:
+        """One-bit blocks above the components."""
+        return sum(1 for b in self.blocks if BLOCK_COMPONENTS[b] == 0)
+
+    def in_width(self, spec: Spec) -> int:
+        return self.components * spec.width + self.flag_bits
+
+    def out_width(self, spec: Spec) -> int:
+        return 3 * spec.width
+
+    # ---- formats ------------------------------------------------------------------------------------
+    def check(self, spec: Spec) -> None:
+        """Raise SpecError when this core's RTL would refuse ``spec`` at elaboration."""
+        bad = self.limits.problems(spec)
+        if bad:
+            raise SpecError(f"{self.name} does not take {'; '.join(bad)}")
+
+    def hdl_params(self, spec: Spec, images: dict[str, Path]) -> dict[str, object]:
+        """The top's parameters at ``spec`` (strings as Python strings), ``images`` the
+        ROM image paths (tanspace.model.rom.write_roms)."""
+        params: dict[str, object] = {"W": spec.width, "G": spec.guard}
+        for table in self.tables:
+            if table == "ar":
+                params.update(
+                    ROM_ADDR_BITS=spec.rom_addr_bits,
+                    ROM_WORD_BITS=spec.rom_word_bits,
+                    ROM_INT_BITS=spec.rom_int_bits,
+                    ROM_FILE=str(images["ar"]),
+                )
+            else:
+                bits = spec.robust_rsqrt_addr_bits if table == "rsqrt_robust" else spec.rsqrt_addr_bits
+                params.update(RSQRT_ADDR_BITS=bits, RSQRT_FILE=str(images[table]))
+        params.update(dict(self.params))
+        return params
+
+    def table_words(self, table: str, spec: Spec) -> int:
+        """Bits of one word of ``table``."""
+        return spec.rom_word_bits if table == "ar" else spec.rsqrt_word_bits
+
+    def table_param(self, table: str) -> str:
+        """The top's parameter that takes ``table``'s image as one vector (ECP5 synthesis)."""
+        return "ROM_INIT" if table == "ar" else "RSQRT_INIT"
+
+    # ---- vectors -----------------------------------------------------------------------------------
+    def outputs(self, vectors: Vectors, spec: Spec) -> np.ndarray:
+        """The bit-exact model's A' for ``vectors``: int64 (M, 3) sQ1.FI."""
+        return self.model(vectors, spec)
+
+    def vectors_from_rows(self, rows_q: np.ndarray, spec: Spec, axis: np.ndarray | None = None) -> Vectors:
+        """Blocks from quantised rows ``Ax Ay Az Nx Ny Nz`` (or, for a core that takes T
+        and B, ``A T B N`` in 12 columns; 6 columns then mean T and B are the frame
+        formula (9) implies, which needs Nx, Nz not both 0). ``axis`` (M,) 0/1 for a
+        core with the axis block (default 0)."""
+        rows_q = np.asarray(rows_q, dtype=np.int64)
+        m = len(rows_q)
+        out: Vectors = {}
+        if "T" in self.blocks:
+            if rows_q.shape[1] == 12:
+                for k, name in enumerate(("A", "T", "B", "N")):
+                    out[name] = rows_q[:, 3 * k : 3 * k + 3]
+            else:
+                out["A"], out["N"] = rows_q[:, :3], rows_q[:, 3:6]
+                t, b = implied_frame(dequantize(out["N"], spec.frac_bits))
+                if not (np.isfinite(t).all() and np.isfinite(b).all()):
+                    row = int(np.argwhere(~np.isfinite(t).all(1) | ~np.isfinite(b).all(1))[0, 0])
+                    raise ValueError(
+                        f"row {row}: N has Nx = Nz = 0, so the implied frame is undefined; give T and B "
+                        f"explicitly (12 columns) for {self.name}"
+                    )
+                out["T"], out["B"] = quantize(t, spec, "implied T"), quantize(b, spec, "implied B")
+        else:
+            out["A"], out["N"] = rows_q[:, :3], rows_q[:, 3:6]
+        if "axis" in self.blocks:
+            out["axis"] = np.zeros(m, dtype=np.int64) if axis is None else np.asarray(axis, dtype=np.int64).reshape(m)
+        return out
+
+    def row_widths(self) -> tuple[int, ...]:
+        """Columns a vector file may have for this core (tanspace vectors)."""
+        if "T" in self.blocks:
+            return (6, 12)
+        return (6, 7) if "axis" in self.blocks else (6,)
+
+
+# ---- the models, per design ---------------------------------------------------------------------------
+
+
+def _f9(v: Vectors, spec: Spec) -> np.ndarray:
+    return f9_fixed(v["A"], v["N"], spec)
+
+
+def _tbn(v: Vectors, spec: Spec) -> np.ndarray:
+    return tbn_fixed(v["A"], v["T"], v["B"], v["N"], spec)
+
+
+def _robust(normalize_n: bool, axis_select: bool = True) -> Callable[[Vectors, Spec], np.ndarray]:
+    def model(v: Vectors, spec: Spec) -> np.ndarray:
+        axis = v["axis"].astype(bool) if axis_select else None  # without the select the bit is wired off
+        return robust_fixed(v["A"], v["N"], spec, axis_z=axis, normalize_n=normalize_n)
+
+    return model
+
+
+# ---- the sources ----------------------------------------------------------------------------------------
+
+_SHELL = ("ts_fifo.v", "ts_shell.v", "ts_delay.v", "ts_add.v", "ts_mul.v", "ts_narrow.v", "ts_rom.v")
+_RSQRT = ("ts_norm.v", "ts_mulw.v", "ts_narrow_var.v", "ts_rsqrt.v")
+
+
+def _sources(top: str, *extra: str) -> tuple[str, ...]:
+    return (*_SHELL, *extra, f"{top}.v")
+
+
+_F9 = dict(blocks=("A", "N"), tables=("ar",), model=_f9, testbench="tb.test_f9")
+_ROBUST_LIMITS = Limits(width=(8, 20), guard=(1, None))
+
+DESIGNS: dict[str, Design] = {
+    d.name: d
+    for d in (
+        Design(
+            "fig2",
+            "f9_fig2",
+            "Fig. 2 as drawn: 5 multipliers, MUL5 time-shared, 4 cycles/vector",
+            _sources("f9_fig2", "f9_ar_addr.v", "ts_rnd_sat.v"),
+            cycles_per_vector=4,
+            multipliers=5,
+            **_F9,
+        ),
+        Design(
+            "fig2_ii2",
+            "f9_fig2_ii2",
+            "Fig. 2's 5 multipliers on a pipelined modulo schedule, 2 cycles/vector",
+            _sources("f9_fig2_ii2", "f9_ar_addr.v"),
+            cycles_per_vector=2,
+            multipliers=5,
+            limits=Limits(rom_word_bits_max=18),
+            **_F9,
+        ),
+        Design(
+            "pipe",
+            "f9_pipe",
+            "formula (9) fully pipelined: 8 multipliers, 1 vector/cycle",
+            _sources("f9_pipe", "f9_ar_addr.v"),
+            cycles_per_vector=1,
+            multipliers=8,
+            **_F9,
+        ),
+        Design(
+            "tbn",
+            "tbn_pipe",
+            "TBN + renormalisation (rsqrt table + Newton), 1 vector/cycle",
+            _sources("tbn_pipe", *_RSQRT),
+            blocks=("A", "T", "B", "N"),
+            tables=("rsqrt",),
+            model=_tbn,
+            cycles_per_vector=1,
+            multipliers=18,
+            testbench="tb.test_tbn",
+        ),
+        Design(
+            "robust",
+            "f9_robust",
+            "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select, 1 vector/cycle",
+            _sources("f9_robust", *_RSQRT, "f9_axis_swap.v"),
+            blocks=("A", "N", "axis"),
+            tables=("rsqrt_robust",),
+            model=_robust(normalize_n=True),
+            cycles_per_vector=1,
+            multipliers=14,
+            testbench="tb.test_robust",
+            limits=_ROBUST_LIMITS,
+            params=(("NORMALIZE_N", 1),),
+        ),
+        Design(
+            "robust_u",
+            "f9_robust",
+            "robust for unit normals (no |N| division), axis select, 1 vector/cycle",
+            _sources("f9_robust", *_RSQRT, "f9_axis_swap.v"),
+            blocks=("A", "N", "axis"),
+            tables=("rsqrt_robust",),
+            model=_robust(normalize_n=False),
+            cycles_per_vector=1,
+            multipliers=11,
+            testbench="tb.test_robust",
+            limits=_ROBUST_LIMITS,
+            params=(("NORMALIZE_N", 0),),
+        ),
+        Design(
+            "robust_noaxis",
+            "f9_robust",
+            "robust without the polar-axis select (synthesis comparison only)",
+            _sources("f9_robust", *_RSQRT, "f9_axis_swap.v"),
+            blocks=("A", "N", "axis"),
+            tables=("rsqrt_robust",),
+            model=_robust(normalize_n=True, axis_select=False),
+            cycles_per_vector=1,
+            multipliers=14,
+            testbench="tb.test_robust",
+            limits=_ROBUST_LIMITS,
+            params=(("NORMALIZE_N", 1), ("AXIS_SELECT", 0)),
+            synth_only=True,
+        ),
+    )
+}
+
+#: the cores users run (synthesis-only entries aside)
+CORES = [d.name for d in DESIGNS.values() if not d.synth_only]
+
+
+def get_design(name: str, *, include_synth_only: bool = False) -> Design:
+    """The registry entry ``name``; ValueError naming the choices otherwise."""
+    d = DESIGNS.get(name)
+    if d is None or (d.synth_only and not include_synth_only):
+        choices = DESIGNS if include_synth_only else CORES
+        raise ValueError(f"variant {name!r}: expected one of {', '.join(choices)}")
+    return d

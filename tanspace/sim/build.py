@@ -1,0 +1,211 @@
+"""Build and run the cocotb testbenches through cocotb-test
+(``cocotb_test.simulator``, Icarus and Verilator): one build folder per
+simulator, core and format set, so parameter sets never share a build. The
+generated files (ROM images, the defaults include) are written here too.
+
+``make sim`` calls :func:`main`; the pytest regression in tb/ calls
+:func:`run_testbench`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import fcntl
+import os
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+from tanspace.model.rom import write_atomic, write_roms
+from tanspace.model.spec import DEFAULT, Spec, parse_spec, verilog_defines
+from tanspace.registry import Design, get_design
+from tanspace.sim.toolchain import ToolchainError, use, with_pch_fix
+
+ROOT = Path(__file__).resolve().parents[2]
+HDL = ROOT / "hdl"
+BUILD = ROOT / "build"
+
+
+def generated(spec: Spec) -> tuple[dict[str, Path], Path]:
+    """Write (if changed) the ROM images of ``spec`` and the defaults include;
+    return the images (keys ``ar``, ``rsqrt``, ``rsqrt_robust``) and the include folder."""
+    roms = write_roms(spec, BUILD / "rom")
+    inc_dir = BUILD / "gen"
+    inc_dir.mkdir(parents=True, exist_ok=True)
+    inc = inc_dir / "tanspace_spec.vh"
+    # the include holds the *default* parameter values; other specs override them
+    d = write_roms(DEFAULT, BUILD / "rom")
+    text = verilog_defines(DEFAULT, str(d["ar"]), str(d["rsqrt"]), str(d["rsqrt_robust"]))
+    if not inc.exists() or inc.read_text() != text:
+        write_atomic(inc, text)
+    return roms, inc_dir
+
+
+def rom_files(variant: Design, spec: Spec) -> list[Path]:
+    """The images ``variant`` reads at ``spec``."""
+    roms, _ = generated(spec)
+    return [roms[t] for t in variant.tables]
+
+
+def hdl_params(variant: Design, spec: Spec) -> dict[str, object]:
+    """The top's parameters at ``spec``, strings quoted for the simulators' command lines."""
+    roms, _ = generated(spec)
+    return {k: (f'"{v}"' if isinstance(v, str) else v) for k, v in variant.hdl_params(spec, roms).items()}
+
+
+def build_dir(sim: str, variant: Design, spec: Spec, kind: str = "cocotb") -> Path:
+    return BUILD / "sim" / f"{kind}_{sim}_{variant.name}_{spec.tag}"
+
+
+@contextmanager
+def build_lock(bdir: Path) -> Iterator[None]:
+    """Hold an exclusive lock on build folder ``bdir``: pytest workers and parallel
+    renders that need the same build wait for one compile instead of racing in it."""
+    bdir.mkdir(parents=True, exist_ok=True)
+    with open(bdir / ".lock", "w") as fh:
+        fcntl.flock(fh, fcntl.LOCK_EX)
+        yield
+
+
+class TestbenchFailed(AssertionError):
+    """A cocotb test failed; the message names the first failure."""
+
+
+def _first_failure(results: Path) -> str:
+    """The first failing test of a cocotb results file and its message."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        tree = ET.parse(results)
+    except (OSError, ET.ParseError):
+        return "the simulation ended without a results file"
+    for case in tree.iter("testcase"):
+        for fail in case.iter("failure"):
+            text = (fail.get("message") or fail.text or "").strip().splitlines()
+            return f"{case.get('name')}: {text[-1] if text else 'failed'}"
+    return "no failure recorded"
+
+
+def count_results(results: Path) -> tuple[int, int]:
+    """(tests, failures) of a cocotb results file."""
+    import xml.etree.ElementTree as ET
+
+    tree = ET.parse(results)
+    cases = list(tree.iter("testcase"))
+    return len(cases), sum(1 for c in cases if any(True for _ in c.iter("failure")))
+
+
+def run_testbench(
+    sim: str,
+    variant: Design,
+    spec: Spec,
+    seed: int | None = None,
+    waves: bool = False,
+    coverage: bool = False,
+    testcase: str | None = None,
+    module: str | None = None,
+    extra_env: dict[str, str] | None = None,
+) -> Path:
+    """Build (if its sources changed) and run ``variant``'s cocotb test module (or
+    ``module``) on ``sim``; return the results file. Raises TestbenchFailed naming the
+    first failing test."""
+    from cocotb_test.simulator import Icarus, Verilator
+
+    use(sim)
+    _, inc_dir = generated(spec)
+    kind = "cocotb-waves" if waves else ("cocotb-cov" if coverage else "cocotb")
+    bdir = build_dir(sim, variant, spec, kind)
+    env = {
+        "TS_SPEC": ",".join(f"{k}={v}" for k, v in spec.as_dict().items()),
+        "TS_VARIANT": variant.name,
+        "TS_SIM": sim,
+        "TS_BUILD": str(bdir),
+        # Every testbench write happens at a falling edge, half a cycle away from
+        # the rising edge that samples it, so writes may be applied at once
+        # (Verilator's default; without it Icarus pays an extra callback per cycle).
+        "COCOTB_TRUST_INERTIAL_WRITES": "1",
+        **(extra_env or {}),
+    }
+    kwargs = dict(
+        toplevel=variant.top,
+        module=module or variant.testbench,
+        verilog_sources=[str(HDL / f) for f in variant.sources],
+        includes=[str(inc_dir), str(HDL)],
+        parameters=hdl_params(variant, spec),
+        sim_build=str(bdir),
+        # the test modules are tb.<name>: the repository root goes on the simulator's path
+        python_search=[str(ROOT)],
+        extra_env=env,
+        seed=seed,
+        waves=waves,
+        testcase=testcase,
+    )
+    if sim == "verilator":
+        # cocotb-test runs make itself, with this process's environment
+        os.environ["MAKEFLAGS"] = with_pch_fix(os.environ.get("MAKEFLAGS", ""))
+        runner = Verilator(compile_args=["--coverage"] if coverage else [], make_args=["-j", "2"], **kwargs)
+    else:
+        runner = Icarus(**kwargs)
+    results = bdir / "results.xml"
+    # cocotb-test takes the results file's name from this process's environment only
+    saved = os.environ.get("COCOTB_RESULTS_FILE")
+    with build_lock(bdir):
+        results.unlink(missing_ok=True)
+        os.environ["COCOTB_RESULTS_FILE"] = str(results)
+        try:
+            runner.run()
+        except SystemExit:
+            raise TestbenchFailed(
+                f"{variant.name} on {sim} ({spec.tag}): {_first_failure(results)} (log above; build in {bdir})"
+            ) from None
+        finally:
+            if saved is None:
+                os.environ.pop("COCOTB_RESULTS_FILE", None)
+            else:
+                os.environ["COCOTB_RESULTS_FILE"] = saved
+    return results
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``make sim``: build one core for one simulator and run its cocotb tests."""
+    ap = argparse.ArgumentParser(description="Run the cocotb testbench of one datapath")
+    ap.add_argument("--sim", default=os.environ.get("SIM", "icarus"), choices=("icarus", "verilator"))
+    ap.add_argument("--variant", default=os.environ.get("VARIANT", "fig2"))
+    ap.add_argument("--spec", default=os.environ.get("SPEC", "default"))
+    ap.add_argument("--seed", default=os.environ.get("SEED") or None)
+    ap.add_argument("--waves", action="store_true", default=os.environ.get("WAVES", "0") not in ("", "0"))
+    ap.add_argument("--testcase", default=os.environ.get("TESTCASE") or None)
+    args = ap.parse_args(argv)
+    try:
+        variant = get_design(args.variant)
+        spec = parse_spec(args.spec)
+        variant.check(spec)
+        if args.seed is not None and not str(args.seed).isdigit():
+            raise ValueError(f"SEED={args.seed!r}: expected a non-negative integer")
+        seed = int(args.seed) if args.seed is not None else None
+    except (ToolchainError, ValueError) as exc:
+        print(f"make sim: error: {exc}", file=sys.stderr)
+        return 2
+    try:
+        results = run_testbench(args.sim, variant, spec, seed, args.waves, testcase=args.testcase)
+        failed_msg = ""
+    except TestbenchFailed as exc:
+        results = build_dir(args.sim, variant, spec, "cocotb-waves" if args.waves else "cocotb") / "results.xml"
+        failed_msg = str(exc)
+    except ToolchainError as exc:
+        print(f"make sim: error: {exc}", file=sys.stderr)
+        return 2
+    total, failed = count_results(results) if results.exists() else (0, 0)
+    if args.waves:
+        bdir = results.parent
+        wave = bdir / (f"{variant.top}.fst" if args.sim == "icarus" else "dump.fst")
+        print(f"waves: {wave}")
+    print(f"{total - failed}/{total} tests passed ({args.sim}, {variant.name}, {spec.tag}); results: {results}")
+    if failed_msg:
+        print(f"make sim: {failed_msg}", file=sys.stderr)
+    return 1 if failed or failed_msg else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

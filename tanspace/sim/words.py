@@ -1,0 +1,124 @@
+"""The stream-word codec: a core's input vectors as the words on its ``in_data``
+port, and its ``out_data`` words back as components. One layout (the registry's
+``blocks``: the W-bit components of the blocks in order, component 0 in the lowest
+bits, then the one-bit blocks above them) serves the cocotb benches (Python ints,
+one per vector) and the batch path (``$readmemh`` hex lines).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tanspace.model.fixed import from_unsigned, to_unsigned
+from tanspace.model.spec import Spec
+from tanspace.registry import BLOCK_COMPONENTS, Design, Vectors
+
+_HEX = np.frombuffer(b"0123456789abcdef", dtype=np.uint8)
+_UNHEX = np.full(256, 255, dtype=np.uint8)  # hex digit -> value; 255 for anything else (x, z)
+for _i, _c in enumerate(b"0123456789abcdef"):
+    _UNHEX[_c] = _UNHEX[ord(chr(_c).upper())] = _i
+
+
+class WordError(ValueError):
+    """A dump of output words that is not what the core writes (X bits, ragged lines)."""
+
+
+def fields(vectors: Vectors, design: Design, spec: Spec) -> list[tuple[np.ndarray, int]]:
+    """The input word's fields, lowest first: (unsigned values (M,), width) each."""
+    out = []
+    for name in design.blocks:
+        if BLOCK_COMPONENTS[name]:
+            block = np.asarray(vectors[name], dtype=np.int64).reshape(-1, BLOCK_COMPONENTS[name])
+            out += [(to_unsigned(block[:, k], spec.width), spec.width) for k in range(block.shape[1])]
+    for name in design.blocks:
+        if not BLOCK_COMPONENTS[name]:
+            out.append((np.asarray(vectors[name], dtype=np.int64).reshape(-1) & 1, 1))
+    return out
+
+
+def _limbs(flds: list[tuple[np.ndarray, int]], total: int) -> np.ndarray:
+    """The fields packed into little-endian 64-bit limbs, (M, ceil(total / 64))."""
+    m = len(flds[0][0]) if flds else 0
+    limbs = np.zeros((m, max(1, (total + 63) // 64)), dtype=np.uint64)
+    lo = 0
+    for vals, width in flds:
+        u = vals.astype(np.uint64)
+        j, off = divmod(lo, 64)
+        limbs[:, j] |= u << np.uint64(off)
+        if off + width > 64:  # the field straddles two limbs
+            limbs[:, j + 1] |= u >> np.uint64(64 - off)
+        lo += width
+    return limbs
+
+
+def input_hex(vectors: Vectors, design: Design, spec: Spec) -> bytes:
+    """One ``$readmemh`` line per vector: the input words in hex, most significant digit first."""
+    total = design.in_width(spec)
+    limbs = _limbs(fields(vectors, design, spec), total)
+    nhex = (total + 3) // 4
+    m = len(limbs)
+    chars = np.empty((m, nhex + 1), dtype=np.uint8)
+    chars[:, nhex] = ord("\n")
+    for d in range(nhex):  # digit d counts from the least significant end; none straddles a limb
+        j, off = divmod(4 * d, 64)
+        chars[:, nhex - 1 - d] = _HEX[((limbs[:, j] >> np.uint64(off)) & np.uint64(0xF)).astype(np.intp)]
+    return chars.tobytes()
+
+
+def input_words(vectors: Vectors, design: Design, spec: Spec) -> list[int]:
+    """The input words as Python ints, one per vector (the cocotb driver's)."""
+    limbs = _limbs(fields(vectors, design, spec), design.in_width(spec))
+    out = []
+    for row in limbs.tolist():
+        word = 0
+        for j, limb in enumerate(row):
+            word |= int(limb) << (64 * j)
+        out.append(word)
+    return out
+
+
+def output_words(out_q: np.ndarray, spec: Spec) -> list[int]:
+    """A' rows (int64 (M, 3) sQ1.FI) as the output words the core writes."""
+    u = to_unsigned(np.asarray(out_q, dtype=np.int64), spec.width)
+    return [sum(int(v) << (k * spec.width) for k, v in enumerate(row)) for row in u.tolist()]
+
+
+def unpack_word(word: int, spec: Spec, count: int = 3) -> tuple[int, ...]:
+    """An output word's components, signed (A'x first)."""
+    mask = (1 << spec.width) - 1
+    return tuple(int(from_unsigned(np.int64((word >> (k * spec.width)) & mask), spec.width)) for k in range(count))
+
+
+def decode_hex(text: bytes, count: int, width: int) -> np.ndarray:
+    """``$writememh`` lines of ``count`` signed ``width``-bit components, component 0
+    lowest, to int64 (M, count); comment and address lines are skipped."""
+    nhex = (count * width + 3) // 4
+    if b"/" in text[:4096] or b"@" in text[:4096] or b"\r" in text[:4096]:
+        lines = [ln.strip() for ln in text.split(b"\n")]
+        text = b"\n".join(ln for ln in lines if ln and not ln.startswith((b"//", b"@"))) + b"\n"
+    if not text.strip():
+        return np.zeros((0, count), dtype=np.int64)
+    raw = np.frombuffer(text, dtype=np.uint8)
+    if raw.size % (nhex + 1):
+        raise WordError(f"output dump: {raw.size} bytes is not a whole number of {nhex}-digit lines")
+    chars = raw.reshape(-1, nhex + 1)
+    if not (chars[:, nhex] == ord("\n")).all():
+        raise WordError(f"output dump: lines are not {nhex} hex digits long")
+    digits = _UNHEX[chars[:, :nhex]]
+    if (digits == 255).any():
+        raise WordError("output holds X or Z bits (non-hex digits in the dump)")
+    m = len(chars)
+    val = digits.astype(np.uint64)
+    limbs = np.zeros((m, (nhex * 4 + 63) // 64), dtype=np.uint64)
+    for d in range(nhex):
+        j, off = divmod(4 * d, 64)
+        limbs[:, j] |= val[:, nhex - 1 - d] << np.uint64(off)
+    mask = np.uint64((1 << width) - 1)
+    comps = np.empty((m, count), dtype=np.int64)
+    for c in range(count):
+        j, off = divmod(c * width, 64)
+        part = limbs[:, j] >> np.uint64(off)
+        if off + width > 64:
+            part |= limbs[:, j + 1] << np.uint64(64 - off)
+        comps[:, c] = (part & mask).astype(np.int64)
+    return from_unsigned(comps, width)

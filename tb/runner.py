@@ -1,0 +1,23 @@
+"""The pytest side of every testbench: build one (simulator, core, format set) in its
+own folder and run the core's cocotb test module on it (cocotb-test). No cocotb
+import here, so collecting the regression stays cheap."""
+
+from __future__ import annotations
+
+import os
+
+
+def run_regression(sim: str, variant: str, spec_name: str) -> None:
+    """Run ``variant``'s testbench; a failure raises with the first failing test's message."""
+    from tanspace.model.spec import parse_spec
+    from tanspace.registry import get_design
+    from tanspace.sim.build import run_testbench
+
+    seed = int(os.environ["SEED"]) if os.environ.get("SEED") else None
+    run_testbench(
+        sim,
+        get_design(variant),
+        parse_spec(spec_name),
+        seed=seed,
+        extra_env={"TS_VECTORS": os.environ.get("TS_VECTORS", "3000")},
+    )
