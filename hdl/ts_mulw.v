@@ -4,8 +4,10 @@
 
 `include "ts_lat.vh"
 
-// p = a * b exactly. a may be up to 36 bits; b must fit a block's port (18 bits),
-// or be unsigned with one bit more (19: its top bit is added as a shifted copy of a).
+// p = a * b exactly. The split below takes a up to 36 bits and b that fits a block's
+// port (18 bits) or is unsigned with one bit more (19: its top bit is added as a
+// shifted copy of a); wider operands (formats beyond the defaults) get ts_mul's
+// behavioural product padded to the same latency, which Yosys splits itself.
 // Split: a = a_hi 2^18 + a_lo, a_lo the 18 low bits (unsigned), a_hi the rest (with
 // a's sign); b = b_top 2^18 + b_lo when b has 19 bits. Then
 //   p = a_lo b_lo + (a_hi b_lo + b_top a) 2^18
@@ -36,13 +38,13 @@ module ts_mulw #(
     localparam integer B_TOP = (B_SIGNED == 0 && B_W == L + 1) ? 1 : 0;  // b's 19th bit, added as a copy of a
     localparam integer BL_W = B_W - B_TOP;
     localparam integer SPLIT = (A_W > L) ? 1 : 0;
+    localparam integer COVERED = (A_W <= 2 * L && (B_W <= L || B_TOP != 0)) ? 1 : 0;
     localparam integer AH_W = (SPLIT != 0) ? A_W - L : 1;
     localparam integer M = `TS_MUL_LAT;
 
     generate
-        if (A_W < 2 || A_W > 2 * L || B_W < 2 || (B_W > L && B_TOP == 0) || B_W > L + 1) begin : g_bad_params
-            initial $fatal(1, "ts_mulw: A_W=%0d B_W=%0d B_SIGNED=%0d: expected A_W 2..36, B_W <= 18 (19 if unsigned)",
-                           A_W, B_W, B_SIGNED);
+        if (A_W < 2 || B_W < 2) begin : g_bad_params
+            initial $fatal(1, "ts_mulw: A_W=%0d B_W=%0d: expected widths >= 2", A_W, B_W);
         end
         if (`TS_MULW_LAT != `TS_MUL_LAT + 2 * `TS_ADD_LAT) begin : g_bad_latency
             initial $fatal(1, "ts_mulw: `TS_MULW_LAT=%0d: expected `TS_MUL_LAT + 2 `TS_ADD_LAT", `TS_MULW_LAT);
@@ -54,7 +56,14 @@ module ts_mulw #(
     endfunction
 
     generate
-        if (SPLIT == 0 && B_TOP == 0) begin : g_one
+        if (COVERED == 0) begin : g_wide
+            // beyond the split: one behavioural product (ts_mul falls back to it too), padded
+            wire [P_W-1:0] p1;
+            ts_mul #(.A_W(A_W), .A_SIGNED(A_SIGNED), .B_W(B_W), .B_SIGNED(B_SIGNED)) u_mul (
+                .clk(clk), .en(en), .a(a), .b(b), .p(p1)
+            );
+            ts_delay #(.DATA_W(P_W), .DEPTH(2 * `TS_ADD_LAT)) u_pad (.clk(clk), .en(en), .din(p1), .dout(p));
+        end else if (SPLIT == 0 && B_TOP == 0) begin : g_one
             // one block; the adders' stages become plain registers
             wire [P_W-1:0] p1;
             ts_mul #(.A_W(A_W), .A_SIGNED(A_SIGNED), .B_W(B_W), .B_SIGNED(B_SIGNED)) u_mul (

@@ -126,7 +126,8 @@ def test_ts_mul(tmp_path, aw, asg, bw, bsg):
 @pytest.mark.sim
 @pytest.mark.parametrize(
     "aw,asg,bw,bsg",
-    [(33, 0, 16, 1), (33, 1, 16, 1), (21, 0, 19, 0), (22, 1, 18, 0), (17, 0, 15, 0), (16, 1, 19, 0), (36, 1, 18, 1)],
+    [(33, 0, 16, 1), (33, 1, 16, 1), (21, 0, 19, 0), (22, 1, 18, 0), (17, 0, 15, 0), (16, 1, 19, 0), (36, 1, 18, 1),
+     (23, 0, 21, 0), (37, 1, 18, 1)],
 )
 def test_ts_mulw(tmp_path, aw, asg, bw, bsg):
     rng = np.random.default_rng(aw * 11 + bw)
