@@ -37,8 +37,7 @@ bootstrap:
 
 # The generated files (never committed): ROM images and the Verilog defaults include.
 roms: bootstrap
-	@$(PY) -m tanspace.model.rom --spec default --out build/rom --include build/gen/tanspace_spec.vh >/dev/null
-	@$(PY) -m tanspace.model.rom --spec narrow --out build/rom >/dev/null
+	@$(PY) -m tanspace.sim.generated 2>/dev/null
 
 lint: roms
 	@$(PY) -m tanspace.sim.lint

@@ -60,9 +60,11 @@ module f9_fig2 #(
     localparam integer DY_W = WM + W + 1;  // Ay*2^FM - an*Ny, FM+FI fraction bits
 
     generate
-        if (W < 8 || W > 24 || G < 0 || G > FI || ROM_INT_BITS < 1 || ROM_INT_BITS >= ROM_WORD_BITS) begin : g_bad_params
-            initial $fatal(1, "f9_fig2: W=%0d G=%0d ROM_WORD_BITS=%0d ROM_INT_BITS=%0d: expected W 8..24, 0 <= G <= W-2, 1 <= ROM_INT_BITS < ROM_WORD_BITS",
-                           W, G, ROM_WORD_BITS, ROM_INT_BITS);
+        // the formats it takes: tanspace/registry.py, through the generated include
+        if (W < `TS_LIMITS_F9_FIG2_W_MIN || W > `TS_LIMITS_F9_FIG2_W_MAX || G < `TS_LIMITS_F9_FIG2_G_MIN || G > `TS_LIMITS_F9_FIG2_G_MAX
+            || ROM_INT_BITS < 1 || ROM_INT_BITS >= ROM_WORD_BITS) begin : g_bad_params
+            initial $fatal(1, "f9_fig2: W=%0d G=%0d ROM_WORD_BITS=%0d ROM_INT_BITS=%0d: expected W %0d..%0d, G %0d..%0d, 1 <= ROM_INT_BITS < ROM_WORD_BITS",
+                           W, G, ROM_WORD_BITS, ROM_INT_BITS, `TS_LIMITS_F9_FIG2_W_MIN, `TS_LIMITS_F9_FIG2_W_MAX, `TS_LIMITS_F9_FIG2_G_MIN, `TS_LIMITS_F9_FIG2_G_MAX);
         end
     endgenerate
 

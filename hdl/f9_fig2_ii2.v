@@ -87,10 +87,11 @@ module f9_fig2_ii2 #(
     localparam integer L_RES = L_P7 + A + N;
 
     generate
-        if (W < 8 || W > 24 || G < 0 || G > FI || ROM_INT_BITS < 1 || ROM_INT_BITS >= ROM_WORD_BITS
-            || ROM_WORD_BITS > 18) begin : g_bad_params
-            initial $fatal(1, "f9_fig2_ii2: W=%0d G=%0d ROM_WORD_BITS=%0d ROM_INT_BITS=%0d: expected W 8..24, 0 <= G <= W-2, 1 <= ROM_INT_BITS < ROM_WORD_BITS <= 18",
-                           W, G, ROM_WORD_BITS, ROM_INT_BITS);
+        // the formats it takes: tanspace/registry.py, through the generated include
+        if (W < `TS_LIMITS_F9_FIG2_II2_W_MIN || W > `TS_LIMITS_F9_FIG2_II2_W_MAX || G < `TS_LIMITS_F9_FIG2_II2_G_MIN || G > `TS_LIMITS_F9_FIG2_II2_G_MAX || ROM_INT_BITS < 1
+            || ROM_INT_BITS >= ROM_WORD_BITS || ROM_WORD_BITS > `TS_LIMITS_F9_FIG2_II2_ROM_WORD_MAX) begin : g_bad_params
+            initial $fatal(1, "f9_fig2_ii2: W=%0d G=%0d ROM_WORD_BITS=%0d ROM_INT_BITS=%0d: expected W %0d..%0d, G %0d..%0d, 1 <= ROM_INT_BITS < ROM_WORD_BITS <= %0d",
+                           W, G, ROM_WORD_BITS, ROM_INT_BITS, `TS_LIMITS_F9_FIG2_II2_W_MIN, `TS_LIMITS_F9_FIG2_II2_W_MAX, `TS_LIMITS_F9_FIG2_II2_G_MIN, `TS_LIMITS_F9_FIG2_II2_G_MAX, `TS_LIMITS_F9_FIG2_II2_ROM_WORD_MAX);
         end
         if (L_DY % 2 != 1) begin : g_bad_schedule
             initial $fatal(1, "f9_fig2_ii2: L_DY=%0d is even: the A_R products would collide with the first-level ones", L_DY);

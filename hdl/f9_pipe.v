@@ -76,9 +76,11 @@ module f9_pipe #(
     localparam integer L_RES = L_DY + M + N;  // A'x, A'y rounded
 
     generate
-        if (W < 8 || W > 24 || G < 0 || G > FI || ROM_INT_BITS < 1 || ROM_INT_BITS >= ROM_WORD_BITS) begin : g_bad_params
-            initial $fatal(1, "f9_pipe: W=%0d G=%0d ROM_WORD_BITS=%0d ROM_INT_BITS=%0d: expected W 8..24, 0 <= G <= W-2, 1 <= ROM_INT_BITS < ROM_WORD_BITS",
-                           W, G, ROM_WORD_BITS, ROM_INT_BITS);
+        // the formats it takes: tanspace/registry.py, through the generated include
+        if (W < `TS_LIMITS_F9_PIPE_W_MIN || W > `TS_LIMITS_F9_PIPE_W_MAX || G < `TS_LIMITS_F9_PIPE_G_MIN || G > `TS_LIMITS_F9_PIPE_G_MAX
+            || ROM_INT_BITS < 1 || ROM_INT_BITS >= ROM_WORD_BITS) begin : g_bad_params
+            initial $fatal(1, "f9_pipe: W=%0d G=%0d ROM_WORD_BITS=%0d ROM_INT_BITS=%0d: expected W %0d..%0d, G %0d..%0d, 1 <= ROM_INT_BITS < ROM_WORD_BITS",
+                           W, G, ROM_WORD_BITS, ROM_INT_BITS, `TS_LIMITS_F9_PIPE_W_MIN, `TS_LIMITS_F9_PIPE_W_MAX, `TS_LIMITS_F9_PIPE_G_MIN, `TS_LIMITS_F9_PIPE_G_MAX);
         end
     endgenerate
 

@@ -107,8 +107,10 @@ module f9_robust #(
     localparam integer L_RES = (L_XY > L_Z) ? L_XY : L_Z;
 
     generate
-        if (W < 8 || W > 20 || G < 1 || G > FI) begin : g_bad_params
-            initial $fatal(1, "f9_robust: W=%0d G=%0d: expected W 8..20 and 1 <= G <= W-2", W, G);
+        // the formats it takes: tanspace/registry.py, through the generated include
+        if (W < `TS_LIMITS_F9_ROBUST_W_MIN || W > `TS_LIMITS_F9_ROBUST_W_MAX || G < `TS_LIMITS_F9_ROBUST_G_MIN || G > `TS_LIMITS_F9_ROBUST_G_MAX) begin : g_bad_params
+            initial $fatal(1, "f9_robust: W=%0d G=%0d: expected W %0d..%0d, G %0d..%0d", W, G,
+                           `TS_LIMITS_F9_ROBUST_W_MIN, `TS_LIMITS_F9_ROBUST_W_MAX, `TS_LIMITS_F9_ROBUST_G_MIN, `TS_LIMITS_F9_ROBUST_G_MAX);
         end
         if (J_MAX - RANGE > J_C_MIN) begin : g_bad_range
             initial $fatal(1, "f9_robust: the shift range misses j = %0d", J_C_MIN);

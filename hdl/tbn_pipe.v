@@ -65,8 +65,10 @@ module tbn_pipe #(
     localparam integer L_RES = L_R + M + `TS_NARROW_VAR_LAT;
 
     generate
-        if (W < 8 || W > 24 || G < 0 || G > FI) begin : g_bad_params
-            initial $fatal(1, "tbn_pipe: W=%0d G=%0d: expected W 8..24 and 0 <= G <= W-2", W, G);
+        // the formats it takes: tanspace/registry.py, through the generated include
+        if (W < `TS_LIMITS_TBN_PIPE_W_MIN || W > `TS_LIMITS_TBN_PIPE_W_MAX || G < `TS_LIMITS_TBN_PIPE_G_MIN || G > `TS_LIMITS_TBN_PIPE_G_MAX) begin : g_bad_params
+            initial $fatal(1, "tbn_pipe: W=%0d G=%0d: expected W %0d..%0d, G %0d..%0d", W, G,
+                           `TS_LIMITS_TBN_PIPE_W_MIN, `TS_LIMITS_TBN_PIPE_W_MAX, `TS_LIMITS_TBN_PIPE_G_MIN, `TS_LIMITS_TBN_PIPE_G_MAX);
         end
     endgenerate
 

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .spec import Spec, parse_spec, verilog_defines
+from .spec import Spec, parse_spec
 
 
 def a_r(y: np.ndarray) -> np.ndarray:
@@ -228,15 +228,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--spec", default="default", help="format set (name or key=value,...)")
     ap.add_argument("--out", type=Path, default=Path("build/rom"))
-    ap.add_argument("--include", type=Path, help="also write the Verilog defaults include here")
     args = ap.parse_args(argv)
     spec = parse_spec(args.spec)
     paths = write_roms(spec, args.out)
-    if args.include:
-        args.include.parent.mkdir(parents=True, exist_ok=True)
-        text = verilog_defines(spec, *(str(paths[k].resolve()) for k in ("ar", "rsqrt", "rsqrt_robust")))
-        if not args.include.exists() or args.include.read_text() != text:
-            write_atomic(args.include, text)
     print("\n".join(str(p) for p in paths.values()))
     return 0
 

@@ -289,6 +289,31 @@ DESIGNS: dict[str, Design] = {
 CORES = [d.name for d in DESIGNS.values() if not d.synth_only]
 
 
+def limit_defines() -> str:
+    """The formats each top module accepts, as Verilog defines for the generated include
+    (``TS_LIMITS_<TOP>_W_MIN``...): the cores' elaboration checks read these, the CLI
+    reads :meth:`Design.check`, both from :class:`Limits` here."""
+    lines = ["// the formats each core accepts (tanspace/registry.py)"]
+    seen: dict[str, Limits] = {}
+    for d in DESIGNS.values():
+        if d.top in seen:
+            if seen[d.top] != d.limits:
+                raise ValueError(f"{d.name}: its top {d.top} is listed with other limits too")
+            continue
+        seen[d.top] = d.limits
+        key = f"TS_LIMITS_{d.top.upper()}"
+        g_hi = "(W - 2)" if d.limits.guard[1] is None else str(d.limits.guard[1])
+        lines += [
+            f"`define {key}_W_MIN {d.limits.width[0]}",
+            f"`define {key}_W_MAX {d.limits.width[1]}",
+            f"`define {key}_G_MIN {d.limits.guard[0]}",
+            f"`define {key}_G_MAX {g_hi}",
+        ]
+        if d.limits.rom_word_bits_max is not None:
+            lines.append(f"`define {key}_ROM_WORD_MAX {d.limits.rom_word_bits_max}")
+    return "\n".join(lines) + "\n"
+
+
 def get_design(name: str, *, include_synth_only: bool = False) -> Design:
     """The registry entry ``name``; ValueError naming the choices otherwise."""
     d = DESIGNS.get(name)

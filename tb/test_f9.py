@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 from tanspace.model.bounds import f9_bound_lsb, f9_unsaturated
-from tanspace.model.f9 import f9_float, implied_frame
+from tanspace.model.f9 import f9_float
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, format_bands, summarize_bands
-from tanspace.model.tbn import tbn_float
+from tanspace.model.reference import exact_transform
 from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
 from tb.coverage import Coverage
 from tb.f9_stimulus import directed, random_set, rom_sweep
@@ -126,11 +126,9 @@ async def test_coverage_and_float_error(dut):
     outs = np.concatenate([o for _, o in CHECKED])
     ad, nd = dequantize(rows[:, :3], SPEC.frac_bits), dequantize(rows[:, 3:6], SPEC.frac_bits)
     got = dequantize(outs, SPEC.frac_bits)
-    unit_n = nd / np.linalg.norm(nd, axis=1, keepdims=True).clip(1e-300)
-    t, b = implied_frame(unit_n)
     against = {
         "float formula (9), exact A_R": f9_float(ad, nd),
-        "float TBN, implied frame of N/|N|": tbn_float(ad, t, b, unit_n) * np.linalg.norm(ad, axis=1, keepdims=True),
+        "float TBN, implied frame of N/|N|": exact_transform(ad, nd),
     }
     for name, ref in against.items():
         ang = angle_deg(got, ref)

@@ -10,11 +10,10 @@ import cocotb
 import numpy as np
 import pytest
 
-from tanspace.model.f9 import implied_frame
 from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
+from tanspace.model.reference import exact_transform
 from tanspace.model.robust import robust_fixed
-from tanspace.model.tbn import tbn_float
 from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
 from tb.coverage import check_groups
 from tb.robust_stimulus import directed, local, random_set, rsqrt_sweep
@@ -36,11 +35,9 @@ ERRORS: list[np.ndarray] = []
 def exact_local(rows: np.ndarray) -> np.ndarray:
     """The exact transform of the quantised, swizzled inputs, frame of N/|N|."""
     a, n = local(rows, SPEC)
-    norm = np.linalg.norm(n, axis=1, keepdims=True)
-    unit = n / np.where(norm > 0, norm, 1.0)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        t, b = implied_frame(unit)
-    return tbn_float(a, t, b, unit), norm[:, 0], np.linalg.norm(a, axis=1)
+    a_len = np.linalg.norm(a, axis=1)
+    ref = exact_transform(a, n) / np.where(a_len > 0, a_len, 1.0)[:, None]  # unit length, as TBN's
+    return ref, np.linalg.norm(n, axis=1), a_len
 
 
 def finish(bench: Bench) -> None:

@@ -100,7 +100,15 @@ def test_saturation_at_extremes(spec):
     lo, hi = spec.qmin, spec.qmax
     cases = np.array(np.meshgrid(*[[lo, hi]] * 6)).reshape(6, -1).T
     out = f9_fixed(cases[:, :3], cases[:, 3:], spec)
-    assert out.min() >= lo and out.max() <= hi
+    # a wrapped narrowing would flip a sign or land mid-range: every component has the
+    # sign of the exact formula with the same ROM word, and is the range's end where
+    # that value lies beyond it (within the rounding of the in-range ones otherwise)
+    ref = f9_float_rom(dequantize(cases[:, :3], spec.frac_bits), dequantize(cases[:, 3:], spec.frac_bits), spec)
+    ref_q = ref / spec.lsb
+    nonzero = np.abs(ref_q) >= 1
+    assert (np.sign(out[nonzero]) == np.sign(ref_q[nonzero])).all()
+    beyond = (ref_q > hi + 1) | (ref_q < lo - 1)
+    assert beyond.any() and (out[beyond] == np.where(ref_q[beyond] > 0, hi, lo)).all()
     # A = N = (hi, hi, hi): A_N = 3 * 4 saturates to the largest code, dx = 0
     row = np.flatnonzero((cases == hi).all(1))[0]
     assert out[row, 2] == hi and out[row, 0] == 0

@@ -4,23 +4,17 @@ the exact pole, the polar-axis select's frames, non-unit normals."""
 import numpy as np
 import pytest
 
-from tanspace.model.f9 import f9_float, implied_frame
+from tanspace.model.f9 import f9_float
 from tanspace.model.fixed import dequantize, quantize
 from tanspace.model.metrics import angle_deg
+from tanspace.model.reference import TARGET_DEG, exact_transform
 from tanspace.model.robust import robust_fixed, signed_swizzle
 from tanspace.model.rom import rsqrt_rom_rel_error
 from tanspace.model.spec import DEFAULT
-from tanspace.model.tbn import tbn_float
 from tanspace.model.vectorsets import pairs, unit_sphere
 
-TARGET = 0.02
-
-
-def exact(a, n):
-    """Exact tangent-space transform in the frame of N/|N| (float64)."""
-    u = n / np.linalg.norm(n, axis=1, keepdims=True)
-    t, b = implied_frame(u)
-    return tbn_float(a, t, b, u) * np.linalg.norm(a, axis=1, keepdims=True)
+TARGET = TARGET_DEG
+exact = exact_transform
 
 
 def run(name, m, seed, normalize, axis=None):

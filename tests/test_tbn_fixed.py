@@ -46,8 +46,14 @@ def test_zero_vector_gives_zero(spec, rng):
 
 
 def test_extremes_saturate_without_wrapping(spec):
+    """The largest codes everywhere: each dot product saturates, the same way for all
+    three, so A' keeps the direction of the unsaturated float TBN (a wrapped narrowing
+    would flip a sign): +-1/sqrt(3) per component, within the rounding."""
     big = np.full((4, 3), spec.qmax)
     small = np.full((4, 3), spec.qmin)
     for a in (big, small):
         out = tbn_fixed(a, big, small, big, spec)
-        assert out.min() >= spec.qmin and out.max() <= spec.qmax
+        q = [dequantize(x, spec.frac_bits) for x in (a, big, small, big)]
+        ref = tbn_float(*q)
+        assert (np.sign(out) == np.sign(ref)).all()
+        assert (np.abs(dequantize(out, spec.frac_bits) - ref) <= 2 * spec.lsb).all()

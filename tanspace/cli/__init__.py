@@ -133,10 +133,7 @@ def cmd_bounds(args: argparse.Namespace) -> int:
 def cmd_rom(args: argparse.Namespace) -> int:
     from tanspace.model.rom import main as rom_main
 
-    argv = ["--spec", args.spec_text, "--out", str(args.out)]
-    if args.include:
-        argv += ["--include", str(args.include)]
-    return rom_main(argv)
+    return rom_main(["--spec", args.spec_text, "--out", str(args.out)])
 
 
 def _log(msg: str) -> None:
@@ -184,10 +181,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--spec", type=_spec_arg, default=parse_spec("default"))
     p.set_defaults(func=cmd_bounds)
 
-    p = sub.add_parser("rom", help="write the ROM images (and the Verilog defaults include)")
+    p = sub.add_parser("rom", help="write the ROM images of a format set")
     p.add_argument("--spec", dest="spec_text", default="default")
     p.add_argument("--out", type=Path, default=Path("build/rom"))
-    p.add_argument("--include", type=Path)
     p.set_defaults(func=cmd_rom)
     return ap
 

@@ -27,6 +27,7 @@ import numpy as np
 
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize, quantize
+from tanspace.model.reference import TARGET_DEG
 from tanspace.model.robust import robust_fixed
 from tanspace.model.spec import DEFAULT, Spec
 from tanspace.model.tbn import tbn_fixed
@@ -50,7 +51,6 @@ DESIGN_LABEL = {
     "robust": "robust: robust_u plus |N| divided out",
     "tbn": "TBN + renormalisation (rsqrt table + Newton)",
 }
-TARGET_DEG = 0.02
 
 
 @dataclass
@@ -700,7 +700,7 @@ def conclusions(rows, synth, renders, sets) -> str:
     if rob:
         worst = max(rob.stats_q["sphere"]["max"], rob.stats_q["pole"]["max"])
         out.append(
-            f"- The robust design meets the 0.02 degree target ({fmt(worst, 4)} degrees, whole sphere, "
+            f"- The robust design meets the {TARGET_DEG} degree target ({fmt(worst, 4)} degrees, whole sphere, "
             f"same inputs) and keeps the direction for |N| in [0.9, 1.1] ({fmt(rob.stats_q['nonunit']['max'])} "
             "degrees)."
             if worst <= TARGET_DEG

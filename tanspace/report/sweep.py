@@ -32,6 +32,7 @@ from tanspace.model.f9 import f9_float, implied_frame
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize, quantize
 from tanspace.model.metrics import angle_deg, summarize
+from tanspace.model.reference import exact_transform
 from tanspace.model.robust import robust_fixed
 from tanspace.model.spec import Spec
 from tanspace.model.tbn import tbn_fixed, tbn_float
@@ -41,11 +42,7 @@ DESIGNS = ("f9", "tbn", "robust", "robust_u", "ny_limit")
 THRESHOLDS = (0.9, 0.99, 0.999)  # |Ny| limits of the "away from the pole" maxima
 
 
-def exact(a: np.ndarray, n: np.ndarray) -> np.ndarray:
-    """The exact transform of A in the frame formula (9) implies for N/|N|, |A| kept."""
-    unit = n / np.linalg.norm(n, axis=1, keepdims=True)
-    t, b = implied_frame(unit)
-    return tbn_float(a, t, b, unit) * np.linalg.norm(a, axis=1, keepdims=True)
+exact = exact_transform  # the reference of every accuracy figure (model/reference.py)
 
 
 @dataclass

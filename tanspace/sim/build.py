@@ -17,29 +17,10 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from tanspace.model.rom import write_atomic, write_roms
-from tanspace.model.spec import DEFAULT, Spec, parse_spec, verilog_defines
+from tanspace.model.spec import Spec, parse_spec
 from tanspace.registry import Design, get_design
+from tanspace.sim.generated import BUILD, HDL, ROOT, generated
 from tanspace.sim.toolchain import ToolchainError, use, with_pch_fix
-
-ROOT = Path(__file__).resolve().parents[2]
-HDL = ROOT / "hdl"
-BUILD = ROOT / "build"
-
-
-def generated(spec: Spec) -> tuple[dict[str, Path], Path]:
-    """Write (if changed) the ROM images of ``spec`` and the defaults include;
-    return the images (keys ``ar``, ``rsqrt``, ``rsqrt_robust``) and the include folder."""
-    roms = write_roms(spec, BUILD / "rom")
-    inc_dir = BUILD / "gen"
-    inc_dir.mkdir(parents=True, exist_ok=True)
-    inc = inc_dir / "tanspace_spec.vh"
-    # the include holds the *default* parameter values; other specs override them
-    d = write_roms(DEFAULT, BUILD / "rom")
-    text = verilog_defines(DEFAULT, str(d["ar"]), str(d["rsqrt"]), str(d["rsqrt_robust"]))
-    if not inc.exists() or inc.read_text() != text:
-        write_atomic(inc, text)
-    return roms, inc_dir
 
 
 def rom_files(variant: Design, spec: Spec) -> list[Path]:

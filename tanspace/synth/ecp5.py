@@ -206,7 +206,8 @@ def _key(variant: Design, spec: Spec, script: str) -> str:
     h = hashlib.sha256(script.encode())
     for name in variant.sources:
         h.update((HDL / name).read_bytes())
-    for inc in HDL.glob("*.vh"):
+    _, gen = generated(spec)
+    for inc in [*HDL.glob("*.vh"), *gen.glob("*.vh")]:
         h.update(inc.read_bytes())
     for path in rom_files(variant, spec):
         h.update(path.read_bytes())
