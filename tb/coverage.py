@@ -1,75 +1,61 @@
-"""Functional coverage declared by the testbench: named bins, sampled from the
-vectors the DUT accepted and from the stall patterns the loop produced. The
-last test prints it and fails on any empty bin."""
+"""Functional coverage, one API for every bench: named groups of named bins with hit
+counts, sampled from the vectors a DUT accepted and the stall patterns its loop
+produced. After every test the bench writes its bins to ``funcov.json`` in its build
+folder; the regression merges those files across builds and simulators
+(tanspace.sim.coverage.merge_functional, run at the end of every pytest session by
+conftest.py) and fails on a bin no build hit. ``make cov`` prints them beside
+Verilator's line and toggle coverage."""
 
 from __future__ import annotations
 
-import numpy as np
+import json
+import os
+from collections.abc import Iterable
+from pathlib import Path
 
-from tanspace.model.metrics import BANDS, band_index, band_label
-from tanspace.model.rom import ar_address
-from tanspace.model.spec import Spec
+from tanspace.sim.coverage import FUNCOV, report
 
 STALLS = ("idle gap", "backpressure", "gap and backpressure")
 
 
 class Coverage:
-    def __init__(self, spec: Spec) -> None:
-        self.spec = spec
-        fi, r = spec.frac_bits, spec.rom_addr_bits
-        # entries a W-bit |Ny| can address at all (every one when FI >= R)
-        reach = np.arange(spec.rom_depth) % (1 << max(0, r - fi)) == 0
-        self.groups: dict[str, dict[str, int]] = {
-            "rom address": {str(a): 0 for a in np.flatnonzero(reach)},
-            "|Ny| band": {band_label(lo, hi): 0 for lo, hi in BANDS},
-            "sign (Nx, Ny, Nz)": {f"{x}{y}{z}": 0 for x in "+-" for y in "+-" for z in "+-"},
-            "stall pattern": dict.fromkeys(STALLS, 0),
-        }
+    """Groups of bins; every bench has the stall-pattern group."""
 
-    def sample_rows(self, rows_q: np.ndarray) -> None:
-        """Sample accepted input rows (sQ1.FI ``Ax Ay Az Nx Ny Nz``)."""
-        if len(rows_q) == 0:
-            return
-        n = rows_q[:, 3:6]
-        addr = np.bincount(ar_address(n[:, 1], self.spec), minlength=self.spec.rom_depth)
-        for key in self.groups["rom address"]:
-            self.groups["rom address"][key] += int(addr[int(key)])
-        bands = np.bincount(band_index(n[:, 1] * self.spec.lsb), minlength=len(BANDS))
-        for (lo, hi), count in zip(BANDS, bands, strict=True):
-            self.groups["|Ny| band"][band_label(lo, hi)] += int(count)
-        signs = ((n < 0) * np.array([4, 2, 1])).sum(1)
-        counts = np.bincount(signs, minlength=8)
-        for code, count in enumerate(counts):
-            key = "".join("-" if code & bit else "+" for bit in (4, 2, 1))
-            self.groups["sign (Nx, Ny, Nz)"][key] += int(count)
+    def __init__(self, family: str, groups: dict[str, Iterable[str]]) -> None:
+        self.family = family
+        self.groups: dict[str, dict[str, int]] = {g: dict.fromkeys(bins, 0) for g, bins in groups.items()}
+        self.groups["stall pattern"] = dict.fromkeys(STALLS, 0)
+
+    def add(self, group: str, key: str, count: int = 1) -> None:
+        """Count ``count`` samples in ``group``'s bin ``key`` (which must be declared)."""
+        bins = self.groups[group]
+        if key not in bins:
+            raise KeyError(f"coverage group {group!r} has no bin {key!r}")
+        bins[key] += int(count)
+
+    def add_counts(self, group: str, counts: dict[str, int]) -> None:
+        for key, count in counts.items():
+            self.add(group, key, count)
 
     def sample_stalls(self, patterns: dict[str, int]) -> None:
-        for key, count in patterns.items():
-            self.groups["stall pattern"][key] += count
+        self.add_counts("stall pattern", patterns)
 
     def empty(self) -> list[str]:
         return [f"{g}: {b}" for g, bins in self.groups.items() for b, c in bins.items() if c == 0]
 
     def report(self) -> str:
-        lines = ["functional coverage:"]
-        for g, bins in self.groups.items():
-            hit = sum(1 for c in bins.values() if c)
-            if g == "rom address":
-                counts = np.array(list(bins.values()))
-                lines.append(f"  {g}: {hit}/{len(bins)} bins hit (min {counts.min()}, max {counts.max()} per bin)")
-            else:
-                body = ", ".join(f"{b}={c}" for b, c in bins.items())
-                lines.append(f"  {g}: {hit}/{len(bins)} bins hit ({body})")
-        return "\n".join(lines)
+        return report(self.groups)
 
-
-def check_groups(log, groups: dict[str, dict[str, int]]) -> None:
-    """Log every coverage group and fail on an empty bin (the TBN and robust benches)."""
-    lines, empty = ["functional coverage:"], []
-    for group, bins in groups.items():
-        hit = sum(1 for c in bins.values() if c)
-        empty += [f"{group}: {b}" for b, c in bins.items() if c == 0]
-        detail = "" if len(bins) > 16 else " (" + ", ".join(f"{b}={c}" for b, c in bins.items()) + ")"
-        lines.append(f"  {group}: {hit}/{len(bins)} bins hit{detail}")
-    log.info("\n".join(lines))
-    assert not empty, f"{len(empty)} empty coverage bins: {empty[:8]}"
+    def save(self) -> Path | None:
+        """Write the bins to ``funcov.json`` in the build folder (``TS_BUILD``)."""
+        folder = os.environ.get("TS_BUILD")
+        if not folder:
+            return None
+        path = Path(folder) / FUNCOV
+        meta = {k: os.environ.get(f"TS_{k.upper()}", "") for k in ("variant", "sim", "spec")}
+        complete = os.environ.get("TS_COMPLETE", "1") == "1"
+        text = json.dumps({"family": self.family, **meta, "complete": complete, "groups": self.groups}, indent=1)
+        tmp = path.with_suffix(".tmp")
+        tmp.write_text(text)
+        tmp.replace(path)
+        return path

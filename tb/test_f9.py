@@ -13,15 +13,42 @@ from tanspace.model.bounds import f9_bound_lsb, f9_unsaturated
 from tanspace.model.f9 import f9_float
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize
-from tanspace.model.metrics import angle_deg, format_bands, summarize_bands
+from tanspace.model.metrics import BANDS, angle_deg, band_index, band_label, format_bands, summarize_bands
 from tanspace.model.reference import exact_transform
+from tanspace.model.rom import ar_address
 from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
 from tb.coverage import Coverage
 from tb.f9_stimulus import directed, random_set, rom_sweep
 from tb.runner import run_regression
 from tb.shared_tests import idle_inputs, reset_midstream, run_bench, stall_patterns
 
-COVERAGE = Coverage(SPEC)
+COVERAGE = Coverage(
+    "f9",
+    {
+        # entries a W-bit |Ny| can address at all (every one when FI >= R)
+        "rom address": [str(a) for a in range(0, SPEC.rom_depth, 1 << max(0, SPEC.rom_addr_bits - SPEC.frac_bits))],
+        "|Ny| band": [band_label(lo, hi) for lo, hi in BANDS],
+        "sign (Nx, Ny, Nz)": [f"{x}{y}{z}" for x in "+-" for y in "+-" for z in "+-"],
+    },
+)
+
+
+def sample_rows(rows_q: np.ndarray) -> None:
+    """Coverage of accepted rows (sQ1.FI ``Ax Ay Az Nx Ny Nz``)."""
+    if len(rows_q) == 0:
+        return
+    n = rows_q[:, 3:6]
+    addr = np.bincount(ar_address(n[:, 1], SPEC), minlength=SPEC.rom_depth)
+    for key in COVERAGE.groups["rom address"]:
+        COVERAGE.add("rom address", key, addr[int(key)])
+    bands = np.bincount(band_index(n[:, 1] * SPEC.lsb), minlength=len(BANDS))
+    for (lo, hi), count in zip(BANDS, bands, strict=True):
+        COVERAGE.add("|Ny| band", band_label(lo, hi), count)
+    signs = np.bincount(((n < 0) * np.array([4, 2, 1])).sum(1), minlength=8)
+    for code, count in enumerate(signs):
+        COVERAGE.add("sign (Nx, Ny, Nz)", "".join("-" if code & bit else "+" for bit in (4, 2, 1)), count)
+
+
 CHECKED: list[tuple[np.ndarray, np.ndarray]] = []  # (rows, RTL outputs) of every test
 
 
@@ -32,8 +59,9 @@ def finish(bench: Bench) -> None:
     assert not problems, f"{bench.name}: {len(problems)} problems (first: {problems[0]})"
     rows, outs = bench.checked()
     accepted = bench.all_rows()[np.array(bench.accepted, dtype=np.int64)]
-    COVERAGE.sample_rows(accepted)
+    sample_rows(accepted)
     COVERAGE.sample_stalls(bench.loop.patterns)
+    COVERAGE.save()
     check_float_error(bench, rows, outs)
     CHECKED.append((rows, outs))
 
@@ -118,10 +146,12 @@ async def test_idle_inputs_ignored(dut, idle):
 
 @cocotb.test()
 async def test_coverage_and_float_error(dut):
-    """Last: print coverage (fail on an empty bin) and the float error of all outputs."""
+    """Last: print this build's coverage (the regression fails on a bin no build hit)
+    and the float error of all outputs."""
     dut._log.info(COVERAGE.report())
-    empty = COVERAGE.empty()
-    assert not empty, f"{len(empty)} empty coverage bins: {empty[:8]}"
+    if not CHECKED:
+        dut._log.info("no outputs checked in this run (a single test selected): no float error to report")
+        return
     rows = np.concatenate([r for r, _ in CHECKED])
     outs = np.concatenate([o for _, o in CHECKED])
     ad, nd = dequantize(rows[:, :3], SPEC.frac_bits), dequantize(rows[:, 3:6], SPEC.frac_bits)

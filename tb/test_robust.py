@@ -12,23 +12,24 @@ import pytest
 
 from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
-from tanspace.model.reference import exact_transform
+from tanspace.model.reference import TARGET_DEG, exact_transform
 from tanspace.model.robust import robust_fixed
 from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
-from tb.coverage import check_groups
+from tb.coverage import Coverage
 from tb.robust_stimulus import directed, local, random_set, rsqrt_sweep
 from tb.runner import run_regression
 from tb.shared_tests import idle_inputs, reset_midstream, run_bench, stall_patterns
 
-TARGET_DEG = 0.02  # issue target at W = 16
 NORMALIZE = bool(dict(VARIANT.params).get("NORMALIZE_N", 1))
-COVERAGE: dict[str, dict[str, int]] = {
-    "rsqrt entry (c^2)": {str(i): 0 for i in range(1 << SPEC.robust_rsqrt_addr_bits)},
-    "exponent j of 1/c": {"0": 0, "1": 0, "2..FI-1": 0, "FI (c ~ 1 LSB)": 0},
-    "exact pole (fallback frame)": {"axis y": 0, "axis z": 0},
-    "axis select": {"y": 0, "z": 0},
-    "stall pattern": {"idle gap": 0, "backpressure": 0, "gap and backpressure": 0},
-}
+COVERAGE = Coverage(
+    "robust",
+    {
+        "rsqrt entry (c^2)": [str(i) for i in range(1 << SPEC.robust_rsqrt_addr_bits)],
+        "exponent j of 1/c": ["0", "1", "2..FI-1", "FI (c ~ 1 LSB)"],
+        "exact pole (fallback frame)": ["axis y", "axis z"],
+        "axis select": ["y", "z"],
+    },
+)
 ERRORS: list[np.ndarray] = []
 
 
@@ -54,17 +55,17 @@ def finish(bench: Bench) -> None:
     _, d = robust_fixed(accepted[:, :3], accepted[:, 3:6], SPEC, axis_z=acc_ax, normalize_n=NORMALIZE, detail=True)
     live = ~d["pole"]
     for i in np.unique(d["idx"][live]):
-        COVERAGE["rsqrt entry (c^2)"][str(int(i))] += 1
+        COVERAGE.add("rsqrt entry (c^2)", str(int(i)))
     j = d["j_c"][live]
     fi = SPEC.frac_bits
     for key, sel in (("0", j == 0), ("1", j == 1), ("2..FI-1", (j > 1) & (j < fi)), ("FI (c ~ 1 LSB)", j >= fi)):
-        COVERAGE["exponent j of 1/c"][key] += int(sel.sum())
-    COVERAGE["exact pole (fallback frame)"]["axis y"] += int((d["pole"] & ~acc_ax).sum())
-    COVERAGE["exact pole (fallback frame)"]["axis z"] += int((d["pole"] & acc_ax).sum())
-    COVERAGE["axis select"]["y"] += int((~acc_ax).sum())
-    COVERAGE["axis select"]["z"] += int(acc_ax.sum())
-    for key, count in bench.loop.patterns.items():
-        COVERAGE["stall pattern"][key] += count
+        COVERAGE.add("exponent j of 1/c", key, sel.sum())
+    COVERAGE.add("exact pole (fallback frame)", "axis y", (d["pole"] & ~acc_ax).sum())
+    COVERAGE.add("exact pole (fallback frame)", "axis z", (d["pole"] & acc_ax).sum())
+    COVERAGE.add("axis select", "y", (~acc_ax).sum())
+    COVERAGE.add("axis select", "z", acc_ax.sum())
+    COVERAGE.sample_stalls(bench.loop.patterns)
+    COVERAGE.save()
     # the target: against the exact transform of the same (quantised, swizzled) inputs
     ref, n_norm, a_norm = exact_local(rows)
     got = dequantize(outs, SPEC.frac_bits)
@@ -135,8 +136,12 @@ async def test_idle_inputs_ignored(dut, idle):
 
 @cocotb.test()
 async def test_coverage_and_float_error(dut):
-    """Last: print coverage (fail on an empty bin) and the angle error of all outputs."""
-    check_groups(dut._log, COVERAGE)
+    """Last: print this build's coverage (the regression fails on a bin no build hit)
+    and the angle error of all outputs."""
+    dut._log.info(COVERAGE.report())
+    if not ERRORS:
+        dut._log.info("no outputs checked in this run (a single test selected): no error to report")
+        return
     s = summarize(np.concatenate(ERRORS))
     dut._log.info(
         "RTL (%s, %s) against the exact transform: %d outputs, mean %.3g, p99.9 %.3g, max %.3g deg",

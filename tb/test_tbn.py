@@ -14,18 +14,20 @@ from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
 from tanspace.model.tbn import tbn_fixed, tbn_float
 from tb.bench import N_RANDOM, SPEC, Bench
-from tb.coverage import check_groups
+from tb.coverage import Coverage
 from tb.runner import run_regression
 from tb.shared_tests import idle_inputs, reset_midstream, run_bench, stall_patterns
 from tb.tbn_stimulus import directed, random_set
 
 # declared coverage: every rsqrt table entry, every exponent the unit can produce
 # for the tested inputs, and the three stall patterns
-COVERAGE: dict[str, dict[str, int]] = {
-    "rsqrt entry": {str(i): 0 for i in range(SPEC.rsqrt_depth)},
-    "exponent j": {"-1": 0, "0": 0, "1": 0, "2..FM-3": 0, "FM-2..FM (|A| ~ 1 LSB)": 0},
-    "stall pattern": {"idle gap": 0, "backpressure": 0, "gap and backpressure": 0},
-}
+COVERAGE = Coverage(
+    "tbn",
+    {
+        "rsqrt entry": [str(i) for i in range(SPEC.rsqrt_depth)],
+        "exponent j": ["-1", "0", "1", "2..FM-3", "FM-2..FM (|A| ~ 1 LSB)"],
+    },
+)
 DELTA = rsqrt_newton_delta(SPEC)
 ERRORS: list[np.ndarray] = []
 
@@ -42,7 +44,7 @@ def finish(bench: Bench) -> None:
     accepted = bench.all_rows()[np.array(bench.accepted, dtype=np.int64)]
     _, acc_det = tbn_fixed(*[accepted[:, i : i + 3] for i in range(0, 12, 3)], SPEC, detail=True)
     for i in np.unique(acc_det["idx"]):
-        COVERAGE["rsqrt entry"][str(int(i))] += 1
+        COVERAGE.add("rsqrt entry", str(int(i)))
     j = acc_det["j"][acc_det["s"] > 0]
     fm = SPEC.mid_frac
     for key, sel in (
@@ -52,9 +54,9 @@ def finish(bench: Bench) -> None:
         ("2..FM-3", (j > 1) & (j < fm - 2)),
         ("FM-2..FM (|A| ~ 1 LSB)", j >= fm - 2),
     ):
-        COVERAGE["exponent j"][key] += int(sel.sum())
-    for key, count in bench.loop.patterns.items():
-        COVERAGE["stall pattern"][key] += count
+        COVERAGE.add("exponent j", key, sel.sum())
+    COVERAGE.sample_stalls(bench.loop.patterns)
+    COVERAGE.save()
     # float error against float TBN on the same quantised inputs, within the derived bound
     ref = tbn_float(*[dequantize(b, SPEC.frac_bits) for b in blocks])
     got = dequantize(outs, SPEC.frac_bits)
@@ -117,8 +119,12 @@ async def test_idle_inputs_ignored(dut, idle):
 
 @cocotb.test()
 async def test_coverage_and_float_error(dut):
-    """Last: print coverage (fail on an empty bin) and the angle error of all outputs."""
-    check_groups(dut._log, COVERAGE)
+    """Last: print this build's coverage (the regression fails on a bin no build hit)
+    and the angle error of all outputs."""
+    dut._log.info(COVERAGE.report())
+    if not ERRORS:
+        dut._log.info("no outputs checked in this run (a single test selected): no error to report")
+        return
     s = summarize(np.concatenate(ERRORS))
     dut._log.info(
         "RTL (tbn, %s) against float TBN: %d outputs, angle mean %.3g, p99.9 %.3g, max %.3g deg",

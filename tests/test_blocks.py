@@ -16,10 +16,7 @@ from tanspace.model.fixed import from_unsigned, round_shift, saturate, to_unsign
 from tanspace.model.rsqrt import leading_one
 from tanspace.sim.build import HDL
 
-LAT = {
-    m.group(1): m.group(2)
-    for m in re.finditer(r"`define (TS_\w+LAT\w*)\s+(.+)", (HDL / "ts_lat.vh").read_text())
-}
+LAT = {m.group(1): m.group(2) for m in re.finditer(r"`define (TS_\w+LAT\w*)\s+(.+)", (HDL / "ts_lat.vh").read_text())}
 
 
 def latency(name: str) -> int:
@@ -126,16 +123,31 @@ def test_ts_mul(tmp_path, aw, asg, bw, bsg):
 @pytest.mark.sim
 @pytest.mark.parametrize(
     "aw,asg,bw,bsg",
-    [(33, 0, 16, 1), (33, 1, 16, 1), (21, 0, 19, 0), (22, 1, 18, 0), (17, 0, 15, 0), (16, 1, 19, 0), (36, 1, 18, 1),
-     (23, 0, 21, 0), (37, 1, 18, 1)],
+    [
+        (33, 0, 16, 1),
+        (33, 1, 16, 1),
+        (21, 0, 19, 0),
+        (22, 1, 18, 0),
+        (17, 0, 15, 0),
+        (16, 1, 19, 0),
+        (36, 1, 18, 1),
+        (23, 0, 21, 0),
+        (37, 1, 18, 1),
+    ],
 )
 def test_ts_mulw(tmp_path, aw, asg, bw, bsg):
     rng = np.random.default_rng(aw * 11 + bw)
     a, b = rand_ints(rng, N, aw, bool(asg)), rand_ints(rng, N, bw, bool(bsg))
     rng.shuffle(b)
     params = {"A_W": aw, "A_SIGNED": asg, "B_W": bw, "B_SIGNED": bsg}
-    got = run_block(tmp_path, "ts_mulw", params, {"a": (aw, a), "b": (bw, b)}, {"p": aw + bw},
-                    ["ts_mulw.v", "ts_mul.v", "ts_add.v", "ts_delay.v"])
+    got = run_block(
+        tmp_path,
+        "ts_mulw",
+        params,
+        {"a": (aw, a), "b": (bw, b)},
+        {"p": aw + bw},
+        ["ts_mulw.v", "ts_mul.v", "ts_add.v", "ts_delay.v"],
+    )
     # the exact product (Python ints: it may exceed 64 bits before the wrap)
     expect = np.array([(int(x) * int(y)) % (1 << (aw + bw)) for x, y in zip(a, b, strict=True)], dtype=object)
     check_delayed(got["p"], expect, latency("TS_MULW_LAT"))
@@ -146,8 +158,14 @@ def test_ts_mulw(tmp_path, aw, asg, bw, bsg):
 def test_ts_narrow(tmp_path, in_w, shift, out_w):
     rng = np.random.default_rng(in_w * 3 + shift)
     x = rand_ints(rng, N, in_w, True)
-    got = run_block(tmp_path, "ts_narrow", {"IN_W": in_w, "SHIFT": shift, "OUT_W": out_w}, {"din": (in_w, x)},
-                    {"dout": out_w}, ["ts_narrow.v"])
+    got = run_block(
+        tmp_path,
+        "ts_narrow",
+        {"IN_W": in_w, "SHIFT": shift, "OUT_W": out_w},
+        {"din": (in_w, x)},
+        {"dout": out_w},
+        ["ts_narrow.v"],
+    )
     expect = to_unsigned(saturate(round_shift(x, shift), out_w), out_w)
     check_delayed(got["dout"], expect, latency("TS_NARROW_LAT"))
 
@@ -157,8 +175,13 @@ def test_ts_narrow(tmp_path, in_w, shift, out_w):
 def test_ts_norm(tmp_path, x_w):
     rng = np.random.default_rng(x_w)
     # every leading-one position, then random words
-    x = np.concatenate([np.array([0], dtype=np.int64), np.int64(1) << np.arange(x_w, dtype=np.int64),
-                        rng.integers(0, 1 << x_w, size=N, dtype=np.int64) >> rng.integers(0, x_w, size=N)])
+    x = np.concatenate(
+        [
+            np.array([0], dtype=np.int64),
+            np.int64(1) << np.arange(x_w, dtype=np.int64),
+            rng.integers(0, 1 << x_w, size=N, dtype=np.int64) >> rng.integers(0, x_w, size=N),
+        ]
+    )
     p_w = int(np.ceil(np.log2(x_w)))
     got = run_block(tmp_path, "ts_norm", {"X_W": x_w}, {"x": (x_w, x)}, {"p": p_w, "xn": x_w}, ["ts_norm.v"])
     p = leading_one(x)
@@ -173,8 +196,9 @@ def test_ts_norm(tmp_path, x_w):
 def test_ts_delay(tmp_path, depth):
     rng = np.random.default_rng(depth)
     x = rng.integers(0, 1 << 20, size=200, dtype=np.int64)
-    got = run_block(tmp_path, "ts_delay", {"DATA_W": 20, "DEPTH": depth}, {"din": (20, x)}, {"dout": 20},
-                    ["ts_delay.v"])
+    got = run_block(
+        tmp_path, "ts_delay", {"DATA_W": 20, "DEPTH": depth}, {"din": (20, x)}, {"dout": 20}, ["ts_delay.v"]
+    )
     if depth == 0:
         # a wire: the output right after each edge is the input applied before it
         check_delayed(got["dout"], x, 0)
@@ -183,8 +207,10 @@ def test_ts_delay(tmp_path, depth):
 
 
 @pytest.mark.sim
-@pytest.mark.parametrize("newton,x_w,x_frac,table", [(1, 36, 32, "rsqrt"), (0, 33, 28, "rsqrt_robust"),
-                                                    (0, 34, 28, "rsqrt_robust"), (1, 28, 24, "narrow")])
+@pytest.mark.parametrize(
+    "newton,x_w,x_frac,table",
+    [(1, 36, 32, "rsqrt"), (0, 33, 28, "rsqrt_robust"), (0, 34, 28, "rsqrt_robust"), (1, 28, 24, "narrow")],
+)
 def test_ts_rsqrt(tmp_path, newton, x_w, x_frac, table):
     from tanspace.model.rom import robust_rsqrt_rom, rsqrt_rom, write_roms
     from tanspace.model.rsqrt import rsqrt_fixed
@@ -196,11 +222,22 @@ def test_ts_rsqrt(tmp_path, newton, x_w, x_frac, table):
     words = robust_rsqrt_rom(spec) if key == "rsqrt_robust" else rsqrt_rom(spec)
     bits = len(words).bit_length() - 1
     rng = np.random.default_rng(x_w + newton)
-    x = np.concatenate([np.array([0, 1, 2, 3], dtype=np.int64), np.int64(1) << np.arange(x_w, dtype=np.int64),
-                        rng.integers(1, 1 << x_w, size=N, dtype=np.int64) >> rng.integers(0, x_w, size=N)])
+    x = np.concatenate(
+        [
+            np.array([0, 1, 2, 3], dtype=np.int64),
+            np.int64(1) << np.arange(x_w, dtype=np.int64),
+            rng.integers(1, 1 << x_w, size=N, dtype=np.int64) >> rng.integers(0, x_w, size=N),
+        ]
+    )
     x[-1] = (1 << x_w) - 1
-    params = {"W": spec.width, "X_W": x_w, "X_FRAC": x_frac, "ADDR_BITS": bits, "NEWTON": newton,
-              "RSQRT_FILE": f'"{image}"'}
+    params = {
+        "W": spec.width,
+        "X_W": x_w,
+        "X_FRAC": x_frac,
+        "ADDR_BITS": bits,
+        "NEWTON": newton,
+        "RSQRT_FILE": f'"{image}"',
+    }
     files = ["ts_rsqrt.v", "ts_norm.v", "ts_rom.v", "ts_narrow.v", "ts_mul.v", "ts_mulw.v", "ts_add.v", "ts_delay.v"]
     got = run_block(tmp_path, "ts_rsqrt", params, {"x": (x_w, x)}, {"y": spec.rsqrt_word_bits, "j": 8}, files)
     y, j, _ = rsqrt_fixed(x, x_frac, spec, words, bool(newton))
@@ -218,8 +255,14 @@ def test_ts_narrow_var(tmp_path, in_w, sh_min, rng_, out_w):
     k[:8] = [0, rng_, 0, rng_, 0, rng_, 0, rng_]
     k_w = max(3, int(rng_).bit_length())
     params = {"IN_W": in_w, "SH_MIN": sh_min, "RANGE": rng_, "OUT_W": out_w, "K_W": k_w}
-    got = run_block(tmp_path, "ts_narrow_var", params, {"din": (in_w, x), "k": (k_w, k)}, {"dout": out_w},
-                    ["ts_narrow_var.v", "ts_add.v"])
+    got = run_block(
+        tmp_path,
+        "ts_narrow_var",
+        params,
+        {"din": (in_w, x), "k": (k_w, k)},
+        {"dout": out_w},
+        ["ts_narrow_var.v", "ts_add.v"],
+    )
     expect = [int(v) % (1 << out_w) for v in saturate(round_shift(x, sh_min + k), out_w)]
     check_delayed(got["dout"], np.array(expect, dtype=object), latency("TS_NARROW_VAR_LAT"))
 
@@ -272,8 +315,12 @@ endmodule
 """
     (tmp_path / "tb.v").write_text(tb)
     exe = tmp_path / "tb.vvp"
-    subprocess.run(["iverilog", "-g2012", "-o", str(exe), "-s", "tb", str(tmp_path / "tb.v"), str(HDL / "ts_fifo.v")],
-                   check=True, capture_output=True, text=True)
+    subprocess.run(
+        ["iverilog", "-g2012", "-o", str(exe), "-s", "tb", str(tmp_path / "tb.v"), str(HDL / "ts_fifo.v")],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     out = subprocess.run(["vvp", "-n", str(exe)], check=True, capture_output=True, text=True).stdout
     m = re.search(r"RESULT got=(\d+) bad=(\d+) max_used=(\d+)", out)
     assert m, out

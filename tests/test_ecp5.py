@@ -111,8 +111,12 @@ def test_mult18x18d_model_against_numpy(tmp_path):
     (tmp_path / "b.hex").write_text("\n".join(f"{int(v):x}" for v in b) + "\n")
     (tmp_path / "tb.v").write_text(mult_tb(n))
     exe = tmp_path / "sim.vvp"
-    subprocess.run(["iverilog", "-g2012", "-o", str(exe), "-s", "tb", str(tmp_path / "tb.v"),
-                    str(ECP5_MODELS / "MULT18X18D.v")], check=True, capture_output=True, text=True)
+    subprocess.run(
+        ["iverilog", "-g2012", "-o", str(exe), "-s", "tb", str(tmp_path / "tb.v"), str(ECP5_MODELS / "MULT18X18D.v")],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     subprocess.run(["vvp", "-n", str(exe)], check=True, capture_output=True, text=True, cwd=tmp_path)
 
     av = np.where(sa == 1, from_unsigned(a, 18), a)

@@ -201,9 +201,7 @@ def _run_chunk(
     stim, out = work / f"{tag}_{start}.in.hex", work / f"{tag}_{start}.out.hex"
     stim.write_bytes(input_hex(part, variant, spec))
     t0 = time.perf_counter()
-    res = subprocess.run(
-        [*run_cmd, f"+stim={stim}", f"+out={out}", f"+n={n}", *plusargs], capture_output=True, env=env
-    )
+    res = subprocess.run([*run_cmd, f"+stim={stim}", f"+out={out}", f"+n={n}", *plusargs], capture_output=True, env=env)
     seconds = time.perf_counter() - t0
     found = _LINE.search(res.stdout)
     try:

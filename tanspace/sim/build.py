@@ -29,6 +29,10 @@ def rom_files(variant: Design, spec: Spec) -> list[Path]:
     return [roms[t] for t in variant.tables]
 
 
+# each bench's functional coverage, written in its build folder (tb.coverage)
+FUNCOV = "funcov.json"
+
+
 def hdl_params(variant: Design, spec: Spec) -> dict[str, object]:
     """The top's parameters at ``spec``, strings quoted for the simulators' command lines."""
     roms, _ = generated(spec)
@@ -77,6 +81,12 @@ def count_results(results: Path) -> tuple[int, int]:
     return len(cases), sum(1 for c in cases if any(True for _ in c.iter("failure")))
 
 
+def wave_file(sim: str, variant: Design, bdir: Path) -> Path:
+    """Where a WAVES=1 run writes its FST: cocotb-test's Icarus dump module names it after
+    the top; cocotb's Verilator main writes dump.fst in the build folder."""
+    return bdir / (f"{variant.top}.fst" if sim == "icarus" else "dump.fst")
+
+
 def run_testbench(
     sim: str,
     variant: Design,
@@ -97,11 +107,17 @@ def run_testbench(
     _, inc_dir = generated(spec)
     kind = "cocotb-waves" if waves else ("cocotb-cov" if coverage else "cocotb")
     bdir = build_dir(sim, variant, spec, kind)
+    bdir.mkdir(parents=True, exist_ok=True)
+    # the bench rewrites its functional coverage; an old file must not stand for this run
+    (bdir / FUNCOV).unlink(missing_ok=True)
     env = {
         "TS_SPEC": ",".join(f"{k}={v}" for k, v in spec.as_dict().items()),
         "TS_VARIANT": variant.name,
         "TS_SIM": sim,
         "TS_BUILD": str(bdir),
+        # a run of one selected test covers only what that test drives: its bins are
+        # reported, not held to closure
+        "TS_COMPLETE": "0" if testcase else "1",
         # Every testbench write happens at a falling edge, half a cycle away from
         # the rising edge that samples it, so writes may be applied at once
         # (Verilator's default; without it Icarus pays an extra callback per cycle).
@@ -122,10 +138,19 @@ def run_testbench(
         waves=waves,
         testcase=testcase,
     )
+    if waves:
+        # a wave file left from an earlier run must not pass for this one
+        wave_file(sim, variant, bdir).unlink(missing_ok=True)
     if sim == "verilator":
         # cocotb-test runs make itself, with this process's environment
         os.environ["MAKEFLAGS"] = with_pch_fix(os.environ.get("MAKEFLAGS", ""))
-        runner = Verilator(compile_args=["--coverage"] if coverage else [], make_args=["-j", "2"], **kwargs)
+        runner = Verilator(
+            compile_args=["--coverage"] if coverage else [],
+            make_args=["-j", "2"],
+            # cocotb's Verilator main traces only when the binary is given --trace
+            plus_args=["--trace"] if waves else [],
+            **kwargs,
+        )
     else:
         runner = Icarus(**kwargs)
     results = bdir / "results.xml"
@@ -179,9 +204,10 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     total, failed = count_results(results) if results.exists() else (0, 0)
     if args.waves:
-        bdir = results.parent
-        wave = bdir / (f"{variant.top}.fst" if args.sim == "icarus" else "dump.fst")
-        print(f"waves: {wave}")
+        wave = wave_file(args.sim, variant, results.parent)
+        print(f"waves: {wave}" if wave.exists() else f"make sim: error: no wave file at {wave}")
+        if not wave.exists():
+            failed_msg = failed_msg or f"WAVES=1 but the simulator wrote no {wave.name}"
     print(f"{total - failed}/{total} tests passed ({args.sim}, {variant.name}, {spec.tag}); results: {results}")
     if failed_msg:
         print(f"make sim: {failed_msg}", file=sys.stderr)

@@ -387,8 +387,10 @@ def main(argv: list[str] | None = None) -> int:
     except SynthError as exc:
         print(f"synth: error: {exc}", file=sys.stderr)
         return 1
-    print(f"ECP5 LFE5U-85F, out of context, nextpnr seed 1, speed grade {SPEED_GRADES[0]} (target) and "
-          f"{', '.join(str(g) for g in SPEED_GRADES[1:])}; {spec.describe()}")
+    print(
+        f"ECP5 LFE5U-85F, out of context, nextpnr seed 1, speed grade {SPEED_GRADES[0]} (target) and "
+        f"{', '.join(str(g) for g in SPEED_GRADES[1:])}; {spec.describe()}"
+    )
     print(table(results))
     (SYNTH_DIR / f"summary_{spec.tag}.json").write_text(json.dumps([r.to_json() for r in results], indent=2) + "\n")
     return 0

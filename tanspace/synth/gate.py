@@ -101,8 +101,10 @@ def main(argv: list[str] | None = None) -> int:
         except (RtlCheckFailed, SynthError) as exc:
             print(f"gate: {v.name}: FAILED: {exc}", flush=True)
             failed += 1
-    print(f"gate: {len(variants) - failed} of {len(variants)} netlists bit-exact with the model "
-          f"({time.perf_counter() - t0:.0f} s)")
+    print(
+        f"gate: {len(variants) - failed} of {len(variants)} netlists bit-exact with the model "
+        f"({time.perf_counter() - t0:.0f} s)"
+    )
     return 1 if failed else 0
 
 
