@@ -73,6 +73,9 @@ class Design:
     limits: Limits = Limits()
     params: tuple[tuple[str, int], ...] = ()  # fixed RTL parameters of this design
     synth_only: bool = False  # built for synthesis figures only (no testbench of its own)
+    # the accuracy family: cores of one family compute one function (the report sweeps
+    # its accuracy once, on the models)
+    family: str = ""
 
     # ---- the stream ------------------------------------------------------------------------------
     @property
@@ -193,7 +196,7 @@ def _sources(top: str, *extra: str) -> tuple[str, ...]:
     return (*_SHELL, *extra, f"{top}.v")
 
 
-_F9 = dict(blocks=("A", "N"), tables=("ar",), model=_f9, testbench="tb.test_f9")
+_F9 = dict(blocks=("A", "N"), tables=("ar",), model=_f9, testbench="tb.test_f9", family="f9")
 _ROBUST_LIMITS = Limits(width=(8, 20), guard=(1, None))
 
 DESIGNS: dict[str, Design] = {
@@ -238,6 +241,7 @@ DESIGNS: dict[str, Design] = {
             cycles_per_vector=1,
             multipliers=18,
             testbench="tb.test_tbn",
+            family="tbn",
         ),
         Design(
             "robust",
@@ -252,6 +256,7 @@ DESIGNS: dict[str, Design] = {
             testbench="tb.test_robust",
             limits=_ROBUST_LIMITS,
             params=(("NORMALIZE_N", 1),),
+            family="robust",
         ),
         Design(
             "robust_u",
@@ -266,6 +271,7 @@ DESIGNS: dict[str, Design] = {
             testbench="tb.test_robust",
             limits=_ROBUST_LIMITS,
             params=(("NORMALIZE_N", 0),),
+            family="robust_u",
         ),
         Design(
             "robust_noaxis",
@@ -281,6 +287,7 @@ DESIGNS: dict[str, Design] = {
             limits=_ROBUST_LIMITS,
             params=(("NORMALIZE_N", 1), ("AXIS_SELECT", 0)),
             synth_only=True,
+            family="robust",
         ),
     )
 }
@@ -312,6 +319,14 @@ def limit_defines() -> str:
         if d.limits.rom_word_bits_max is not None:
             lines.append(f"`define {key}_ROM_WORD_MAX {d.limits.rom_word_bits_max}")
     return "\n".join(lines) + "\n"
+
+
+def family_design(family: str) -> Design:
+    """The first core of an accuracy family (its cores share one model)."""
+    for d in DESIGNS.values():
+        if d.family == family and not d.synth_only:
+            return d
+    raise ValueError(f"accuracy family {family!r}: expected one of {sorted({d.family for d in DESIGNS.values()})}")
 
 
 def get_design(name: str, *, include_synth_only: bool = False) -> Design:

@@ -6,18 +6,20 @@ import json
 import numpy as np
 import pytest
 
+from tanspace.cli import main
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize, quantize
 from tanspace.model.metrics import angle_deg
 from tanspace.model.spec import Spec
-from tanspace.report.build import run
+from tanspace.report.build import DATA, rewrite, run
 from tanspace.report.cost import pareto
+from tanspace.report.data import ReportData
 from tanspace.report.sweep import make_set
 
 
 @pytest.mark.sim
 def test_quick_report(tmp_path):
-    path = run(tmp_path, quick=True, log=lambda *_: None)
+    path = run(tmp_path, form="quick", log=lambda *_: None)
     text = path.read_text()
     for section in (
         "## The datapaths at the default formats",
@@ -29,8 +31,8 @@ def test_quick_report(tmp_path):
         assert section in text
     for png in ("error_vs_ny.png", "error_vs_width.png"):
         assert (tmp_path / "report" / png).stat().st_size > 1000
-    data = json.loads((tmp_path / "report" / "data.json").read_text())
-    row = next(r for r in data["rows"]["f9"] if r["spec"]["width"] == 16 and r["spec"]["rom_sample"] == "mid")
+    data = json.loads((tmp_path / DATA).read_text())  # strict JSON: json.loads takes no NaN here either
+    row = next(r for r in data["accuracy"]["f9"] if r["spec"]["width"] == 16 and r["spec"]["rom_sample"] == "mid")
     # recompute the p99.9 of formula (9) at W=16 on the same seeded set
     vs = make_set("sphere", 10_000, seed=100)
     spec = Spec()
@@ -39,6 +41,20 @@ def test_quick_report(tmp_path):
     assert row["stats"]["sphere"]["p999"] == pytest.approx(p999, rel=1e-12)
     assert f"{p999:.3g}" in text
     assert data["measured"]["pipe"]["cycles_per_vector"] < 1.01
+    # the report is a function of its data: rewritten from the saved file, it is the same text
+    again = rewrite(tmp_path / "again", tmp_path / DATA)
+    assert again.read_text() == text
+    ReportData.load(tmp_path / DATA).save(tmp_path / "copy.json")
+    assert (tmp_path / "copy.json").read_text() == (tmp_path / DATA).read_text()
+
+
+def test_rewrite_from_missing_or_bad_data_is_a_clear_error(tmp_path, capsys):
+    assert main(["sweep", "--from-data", str(tmp_path / "nope.json"), "--out", str(tmp_path)]) == 2
+    assert "nope.json: no such file" in capsys.readouterr().err
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"schema": 0}')
+    assert main(["sweep", "--from-data", str(bad), "--out", str(tmp_path)]) == 2
+    assert "bad.json: not a report data file" in capsys.readouterr().err
 
 
 def test_pareto_front():

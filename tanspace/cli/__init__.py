@@ -105,28 +105,45 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from tanspace.report.build import run
+    from tanspace.cli.vectors import InputError
+    from tanspace.report.build import rewrite, run
 
-    run(args.out, quick=args.quick, long=args.long, log=_log)
+    if args.from_data is not None:
+        if not args.from_data.is_file():
+            raise InputError(f"--from-data {args.from_data}: no such file (run `make report` first)")
+        try:
+            path = rewrite(args.out, args.from_data)
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
+        _log(f"report: {path} (from {args.from_data})")
+        return 0
+    run(args.out, form="quick" if args.quick else ("long" if args.long else "default"), log=_log)
     return 0
 
 
-def cmd_bounds(args: argparse.Namespace) -> int:
+def bounds_text(spec) -> str:
+    """The derived error bounds of the formula (9) model per |Ny| band, as a Markdown table."""
     from tanspace.model.bounds import f9_band_bounds, rsqrt_newton_delta
     from tanspace.model.metrics import BANDS, band_label
 
-    spec = args.spec
-    print(f"Error bounds of the bit-exact formula (9) model, unit vectors ({spec.describe()})")
-    print("datapath: against float formula (9) with the same quantised ROM; total: against exact A_R")
-    print("| abs(Ny) | datapath x LSB | datapath y LSB | datapath deg | ROM eps | total x LSB | total deg |")
-    print("|---|---|---|---|---|---|---|")
+    lines = [
+        f"Error bounds of the bit-exact formula (9) model, unit vectors ({spec.describe()})",
+        "datapath: against float formula (9) with the same quantised ROM; total: against exact A_R",
+        "| abs(Ny) | datapath x LSB | datapath y LSB | datapath deg | ROM eps | total x LSB | total deg |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for row in f9_band_bounds(spec, BANDS):
-        print(
+        lines.append(
             f"| {band_label(row['lo'], row['hi'])} | {row['datapath_x_lsb']:.3f} | {row['datapath_y_lsb']:.3f} "
             f"| {row['datapath_deg']:.4f} | {row['rom_eps_max']:.3g} | {row['total_x_lsb']:.1f} "
             f"| {row['total_deg']:.3g} |"
         )
-    print(f"rsqrt with one Newton step: worst relative error {rsqrt_newton_delta(spec):.3g} (exhaustive)")
+    lines.append(f"rsqrt with one Newton step: worst relative error {rsqrt_newton_delta(spec):.3g} (exhaustive)")
+    return "\n".join(lines)
+
+
+def cmd_bounds(args: argparse.Namespace) -> int:
+    print(bounds_text(args.spec))
     return 0
 
 
@@ -175,6 +192,9 @@ def build_parser() -> argparse.ArgumentParser:
     form = p.add_mutually_exclusive_group()
     form.add_argument("--quick", action="store_true", help="small sets, two widths, no synthesis (the regression's)")
     form.add_argument("--long", action="store_true", help="every width in synthesis, ROMs up to 8192 (LONG=1)")
+    form.add_argument(
+        "--from-data", type=Path, metavar="DATA.json", help="rewrite report.md and its plots from a saved data file"
+    )
     p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("bounds", help="print the derived error bounds per |Ny| band")

@@ -192,14 +192,17 @@ def render_scene(
     return stats
 
 
-def model_render(nmap: np.ndarray, scene: str, size: tuple[int, int], engine, spec: Spec) -> dict[str, float | str]:
-    """8-bit statistics of a render whose L', H' come from ``engine(inputs, spec)``
-    (a bit-exact model, say) against the float TBN render; no files written."""
+def model_render(
+    nmap: np.ndarray, scene: str, size: tuple[int, int], variant: Design, spec: Spec
+) -> dict[str, float | str]:
+    """8-bit statistics of a render whose L', H' come from ``variant``'s bit-exact
+    model, against the float TBN render; no files written."""
     geo = sc.make(scene, size, nmap.shape[:2])
     n_ts = nmap.reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
     inp = scene_inputs(geo)
     ref = to_image(geo.mask, shade(n_ts, *split_lh(tbn_float(inp.a, inp.t, inp.b, inp.n))))
-    img = to_image(geo.mask, shade(n_ts, *split_lh(engine(inp, spec))))
+    out = dequantize(variant.outputs(rtl_vectors(inp, variant, spec), spec), spec.frac_bits)
+    img = to_image(geo.mask, shade(n_ts, *split_lh(out)))
     return image_stats(img, ref, geo.mask)
 
 

@@ -3,25 +3,15 @@ latency measured in simulation on the batch path, and the ECP5 synthesis figures
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from tanspace.model.fixed import quantize
 from tanspace.model.spec import Spec
-from tanspace.registry import Design, get_design
+from tanspace.registry import Design
+from tanspace.report.data import Measured
 from tanspace.report.sweep import VectorSet
 from tanspace.sim.batch import run_batch
 from tanspace.synth.ecp5 import SynthResult, synthesize_all
-
-
-@dataclass
-class Measured:
-    variant: str
-    vectors: int  # pushed through the RTL, each checked against the model
-    cycles_per_vector: float
-    latency: int  # cycles from acceptance to the output handshake, at full rate
-    sim: str
 
 
 def measure(variant: Design, spec: Spec, vs: VectorSet, sim: str = "verilator") -> Measured:
@@ -33,17 +23,13 @@ def measure(variant: Design, spec: Spec, vs: VectorSet, sim: str = "verilator") 
     return Measured(variant.name, m, res.cycles / m, res.latency, sim)
 
 
-def synthesis(names: list[str], specs: list[Spec], log=None) -> dict[tuple[str, str], SynthResult]:
+def synthesis(names: list[str], specs: list[Spec], log=None) -> dict[tuple[str, Spec], SynthResult]:
     """Every design of ``names`` at every spec (cached); ``log`` gets a line as each starts and ends."""
     out = {}
     for spec in specs:
         for r in synthesize_all(names, spec, log=log):
-            out[(r.variant, spec.tag)] = r
+            out[(r.variant, spec)] = r
     return out
-
-
-def variants(names: list[str]) -> list[Design]:
-    return [get_design(n, include_synth_only=True) for n in names]
 
 
 def pareto(points: np.ndarray) -> np.ndarray:

@@ -3,19 +3,18 @@ the committed figures in docs/ from what `make render` and `make report` wrote.
 
 The README keeps no hand-typed figure: each block between
 ``<!-- name:begin -->`` and ``<!-- name:end -->`` is rewritten here from
-renders/<name>/<scene>/stats.json, renders/report.md, or the output of
-``tanspace bounds``.
+renders/<name>/<scene>/stats.json, the report's data (renders/report/data.json,
+through the functions that wrote report.md), or the bounds table ``tanspace bounds``
+prints (tanspace.cli.bounds_text).
 """
 
 from __future__ import annotations
 
 import argparse
-import io
 import json
 import re
 import shutil
 import sys
-from contextlib import redirect_stdout
 from pathlib import Path
 
 import matplotlib
@@ -25,8 +24,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 from PIL import Image
 
+from tanspace.model.spec import DEFAULT
 from tanspace.render.figures import DIFF_RANGE, diff_map
 from tanspace.render.run import STAT_KEYS
+from tanspace.report.build import DATA
+from tanspace.report.conclusions import conclusions
+from tanspace.report.data import ReportData
+from tanspace.report.tables import FORM_LABEL, default_section, robust_lead
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -105,28 +109,29 @@ def renders_block(renders: Path, docs: Path, names: list[str]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def report_block(report: Path, docs: Path) -> str:
-    if not report.exists():
-        raise DocsError(f"{report}: missing; run `make report` first")
-    text = report.read_text()
-    # the committed copy of the report, its images beside it
+def report_block(renders: Path, docs: Path) -> str:
+    """The README's report block, written from the report's data (the same functions
+    that wrote report.md); report.md, its images and its data copied into docs/."""
+    data_file = renders / DATA
+    if not data_file.exists():
+        raise DocsError(f"{data_file}: missing; run `make report` first")
+    try:
+        data = ReportData.load(data_file)
+    except ValueError as exc:
+        raise DocsError(str(exc)) from None
+    if data.form == "quick":
+        raise DocsError(f"{data_file}: a quick-form report; the README takes the default form (`make report`)")
+    # the committed copy of the report: its text, its images and its data beside it
     (docs / "report").mkdir(parents=True, exist_ok=True)
-    for png in (report.parent / "report").rglob("*.png"):
-        rel = png.relative_to(report.parent / "report")
-        dst = docs / "report" / rel
-        dst.parent.mkdir(parents=True, exist_ok=True)
-        shutil.copyfile(png, dst)
-    (docs / "report.md").write_text(text)
-    head = text.splitlines()[2]
-    sections = {}
-    for name in ("The datapaths at the default formats", "The robust formula (9)", "What the data support"):
-        m = re.search(rf"## {re.escape(name)}\n\n(.*?)(?=\n## )", text + "\n## ", re.S)
-        sections[name] = m.group(1).strip() if m else ""
-    robust_lead = sections["The robust formula (9)"].split("\n\n")[0]
+    for src in (renders / "report").rglob("*"):
+        if src.is_file() and src.suffix in (".png", ".json"):
+            dst = docs / "report" / src.relative_to(renders / "report")
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, dst)
+    shutil.copyfile(renders / "report.md", docs / "report.md")
     return (
-        f"From [docs/report.md](docs/report.md) ({head.split(',')[1].strip()}; refreshed by `make docs`):\n\n"
-        f"{sections['The datapaths at the default formats']}\n\n{robust_lead}\n\n"
-        f"{sections['What the data support']}\n"
+        f"From [docs/report.md](docs/report.md) ({FORM_LABEL[data.form]}; refreshed by `make docs`):\n\n"
+        f"{default_section(data).strip()}\n\n{robust_lead(data)}\n\n{conclusions(data).strip()}\n"
     )
 
 
@@ -141,12 +146,9 @@ def cycles_block() -> str:
 
 
 def bounds_block() -> str:
-    from tanspace.cli import main
+    from tanspace.cli import bounds_text
 
-    buf = io.StringIO()
-    with redirect_stdout(buf):
-        main(["bounds"])
-    return "```\n$ tanspace bounds\n" + buf.getvalue().rstrip() + "\n```\n"
+    return "```\n$ tanspace bounds\n" + bounds_text(DEFAULT) + "\n```\n"
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -160,7 +162,7 @@ def main(argv: list[str] | None = None) -> int:
         text = args.readme.read_text()
         (args.docs / "img").mkdir(parents=True, exist_ok=True)
         text = replace_block(text, "renders", renders_block(args.renders, args.docs, args.names))
-        text = replace_block(text, "report", report_block(args.renders / "report.md", args.docs))
+        text = replace_block(text, "report", report_block(args.renders, args.docs))
         text = replace_block(text, "bounds", bounds_block())
         text = replace_block(text, "cycles", cycles_block())
     except DocsError as exc:

@@ -29,14 +29,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tanspace.model.f9 import f9_float, implied_frame
-from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize, quantize
 from tanspace.model.metrics import angle_deg, summarize
 from tanspace.model.reference import exact_transform
-from tanspace.model.robust import robust_fixed
 from tanspace.model.spec import Spec
-from tanspace.model.tbn import tbn_fixed, tbn_float
+from tanspace.model.tbn import tbn_float
 from tanspace.model.vectorsets import pairs
+from tanspace.registry import family_design
 
 DESIGNS = ("f9", "tbn", "robust", "robust_u", "ny_limit")
 THRESHOLDS = (0.9, 0.99, 0.999)  # |Ny| limits of the "away from the pole" maxima
@@ -101,20 +100,19 @@ def design_reference_q(design: str, vs: VectorSet, spec: Spec) -> np.ndarray:
 
 
 def design_output(design: str, vs: VectorSet, spec: Spec) -> np.ndarray:
-    """The design's A' (float, dequantised) for a vector set at ``spec``."""
+    """The design's A' (float, dequantised) for a vector set at ``spec``: the model of
+    the family's core (the registry's), or for ``ny_limit`` formula (9) in float."""
     a_q, n_q, _ = vs.quantised(spec)
-    if design == "f9":
-        out = f9_fixed(a_q, n_q, spec)
-    elif design == "tbn":
-        out = tbn_fixed(a_q, quantize(vs.t, spec, "T"), quantize(vs.b, spec, "B"), n_q, spec)
-    elif design in ("robust", "robust_u"):
-        out = robust_fixed(a_q, n_q, spec, normalize_n=design == "robust")
-    elif design == "ny_limit":
+    if design == "ny_limit":
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             return f9_float(dequantize(a_q, spec.frac_bits), dequantize(n_q, spec.frac_bits))
-    else:
+    if design not in DESIGNS:
         raise ValueError(f"design {design!r}: expected one of {DESIGNS}")
-    return dequantize(out, spec.frac_bits)
+    core = family_design(design)
+    have = {"A": a_q, "N": n_q, "T": quantize(vs.t, spec, "T"), "B": quantize(vs.b, spec, "B")}
+    # the sets hold lat-long normals: the y axis is their pole (axis bit 0)
+    vectors = {b: np.zeros(len(a_q), dtype=np.int64) if b == "axis" else have[b] for b in core.blocks}
+    return dequantize(core.outputs(vectors, spec), spec.frac_bits)
 
 
 @dataclass
@@ -126,6 +124,22 @@ class Accuracy:
     away: dict[str, float] = field(default_factory=dict)  # set -> max angle for |Ny| < 0.999
     below: dict[str, dict[float, float]] = field(default_factory=dict)  # set -> {t: max angle for |Ny| < t}
     render: dict[str, float] = field(default_factory=dict)
+
+    def to_json(self) -> dict:
+        return {
+            "design": self.design,
+            "spec": self.spec.as_dict(),
+            "stats": self.stats,
+            "stats_q": self.stats_q,
+            "away": self.away,
+            "below": {k: {str(t): v for t, v in d.items()} for k, d in self.below.items()},
+            "render": self.render,
+        }
+
+    @classmethod
+    def from_json(cls, d: dict) -> Accuracy:
+        below = {k: {float(t): v for t, v in b.items()} for k, b in d["below"].items()}
+        return cls(d["design"], Spec(**d["spec"]), d["stats"], d["stats_q"], d["away"], below, d["render"])
 
 
 def accuracy(design: str, spec: Spec, sets: dict[str, VectorSet]) -> Accuracy:

@@ -1,0 +1,165 @@
+"""The report's prose: what sets each Fmax, the designs at equal error, and the
+conclusions, each computed from the report's data (tanspace.report.data) and
+stated only where the data support it."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from tanspace.model.reference import TARGET_DEG
+from tanspace.report.data import ReportData
+
+TARGET_FMAX_MHZ = 200.0  # the DSP-limit target of the pipelined cores at speed grade 6
+
+
+def fmt(x, digits: int = 3) -> str:
+    if isinstance(x, str):
+        return x
+    if x is None or not np.isfinite(x):
+        return "-"
+    return f"{x:.{digits}g}"
+
+
+def critical_text(data: ReportData) -> str:
+    """What sets each design's Fmax, in words, from its critical path."""
+    out = []
+    for name in data.measured:
+        s = data.synth_at(name)
+        if s is None:
+            continue
+        c = s.critical[s.target_grade]
+        share = c.routing_ns / max(c.logic_ns + c.routing_ns, 1e-9)
+        if name == "fig2":
+            out.append(
+                f"- fig2 ({s.fmax:.1f} MHz) is Fig. 2 as drawn: a cycle holds the table read or a multiplier, an "
+                f"adder and a rounding in series ({c.cells} logic cells on its critical path, {c.logic_ns:.1f} ns "
+                "of logic), so it is kept unregistered on purpose."
+            )
+        elif s.fmax >= TARGET_FMAX_MHZ:
+            out.append(
+                f"- {name} reaches {s.fmax:.1f} MHz: its slowest path is {c.cells} logic cells, "
+                f"{100 * share:.0f}% of its {c.logic_ns + c.routing_ns:.2f} ns routing."
+            )
+        else:
+            out.append(
+                f"- {name} stays below {TARGET_FMAX_MHZ:.0f} MHz ({s.fmax:.1f}): its critical path runs from "
+                f"`{c.source}` to `{c.sink}`, {c.cells} logic cells and {c.routing_ns:.2f} ns of routing."
+            )
+    return "\n".join(out) + "\n"
+
+
+def equal_error_text(pts: list[dict]) -> str:
+    """For each TBN design: the cheapest formula (9) design (pipe, robust) at equal or lower error."""
+    lines = ["At equal error, against each synthesised TBN design:\n"]
+    for t in sorted((q for q in pts if q["variant"] == "tbn"), key=lambda q: q["w"]):
+        for family, key, what in (
+            ("pipe", "p999", "p99.9 on the uniform sphere"),
+            ("robust", "pole_q", "max on the pole set"),
+        ):
+            cands = [q for q in pts if q["variant"] == family and q[key] <= t[key]]
+            if not cands:
+                lines.append(
+                    f"- tbn W={t['w']} ({what} {fmt(t[key])} deg): no synthesised {family} design is as accurate."
+                )
+                continue
+            best = min(cands, key=lambda q: (q["logic"], q["mult18"]))
+            lines.append(
+                f"- tbn W={t['w']} ({what} {fmt(t[key])} deg; logic {t['logic']}, {t['mult18']} MULT18X18D, "
+                f"{t['mvps']:.1f} Mvectors/s) against {family} W={best['w']} ({fmt(best[key])} deg; logic "
+                f"{best['logic']}, {best['mult18']} MULT18X18D, {best['mvps']:.1f} Mvectors/s)."
+            )
+    return "\n".join(lines) + "\n"
+
+
+def conclusions(data: ReportData) -> str:
+    """"What the data support": each claim computed from the data, stated only when it holds."""
+    renders = data.renders
+    f9, tbn = data.default_of("f9"), data.default_of("tbn")
+    rob, lim = data.default_of("robust"), data.find("ny_limit", width=16)
+    left, mini = (
+        data.find("f9", width=16, rom_addr_bits=10, rom_sample="left"),
+        data.find("f9", width=16, rom_addr_bits=10, rom_sample="minimax"),
+    )
+    out = []
+    for t in (0.9, 0.99):
+        a, b = f9.below["sphere"][t], tbn.below["sphere"][t]
+        share = 100 * data.sphere_share_below[t]
+        out.append(
+            f"- With abs(Ny) < {t} ({share:.0f}% of the uniform sphere) formula (9) at W = 16 reaches a max error "
+            f"of {fmt(a)} degrees against {fmt(b)} for TBN ({a / b:.1f}x): its piecewise-constant A_R ROM, not "
+            "its word width, sets its accuracy."
+        )
+    if f9.stats["pole"]["max"] > 2 * tbn.stats["pole"]["max"]:
+        out.append(
+            f"- Formula (9) loses at the pole: {fmt(f9.stats_q['pole']['max'])} degrees on the pole set against "
+            f"{fmt(tbn.stats_q['pole']['max'])} for TBN (same inputs); its p99.9 over the whole sphere is "
+            f"{fmt(f9.stats['sphere']['p999'])} against {fmt(tbn.stats['sphere']['p999'])} degrees."
+        )
+    if f9.stats["n8"]["max"] > 2 * tbn.stats["n8"]["max"]:
+        out.append(
+            f"- It loses with non-unit normals, having no renormalisation: 8-bit normals give "
+            f"{fmt(f9.stats['n8']['max'])} degrees against {fmt(tbn.stats['n8']['max'])} for TBN."
+        )
+    if lim is not None:
+        out.append(
+            f"- A better ROM alone cannot fix the pole: formula (9) with the exact A_R(Ny) in float reaches "
+            f"{fmt(lim.stats_q['pole']['max'])} degrees on the pole set with W = 16 inputs (and is undefined for "
+            f"{lim.stats_q['pole']['nan']:,} of its vectors, where the quantised abs(Ny) reaches 1), because 1 - Ny^2 "
+            "differs from Nx^2 + Nz^2 by |N|^2 - 1 (about 1e-4 for quantised unit normals), more than c^2 itself "
+            "near the pole. The robust design uses Nx^2 + Nz^2 for that reason."
+        )
+    if rob and tbn:
+        out.append(
+            f"- Where formula (9) still loses, even robust: against the float inputs near the pole its error is "
+            f"{fmt(rob.stats['pole']['max'])} degrees (a quantised N fixes the frame's azimuth only to about an "
+            f"LSB / c), while TBN, handed T and B, stays at {fmt(tbn.stats['pole']['max'])} degrees. Formula (9) "
+            "rebuilds the frame from N, and at the pole N does not carry it."
+        )
+    if left and mini:
+        out.append(
+            f"- The ROM sample point, as max error with abs(Ny) < 0.99 (sphere): {fmt(left.below['sphere'][0.99])} "
+            f"(left edge, the paper's), {fmt(f9.below['sphere'][0.99])} (midpoint), "
+            f"{fmt(mini.below['sphere'][0.99])} (minimax) degrees."
+        )
+    if rob:
+        worst = max(rob.stats_q["sphere"]["max"], rob.stats_q["pole"]["max"])
+        out.append(
+            f"- The robust design meets the {TARGET_DEG} degree target ({fmt(worst, 4)} degrees, whole sphere, "
+            f"same inputs) and keeps the direction for |N| in [0.9, 1.1] ({fmt(rob.stats_q['nonunit']['max'])} "
+            "degrees)."
+            if worst <= TARGET_DEG
+            else f"- The robust design misses the target ({fmt(worst, 4)} deg)."
+        )
+    if ("robust", "floor") in renders and ("fig2", "floor") in renders:
+        r, f = renders[("robust", "floor")], renders[("fig2", "floor")]
+        out.append(
+            f"- Floor (N = +y): robust with the axis select renders within {r['max_abs_lsb']} LSB of float TBN at "
+            f"every pixel; fig2 is off by up to {f['max_abs_lsb']} LSB there (PSNR {fmt(f['psnr_db'], 4)} dB)."
+        )
+    if all(data.synth_at(v) for v in ("pipe", "tbn", "robust")):
+        pp, tb, rb = (data.synth_at(v) for v in ("pipe", "tbn", "robust"))
+        out.append(
+            f"- In hardware at the default formats (speed grade {pp.target_grade}): pipe {pp.mult18} MULT18X18D, "
+            f"{pp.logic} logic, {pp.fmax:.0f} MHz; robust {rb.mult18}, {rb.logic}, {rb.fmax:.0f} MHz; tbn "
+            f"{tb.mult18}, {tb.logic}, {tb.fmax:.0f} MHz; all one vector per cycle, so throughput per multiplier "
+            f"block is {pp.mvectors_per_s / pp.mult18:.1f}, {rb.mvectors_per_s / rb.mult18:.1f} and "
+            f"{tb.mvectors_per_s / tb.mult18:.1f} Mvectors/s, and formula (9) reads 6 input words per vector "
+            "against TBN's 12. The "
+            f"paper's count (8 against 15 multiplications plus a square root and a division) gives "
+            f"{15 / 8:.2f}x; the multiplier blocks give {tb.mult18 / pp.mult18:.2f}x for pipe and "
+            f"{tb.mult18 / rb.mult18:.2f}x for robust."
+        )
+    if data.synth_at("fig2"):
+        f2, ii2 = data.synth_at("fig2"), data.synth_at("fig2_ii2")
+        text = (
+            f"- Fig. 2 as drawn (5 multipliers, 4 cycles per vector): {f2.mvectors_per_s:.1f} Mvectors/s at "
+            f"{f2.fmax:.0f} MHz, its cycle holding a multiplier, an adder and a rounding."
+        )
+        if ii2:
+            text += (
+                f" The same 5 multipliers on a pipelined modulo schedule (fig2_ii2): {ii2.mvectors_per_s:.1f} "
+                f"Mvectors/s at {ii2.fmax:.0f} MHz ({ii2.mvectors_per_s / f2.mvectors_per_s:.1f}x), "
+                f"{ii2.logic - f2.logic:+d} logic cells and {ii2.ff - f2.ff:+d} FF."
+            )
+        out.append(text)
+    return "\n".join(out) + "\n"

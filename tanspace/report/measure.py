@@ -1,0 +1,156 @@
+"""The report's measuring half: accuracy from the bit-exact models on fixed, seeded
+vector sets; cycles and latency from RTL simulation, every RTL output checked
+against the model; area and Fmax from Yosys and nextpnr; renders through the RTL;
+simulation speeds measured. Returns a :class:`ReportData`; nothing here writes text.
+
+Forms: ``quick`` (the regression's: small sets, two widths, no synthesis),
+``default`` (under 20 minutes), ``long`` (every width in synthesis, more ROM sizes).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import os
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from tanspace.model.fixed import quantize
+from tanspace.model.metrics import angle_deg
+from tanspace.model.spec import DEFAULT, Spec
+from tanspace.registry import CORES, family_design, get_design
+from tanspace.render.maps import default_map
+from tanspace.render.run import model_render, render_scene
+from tanspace.report.cost import measure as measure_core
+from tanspace.report.cost import synthesis
+from tanspace.report.data import Plan, ReportData
+from tanspace.report.sweep import Accuracy, VectorSet, accuracy, ny_profile, vector_sets
+
+FORMS = ("quick", "default", "long")
+#: the |Ny| limits of the conclusions' "share of the sphere" figures
+SHARE_THRESHOLDS = (0.9, 0.99)
+#: the curves of the error-against-|Ny| plot: (label, design, spec)
+PROFILES = (
+    ("f9, 1024 left (the paper)", "f9", Spec(rom_sample="left")),
+    ("f9, 1024 mid", "f9", Spec()),
+    ("f9, 1024 minimax", "f9", Spec(rom_sample="minimax")),
+    ("f9, exact A_R(Ny) in float", "ny_limit", Spec()),
+    ("robust_u", "robust_u", Spec()),
+    ("robust", "robust", Spec()),
+    ("tbn", "tbn", Spec()),
+)
+
+
+def plan(form: str) -> Plan:
+    if form == "quick":
+        return Plan((12, 16), (10,), ("left", "mid"), (11,), (), False, 2000, (96, 96), (64, 64))
+    long = form == "long"
+    return Plan(
+        (10, 12, 14, 16, 18),
+        (8, 9, 10, 11, 12) if not long else (8, 9, 10, 11, 12, 13),
+        ("left", "mid", "minimax"),
+        (10, 11, 12),
+        (10, 12, 14, 16, 18) if long else (12, 16, 18),
+        True,
+        100_000,
+        (256, 256),
+        (256, 256),
+    )
+
+
+def sweep_specs(p: Plan) -> dict[str, list[Spec]]:
+    """The formats each accuracy family (and the float ``ny_limit``) is measured at."""
+    return {
+        "f9": [Spec(width=w, rom_addr_bits=r, rom_sample=s) for w in p.widths for r in p.rom_bits for s in p.samples],
+        "tbn": [Spec(width=w) for w in p.widths],
+        "robust": [Spec(width=w, robust_rsqrt_addr_bits=b) for w in p.widths for b in p.robust_bits],
+        "robust_u": [Spec(width=w, robust_rsqrt_addr_bits=b) for w in p.widths for b in p.robust_bits],
+        "ny_limit": [Spec(width=w) for w in p.widths],
+    }
+
+
+def quantisation_only(vs: VectorSet) -> float:
+    """Max angle between the exact transform of the W=16 inputs and that of the float ones."""
+    _, _, ref_q = vs.quantised(DEFAULT)
+    ok = np.isfinite(ref_q).all(1)
+    return float(np.nanmax(angle_deg(ref_q[ok], vs.ref[ok])))
+
+
+def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = print) -> ReportData:
+    """Run every measurement of ``form``; the RTL renders' images go under
+    ``out_dir/report/renders``."""
+    if form not in FORMS:
+        raise ValueError(f"report form {form!r}: expected one of {FORMS}")
+    t_start = time.perf_counter()
+    p = plan(form)
+    img_dir = out_dir / "report"
+    img_dir.mkdir(parents=True, exist_ok=True)
+    sets = vector_sets(form == "quick")
+    nmap = default_map(*p.map_size)
+
+    # ---- accuracy sweep -------------------------------------------------------------------
+    rows: dict[str, list[Accuracy]] = {}
+    for design, design_specs in sweep_specs(p).items():
+        rows[design] = []
+        for spec in design_specs:
+            acc = accuracy(design, spec, sets)
+            if design != "ny_limit":
+                acc.render = model_render(nmap, "sphere", p.render_size, family_design(design), spec)
+            rows[design].append(acc)
+    log(f"sweep: {sum(len(v) for v in rows.values())} designs measured ({time.perf_counter() - t_start:.0f} s)")
+
+    # ---- cost at the default formats: simulation, then synthesis -------------------------------
+    measured = {n: measure_core(get_design(n), DEFAULT, sets["sphere"], sim=p.sim) for n in CORES}
+    log(f"RTL: {', '.join(f'{n} {m.cycles_per_vector:.2f} cycles/vector' for n, m in measured.items())}")
+    synth = {}
+    swap_cells: dict[str, int] = {}
+    if p.synth:
+        from tanspace.synth.ecp5 import synthesize_module
+
+        swap_cells = synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": DEFAULT.width})
+        synth = synthesis([*CORES, "robust_noaxis"], [DEFAULT], log=log)
+        others = [Spec(width=w) for w in p.synth_widths if w != DEFAULT.width]
+        synth.update(synthesis(["pipe", "tbn", "robust"], others, log=log))
+        log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
+
+    # ---- renders through the RTL: fig2 beside robust -------------------------------------------
+    renders = {}
+    for variant in ("fig2", "robust"):
+        for scene in ("sphere", "floor"):
+            d = img_dir / "renders" / f"{variant}_{scene}"
+            renders[(variant, scene)] = render_scene(
+                nmap, scene, p.render_size, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None
+            )
+    log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
+
+    # ---- simulation speed ---------------------------------------------------------------------
+    from tanspace.sim.speed import all_rates
+
+    k = p.sim_speed_vectors
+    a_q, n_q = quantize(sets["sphere"].a[:k], DEFAULT), quantize(sets["sphere"].n[:k], DEFAULT)
+    speeds = all_rates(get_design("pipe"), DEFAULT, np.concatenate([a_q, n_q], axis=1))
+
+    # ---- |Ny| profile (against the quantised inputs' exact transform) -----------------------------
+    edges = np.logspace(-6, 0, 25)
+    profiles = {label: ny_profile(design, spec, sets, edges).tolist() for label, design, spec in PROFILES}
+
+    return ReportData(
+        form=form,
+        written=_dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        seconds=time.perf_counter() - t_start,
+        cpus=os.cpu_count() or 1,
+        plan=p,
+        sets={name: len(vs.a) for name, vs in sets.items()},
+        sphere_share_below={t: float(np.mean(np.abs(sets["sphere"].ny) < t)) for t in SHARE_THRESHOLDS},
+        quantisation_only_deg=quantisation_only(sets["pole"]),
+        accuracy=rows,
+        measured=measured,
+        synth=synth,
+        swap_cells=swap_cells,
+        renders=renders,
+        speeds=[(name, float(rate)) for name, rate in speeds],
+        ny_edges=edges.tolist(),
+        ny_profiles=profiles,
+    )

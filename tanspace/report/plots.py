@@ -1,0 +1,104 @@
+"""The report's plots, drawn from its data (tanspace.report.data) alone."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from tanspace.model.reference import TARGET_DEG
+from tanspace.model.spec import DEFAULT
+from tanspace.report.data import ReportData
+from tanspace.report.tables import cost_points
+
+
+def write_plots(data: ReportData, img_dir: Path) -> dict[str, str]:
+    """Write the report's PNGs into ``img_dir``; return their paths relative to the
+    report (name -> path)."""
+    rows, synth, p = data.accuracy, data.synth, data.plan
+    edges = np.asarray(data.ny_edges)
+    plots = {}
+    fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=110)
+    centers = np.sqrt(edges[1:] * edges[:-1])
+    for label, prof in data.ny_profiles.items():
+        ax.loglog(centers, np.maximum(np.asarray(prof, dtype=float), 1e-5), marker="o", ms=3, label=label)
+    ax.axhline(TARGET_DEG, color="k", lw=0.8, ls=":", label=f"{TARGET_DEG} deg (robust target)")
+    ax.set_xlabel("1 - |Ny| (the pole is at the left)")
+    ax.set_ylabel("max angle, degrees")
+    ax.set_title("Error against |Ny|, W = 16: A' against the exact transform of the same inputs", fontsize=9)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(img_dir / "error_vs_ny.png")
+    plt.close(fig)
+    plots["error_vs_ny"] = "report/error_vs_ny.png"
+
+    fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), dpi=110)
+    for r in p.rom_bits:
+        sel = [data.find("f9", width=w, rom_addr_bits=r, rom_sample="mid") for w in p.widths]
+        axes[0].semilogy(p.widths, [a.stats["sphere"]["p999"] for a in sel], marker="o", ms=3, label=f"f9 {1 << r} mid")
+        axes[1].semilogy(p.widths, [a.stats_q["pole"]["max"] for a in sel], marker="o", ms=3, label=f"f9 {1 << r} mid")
+    for design, style in (("tbn", "k--s"), ("robust", "m-^"), ("robust_u", "c-v")):
+        sel = [a for a in rows[design] if a.spec.robust_rsqrt_addr_bits == DEFAULT.robust_rsqrt_addr_bits]
+        axes[0].semilogy([a.spec.width for a in sel], [a.stats["sphere"]["p999"] for a in sel], style, label=design)
+        axes[1].semilogy([a.spec.width for a in sel], [a.stats_q["pole"]["max"] for a in sel], style, label=design)
+    axes[0].set_ylabel("p99.9 angle, uniform sphere (float inputs), degrees")
+    axes[1].set_ylabel("max angle, pole-crowded set (same inputs), degrees")
+    for ax in axes:
+        ax.set_xlabel("word width W")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].legend(fontsize=7)
+    fig.suptitle("Accuracy over the sweep (bit-exact models)")
+    fig.tight_layout()
+    fig.savefig(img_dir / "error_vs_width.png")
+    plt.close(fig)
+    plots["error_vs_width"] = "report/error_vs_width.png"
+
+    if synth:
+        pts = cost_points(data)
+        fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), dpi=110)
+        for name, marker in (
+            ("fig2", "v"),
+            ("fig2_ii2", "^"),
+            ("pipe", "o"),
+            ("tbn", "s"),
+            ("robust", "D"),
+            ("robust_u", "P"),
+        ):
+            sel = [q for q in pts if q["variant"] == name]
+            if sel:
+                axes[0].scatter([q["logic"] for q in sel], [q["p999"] for q in sel], marker=marker, label=name)
+                axes[1].scatter([q["mult18"] for q in sel], [q["p999"] for q in sel], marker=marker, label=name)
+                for q in sel:
+                    axes[0].annotate(f"W={q['w']}", (q["logic"], q["p999"]), fontsize=6)
+        axes[0].set_xlabel("logic: LUT4 + 2 x CCU2C")
+        axes[1].set_xlabel("MULT18X18D")
+        for ax in axes:
+            ax.set_yscale("log")
+            ax.set_ylabel("p99.9 angle, uniform sphere, degrees")
+            ax.grid(True, which="both", alpha=0.3)
+        axes[0].legend(fontsize=7)
+        fig.suptitle("Error against hardware cost (ECP5)")
+        fig.tight_layout()
+        fig.savefig(img_dir / "error_vs_cost.png")
+        plt.close(fig)
+        plots["error_vs_cost"] = "report/error_vs_cost.png"
+
+        fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=110)
+        for q in pts:
+            ax.scatter(q["p999"], q["mvps"])
+            ax.annotate(f"{q['variant']} W={q['w']}", (q["p999"], q["mvps"]), fontsize=6)
+        ax.set_xscale("log")
+        ax.set_xlabel("p99.9 angle, uniform sphere, degrees")
+        ax.set_ylabel("throughput, Mvectors/s (Fmax / cycles per vector)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.set_title("Throughput against error")
+        fig.tight_layout()
+        fig.savefig(img_dir / "throughput_vs_error.png")
+        plt.close(fig)
+        plots["throughput_vs_error"] = "report/throughput_vs_error.png"
+    return plots
