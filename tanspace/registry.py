@@ -76,6 +76,17 @@ class Design:
     # the accuracy family: cores of one family compute one function (the report sweeps
     # its accuracy once, on the models)
     family: str = ""
+    # the Spec fields the report's accuracy sweep varies for this family, besides the width
+    sweep: tuple[str, ...] = ()
+
+    def table_label(self, spec: Spec) -> str:
+        """The tables this core reads at ``spec``, in words (the report's sweep table)."""
+        names = {
+            "ar": f"A_R {spec.rom_depth}",
+            "rsqrt": f"rsqrt {spec.rsqrt_depth} + Newton",
+            "rsqrt_robust": f"rsqrt {1 << spec.robust_rsqrt_addr_bits}",
+        }
+        return " + ".join(names[t] for t in self.tables)
 
     # ---- the stream ------------------------------------------------------------------------------
     @property
@@ -188,7 +199,7 @@ def _robust(normalize_n: bool, axis_select: bool = True) -> Callable[[Vectors, S
 
 # ---- the sources ----------------------------------------------------------------------------------------
 
-_SHELL = ("ts_fifo.v", "ts_shell.v", "ts_delay.v", "ts_add.v", "ts_mul.v", "ts_narrow.v", "ts_rom.v")
+_SHELL = ("ts_formats.v", "ts_fifo.v", "ts_shell.v", "ts_delay.v", "ts_add.v", "ts_mul.v", "ts_narrow.v", "ts_rom.v")
 _RSQRT = ("ts_norm.v", "ts_mulw.v", "ts_narrow_var.v", "ts_rsqrt.v")
 
 
@@ -196,8 +207,37 @@ def _sources(top: str, *extra: str) -> tuple[str, ...]:
     return (*_SHELL, *extra, f"{top}.v")
 
 
-_F9 = dict(blocks=("A", "N"), tables=("ar",), model=_f9, testbench="tb.test_f9", family="f9")
-_ROBUST_LIMITS = Limits(width=(8, 20), guard=(1, None))
+_F9 = dict(
+    blocks=("A", "N"),
+    tables=("ar",),
+    model=_f9,
+    testbench="tb.test_f9",
+    family="f9",
+    sweep=("rom_addr_bits", "rom_sample"),
+)
+
+
+def _robust_core(name: str, summary: str, normalize_n: bool, multipliers: int, axis_select: bool = True) -> Design:
+    """One f9_robust configuration (1 vector per cycle); without the axis select it is
+    built for the synthesis comparison only."""
+    return Design(
+        name,
+        "f9_robust",
+        f"{summary}, 1 vector/cycle",
+        _sources("f9_robust", *_RSQRT, "f9_axis_swap.v"),
+        blocks=("A", "N", "axis"),
+        tables=("rsqrt_robust",),
+        model=_robust(normalize_n, axis_select),
+        cycles_per_vector=1,
+        multipliers=multipliers,
+        testbench="tb.test_robust",
+        limits=Limits(width=(8, 20), guard=(1, None)),
+        params=(("NORMALIZE_N", int(normalize_n)),) + (() if axis_select else (("AXIS_SELECT", 0),)),
+        synth_only=not axis_select,
+        family="robust" if normalize_n else "robust_u",
+        sweep=("robust_rsqrt_addr_bits",),
+    )
+
 
 DESIGNS: dict[str, Design] = {
     d.name: d
@@ -243,51 +283,10 @@ DESIGNS: dict[str, Design] = {
             testbench="tb.test_tbn",
             family="tbn",
         ),
-        Design(
-            "robust",
-            "f9_robust",
-            "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select, 1 vector/cycle",
-            _sources("f9_robust", *_RSQRT, "f9_axis_swap.v"),
-            blocks=("A", "N", "axis"),
-            tables=("rsqrt_robust",),
-            model=_robust(normalize_n=True),
-            cycles_per_vector=1,
-            multipliers=14,
-            testbench="tb.test_robust",
-            limits=_ROBUST_LIMITS,
-            params=(("NORMALIZE_N", 1),),
-            family="robust",
-        ),
-        Design(
-            "robust_u",
-            "f9_robust",
-            "robust for unit normals (no |N| division), axis select, 1 vector/cycle",
-            _sources("f9_robust", *_RSQRT, "f9_axis_swap.v"),
-            blocks=("A", "N", "axis"),
-            tables=("rsqrt_robust",),
-            model=_robust(normalize_n=False),
-            cycles_per_vector=1,
-            multipliers=11,
-            testbench="tb.test_robust",
-            limits=_ROBUST_LIMITS,
-            params=(("NORMALIZE_N", 0),),
-            family="robust_u",
-        ),
-        Design(
-            "robust_noaxis",
-            "f9_robust",
-            "robust without the polar-axis select (synthesis comparison only)",
-            _sources("f9_robust", *_RSQRT, "f9_axis_swap.v"),
-            blocks=("A", "N", "axis"),
-            tables=("rsqrt_robust",),
-            model=_robust(normalize_n=True, axis_select=False),
-            cycles_per_vector=1,
-            multipliers=14,
-            testbench="tb.test_robust",
-            limits=_ROBUST_LIMITS,
-            params=(("NORMALIZE_N", 1), ("AXIS_SELECT", 0)),
-            synth_only=True,
-            family="robust",
+        _robust_core("robust", "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select", True, 14),
+        _robust_core("robust_u", "robust for unit normals (no |N| division), axis select", False, 11),
+        _robust_core(
+            "robust_noaxis", "robust without the polar-axis select (synthesis comparison only)", True, 14, False
         ),
     )
 }
@@ -297,9 +296,9 @@ CORES = [d.name for d in DESIGNS.values() if not d.synth_only]
 
 
 def limit_defines() -> str:
-    """The formats each top module accepts, as Verilog defines for the generated include
-    (``TS_LIMITS_<TOP>_W_MIN``...): the cores' elaboration checks read these, the CLI
-    reads :meth:`Design.check`, both from :class:`Limits` here."""
+    """The formats each top module accepts, as Verilog defines for the generated include:
+    ``TS_LIMITS_<TOP>`` holds ts_formats' limit parameters (hdl/ts_formats.v, the cores'
+    elaboration check); the CLI reads :meth:`Design.check`; both from :class:`Limits`."""
     lines = ["// the formats each core accepts (tanspace/registry.py)"]
     seen: dict[str, Limits] = {}
     for d in DESIGNS.values():
@@ -308,17 +307,18 @@ def limit_defines() -> str:
                 raise ValueError(f"{d.name}: its top {d.top} is listed with other limits too")
             continue
         seen[d.top] = d.limits
-        key = f"TS_LIMITS_{d.top.upper()}"
-        g_hi = "(W - 2)" if d.limits.guard[1] is None else str(d.limits.guard[1])
-        lines += [
-            f"`define {key}_W_MIN {d.limits.width[0]}",
-            f"`define {key}_W_MAX {d.limits.width[1]}",
-            f"`define {key}_G_MIN {d.limits.guard[0]}",
-            f"`define {key}_G_MAX {g_hi}",
-        ]
-        if d.limits.rom_word_bits_max is not None:
-            lines.append(f"`define {key}_ROM_WORD_MAX {d.limits.rom_word_bits_max}")
+        g_hi = "W - 2" if d.limits.guard[1] is None else str(d.limits.guard[1])
+        rom_max = d.limits.rom_word_bits_max or 0  # 0: no limit of the core's own
+        lines.append(
+            f"`define TS_LIMITS_{d.top.upper()} .W_MIN({d.limits.width[0]}), .W_MAX({d.limits.width[1]}), "
+            f".G_MIN({d.limits.guard[0]}), .G_MAX({g_hi}), .ROM_WORD_MAX({rom_max})"
+        )
     return "\n".join(lines) + "\n"
+
+
+def families() -> list[str]:
+    """The accuracy families, in registry order."""
+    return list(dict.fromkeys(d.family for d in DESIGNS.values() if not d.synth_only))
 
 
 def family_design(family: str) -> Design:

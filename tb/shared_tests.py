@@ -1,16 +1,20 @@
-"""Test bodies every datapath shares: stall patterns, reset in mid-stream,
-idle inputs driven with X, Z or noise. Each test module wraps them with
-``@cocotb.test`` and passes its own stimulus and its own ``finish`` (which
-checks the scoreboard and samples coverage)."""
+"""Tests every datapath shares: stall patterns, reset in mid-stream, idle inputs
+driven with X, Z or noise. A test module gets them as cocotb tests of its own from
+:func:`stream_tests`, with its own stimulus and its own ``finish`` (which checks the
+scoreboard and samples coverage); :func:`log_final` is the common last test's body."""
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable
 
+import cocotb
 import numpy as np
 
-from tb.bench import VARIANT, Bench
+from tanspace.model.metrics import summarize
+from tanspace.model.spec import Spec
+from tb.bench import SPEC, VARIANT, Bench
+from tb.coverage import Coverage
 
 Rows = Callable[[Bench, int], np.ndarray]
 Finish = Callable[[Bench], None]
@@ -24,6 +28,28 @@ async def run_bench(bench: Bench, rows_q: np.ndarray, finish: Finish) -> None:
     rate = bench.driver.accepted / max(time.perf_counter() - t0, 1e-9)
     bench.dut._log.info("%s; %.0f vectors/s", bench.summary(), rate)
     finish(bench)
+
+
+async def run_stimulus(
+    dut, name: str, stimulus: Callable[[np.random.Generator], np.ndarray], finish: Finish, stalls: float = 0.1
+) -> None:
+    """A bench named ``name`` (idle gaps and backpressure at rate ``stalls``) fed the
+    rows ``stimulus`` makes from the bench's seeded generator."""
+    bench = Bench(dut, name, gap=stalls, backpressure=stalls)
+    await bench.start()
+    await run_bench(bench, stimulus(bench.np_rng), finish)
+
+
+async def run_directed(dut, name: str, cases: Callable[[Spec, np.random.Generator], dict], finish: Finish) -> None:
+    """The named directed cases (``cases(spec, rng)``: name -> rows), logged, every one
+    sent with idle gaps and backpressure."""
+
+    def stimulus(rng: np.random.Generator) -> np.ndarray:
+        groups = cases(SPEC, rng)
+        dut._log.info("directed cases: %s", ", ".join(f"{k} ({len(v)})" for k, v in groups.items()))
+        return np.concatenate(list(groups.values()))
+
+    await run_stimulus(dut, name, stimulus, finish, stalls=0.2)
 
 
 async def stall_patterns(dut, rows: Rows, finish: Finish, gap: float, bp: float) -> None:
@@ -63,3 +89,55 @@ async def idle_inputs(dut, rows: Rows, finish: Finish, idle: str) -> None:
     bench = Bench(dut, f"idle_{idle}", gap=0.6, backpressure=0.2, idle=idle)
     await bench.start()
     await run_bench(bench, rows(bench, 300), finish)
+
+
+#: what in_data carries while in_valid is low, in the idle-input tests
+IDLE_DRIVES = ["x", "z", "noise"]
+#: (idle-gap rate, backpressure rate) of the stall-pattern tests
+STALL_RATES = [(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)]
+
+
+def stream_tests(module: str, rows: Rows, finish: Finish) -> dict[str, object]:
+    """The shared tests as cocotb tests of ``module`` (its ``__name__``), for its
+    ``globals().update(...)`` at the place in the module where they should run."""
+
+    async def test_stall_patterns(dut, stalls):
+        """Idle gaps, backpressure, both, at several rates; also the full-rate case."""
+        await stall_patterns(dut, rows, finish, *stalls)
+
+    async def test_reset_midstream(dut):
+        """Reset with vectors in flight, then correct operation."""
+        await reset_midstream(dut, rows, finish)
+
+    async def test_idle_inputs_ignored(dut, idle):
+        """X, Z or noise on in_data while in_valid is low never reaches an output."""
+        await idle_inputs(dut, rows, finish, idle)
+
+    for fn in (test_stall_patterns, test_reset_midstream, test_idle_inputs_ignored):
+        # cocotb names a test by its function's module and name
+        fn.__module__, fn.__qualname__ = module, fn.__name__
+    return {
+        "test_stall_patterns": cocotb.test()(cocotb.parametrize(stalls=STALL_RATES)(test_stall_patterns)),
+        "test_reset_midstream": cocotb.test()(test_reset_midstream),
+        "test_idle_inputs_ignored": cocotb.test()(cocotb.parametrize(idle=IDLE_DRIVES)(test_idle_inputs_ignored)),
+    }
+
+
+def log_final(dut, coverage: Coverage, errors: list[np.ndarray], against: str) -> None:
+    """The last test: this build's coverage (the regression fails on a bin no build
+    hit) and the angle error (degrees) of every output checked, against ``against``."""
+    dut._log.info(coverage.report())
+    if not errors:
+        dut._log.info("no outputs checked in this run (a single test selected): no error to report")
+        return
+    s = summarize(np.concatenate(errors))
+    dut._log.info(
+        "RTL (%s, %s) against %s: %d outputs, angle mean %.3g, p99.9 %.3g, max %.3g deg",
+        VARIANT.name,
+        SPEC.tag,
+        against,
+        s["n"],
+        s["mean"],
+        s["p999"],
+        s["max"],
+    )

@@ -20,7 +20,7 @@ from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
 from tb.coverage import Coverage
 from tb.f9_stimulus import directed, random_set, rom_sweep
 from tb.runner import run_regression
-from tb.shared_tests import idle_inputs, reset_midstream, run_bench, stall_patterns
+from tb.shared_tests import run_directed, run_stimulus, stream_tests
 
 COVERAGE = Coverage(
     "f9",
@@ -95,53 +95,28 @@ def check_float_error(bench: Bench, rows: np.ndarray, outs: np.ndarray) -> None:
 @cocotb.test()
 async def test_directed(dut):
     """Every named hard case, with idle gaps and backpressure."""
-    bench = Bench(dut, "directed", gap=0.2, backpressure=0.2)
-    await bench.start()
-    cases = directed(SPEC, bench.np_rng)
-    dut._log.info("directed cases: %s", ", ".join(f"{k} ({len(v)})" for k, v in cases.items()))
-    await run_bench(bench, np.concatenate(list(cases.values())), finish)
+    await run_directed(dut, "directed", directed, finish)
 
 
 @cocotb.test()
 async def test_rom_sweep(dut):
     """One vector per ROM entry and Ny sign: every address read, in order."""
-    bench = Bench(dut, "rom_sweep", gap=0.1, backpressure=0.1)
-    await bench.start()
-    await run_bench(bench, rom_sweep(SPEC, bench.np_rng), finish)
+    await run_stimulus(dut, "rom_sweep", lambda rng: rom_sweep(SPEC, rng), finish)
 
 
 @cocotb.test()
 @cocotb.parametrize(vectors=["sphere", "pole", "nonunit"])
 async def test_random(dut, vectors):
     """Uniform on the sphere, crowded at the pole, and non-unit normals."""
-    bench = Bench(dut, f"random_{vectors}", gap=0.1, backpressure=0.1)
-    await bench.start()
     m = N_RANDOM if vectors == "sphere" else max(N_RANDOM // 3, 200)
-    await run_bench(bench, random_set(vectors, m, SPEC, bench.np_rng), finish)
+    await run_stimulus(dut, f"random_{vectors}", lambda rng: random_set(vectors, m, SPEC, rng), finish)
 
 
 def sphere_rows(bench: Bench, m: int) -> np.ndarray:
     return random_set("sphere", m, SPEC, bench.np_rng)
 
 
-@cocotb.test()
-@cocotb.parametrize(stalls=[(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)])
-async def test_stall_patterns(dut, stalls):
-    """Idle gaps, backpressure, both, at several rates; also the full-rate case."""
-    await stall_patterns(dut, sphere_rows, finish, *stalls)
-
-
-@cocotb.test()
-async def test_reset_midstream(dut):
-    """Reset with vectors in flight, then correct operation."""
-    await reset_midstream(dut, sphere_rows, finish)
-
-
-@cocotb.test()
-@cocotb.parametrize(idle=["x", "z", "noise"])
-async def test_idle_inputs_ignored(dut, idle):
-    """X, Z or noise on in_data while in_valid is low never reaches an output."""
-    await idle_inputs(dut, sphere_rows, finish, idle)
+globals().update(stream_tests(__name__, sphere_rows, finish))
 
 
 @cocotb.test()

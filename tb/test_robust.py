@@ -18,7 +18,7 @@ from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
 from tb.coverage import Coverage
 from tb.robust_stimulus import directed, local, random_set, rsqrt_sweep
 from tb.runner import run_regression
-from tb.shared_tests import idle_inputs, reset_midstream, run_bench, stall_patterns
+from tb.shared_tests import log_final, run_directed, run_stimulus, stream_tests
 
 NORMALIZE = bool(dict(VARIANT.params).get("NORMALIZE_N", 1))
 COVERAGE = Coverage(
@@ -90,68 +90,32 @@ def finish(bench: Bench) -> None:
 
 @cocotb.test()
 async def test_directed(dut):
-    bench = Bench(dut, "robust_directed", gap=0.2, backpressure=0.2)
-    await bench.start()
-    cases = directed(SPEC, bench.np_rng)
-    dut._log.info("directed cases: %d groups, %d vectors", len(cases), sum(len(v) for v in cases.values()))
-    await run_bench(bench, np.concatenate(list(cases.values())), finish)
+    await run_directed(dut, "robust_directed", directed, finish)
 
 
 @cocotb.test()
 async def test_rsqrt_sweep(dut):
-    bench = Bench(dut, "robust_rsqrt_sweep", gap=0.1, backpressure=0.1)
-    await bench.start()
-    await run_bench(bench, rsqrt_sweep(SPEC, bench.np_rng), finish)
+    await run_stimulus(dut, "robust_rsqrt_sweep", lambda rng: rsqrt_sweep(SPEC, rng), finish)
 
 
 @cocotb.test()
 @cocotb.parametrize(vectors=["sphere", "pole", "nonunit", "n8"])
 async def test_random(dut, vectors):
-    bench = Bench(dut, f"robust_random_{vectors}", gap=0.1, backpressure=0.1)
-    await bench.start()
     m = N_RANDOM if vectors in ("sphere", "pole") else max(N_RANDOM // 3, 300)
-    await run_bench(bench, random_set(vectors, m, SPEC, bench.np_rng), finish)
+    await run_stimulus(dut, f"robust_random_{vectors}", lambda rng: random_set(vectors, m, SPEC, rng), finish)
 
 
 def sphere_rows(bench: Bench, m: int) -> np.ndarray:
     return random_set("sphere", m, SPEC, bench.np_rng)
 
 
-@cocotb.test()
-@cocotb.parametrize(stalls=[(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)])
-async def test_stall_patterns(dut, stalls):
-    await stall_patterns(dut, sphere_rows, finish, *stalls)
-
-
-@cocotb.test()
-async def test_reset_midstream(dut):
-    await reset_midstream(dut, sphere_rows, finish)
-
-
-@cocotb.test()
-@cocotb.parametrize(idle=["x", "z", "noise"])
-async def test_idle_inputs_ignored(dut, idle):
-    await idle_inputs(dut, sphere_rows, finish, idle)
+globals().update(stream_tests(__name__, sphere_rows, finish))
 
 
 @cocotb.test()
 async def test_coverage_and_float_error(dut):
-    """Last: print this build's coverage (the regression fails on a bin no build hit)
-    and the angle error of all outputs."""
-    dut._log.info(COVERAGE.report())
-    if not ERRORS:
-        dut._log.info("no outputs checked in this run (a single test selected): no error to report")
-        return
-    s = summarize(np.concatenate(ERRORS))
-    dut._log.info(
-        "RTL (%s, %s) against the exact transform: %d outputs, mean %.3g, p99.9 %.3g, max %.3g deg",
-        VARIANT.name,
-        SPEC.tag,
-        s["n"],
-        s["mean"],
-        s["p999"],
-        s["max"],
-    )
+    """Last: print this build's coverage and the angle error of all outputs."""
+    log_final(dut, COVERAGE, ERRORS, "the exact transform")
 
 
 @pytest.mark.sim

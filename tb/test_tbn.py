@@ -16,7 +16,7 @@ from tanspace.model.tbn import tbn_fixed, tbn_float
 from tb.bench import N_RANDOM, SPEC, Bench
 from tb.coverage import Coverage
 from tb.runner import run_regression
-from tb.shared_tests import idle_inputs, reset_midstream, run_bench, stall_patterns
+from tb.shared_tests import log_final, run_directed, run_stimulus, stream_tests
 from tb.tbn_stimulus import directed, random_set
 
 # declared coverage: every rsqrt table entry, every exponent the unit can produce
@@ -80,60 +80,27 @@ def finish(bench: Bench) -> None:
 
 @cocotb.test()
 async def test_directed(dut):
-    bench = Bench(dut, "tbn_directed", gap=0.2, backpressure=0.2)
-    await bench.start()
-    cases = directed(SPEC, bench.np_rng)
-    dut._log.info("directed cases: %s", ", ".join(f"{k} ({len(v)})" for k, v in cases.items()))
-    await run_bench(bench, np.concatenate(list(cases.values())), finish)
+    await run_directed(dut, "tbn_directed", directed, finish)
 
 
 @cocotb.test()
 @cocotb.parametrize(vectors=["frames", "implied", "interpolated", "n8"])
 async def test_random(dut, vectors):
-    bench = Bench(dut, f"tbn_random_{vectors}", gap=0.1, backpressure=0.1)
-    await bench.start()
     m = max(N_RANDOM * 3, 8000) if vectors == "frames" else max(N_RANDOM // 3, 300)
-    await run_bench(bench, random_set(vectors, m, SPEC, bench.np_rng), finish)
+    await run_stimulus(dut, f"tbn_random_{vectors}", lambda rng: random_set(vectors, m, SPEC, rng), finish)
 
 
 def frame_rows(bench: Bench, m: int) -> np.ndarray:
     return random_set("frames", m, SPEC, bench.np_rng)
 
 
-@cocotb.test()
-@cocotb.parametrize(stalls=[(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)])
-async def test_stall_patterns(dut, stalls):
-    await stall_patterns(dut, frame_rows, finish, *stalls)
-
-
-@cocotb.test()
-async def test_reset_midstream(dut):
-    await reset_midstream(dut, frame_rows, finish)
-
-
-@cocotb.test()
-@cocotb.parametrize(idle=["x", "z", "noise"])
-async def test_idle_inputs_ignored(dut, idle):
-    await idle_inputs(dut, frame_rows, finish, idle)
+globals().update(stream_tests(__name__, frame_rows, finish))
 
 
 @cocotb.test()
 async def test_coverage_and_float_error(dut):
-    """Last: print this build's coverage (the regression fails on a bin no build hit)
-    and the angle error of all outputs."""
-    dut._log.info(COVERAGE.report())
-    if not ERRORS:
-        dut._log.info("no outputs checked in this run (a single test selected): no error to report")
-        return
-    s = summarize(np.concatenate(ERRORS))
-    dut._log.info(
-        "RTL (tbn, %s) against float TBN: %d outputs, angle mean %.3g, p99.9 %.3g, max %.3g deg",
-        SPEC.tag,
-        s["n"],
-        s["mean"],
-        s["p999"],
-        s["max"],
-    )
+    """Last: print this build's coverage and the angle error of all outputs."""
+    log_final(dut, COVERAGE, ERRORS, "float TBN")
 
 
 @pytest.mark.sim

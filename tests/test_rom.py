@@ -1,5 +1,7 @@
 """ROM generation: sample points, quantisation, the last entry, the images."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -37,15 +39,38 @@ def test_minimax_minimises_each_intervals_worst_error(spec):
         assert w["minimax"].max() < w["left"].max()
 
 
-@pytest.mark.parametrize("sample", SAMPLES)
-def test_quantised_entries_round_half_up_and_saturate(spec, sample):
+def exact_word(p: int, q: int, frac: int, width: int) -> int:
+    """round-half-up(2^frac / sqrt(1 - (p/q)^2)) saturated to ``width`` bits, in integers
+    only (independent of the model's float path): with t = 2^(frac+1) q and
+    m = q^2 - p^2 the value is (t / sqrt(m) + 1) / 2, and floor((x + 1) / 2) =
+    (floor(x) + 1) // 2, floor(t / sqrt(m)) = isqrt(t^2 // m)."""
+    t, m = (1 << (frac + 1)) * q, q * q - p * p
+    return min((math.isqrt(t * t // m) + 1) // 2, (1 << width) - 1)
+
+
+@pytest.mark.parametrize("sample", ["left", "mid"])
+def test_entries_equal_the_exact_formula(spec, sample):
+    """Every A_R entry, the top one included, against the integer formula at the
+    sample point |Ny| = k / 2^R (left) or (k + 1/2) / 2^R (mid)."""
     s = spec.with_(rom_sample=sample)
+    d = s.rom_depth
+    points = [(k, d) for k in range(d)] if sample == "left" else [(2 * k + 1, 2 * d) for k in range(d)]
+    expect = [exact_word(p, q, s.rom_frac, s.rom_word_bits) for p, q in points]
+    np.testing.assert_equal(ar_rom(s), expect)
+    assert ar_rom(s).min() >= 1 << s.rom_frac  # A_R >= 1
+
+
+def test_minimax_entries_lie_between_their_intervals_ends(spec):
+    """A minimax entry sits between A_R at the smallest and the largest representable
+    |Ny| that address it (rounded by the integer formula)."""
+    s = spec.with_(rom_sample="minimax")
+    lo, hi, reach = ar_interval(s)
+    den = 1 << s.frac_bits
     words = ar_rom(s)
-    vals = ar_values(s) * (1 << s.rom_frac)
-    top = (1 << s.rom_word_bits) - 1
-    expect = np.minimum(np.floor(vals + 0.5), top)
-    np.testing.assert_equal(words, expect.astype(np.int64))
-    assert words.min() >= 1 << s.rom_frac  # A_R >= 1
+    for k in np.flatnonzero(reach):
+        lo_w = exact_word(round(lo[k] * den), den, s.rom_frac, s.rom_word_bits)
+        hi_w = exact_word(round(hi[k] * den), den, s.rom_frac, s.rom_word_bits)
+        assert lo_w <= words[k] <= hi_w, (k, lo_w, words[k], hi_w)
     err = ar_rom_rel_error(s)
     assert np.isfinite(err).all() and (err[:-1] < 0.5).all()
 

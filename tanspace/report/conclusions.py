@@ -72,7 +72,7 @@ def equal_error_text(pts: list[dict]) -> str:
 
 
 def conclusions(data: ReportData) -> str:
-    """"What the data support": each claim computed from the data, stated only when it holds."""
+    """The "what the data support" section: each claim computed from the data, stated only when it holds."""
     renders = data.renders
     f9, tbn = data.default_of("f9"), data.default_of("tbn")
     rob, lim = data.default_of("robust"), data.find("ny_limit", width=16)

@@ -10,6 +10,7 @@ Forms: ``quick`` (the regression's: small sets, two widths, no synthesis),
 from __future__ import annotations
 
 import datetime as _dt
+import itertools
 import os
 import time
 from collections.abc import Callable
@@ -20,7 +21,7 @@ import numpy as np
 from tanspace.model.fixed import quantize
 from tanspace.model.metrics import angle_deg
 from tanspace.model.spec import DEFAULT, Spec
-from tanspace.registry import CORES, family_design, get_design
+from tanspace.registry import CORES, families, family_design, get_design
 from tanspace.render.maps import default_map
 from tanspace.render.run import model_render, render_scene
 from tanspace.report.cost import measure as measure_core
@@ -61,14 +62,19 @@ def plan(form: str) -> Plan:
 
 
 def sweep_specs(p: Plan) -> dict[str, list[Spec]]:
-    """The formats each accuracy family (and the float ``ny_limit``) is measured at."""
-    return {
-        "f9": [Spec(width=w, rom_addr_bits=r, rom_sample=s) for w in p.widths for r in p.rom_bits for s in p.samples],
-        "tbn": [Spec(width=w) for w in p.widths],
-        "robust": [Spec(width=w, robust_rsqrt_addr_bits=b) for w in p.widths for b in p.robust_bits],
-        "robust_u": [Spec(width=w, robust_rsqrt_addr_bits=b) for w in p.widths for b in p.robust_bits],
-        "ny_limit": [Spec(width=w) for w in p.widths],
-    }
+    """The formats each accuracy family is measured at (the widths, times the values
+    of the Spec fields its registry entry sweeps), and the float ``ny_limit`` at each width."""
+    values = {"rom_addr_bits": p.rom_bits, "rom_sample": p.samples, "robust_rsqrt_addr_bits": p.robust_bits}
+    out: dict[str, list[Spec]] = {}
+    for family in families():
+        axes = family_design(family).sweep
+        out[family] = [
+            Spec(width=w, **dict(zip(axes, combo, strict=True)))
+            for w in p.widths
+            for combo in itertools.product(*(values[a] for a in axes))
+        ]
+    out["ny_limit"] = [Spec(width=w) for w in p.widths]
+    return out
 
 
 def quantisation_only(vs: VectorSet) -> float:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import matplotlib
@@ -12,6 +13,7 @@ import numpy as np
 
 from tanspace.model.reference import TARGET_DEG
 from tanspace.model.spec import DEFAULT
+from tanspace.registry import CORES
 from tanspace.report.data import ReportData
 from tanspace.report.tables import cost_points
 
@@ -61,14 +63,7 @@ def write_plots(data: ReportData, img_dir: Path) -> dict[str, str]:
     if synth:
         pts = cost_points(data)
         fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), dpi=110)
-        for name, marker in (
-            ("fig2", "v"),
-            ("fig2_ii2", "^"),
-            ("pipe", "o"),
-            ("tbn", "s"),
-            ("robust", "D"),
-            ("robust_u", "P"),
-        ):
+        for name, marker in zip(CORES, itertools.cycle("v^osDPX*"), strict=False):
             sel = [q for q in pts if q["variant"] == name]
             if sel:
                 axes[0].scatter([q["logic"] for q in sel], [q["p999"] for q in sel], marker=marker, label=name)

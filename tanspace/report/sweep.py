@@ -35,9 +35,9 @@ from tanspace.model.reference import exact_transform
 from tanspace.model.spec import Spec
 from tanspace.model.tbn import tbn_float
 from tanspace.model.vectorsets import pairs
-from tanspace.registry import family_design
+from tanspace.registry import families, family_design
 
-DESIGNS = ("f9", "tbn", "robust", "robust_u", "ny_limit")
+DESIGNS = (*families(), "ny_limit")
 THRESHOLDS = (0.9, 0.99, 0.999)  # |Ny| limits of the "away from the pole" maxima
 
 
@@ -91,7 +91,7 @@ def vector_sets(quick: bool) -> dict[str, VectorSet]:
 def design_reference_q(design: str, vs: VectorSet, spec: Spec) -> np.ndarray:
     """The exact result for the inputs the design receives: for TBN its quantised
     A, T, B, N (T and B carry the frame); for the others the quantised A, N."""
-    if design != "tbn":
+    if design == "ny_limit" or "T" not in family_design(design).blocks:
         return vs.quantised(spec)[2]
     a_q, n_q, _ = vs.quantised(spec)
     d = lambda x: dequantize(x, spec.frac_bits)  # noqa: E731

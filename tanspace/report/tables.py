@@ -8,11 +8,20 @@ import numpy as np
 
 from tanspace.model.reference import TARGET_DEG
 from tanspace.model.spec import DEFAULT
-from tanspace.registry import CORES, get_design
+from tanspace.registry import CORES, family_design, get_design
 from tanspace.report.conclusions import conclusions, critical_text, equal_error_text, fmt
 from tanspace.report.cost import pareto
 from tanspace.report.data import ReportData
 from tanspace.synth.ecp5 import SPEED_GRADES
+
+#: the sweep table's order; families not named here follow in registry order
+SWEEP_FIRST = ("f9", "ny_limit", "robust_u", "robust", "tbn")
+
+
+def sweep_order(data: ReportData) -> list[str]:
+    """The sweep table's families, in the order the report shows them."""
+    return [*(d for d in SWEEP_FIRST if d in data.accuracy), *(d for d in data.accuracy if d not in SWEEP_FIRST)]
+
 
 FORM_LABEL = {"quick": "quick form (the regression's)", "default": "default form", "long": "long form (LONG=1)"}
 SET_LABEL = {
@@ -63,7 +72,6 @@ def cost_points(data: ReportData) -> list[dict]:
             }
         )
     return pts
-
 
 
 def default_section(data: ReportData) -> str:
@@ -167,17 +175,15 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
         "| max deg, pole, same inputs | max (8-bit N) | max, non-unit N, same inputs | PSNR dB | max LSB |"
     )
     L.append("|" + "---|" * 13)
-    for design in ("f9", "ny_limit", "robust_u", "robust", "tbn"):
+    for design in sweep_order(data):
         for a in rows[design]:
             st = a.stats
-            if design == "f9":
-                table, sample = f"A_R {1 << a.spec.rom_addr_bits}", a.spec.rom_sample
-            elif design in ("robust", "robust_u"):
-                table, sample = f"rsqrt {1 << a.spec.robust_rsqrt_addr_bits}", a.spec.rsqrt_sample
-            elif design == "tbn":
-                table, sample = f"rsqrt {a.spec.rsqrt_depth} + Newton", a.spec.rsqrt_sample
-            else:
+            if design == "ny_limit":
                 table, sample = "exact", "-"
+            else:
+                core = family_design(design)
+                table = core.table_label(a.spec)
+                sample = a.spec.rom_sample if "ar" in core.tables else a.spec.rsqrt_sample
             render = a.render or {"psnr_db": float("nan"), "max_abs_lsb": "-"}
             L.append(
                 f"| {design} | {a.spec.width} | {table} | {sample} | {fmt(st['sphere']['mean'])} "
@@ -230,7 +236,6 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
     L.append("## What the data support\n")
     L.append(conclusions(data))
     return "\n".join(L) + "\n"
-
 
 
 def robust_lead(data: ReportData) -> str:

@@ -14,7 +14,7 @@ import sys
 
 from tanspace.model.spec import NAMED
 from tanspace.registry import DESIGNS
-from tanspace.sim.build import HDL, ROOT, generated, hdl_params
+from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
 from tanspace.sim.toolchain import ToolchainError, use_verilator, verilator_env
 from tanspace.synth.gate import ECP5_MODELS as ECP5
 
@@ -30,13 +30,38 @@ def lint_rtl() -> int:
         if ecp5:
             cmd += ["-DTS_ECP5", str(ECP5 / "lint.vlt"), str(ECP5 / "MULT18X18D.v"), str(ECP5 / "DP16KD.v")]
         cmd += [f"-G{k}={v}" for k, v in hdl_params(variant, spec).items()] + [str(HDL / f) for f in variant.sources]
-        res = subprocess.run(cmd, capture_output=True, text=True, env=env)
-        out = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.startswith("%")]
-        ok = res.returncode == 0 and not out
-        print(f"lint {variant.top:14s} {name:8s} {'clean' if ok else 'FAILED'}")
-        if not ok:
-            failures += 1
-            print("\n".join(out[:40]))
+        failures += not _lint(cmd, variant.top, name, env)
+    return failures + lint_batch(env)
+
+
+def _lint(cmd: list[str], what: str, form: str, env: dict[str, str]) -> bool:
+    """Run one Verilator lint; print its verdict (and its first messages)."""
+    res = subprocess.run(cmd, capture_output=True, text=True, env=env)
+    out = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.startswith("%")]
+    ok = res.returncode == 0 and not out
+    print(f"lint {what:14s} {form:8s} {'clean' if ok else 'FAILED'}")
+    if not ok:
+        print("\n".join(out[:40]))
+    return ok
+
+
+def lint_batch(env: dict[str, str]) -> int:
+    """The batch testbench (tanspace/sim/ts_batch_tb.v) with each core's generated
+    wrapper, at the default formats."""
+    from tanspace.sim.batch import BATCH_TB, MAX_VECTORS, dut_wrapper
+
+    failures = 0
+    spec = NAMED["default"]
+    _, inc_dir = generated(spec)
+    for variant in DESIGNS.values():
+        wrapper = BUILD / "lint" / variant.name / "ts_batch_dut.v"
+        wrapper.parent.mkdir(parents=True, exist_ok=True)
+        wrapper.write_text(dut_wrapper(variant, spec))
+        cmd = ["verilator", "--lint-only", "-Wall", "--timing", f"-I{inc_dir}", f"-I{HDL}"]
+        widths = {"IN_W": variant.in_width(spec), "OUT_W": variant.out_width(spec), "MAX_VECTORS": MAX_VECTORS}
+        cmd += ["--top-module", "ts_batch_tb", *(f"-G{k}={v}" for k, v in widths.items())]
+        cmd += [str(HDL / f) for f in variant.sources] + [str(wrapper), str(BATCH_TB)]
+        failures += not _lint(cmd, "ts_batch_tb", variant.name, env)
     return failures
 
 

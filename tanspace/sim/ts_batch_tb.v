@@ -2,13 +2,13 @@
 `default_nettype none
 // ts_batch_tb: plays a $readmemh stimulus file through one datapath and dumps every output with $writememh.
 
-// The batch path (tanspace/rtl.py): no Python per vector, so a million vectors
+// The batch path (tanspace/sim/batch.py): no Python per vector, so a million vectors
 // take about a second on Verilator. Idle gaps and backpressure come from
 // $random with a seed, so they are reproducible per simulator.
 //
 // Plusargs: +stim=FILE +out=FILE +n=COUNT [+gap=PERCENT] [+bp=PERCENT] [+seed=N]
 //           [+timeout=CYCLES without progress]
-// It prints one line, parsed by tanspace/rtl.py:
+// It prints one line, parsed by tanspace/sim/batch.py:
 //   BATCH in=<accepted> out=<outputs> extra=<outputs beyond n> cycles=<cycles> first_in=<cycle> first_out=<cycle>
 // Inputs and outputs match one to one, in order, by position in the two files.
 // After the n-th output it watches DRAIN more cycles for stray outputs.
@@ -17,22 +17,22 @@ module ts_batch_tb;
     parameter integer IN_W = 96;
     // bits of one output vector
     parameter integer OUT_W = 48;
-    // the most vectors one run holds (tanspace/rtl.py splits larger files)
+    // the most vectors one run holds (tanspace/sim/batch.py splits larger files)
     parameter integer MAX_VECTORS = 1 << 20;
 
     localparam integer DRAIN = 64;
 
-    reg              clk = 1'b0;
+    reg              clk;
     reg              rst = 1'b1;
-    reg              in_valid = 1'b0;
-    reg  [ IN_W-1:0] in_data = {IN_W{1'b0}};
+    reg              in_valid;
+    reg  [ IN_W-1:0] in_data;
     wire             in_ready;
     wire             out_valid;
-    reg              out_ready = 1'b0;
+    reg              out_ready;
     wire [OUT_W-1:0] out_data;
 
     // the core under test, with its parameters, or its gate-level netlist: a wrapper
-    // that tanspace/rtl.py generates per build
+    // that tanspace/sim/batch.py generates from the registry per build
     ts_batch_dut dut (
         .clk      (clk),
         .rst      (rst),
@@ -48,12 +48,21 @@ module ts_batch_tb;
     reg [OUT_W-1:0] res [0:MAX_VECTORS-1];
 
     reg [8*1024-1:0] stim_file, out_file;
-    integer n, gap_pct, bp_pct, seed, timeout;
+    integer n, gap_pct, bp_pct, timeout;
+    // Waiver: $random(seed) reads and updates it; Verilator counts it as written only.
+    /* verilator lint_off UNUSEDSIGNAL */
+    integer seed;
+    /* verilator lint_on UNUSEDSIGNAL */
     integer sent, got, extra, cycles, stale, drain, first_in, first_out;
 
     always #5 clk = ~clk;
 
     initial begin
+        // the first edge is at 5 ns: these hold before it
+        clk = 1'b0;
+        in_valid = 1'b0;
+        in_data = {IN_W{1'b0}};
+        out_ready = 1'b0;
         if (!$value$plusargs("stim=%s", stim_file) || !$value$plusargs("out=%s", out_file)
             || !$value$plusargs("n=%d", n)) begin
             $display("BATCH error: need +stim=FILE +out=FILE +n=COUNT");
@@ -77,7 +86,10 @@ module ts_batch_tb;
         first_in = -1;
         first_out = -1;
         repeat (3) @(posedge clk);
+        // Waiver: released with this edge's other updates, as a clocked reset would be.
+        /* verilator lint_off INITIALDLY */
         rst <= 1'b0;
+        /* verilator lint_on INITIALDLY */
     end
 
     // One process samples the handshakes (registers read before this edge's

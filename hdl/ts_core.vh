@@ -1,0 +1,80 @@
+// ts_core.vh: the front every core shares (stream ports, shell, table parameters, operands), one owner each.
+//
+// Macros, so that each core's header reads as one line per shared part; the cores
+// include this after tanspace_spec.vh (the defaults) and ts_lat.vh (the latencies).
+`ifndef TS_CORE_VH
+`define TS_CORE_VH
+
+// The formula (9) cores' parameters: W, bits per input/output component,
+// sQ1.(W-2); G, guard fraction bits of the intermediates A_N, dx, dy; the A_R
+// PROM's address bits R (2**R entries over |Ny| in [0, 1)); its unsigned word,
+// uQ(ROM_INT_BITS).(ROM_WORD_BITS - ROM_INT_BITS); the image file make generates
+// from model/spec.py; and the same image as one vector, for ECP5 synthesis only
+// (ts_rom.v). The defaults are the regression's formats (tanspace_spec.vh).
+`define TS_F9_PARAMS \
+    parameter integer W = `TS_W, \
+    parameter integer G = `TS_G, \
+    parameter integer ROM_ADDR_BITS = `TS_ROM_ADDR_BITS, \
+    parameter integer ROM_WORD_BITS = `TS_ROM_WORD_BITS, \
+    parameter integer ROM_INT_BITS = `TS_ROM_INT_BITS, \
+    parameter ROM_FILE = `TS_ROM_FILE, \
+    parameter [(1 << ROM_ADDR_BITS) * ROM_WORD_BITS - 1:0] ROM_INIT = 0
+
+// An rsqrt table's parameters (the TBN and robust cores): address bits (1 parity bit
+// + mantissa bits), the image file make generates from model/spec.py, and the same
+// image as one vector of (W + 2)-bit words, for ECP5 synthesis only (ts_rom.v).
+`define TS_RSQRT_PARAMS(ADDR_BITS_DEFAULT, FILE_DEFAULT) \
+    parameter integer RSQRT_ADDR_BITS = ADDR_BITS_DEFAULT, \
+    parameter RSQRT_FILE = FILE_DEFAULT, \
+    parameter [(1 << RSQRT_ADDR_BITS) * (W + 2) - 1:0] RSQRT_INIT = 0
+
+// A core's stream ports: valid/ready in and out, in_data IN_W_ bits (the registry's
+// block layout: component 0 in the lowest bits; {Nz, Ny, Nx, Az, Ay, Ax} for the
+// formula (9) cores), out_data {A'z, A'y, A'x}; components sQ1.(W-2); rst
+// synchronous, active high.
+`define TS_CORE_PORTS(IN_W_) \
+    input  wire               clk, \
+    input  wire               rst, \
+    input  wire               in_valid, \
+    output wire               in_ready, \
+    input  wire [(IN_W_)-1:0] in_data, \
+    output wire               out_valid, \
+    input  wire               out_ready, \
+    output wire [3*W-1:0]     out_data
+
+// The shell (ts_shell.v) between the ports and the datapath, with its datapath-side
+// wires: `ops` the operand register (stage 1), `res` the result of stage DEPTH_,
+// `phase` the cycle within the II_ cycles of a vector.
+`define TS_CORE_SHELL(IN_W_, DEPTH_, II_) \
+    wire [(IN_W_)-1:0] ops; \
+    wire [3*W-1:0] res; \
+    wire [2:0] phase; \
+    ts_shell #(.IN_W(IN_W_), .OUT_W(3 * W), .DEPTH(DEPTH_), .II(II_)) u_shell ( \
+        .clk(clk), .rst(rst), .in_valid(in_valid), .in_ready(in_ready), .in_data(in_data), \
+        .out_valid(out_valid), .out_ready(out_ready), .out_data(out_data), \
+        .phase(phase), .ops(ops), .res(res) \
+    )
+
+// The formula (9) cores' derived widths: FI fraction bits of inputs and outputs; WM
+// the width of A_N, dx, dy (G guard bits); FR the fraction bits of A_R; PW a
+// first-level product (2 FI fraction bits); DOT_W a sum of three; DY_W
+// Ay 2^FM - A_N Ny (FM + FI fraction bits).
+`define TS_F9_WIDTHS \
+    localparam integer FI = W - 2; \
+    localparam integer WM = W + G; \
+    localparam integer FR = ROM_WORD_BITS - ROM_INT_BITS; \
+    localparam integer PW = 2 * W; \
+    localparam integer DOT_W = PW + 2; \
+    localparam integer DY_W = WM + W + 1
+
+// A formula (9) core's operands, signed sQ1.(W-2), from the operand register `ops`
+// ({Nz, Ny, Nx, Az, Ay, Ax}, the registry's A, N blocks).
+`define TS_F9_OPERANDS \
+    wire signed [W-1:0] ax = ops[0*W+:W]; \
+    wire signed [W-1:0] ay = ops[1*W+:W]; \
+    wire signed [W-1:0] az = ops[2*W+:W]; \
+    wire signed [W-1:0] nx = ops[3*W+:W]; \
+    wire signed [W-1:0] ny = ops[4*W+:W]; \
+    wire signed [W-1:0] nz = ops[5*W+:W]
+
+`endif

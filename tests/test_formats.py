@@ -1,0 +1,46 @@
+"""The cores' elaboration check (hdl/ts_formats.v, limits generated from the
+registry): an illegal format stops the simulation at time 0 with one line naming
+the core, the values and the legal range; the legal default runs."""
+
+import subprocess
+
+import pytest
+
+from tanspace.model.spec import Spec
+from tanspace.registry import get_design
+from tanspace.sim.build import HDL, generated, hdl_params
+
+
+def elaborate(tmp_path, name: str, spec: Spec, **override) -> subprocess.CompletedProcess:
+    """Compile ``name``'s top with Icarus at ``spec`` (parameters overridden by
+    ``override``) and run it for no time: what the elaboration checks print."""
+    variant = get_design(name)
+    _, inc = generated(spec)
+    params = {**hdl_params(variant, spec), **override}
+    out = tmp_path / f"{name}.vvp"
+    cmd = ["iverilog", "-g2012", "-o", str(out), "-s", variant.top, f"-I{inc}", f"-I{HDL}"]
+    cmd += [f"-P{variant.top}.{k}={v}" for k, v in params.items()]
+    subprocess.run(cmd + [str(HDL / f) for f in variant.sources], check=True, capture_output=True)
+    return subprocess.run(["vvp", "-n", str(out)], capture_output=True, text=True, timeout=60)
+
+
+@pytest.mark.parametrize(
+    "name, spec, override, message",
+    [
+        ("robust", Spec(width=22), {}, "f9_robust: W=22 G=2: expected W 8..20, G 1..20"),
+        ("robust_u", Spec(guard=0), {}, "f9_robust: W=16 G=0: expected W 8..20, G 1..14"),
+        ("pipe", Spec(), {"ROM_INT_BITS": 0}, "f9_pipe: ROM_WORD_BITS=18 ROM_INT_BITS=0: expected 1 <= ROM_INT_BITS"),
+        ("fig2_ii2", Spec(rom_word_bits=20), {}, "f9_fig2_ii2: ROM_WORD_BITS=20: expected at most 18"),
+        ("tbn", Spec(), {"W": 25}, "tbn_pipe: W=25 G=2: expected W 8..24"),
+    ],
+)
+def test_illegal_formats_stop_with_one_line(tmp_path, name, spec, override, message):
+    res = elaborate(tmp_path, name, spec, **override)
+    assert message in res.stdout + res.stderr
+    assert "FATAL" in (res.stdout + res.stderr).upper()
+
+
+@pytest.mark.parametrize("name", ["fig2", "fig2_ii2", "pipe", "tbn", "robust"])
+def test_default_formats_elaborate_quietly(tmp_path, name):
+    res = elaborate(tmp_path, name, Spec())
+    assert "fatal" not in (res.stdout + res.stderr).lower(), res.stdout + res.stderr
