@@ -18,6 +18,14 @@ from tanspace.report.data import ReportData
 from tanspace.report.tables import cost_points
 
 
+def _save(fig, img_dir: Path, name: str, plots: dict[str, str]) -> None:
+    """Write ``fig`` as ``img_dir/<name>.png`` and record its path relative to the report."""
+    fig.tight_layout()
+    fig.savefig(img_dir / f"{name}.png")
+    plt.close(fig)
+    plots[name] = f"report/{name}.png"
+
+
 def write_plots(data: ReportData, img_dir: Path) -> dict[str, str]:
     """Write the report's PNGs into ``img_dir``; return their paths relative to the
     report (name -> path)."""
@@ -34,10 +42,7 @@ def write_plots(data: ReportData, img_dir: Path) -> dict[str, str]:
     ax.set_title("Error against |Ny|, W = 16: A' against the exact transform of the same inputs", fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(img_dir / "error_vs_ny.png")
-    plt.close(fig)
-    plots["error_vs_ny"] = "report/error_vs_ny.png"
+    _save(fig, img_dir, "error_vs_ny", plots)
 
     fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), dpi=110)
     for r in p.rom_bits:
@@ -55,10 +60,7 @@ def write_plots(data: ReportData, img_dir: Path) -> dict[str, str]:
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=7)
     fig.suptitle("Accuracy over the sweep (bit-exact models)")
-    fig.tight_layout()
-    fig.savefig(img_dir / "error_vs_width.png")
-    plt.close(fig)
-    plots["error_vs_width"] = "report/error_vs_width.png"
+    _save(fig, img_dir, "error_vs_width", plots)
 
     if synth:
         pts = cost_points(data)
@@ -78,10 +80,7 @@ def write_plots(data: ReportData, img_dir: Path) -> dict[str, str]:
             ax.grid(True, which="both", alpha=0.3)
         axes[0].legend(fontsize=7)
         fig.suptitle("Error against hardware cost (ECP5)")
-        fig.tight_layout()
-        fig.savefig(img_dir / "error_vs_cost.png")
-        plt.close(fig)
-        plots["error_vs_cost"] = "report/error_vs_cost.png"
+        _save(fig, img_dir, "error_vs_cost", plots)
 
         fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=110)
         for q in pts:
@@ -92,8 +91,5 @@ def write_plots(data: ReportData, img_dir: Path) -> dict[str, str]:
         ax.set_ylabel("throughput, Mvectors/s (Fmax / cycles per vector)")
         ax.grid(True, which="both", alpha=0.3)
         ax.set_title("Throughput against error")
-        fig.tight_layout()
-        fig.savefig(img_dir / "throughput_vs_error.png")
-        plt.close(fig)
-        plots["throughput_vs_error"] = "report/throughput_vs_error.png"
+        _save(fig, img_dir, "throughput_vs_error", plots)
     return plots
