@@ -98,6 +98,15 @@ class Bench:
     def problems(self) -> list[str]:
         return self.board.report(unpack) + self.loop.x_seen[:10]
 
+    def passed(self) -> tuple[np.ndarray, np.ndarray]:
+        """Log every scoreboard problem and fail on any (mismatch, loss, extra output,
+        X on an output); else return :meth:`checked`."""
+        problems = self.problems()
+        for p in problems:
+            self.dut._log.error(p)
+        assert not problems, f"{self.name}: {len(problems)} problems (first: {problems[0]})"
+        return self.checked()
+
     def summary(self) -> str:
         b = self.board
         return (

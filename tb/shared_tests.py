@@ -97,9 +97,11 @@ IDLE_DRIVES = ["x", "z", "noise"]
 STALL_RATES = [(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)]
 
 
-def stream_tests(module: str, rows: Rows, finish: Finish) -> dict[str, object]:
+def stream_tests(module: str, rows: Rows, finish: Finish, final: Callable[[object], None]) -> dict[str, object]:
     """The shared tests as cocotb tests of ``module`` (its ``__name__``), for its
-    ``globals().update(...)`` at the place in the module where they should run."""
+    ``globals().update(...)`` after its own tests: the stream tests, then
+    ``test_coverage_and_float_error``, which runs ``final(dut)`` last (the coverage
+    and error report of everything the module's tests checked)."""
 
     async def test_stall_patterns(dut, stalls):
         """Idle gaps, backpressure, both, at several rates; also the full-rate case."""
@@ -113,13 +115,18 @@ def stream_tests(module: str, rows: Rows, finish: Finish) -> dict[str, object]:
         """X, Z or noise on in_data while in_valid is low never reaches an output."""
         await idle_inputs(dut, rows, finish, idle)
 
-    for fn in (test_stall_patterns, test_reset_midstream, test_idle_inputs_ignored):
+    async def test_coverage_and_float_error(dut):
+        """Last: this build's coverage and the error of every output checked."""
+        final(dut)
+
+    for fn in (test_stall_patterns, test_reset_midstream, test_idle_inputs_ignored, test_coverage_and_float_error):
         # cocotb names a test by its function's module and name
         fn.__module__, fn.__qualname__ = module, fn.__name__
     return {
         "test_stall_patterns": cocotb.test()(cocotb.parametrize(stalls=STALL_RATES)(test_stall_patterns)),
         "test_reset_midstream": cocotb.test()(test_reset_midstream),
         "test_idle_inputs_ignored": cocotb.test()(cocotb.parametrize(idle=IDLE_DRIVES)(test_idle_inputs_ignored)),
+        "test_coverage_and_float_error": cocotb.test()(test_coverage_and_float_error),
     }
 
 

@@ -42,11 +42,7 @@ def exact_local(rows: np.ndarray) -> np.ndarray:
 
 
 def finish(bench: Bench) -> None:
-    problems = bench.problems()
-    for p in problems:
-        bench.dut._log.error(p)
-    assert not problems, f"{bench.name}: {len(problems)} problems (first: {problems[0]})"
-    rows, outs = bench.checked()
+    rows, outs = bench.passed()
     axis = rows[:, 6].astype(bool)
     model, det = robust_fixed(rows[:, :3], rows[:, 3:6], SPEC, axis_z=axis, normalize_n=NORMALIZE, detail=True)
     np.testing.assert_equal(outs, model)
@@ -109,13 +105,11 @@ def sphere_rows(bench: Bench, m: int) -> np.ndarray:
     return random_set("sphere", m, SPEC, bench.np_rng)
 
 
-globals().update(stream_tests(__name__, sphere_rows, finish))
-
-
-@cocotb.test()
-async def test_coverage_and_float_error(dut):
-    """Last: print this build's coverage and the angle error of all outputs."""
-    log_final(dut, COVERAGE, ERRORS, "the exact transform")
+globals().update(
+    stream_tests(
+        __name__, sphere_rows, finish, final=lambda dut: log_final(dut, COVERAGE, ERRORS, "the exact transform")
+    )
+)
 
 
 @pytest.mark.sim

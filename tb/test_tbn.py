@@ -33,11 +33,7 @@ ERRORS: list[np.ndarray] = []
 
 
 def finish(bench: Bench) -> None:
-    problems = bench.problems()
-    for p in problems:
-        bench.dut._log.error(p)
-    assert not problems, f"{bench.name}: {len(problems)} problems (first: {problems[0]})"
-    rows, outs = bench.checked()
+    rows, outs = bench.passed()
     blocks = [rows[:, i : i + 3] for i in range(0, 12, 3)]
     model, det = tbn_fixed(*blocks, SPEC, detail=True)
     np.testing.assert_equal(outs, model)
@@ -94,13 +90,11 @@ def frame_rows(bench: Bench, m: int) -> np.ndarray:
     return random_set("frames", m, SPEC, bench.np_rng)
 
 
-globals().update(stream_tests(__name__, frame_rows, finish))
-
-
-@cocotb.test()
-async def test_coverage_and_float_error(dut):
-    """Last: print this build's coverage and the angle error of all outputs."""
+def report_error(dut) -> None:
     log_final(dut, COVERAGE, ERRORS, "float TBN")
+
+
+globals().update(stream_tests(__name__, frame_rows, finish, final=report_error))
 
 
 @pytest.mark.sim
