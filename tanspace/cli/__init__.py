@@ -1,10 +1,13 @@
-"""The ``tanspace`` command line. Errors in user input print one line on stderr
-and exit with status 2; a failed check (RTL against model) exits with 1."""
+"""The ``tanspace`` command line. Exit codes: 0 success; 1 the check failed (the
+RTL differs from the model, outputs lost or extra); 2 bad input or usage (one line
+on stderr naming the file, row or value); 130 interrupted; 3 an internal error (a
+bug: the traceback, then a line saying so)."""
 
 from __future__ import annotations
 
 import argparse
 import sys
+import traceback
 from pathlib import Path
 
 from tanspace.model.spec import SpecError, parse_spec
@@ -42,14 +45,17 @@ def cmd_vectors(args: argparse.Namespace) -> int:
     return 0
 
 
+MIN_SIZE = 8  # the smallest render whose sphere still covers pixels
+
+
 def _size(text: str) -> tuple[int, int]:
     w, sep, h = text.lower().partition("x")
     try:
         size = (int(w), int(h)) if sep else None
     except ValueError:
         size = None
-    if not size or min(size) < 1 or max(size) > 8192:
-        raise argparse.ArgumentTypeError(f"size {text!r}: expected WxH with 1..8192 pixels each, e.g. 512x384")
+    if not size or min(size) < MIN_SIZE or max(size) > 8192:
+        raise argparse.ArgumentTypeError(f"size {text!r}: expected WxH with {MIN_SIZE}..8192 pixels each, e.g. 512x384")
     return size
 
 
@@ -67,7 +73,7 @@ def pick_sim(choice: str) -> str:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from tanspace.cli.vectors import InputError
+    from tanspace.cli.vectors import InputError, writable_target
     from tanspace.render.maps import MapError, default_map, load_height, load_normal_map, normals_from_height
     from tanspace.render.run import RenderFailed, render_scene
     from tanspace.render.scenes import SCENES
@@ -86,8 +92,11 @@ def cmd_render(args: argparse.Namespace) -> int:
         variant.check(args.spec)
     except SpecError as exc:
         raise InputError(str(exc)) from None
-    sim = pick_sim(args.sim)
     name = args.name or f"{stem}-{variant.name}"
+    if Path(name).name != name or name in (".", ".."):
+        raise InputError(f"--name {name!r}: expected a folder name inside --out, without / or ..")
+    writable_target(args.out, "--out", folder=True)
+    sim = pick_sim(args.sim)
     scenes = SCENES if args.scene == "all" else (args.scene,)
     _log(
         f"render {name}: map {nmap.shape[1]}x{nmap.shape[0]}, scenes {', '.join(scenes)}, "
@@ -220,7 +229,10 @@ def main(argv: list[str] | None = None) -> int:
     except CheckFailed as exc:
         print(f"tanspace: check failed: {exc}", file=sys.stderr)
         return 1
-    except Exception as exc:  # the RTL batch path reports failures with its own type
+    except KeyboardInterrupt:
+        print("tanspace: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # the RTL batch path and the toolchain report with their own types
         from tanspace.sim.batch import RtlCheckFailed
         from tanspace.sim.toolchain import ToolchainError
 
@@ -230,7 +242,13 @@ def main(argv: list[str] | None = None) -> int:
         if isinstance(exc, ToolchainError):
             print(f"tanspace: error: {exc}", file=sys.stderr)
             return 2
-        raise
+        traceback.print_exc()
+        print(
+            f"tanspace: internal error ({type(exc).__name__}): a bug in tanspace; please report it with the "
+            "traceback above",
+            file=sys.stderr,
+        )
+        return 3
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ dequantised from sQ1.FI. ``--raw`` also writes the int64 words to
 
 from __future__ import annotations
 
+import os
 import time
 from pathlib import Path
 
@@ -23,6 +24,27 @@ class InputError(ValueError):
     """Bad user input: the message is one line naming the file, row or value."""
 
 
+def writable_target(path: Path, what: str, folder: bool = False) -> None:
+    """Raise :class:`InputError` unless ``path`` can be written as a file (or, with
+    ``folder``, used as a folder): checked before any work."""
+    if path.exists() and path.is_dir() != folder:
+        raise InputError(f"{what} {path}: exists and is {'not ' if folder else ''}a folder")
+    parent = path if folder and path.exists() else path.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK):
+        raise InputError(f"{what} {path}: cannot write under {parent}")
+
+
+def check_paths(in_path: Path, out_path: Path) -> None:
+    """OUT is a .npy file other than IN, in a folder that can be written."""
+    if out_path.suffix != ".npy":
+        raise InputError(f"OUT {out_path}: expected a file name ending in .npy (NumPy adds it otherwise)")
+    if in_path.exists() and out_path.exists() and in_path.resolve() == out_path.resolve():
+        raise InputError(f"OUT {out_path}: is the input file; give another name")
+    writable_target(out_path, "OUT")
+
+
 def load_rows(path: Path, variant: Design) -> np.ndarray:
     """Load and check IN; raise :class:`InputError` with a one-line message."""
     try:
@@ -34,6 +56,7 @@ def load_rows(path: Path, variant: Design) -> np.ndarray:
         raise InputError(f"{path}: cannot read ({exc.strerror})") from None
     if magic != b"\x93NUMPY":
         raise InputError(f"{path}: not a NumPy .npy file (no .npy header)")
+    _check_header(path)
     try:
         arr = np.load(path, allow_pickle=False)
     except (ValueError, OSError) as exc:
@@ -45,6 +68,25 @@ def load_rows(path: Path, variant: Design) -> np.ndarray:
         want = " or ".join(f"(M, {w})" for w in widths)
         raise InputError(f"{path}: shape {arr.shape}: expected {want} for variant {variant.name}")
     return arr.astype(np.float64, copy=False)
+
+
+def _check_header(path: Path) -> None:
+    """The header's shape must fit the file's size: a header claiming more rows than
+    the file holds is refused before anything is allocated."""
+    try:
+        with open(path, "rb") as fh:
+            version = np.lib.format.read_magic(fh)
+            read = {(1, 0): np.lib.format.read_array_header_1_0, (2, 0): np.lib.format.read_array_header_2_0}
+            if version not in read:
+                raise ValueError(f".npy format version {version[0]}.{version[1]}: expected 1.0 or 2.0")
+            shape, _, dtype = read[version](fh)
+            offset = fh.tell()
+    except (ValueError, OSError) as exc:
+        raise InputError(f"{path}: not a NumPy .npy array ({exc})") from None
+    need = int(np.prod(shape, dtype=object)) * dtype.itemsize
+    have = path.stat().st_size - offset
+    if need != have:
+        raise InputError(f"{path}: header says shape {shape} ({need:,} bytes of data) but the file holds {have:,}")
 
 
 def quantize_rows(rows: np.ndarray, spec: Spec, path: Path | str) -> np.ndarray:
@@ -65,6 +107,7 @@ def run_vectors(
     log=print,
 ) -> dict[str, float]:
     """Run IN through ``engine`` (``model`` or ``rtl``), write OUT; return timings."""
+    check_paths(in_path, out_path)
     rows = load_rows(in_path, variant)
     axis = None
     if variant.flag_bits and rows.shape[1] == 7:
