@@ -76,3 +76,20 @@ def test_interrupt_and_internal_error_codes(monkeypatch, capsys, raised, code, l
     monkeypatch.setattr(cli, "cmd_bounds", fail)
     got, err = run(capsys, "bounds")
     assert got == code and line in err
+
+
+def test_progress_is_plain_lines_when_stderr_is_not_a_terminal(monkeypatch):
+    import io
+
+    from tanspace.cli import progress
+
+    clock = iter(range(0, 100, 3))
+    monkeypatch.setattr(progress.time, "perf_counter", lambda: float(next(clock)))
+    out = io.StringIO()  # not a terminal
+    bar = progress.Progress("run", 10, stream=out)
+    for _ in range(10):
+        bar.advance(1)
+    bar.close()
+    text = out.getvalue()
+    assert "\r" not in text and text.endswith("run: 100%, 30 s (eta 0 s)\n")
+    assert 2 <= text.count("\n") <= 5  # a line every 10 s and the last, not one per step

@@ -10,9 +10,9 @@ Builds are cached per (simulator, variant, format set) under build/sim/.
 from __future__ import annotations
 
 import hashlib
-import os
 import re
 import subprocess
+import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,7 +22,7 @@ import numpy as np
 from tanspace.model.rom import write_atomic
 from tanspace.model.spec import Spec
 from tanspace.registry import Design, Vectors
-from tanspace.sim.build import BUILD, HDL, build_dir, build_lock, generated, hdl_params, rom_files
+from tanspace.sim.build import HDL, build_dir, build_lock, generated, hdl_params, rom_files
 from tanspace.sim.toolchain import use, verilator_env
 from tanspace.sim.words import WordError, decode_hex, input_hex
 
@@ -256,13 +256,18 @@ def run_batch(
         chunk = max(1 << 16, -(-m // max(1, jobs)))
     chunk = max(1, min(chunk, MAX_VECTORS))
     run_cmd, build_s = build_batch(variant, spec, sim, netlist)
-    work = BUILD / "sim" / "runs"
-    work.mkdir(parents=True, exist_ok=True)
-    tag = f"{sim}_{variant.name}_{spec.tag}_{os.getpid()}_{time.time_ns()}"
+    tag = f"{sim}_{variant.name}_{spec.tag}"
     env = verilator_env() if sim == "verilator" else None
     plusargs = [f"+gap={gap}", f"+bp={backpressure}", f"+seed={seed}"]
     t0 = time.perf_counter()
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+    # the stimulus and output files live in a temporary folder, outside the checkout,
+    # removed however the run ends (short of SIGKILL, which leaves them to the system's
+    # temporary-file cleanup)
+    with (
+        tempfile.TemporaryDirectory(prefix="tanspace-batch-") as tmp,
+        ThreadPoolExecutor(max_workers=max(1, jobs)) as pool,
+    ):
+        work = Path(tmp)
         futures = [
             pool.submit(
                 _run_chunk,
