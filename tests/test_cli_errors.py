@@ -93,3 +93,84 @@ def test_progress_is_plain_lines_when_stderr_is_not_a_terminal(monkeypatch):
     text = out.getvalue()
     assert "\r" not in text and text.endswith("run: 100%, 30 s (eta 0 s)\n")
     assert 2 <= text.count("\n") <= 5  # a line every 10 s and the last, not one per step
+
+
+def _png_header_only(path, w, h, depth):
+    """A PNG whose header claims w x h (8- or 16-bit RGB) over a few bytes of data."""
+    import struct
+    import zlib
+
+    def chunk(kind, payload):
+        return struct.pack(">I", len(payload)) + kind + payload + struct.pack(">I", zlib.crc32(kind + payload))
+
+    ihdr = struct.pack(">IIBBBBB", w, h, depth, 2, 0, 0, 0)
+    data = zlib.compress(b"\0" * 64)
+    path.write_bytes(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", data) + chunk(b"IEND", b""))
+    return path
+
+
+@pytest.mark.parametrize("depth", [8, 16])
+def test_maps_too_large_are_refused_from_their_header(tmp_path, capsys, depth):
+    path = _png_header_only(tmp_path / f"big{depth}.png", 20000, 20000, depth)
+    code, err = run(capsys, "render", "--normal-map", path, "--out", tmp_path, "--scene", "wall")
+    assert code == 2 and "20000 x 20000 texels: more than the 16,777,216" in err
+
+
+def test_invalid_texels_are_counted_and_strict_map_refuses_them(tmp_path, capsys):
+    import json
+
+    from PIL import Image
+
+    rgb = np.full((16, 24, 3), (128, 128, 255), dtype=np.uint8)
+    rgb[:4] = 0  # a black background band: not normals
+    Image.fromarray(rgb).save(tmp_path / "m.png")
+    code, err = run(capsys, "render", "--normal-map", tmp_path / "m.png", "--strict-map", "--out", tmp_path)
+    assert code == 2 and "96 of 384 texels (25.00%) are not unit tangent-space normals" in err
+    code, err = run(
+        capsys,
+        "render",
+        "--normal-map",
+        tmp_path / "m.png",
+        "--scene",
+        "wall",
+        "--variant",
+        "pipe",
+        "--sim",
+        "icarus",
+        "--out",
+        tmp_path,
+        "--name",
+        "m",
+    )
+    assert code == 0 and "warning: " in err and "96 of 384 texels" in err
+    stats = json.loads((tmp_path / "m" / "wall" / "stats.json").read_text())
+    assert stats["map_invalid_texels"] == 96
+
+
+def test_a_height_strength_that_overflows_is_a_clear_error(tmp_path, capsys):
+    from PIL import Image
+
+    Image.fromarray((np.arange(64, dtype=np.uint8).reshape(8, 8) * 4)).save(tmp_path / "h.png")
+    code, err = run(capsys, "render", "--height", tmp_path / "h.png", "--strength", "1e300", "--out", tmp_path)
+    assert code == 2 and "the slopes overflow" in err
+
+
+def test_identical_images_have_a_null_psnr_and_stats_are_strict_json():
+    from tanspace.render.shade import image_stats, psnr_text
+
+    img = np.zeros((4, 4, 3), dtype=np.uint8)
+    stats = image_stats(img, img, np.ones((4, 4), dtype=bool))
+    assert stats["psnr_db"] is None and psnr_text(stats["psnr_db"]) == "inf"
+
+
+def test_a_scene_folder_is_replaced_whole(tmp_path, capsys):
+    """The scene folder is written beside its place and swapped in: nothing of an
+    older run survives in it, and no partial folder is left."""
+    old = tmp_path / "r" / "wall"
+    old.mkdir(parents=True)
+    (old / "stale.png").write_bytes(b"old")
+    argv = ["render", "--scene", "wall", "--variant", "pipe", "--sim", "icarus", "--map-size", "16x8"]
+    code, _ = run(capsys, *argv, "--out", tmp_path, "--name", "r")
+    assert code == 0
+    assert not (old / "stale.png").exists() and (old / "stats.json").exists()
+    assert sorted(p.name for p in (tmp_path / "r").iterdir()) == ["wall"]

@@ -74,19 +74,29 @@ def pick_sim(choice: str) -> str:
 
 def cmd_render(args: argparse.Namespace) -> int:
     from tanspace.cli.vectors import InputError, writable_target
-    from tanspace.render.maps import MapError, default_map, load_height, load_normal_map, normals_from_height
+    from tanspace.render.maps import MapError, default_map, load_height, load_normal_map_checked, normals_from_height
     from tanspace.render.run import RenderFailed, render_scene
     from tanspace.render.scenes import SCENES
 
     try:
+        invalid = 0
         if args.normal_map:
-            nmap, stem = load_normal_map(args.normal_map, directx=args.directx), args.normal_map.stem
+            (nmap, invalid), stem = load_normal_map_checked(args.normal_map, args.directx), args.normal_map.stem
         elif args.height:
             nmap, stem = normals_from_height(load_height(args.height), args.strength), args.height.stem
         else:
             nmap, stem = default_map(*args.map_size), "bricks"
     except MapError as exc:
         raise InputError(str(exc)) from None
+    if invalid:
+        texels = nmap.shape[0] * nmap.shape[1]
+        what = (
+            f"{args.normal_map}: {invalid:,} of {texels:,} texels ({100 * invalid / texels:.2f}%) are not unit "
+            "tangent-space normals (length off 1 by more than 0.1, or z <= 0)"
+        )
+        if args.strict_map:
+            raise InputError(f"{what}; --strict-map refuses them")
+        _log(f"warning: {what}; they are normalised and rendered as they are")
     variant = get_design(args.variant)
     try:
         variant.check(args.spec)
@@ -105,7 +115,17 @@ def cmd_render(args: argparse.Namespace) -> int:
     failed = []
     for scene in scenes:
         try:
-            render_scene(nmap, scene, args.size, variant, sim, args.spec, args.out / name / scene, log=_log)
+            render_scene(
+                nmap,
+                scene,
+                args.size,
+                variant,
+                sim,
+                args.spec,
+                args.out / name / scene,
+                log=_log,
+                extra={"map_invalid_texels": invalid},
+            )
         except RenderFailed as exc:
             failed.append(str(exc))
     if failed:
@@ -186,6 +206,9 @@ def build_parser() -> argparse.ArgumentParser:
     src.add_argument("--height", type=Path, help="height map to derive the normal map from")
     p.add_argument("--strength", type=float, default=4.0, help="height-map slope scale (height units per texel)")
     p.add_argument("--directx", action="store_true", help="the map is DirectX convention (-Y): flip green")
+    p.add_argument(
+        "--strict-map", action="store_true", help="refuse a map with texels that are not unit normals (exit 2)"
+    )
     p.add_argument("--scene", choices=("sphere", "wall", "floor", "all"), default="all")
     p.add_argument("--variant", choices=CORES, default="pipe")
     p.add_argument("--sim", choices=("auto", "icarus", "verilator"), default="auto")

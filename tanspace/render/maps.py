@@ -107,8 +107,22 @@ def write_png16(path: Path, rgb16: np.ndarray) -> None:
 # ---- loading ----------------------------------------------------------------------
 
 
+#: the most texels a map may have: renders hold the whole map and its geometry in
+#: memory (about 1.1 KB per texel), so larger maps are refused before decoding
+MAX_MAP_TEXELS = 4096 * 4096
+
+
+def _check_size(path: Path, w: int, h: int) -> None:
+    if w * h > MAX_MAP_TEXELS:
+        raise MapError(
+            f"{path}: {w} x {h} texels: more than the {MAX_MAP_TEXELS:,} (4096 x 4096) a render holds in "
+            "memory; expected a smaller map (scale it down first)"
+        )
+
+
 def _open(path: Path) -> tuple[Image.Image | None, np.ndarray | None]:
-    """(Pillow image, or uint16 RGB for 16-bit PNGs)."""
+    """(Pillow image, or uint16 RGB for 16-bit PNGs); the size is checked from the
+    header, before anything is inflated."""
     try:
         data = path.read_bytes()
     except FileNotFoundError:
@@ -116,11 +130,18 @@ def _open(path: Path) -> tuple[Image.Image | None, np.ndarray | None]:
     except OSError as exc:
         raise MapError(f"{path}: cannot read ({exc.strerror})") from None
     head = _png_header(data)
+    if head:
+        _check_size(path, head[0], head[1])
     if head and head[2] == 16 and head[3] in (2, 6):
         return None, read_png16(path, data)
     try:
         im = Image.open(path)
+        _check_size(path, *im.size)
         im.load()
+    except Image.DecompressionBombError:
+        raise MapError(
+            f"{path}: larger than Pillow will decode safely; expected at most {MAX_MAP_TEXELS:,} texels"
+        ) from None
     except UnidentifiedImageError:
         raise MapError(f"{path}: not an image Pillow can read (expected PNG or JPEG)") from None
     except (OSError, SyntaxError, ValueError) as exc:
@@ -138,12 +159,31 @@ def decode_normals(rgb: np.ndarray, full_scale: int, directx: bool = False) -> n
     return np.where(norm > 0, n / np.where(norm > 0, norm, 1.0), np.array([0.0, 0.0, 1.0]))
 
 
+#: a texel is a valid tangent-space normal when its decoded length is within this of 1
+#: (8-bit codes alone are off by up to about 0.007) and it points out of the surface
+UNIT_TOLERANCE = 0.1
+
+
+def invalid_texels(rgb: np.ndarray, full_scale: int) -> int:
+    """Texels that are not tangent-space normals: decoded length off 1 by more than
+    UNIT_TOLERANCE (black background texels among them), or z <= 0."""
+    n = rgb.astype(np.float64) / full_scale * 2.0 - 1.0
+    bad = np.abs(np.linalg.norm(n, axis=-1) - 1.0) > UNIT_TOLERANCE
+    return int((bad | (n[..., 2] <= 0)).sum())
+
+
 def load_normal_map(path: Path, directx: bool = False) -> np.ndarray:
     """An 8- or 16-bit RGB(A) normal map as unit normals (H, W, 3)."""
+    return load_normal_map_checked(path, directx)[0]
+
+
+def load_normal_map_checked(path: Path, directx: bool = False) -> tuple[np.ndarray, int]:
+    """The map as :func:`load_normal_map` gives it, and how many of its texels are
+    not valid normals (:func:`invalid_texels`); they are normalised as they are."""
     path = Path(path)
     im, rgb16 = _open(path)
     if rgb16 is not None:
-        return decode_normals(rgb16, 65535, directx)
+        return decode_normals(rgb16, 65535, directx), invalid_texels(rgb16, 65535)
     mode = im.mode
     if mode in ("RGBA", "LA", "PA") or (mode == "P" and "transparency" in im.info):
         rgba = np.asarray(im.convert("RGBA"))
@@ -153,7 +193,8 @@ def load_normal_map(path: Path, directx: bool = False) -> np.ndarray:
     if mode in ("LA", "PA"):
         raise MapError(f"{path}: mode {mode}: grey plus alpha; expected an RGB normal map (or pass it as --height)")
     if mode in ("RGB", "RGBA", "RGBX", "P", "CMYK", "YCbCr"):
-        return decode_normals(np.asarray(im.convert("RGB")), 255, directx)
+        rgb = np.asarray(im.convert("RGB"))
+        return decode_normals(rgb, 255, directx), invalid_texels(rgb, 255)
     if mode in ("L", "I;16", "I;16B", "I;16L", "I", "F", "1"):
         raise MapError(f"{path}: mode {mode}: one channel; expected an RGB normal map (a height map goes to --height)")
     raise MapError(f"{path}: mode {mode}: expected an 8- or 16-bit RGB normal map")
@@ -179,8 +220,18 @@ def normals_from_height(height: np.ndarray, strength: float) -> np.ndarray:
         raise MapError(f"height strength {strength}: expected a positive number")
     dh_du = (np.roll(height, -1, axis=1) - np.roll(height, 1, axis=1)) * 0.5
     dh_dv = -(np.roll(height, -1, axis=0) - np.roll(height, 1, axis=0)) * 0.5  # v grows upwards
-    n = np.stack([-strength * dh_du, -strength * dh_dv, np.ones_like(height)], axis=-1)
-    return n / np.linalg.norm(n, axis=-1, keepdims=True)
+    with np.errstate(over="ignore", invalid="ignore"):
+        n = np.stack([-strength * dh_du, -strength * dh_dv, np.ones_like(height)], axis=-1)
+        norm = np.linalg.norm(n, axis=-1, keepdims=True)
+        n = n / norm
+    finite = np.isfinite(n).all(-1) & np.isfinite(norm[..., 0])
+    if not finite.all():
+        bad = np.argwhere(~finite)[0]
+        raise MapError(
+            f"height strength {strength:g}: the slopes overflow (texel row {bad[0]}, column {bad[1]} has no "
+            "finite normal); expected a smaller --strength"
+        )
+    return n
 
 
 # ---- the built-in default ------------------------------------------------------------

@@ -11,6 +11,8 @@ compare.png, mask.png (the rendered pixels), stats.json and stats.md.
 from __future__ import annotations
 
 import json
+import shutil
+import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -29,7 +31,7 @@ from tanspace.registry import Design, Vectors
 from tanspace.render import scenes as sc
 from tanspace.render.figures import diff_map, write_compare, write_diff
 from tanspace.render.maps import sample_bilinear
-from tanspace.render.shade import image_stats, shade, to_image
+from tanspace.render.shade import image_stats, psnr_text, shade, to_image
 from tanspace.sim.batch import run_batch
 
 STAT_KEYS = (
@@ -97,7 +99,10 @@ def render_scene(
     spec: Spec,
     out_dir: Path,
     log=print,
+    extra: dict[str, object] | None = None,
 ) -> dict[str, object]:
+    """Render ``scene`` through ``variant``'s RTL beside the references; write the
+    scene folder ``out_dir`` (its images, stats.json with ``extra`` added, stats.md)."""
     t0 = time.perf_counter()
     geo = sc.make(scene, size, nmap.shape[:2])
     n_ts = nmap.reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
@@ -144,41 +149,49 @@ def render_scene(
         "spec": spec.tag,
         "rtl_sim_s": res.sim_seconds,
         "rtl_cycles": res.cycles,
+        **(extra or {}),
     }
     for name in ("tbn_fixed", "f9_float"):
         s = image_stats(images[name], images["tbn_float"], geo.mask)
         stats[f"{name}_psnr_db"] = s["psnr_db"]
         stats[f"{name}_max_abs_lsb"] = s["max_abs_lsb"]
 
-    out_dir.mkdir(parents=True, exist_ok=True)
-    for name, img in images.items():
-        Image.fromarray(img).save(out_dir / f"{name}.png", compress_level=1)
-    Image.fromarray(geo.mask).save(out_dir / "mask.png")
-    title = f"{scene}, {variant.name} on {sim} ({spec.tag})"
-    write_diff(out_dir / "diff.png", images["rtl"], images["tbn_float"], title)
-    psnr = stats["psnr_db"]
-    psnr_txt = psnr if isinstance(psnr, str) else f"{psnr:.1f}"
-    caption = (
-        f"{title}: PSNR {psnr_txt} dB against float TBN, max {stats['max_abs_lsb']} LSB, "
-        f"A' angle mean {stats['mean_ang_deg']:.3g} / max {stats['max_ang_deg']:.3g} deg, "
-        f"{mismatches} RTL/model mismatches"
-    )
-    write_compare(
-        out_dir / "compare.png",
-        [
-            (f"rtl ({variant.name})", images["rtl"]),
-            ("tbn_float (reference)", images["tbn_float"]),
-            ("tbn_fixed", images["tbn_fixed"]),
-            ("f9_float", images["f9_float"]),
-        ],
-        diff_map(images["rtl"], images["tbn_float"]),
-        caption,
-    )
-    wall = time.perf_counter() - t0
-    stats["wall_s"] = wall
-    stats["pixels_per_s"] = geo.pixels / wall
-    (out_dir / "stats.json").write_text(json.dumps(stats, indent=2) + "\n")
-    (out_dir / "stats.md").write_text(stats_markdown(stats))
+    # the scene folder appears complete or not at all: written beside its place, then
+    # swapped in (an interrupted run leaves no half-written folder, only the old one)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f".{out_dir.name}.", dir=out_dir.parent) as tmp:
+        work = Path(tmp) / out_dir.name
+        work.mkdir()
+        for name, img in images.items():
+            Image.fromarray(img).save(work / f"{name}.png", compress_level=1)
+        Image.fromarray(geo.mask).save(work / "mask.png")
+        title = f"{scene}, {variant.name} on {sim} ({spec.tag})"
+        write_diff(work / "diff.png", images["rtl"], images["tbn_float"], title)
+        psnr_txt = psnr_text(stats["psnr_db"])
+        caption = (
+            f"{title}: PSNR {psnr_txt} dB against float TBN, max {stats['max_abs_lsb']} LSB, "
+            f"A' angle mean {stats['mean_ang_deg']:.3g} / max {stats['max_ang_deg']:.3g} deg, "
+            f"{mismatches} RTL/model mismatches"
+        )
+        write_compare(
+            work / "compare.png",
+            [
+                (f"rtl ({variant.name})", images["rtl"]),
+                ("tbn_float (reference)", images["tbn_float"]),
+                ("tbn_fixed", images["tbn_fixed"]),
+                ("f9_float", images["f9_float"]),
+            ],
+            diff_map(images["rtl"], images["tbn_float"]),
+            caption,
+        )
+        wall = time.perf_counter() - t0
+        stats["wall_s"] = wall
+        stats["pixels_per_s"] = geo.pixels / wall
+        (work / "stats.json").write_text(json.dumps(stats, indent=2, allow_nan=False) + "\n")
+        (work / "stats.md").write_text(stats_markdown(stats))
+        if out_dir.exists():
+            shutil.rmtree(out_dir)
+        work.rename(out_dir)
     log(
         f"{scene}: {geo.pixels:,} pixels, {mismatches} mismatches, PSNR {psnr_txt} dB, "
         f"max {stats['max_abs_lsb']} LSB, {wall:.1f} s -> {out_dir}"
@@ -206,11 +219,15 @@ def model_render(
     return image_stats(img, ref, geo.mask)
 
 
+def stat_text(key: str, val: object) -> str:
+    """One stats.json value for text: floats to 4 digits, a null PSNR as "inf"."""
+    if key.endswith("psnr_db") and val is None:
+        return "inf"
+    return f"{val:.4g}" if isinstance(val, float) else str(val)
+
+
 def stats_markdown(stats: dict[str, object]) -> str:
     rows = ["| key | value |", "|---|---|"]
     for key in (*STAT_KEYS, *[k for k in stats if k not in STAT_KEYS]):
-        val = stats[key]
-        if isinstance(val, float):
-            val = f"{val:.4g}"
-        rows.append(f"| {key} | {val} |")
+        rows.append(f"| {key} | {stat_text(key, stats[key])} |")
     return "\n".join(rows) + "\n"

@@ -47,14 +47,20 @@ def to_image(mask: np.ndarray, rgb: np.ndarray) -> np.ndarray:
     return img
 
 
-def image_stats(img: np.ndarray, ref: np.ndarray, mask: np.ndarray) -> dict[str, float | str]:
+def psnr_text(psnr: float | None, spec: str = ".1f") -> str:
+    """A PSNR in dB for text: ``None`` (identical images) is "inf"."""
+    return "inf" if psnr is None else format(psnr, spec)
+
+
+def image_stats(img: np.ndarray, ref: np.ndarray, mask: np.ndarray) -> dict[str, float | None]:
     """8-bit comparison over the rendered pixels: PSNR, max and mean |difference|
     in LSB, and the fraction of pixels with a channel more than 1 LSB off."""
     a = img[mask].astype(np.int64)
     b = ref[mask].astype(np.int64)
     d = np.abs(a - b)
     mse = float((d * d).mean()) if d.size else 0.0
-    psnr: float | str = "inf" if mse == 0 else float(10 * np.log10(255.0**2 / mse))
+    # identical images have no finite PSNR: null in stats.json (strict JSON), "inf" in text
+    psnr = None if mse == 0 else float(10 * np.log10(255.0**2 / mse))
     return {
         "psnr_db": psnr,
         "max_abs_lsb": int(d.max()) if d.size else 0,

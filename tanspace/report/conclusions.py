@@ -20,6 +20,11 @@ def fmt(x, digits: int = 3) -> str:
     return f"{x:.{digits}g}"
 
 
+def fmt_psnr(psnr: float | None) -> str:
+    """A render's PSNR for the tables: ``None`` means identical images."""
+    return "inf" if psnr is None else fmt(psnr, 4)
+
+
 def critical_text(data: ReportData) -> str:
     """What sets each design's Fmax, in words, from its critical path."""
     out = []
@@ -134,7 +139,7 @@ def conclusions(data: ReportData) -> str:
         r, f = renders[("robust", "floor")], renders[("fig2", "floor")]
         out.append(
             f"- Floor (N = +y): robust with the axis select renders within {r['max_abs_lsb']} LSB of float TBN at "
-            f"every pixel; fig2 is off by up to {f['max_abs_lsb']} LSB there (PSNR {fmt(f['psnr_db'], 4)} dB)."
+            f"every pixel; fig2 is off by up to {f['max_abs_lsb']} LSB there (PSNR {fmt_psnr(f['psnr_db'])} dB)."
         )
     if all(data.synth_at(v) for v in ("pipe", "tbn", "robust")):
         pp, tb, rb = (data.synth_at(v) for v in ("pipe", "tbn", "robust"))

@@ -170,11 +170,12 @@ def _strict(x):
 
 
 def _restore(x):
-    """null back to NaN (the only nulls the writer makes)."""
+    """null back to NaN (the nulls the writer makes), but a render's ``psnr_db``, where
+    null means identical images (tanspace.render.shade.image_stats)."""
     if x is None:
         return math.nan
     if isinstance(x, dict):
-        return {k: _restore(v) for k, v in x.items()}
+        return {k: v if k.endswith("psnr_db") and v is None else _restore(v) for k, v in x.items()}
     if isinstance(x, list):
         return [_restore(v) for v in x]
     return x

@@ -26,7 +26,8 @@ from PIL import Image
 
 from tanspace.model.spec import DEFAULT
 from tanspace.render.figures import DIFF_RANGE, diff_map
-from tanspace.render.run import STAT_KEYS
+from tanspace.render.run import STAT_KEYS, stat_text
+from tanspace.render.shade import psnr_text
 from tanspace.report.build import DATA
 from tanspace.report.conclusions import conclusions
 from tanspace.report.data import ReportData
@@ -64,7 +65,7 @@ def side_by_side(renders: Path, scene: str, names: list[str], out: Path) -> None
     axes[0, 0].set_title("tbn_float (reference)", fontsize=9)
     axes[1, 0].axis("off")
     for i, (img, st) in enumerate(zip(imgs, stats, strict=True), start=1):
-        psnr = st["psnr_db"] if isinstance(st["psnr_db"], str) else f"{st['psnr_db']:.1f}"
+        psnr = psnr_text(st["psnr_db"])
         axes[0, i].imshow(img)
         axes[0, i].set_title(f"{st['variant']} RTL ({st['sim']}): PSNR {psnr} dB", fontsize=9)
         im = axes[1, i].imshow(diff_map(img, ref), cmap="inferno", vmin=0, vmax=DIFF_RANGE)
@@ -103,8 +104,7 @@ def renders_block(renders: Path, docs: Path, names: list[str]) -> str:
         cells = []
         for s in ("sphere", "wall", "floor"):
             for n in names:
-                v = table[(n, s)][key]
-                cells.append(f"{v:.4g}" if isinstance(v, float) else str(v))
+                cells.append(stat_text(key, table[(n, s)][key]))
         lines.append(f"| {key} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 

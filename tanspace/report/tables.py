@@ -9,7 +9,7 @@ import numpy as np
 from tanspace.model.reference import TARGET_DEG
 from tanspace.model.spec import DEFAULT
 from tanspace.registry import CORES, family_design, get_design
-from tanspace.report.conclusions import conclusions, critical_text, equal_error_text, fmt
+from tanspace.report.conclusions import conclusions, critical_text, equal_error_text, fmt, fmt_psnr
 from tanspace.report.cost import pareto
 from tanspace.report.data import ReportData
 from tanspace.synth.ecp5 import SPEED_GRADES
@@ -101,7 +101,7 @@ def default_section(data: ReportData) -> str:
             f"| {m.vectors:,} | {syn} "
             f"| {fmt(acc.below['sphere'][0.9])} | {fmt(acc.stats['sphere']['p999'])} "
             f"| {fmt(acc.stats_q['pole']['max'])} | {fmt(acc.stats['n8']['max'])} "
-            f"| {fmt(acc.render['psnr_db'], 4)} | {acc.render['max_abs_lsb']} |"
+            f"| {fmt_psnr(acc.render['psnr_db'])} | {acc.render['max_abs_lsb']} |"
         )
     if not synth:
         L.append("\n(Synthesis is skipped in the quick form; `make report` runs it.)")
@@ -184,12 +184,12 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
                 core = family_design(design)
                 table = core.table_label(a.spec)
                 sample = a.spec.rom_sample if "ar" in core.tables else a.spec.rsqrt_sample
-            render = a.render or {"psnr_db": float("nan"), "max_abs_lsb": "-"}
+            render = a.render or {"psnr_db": float("nan"), "max_abs_lsb": "-"}  # no model render: "-"
             L.append(
                 f"| {design} | {a.spec.width} | {table} | {sample} | {fmt(st['sphere']['mean'])} "
                 f"| {fmt(st['sphere']['p999'])} | {fmt(st['sphere']['max'])} | {fmt(a.away['pole'])} "
                 f"| {fmt(a.stats_q['pole']['max'])} | {fmt(st['n8']['max'])} "
-                f"| {fmt(a.stats_q['nonunit']['max'])} | {fmt(render['psnr_db'], 4)} | {render['max_abs_lsb']} |"
+                f"| {fmt(a.stats_q['nonunit']['max'])} | {fmt_psnr(render['psnr_db'])} | {render['max_abs_lsb']} |"
             )
     L.append("")
     L.append("## Error against |Ny|\n")
@@ -312,7 +312,7 @@ def robust_section(data: ReportData) -> list[str]:
     L.append("|---|---|---|---|---|---|---|---|")
     for (variant, scene), st in sorted(renders.items(), key=lambda kv: (kv[0][1], kv[0][0])):
         L.append(
-            f"| {scene} | {variant} | {fmt(st['psnr_db'], 4)} | {st['max_abs_lsb']} | {st['mean_abs_lsb']:.3g} "
+            f"| {scene} | {variant} | {fmt_psnr(st['psnr_db'])} | {st['max_abs_lsb']} | {st['mean_abs_lsb']:.3g} "
             f"| {100 * st['frac_gt_1lsb']:.2f}% | {fmt(st['max_ang_deg'])} | {st['mismatches']} |"
         )
     L.append("")
