@@ -150,7 +150,7 @@ def test_invalid_texels_are_counted_and_strict_map_refuses_them(tmp_path, capsys
 def test_a_height_strength_that_overflows_is_a_clear_error(tmp_path, capsys):
     from PIL import Image
 
-    Image.fromarray((np.arange(64, dtype=np.uint8).reshape(8, 8) * 4)).save(tmp_path / "h.png")
+    Image.fromarray(np.arange(64, dtype=np.uint8).reshape(8, 8) * 4).save(tmp_path / "h.png")
     code, err = run(capsys, "render", "--height", tmp_path / "h.png", "--strength", "1e300", "--out", tmp_path)
     assert code == 2 and "the slopes overflow" in err
 
