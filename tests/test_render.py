@@ -127,17 +127,20 @@ def test_16bit_png_keeps_its_precision(tmp_path):
     np.testing.assert_allclose(flipped[..., 1], -back[..., 1])
 
 
-def test_16bit_png_with_filters(tmp_path):
-    """PNG encoders pick a filter per row: Sub, Up, Average and Paeth all decode."""
+@pytest.mark.parametrize("h, w, kinds", [(5, 7, [0, 1, 2, 3, 4]), (37, 23, None), (9, 64, None)])
+def test_16bit_png_with_filters(tmp_path, h, w, kinds):
+    """PNG encoders pick a filter per row: Sub, Up, Average and Paeth all decode (a
+    scalar encoder here, the vectorised decoder in maps.py)."""
     import struct
     import zlib
 
-    h, w = 5, 7
-    rng = np.random.default_rng(1)
+    rng = np.random.default_rng(h * w)
+    kinds = kinds or rng.integers(0, 5, size=h).tolist()
     img = rng.integers(0, 65536, size=(h, w, 3), dtype=np.uint16)
+    img[h // 2 :, : w // 2] = 40000  # flat patches, where Paeth's ties matter
     rows = np.frombuffer(np.asarray(img, dtype=">u2").tobytes(), dtype=np.uint8).reshape(h, w * 6).astype(np.int32)
     raw, prev = b"", np.zeros(w * 6, np.int32)
-    for y, kind in enumerate([0, 1, 2, 3, 4]):
+    for y, kind in enumerate(kinds):
         cur, f = rows[y], np.zeros(w * 6, np.int32)
         for x in range(w * 6):
             a = cur[x - 6] if x >= 6 else 0

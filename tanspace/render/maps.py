@@ -33,39 +33,33 @@ def _png_header(data: bytes) -> tuple[int, int, int, int, int] | None:
 
 
 def _unfilter(raw: bytes, w: int, h: int, bpp: int) -> np.ndarray:
+    """Undo the PNG row filters (None, Sub, Up, Average, Paeth) of ``h`` rows of ``w``
+    pixels of ``bpp`` bytes, vectorised: a pixel depends only on its left, upper and
+    upper-left neighbours, so every anti-diagonal (x + y constant) is decoded at once,
+    in w + h - 1 steps, each row with its own filter."""
     stride = w * bpp
     rows = np.frombuffer(raw, dtype=np.uint8)
     if rows.size != h * (stride + 1):
         raise ValueError(f"image data holds {rows.size} bytes, expected {h * (stride + 1)}")
     rows = rows.reshape(h, stride + 1)
-    out = np.zeros((h, stride), dtype=np.uint8)
-    prev = np.zeros(stride, dtype=np.int32)
-    for y in range(h):
-        kind, line = rows[y, 0], rows[y, 1:].astype(np.int32)
-        if kind == 0:
-            cur = line
-        elif kind == 1:  # Sub: a running sum per byte lane
-            cur = np.cumsum(line.reshape(w, bpp), axis=0).reshape(-1) & 0xFF
-        elif kind == 2:  # Up
-            cur = (line + prev) & 0xFF
-        elif kind in (3, 4):  # Average, Paeth: sequential along the row
-            cur = np.zeros(stride, dtype=np.int32)
-            for x in range(0, stride, bpp):
-                a = cur[x - bpp : x] if x else np.zeros(bpp, dtype=np.int32)
-                b = prev[x : x + bpp]
-                if kind == 3:
-                    cur[x : x + bpp] = (line[x : x + bpp] + (a + b) // 2) & 0xFF
-                else:
-                    c = prev[x - bpp : x] if x else np.zeros(bpp, dtype=np.int32)
-                    p = a + b - c
-                    pa, pb, pc = np.abs(p - a), np.abs(p - b), np.abs(p - c)
-                    pred = np.where((pa <= pb) & (pa <= pc), a, np.where(pb <= pc, b, c))
-                    cur[x : x + bpp] = (line[x : x + bpp] + pred) & 0xFF
-        else:
-            raise ValueError(f"row {y}: unknown PNG filter {kind}")
-        out[y] = cur
-        prev = cur
-    return out
+    kinds = rows[:, 0]
+    if (kinds > 4).any():
+        y = int(np.flatnonzero(kinds > 4)[0])
+        raise ValueError(f"row {y}: unknown PNG filter {kinds[y]}")
+    # int16 holds every intermediate (a + b - c is at most 510 in size) at half int32's traffic
+    line = rows[:, 1:].reshape(h, w, bpp).astype(np.int16)
+    out = np.zeros((h + 1, w + 1, bpp), dtype=np.int16)  # a row and a column of zeros before the image
+    for k in range(h + w - 1):
+        ys = np.arange(max(0, k - w + 1), min(h - 1, k) + 1)
+        xs = k - ys
+        a, b, c = out[ys + 1, xs], out[ys, xs + 1], out[ys, xs]  # left, up, upper left
+        kind = kinds[ys][:, None]
+        p = a + b - c
+        pa, pb, pc = np.abs(p - a), np.abs(p - b), np.abs(p - c)
+        paeth = np.where((pa <= pb) & (pa <= pc), a, np.where(pb <= pc, b, c))
+        pred = np.select([kind == 1, kind == 2, kind == 3, kind == 4], [a, b, (a + b) >> 1, paeth], 0)
+        out[ys + 1, xs + 1] = (line[ys, xs] + pred) & 0xFF
+    return out[1:, 1:].reshape(h, stride).astype(np.uint8)
 
 
 def read_png16(path: Path, data: bytes) -> np.ndarray:
