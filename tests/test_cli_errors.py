@@ -113,7 +113,7 @@ def _png_header_only(path, w, h, depth):
 def test_maps_too_large_are_refused_from_their_header(tmp_path, capsys, depth):
     path = _png_header_only(tmp_path / f"big{depth}.png", 20000, 20000, depth)
     code, err = run(capsys, "render", "--normal-map", path, "--out", tmp_path, "--scene", "wall")
-    assert code == 2 and "20000 x 20000 texels: more than the 16,777,216" in err
+    assert code == 2 and "20000 x 20000 texels: more than the 67,108,864" in err
 
 
 def test_invalid_texels_are_counted_and_strict_map_refuses_them(tmp_path, capsys):

@@ -20,8 +20,18 @@ def diff_map(img: np.ndarray, ref: np.ndarray) -> np.ndarray:
     return np.abs(img.astype(np.int16) - ref.astype(np.int16)).max(-1)
 
 
+def _max_pool(d: np.ndarray, limit: int) -> np.ndarray:
+    """Max-pool a heat map to at most ``limit`` on a side, so no difference goes missing."""
+    k = max(1, -(-max(d.shape) // limit))
+    if k == 1:
+        return d
+    h, w = (d.shape[0] // k) * k, (d.shape[1] // k) * k
+    return d[:h, :w].reshape(h // k, k, w // k, k).max(axis=(1, 3))
+
+
 def write_diff(path: Path, img: np.ndarray, ref: np.ndarray, title: str) -> None:
-    d = diff_map(img, ref)
+    # a figure at most 1280 pixels wide: a heat map beyond 2048 pixels is max-pooled first
+    d = _max_pool(diff_map(img, ref), 2048)
     h, w = d.shape
     fig, ax = plt.subplots(figsize=(6.4, 6.4 * h / w + 0.6), dpi=max(100, min(200, w // 4)))
     im = ax.imshow(d, cmap="inferno", vmin=0, vmax=DIFF_RANGE, interpolation="nearest")
@@ -44,11 +54,7 @@ def _thumb(img: np.ndarray, limit: int = 512) -> np.ndarray:
 
 
 def write_compare(path: Path, panels: list[tuple[str, np.ndarray]], diff: np.ndarray, caption: str) -> None:
-    # the heat map is max-pooled, not strided, so that no difference goes missing
-    k = max(1, -(-max(diff.shape) // 512))
-    if k > 1:
-        h, w = (diff.shape[0] // k) * k, (diff.shape[1] // k) * k
-        diff = diff[:h, :w].reshape(h // k, k, w // k, k).max(axis=(1, 3))
+    diff = _max_pool(diff, 512)
     panels = [(name, _thumb(img)) for name, img in panels]
     n = len(panels) + 1
     h, w = panels[0][1].shape[:2]

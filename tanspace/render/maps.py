@@ -101,15 +101,15 @@ def write_png16(path: Path, rgb16: np.ndarray) -> None:
 # ---- loading ----------------------------------------------------------------------
 
 
-#: the most texels a map may have: renders hold the whole map and its geometry in
-#: memory (about 1.1 KB per texel), so larger maps are refused before decoding
-MAX_MAP_TEXELS = 4096 * 4096
+#: the most texels a map may have: a render holds the decoded map (24 bytes a texel)
+#: and its four 8-bit images; larger maps are refused before decoding
+MAX_MAP_TEXELS = 8192 * 8192
 
 
 def _check_size(path: Path, w: int, h: int) -> None:
     if w * h > MAX_MAP_TEXELS:
         raise MapError(
-            f"{path}: {w} x {h} texels: more than the {MAX_MAP_TEXELS:,} (4096 x 4096) a render holds in "
+            f"{path}: {w} x {h} texels: more than the {MAX_MAP_TEXELS:,} (8192 x 8192) a render holds in "
             "memory; expected a smaller map (scale it down first)"
         )
 
@@ -143,9 +143,18 @@ def _open(path: Path) -> tuple[Image.Image | None, np.ndarray | None]:
     return im, None
 
 
+#: map rows decoded at a time: the float64 temporaries stay small whatever the map's size
+DECODE_ROWS = 256
+
+
 def decode_normals(rgb: np.ndarray, full_scale: int, directx: bool = False) -> np.ndarray:
     """Codes in [0, full_scale] to unit tangent-space normals (OpenGL +Y up;
-    ``directx`` flips Y)."""
+    ``directx`` flips Y), DECODE_ROWS rows at a time."""
+    if rgb.ndim == 3 and len(rgb) > DECODE_ROWS:
+        out = np.empty(rgb.shape, dtype=np.float64)
+        for r in range(0, len(rgb), DECODE_ROWS):
+            out[r : r + DECODE_ROWS] = decode_normals(rgb[r : r + DECODE_ROWS], full_scale, directx)
+        return out
     n = rgb.astype(np.float64) / full_scale * 2.0 - 1.0
     if directx:
         n[..., 1] = -n[..., 1]
@@ -161,6 +170,8 @@ UNIT_TOLERANCE = 0.1
 def invalid_texels(rgb: np.ndarray, full_scale: int) -> int:
     """Texels that are not tangent-space normals: decoded length off 1 by more than
     UNIT_TOLERANCE (black background texels among them), or z <= 0."""
+    if rgb.ndim == 3 and len(rgb) > DECODE_ROWS:
+        return sum(invalid_texels(rgb[r : r + DECODE_ROWS], full_scale) for r in range(0, len(rgb), DECODE_ROWS))
     n = rgb.astype(np.float64) / full_scale * 2.0 - 1.0
     bad = np.abs(np.linalg.norm(n, axis=-1) - 1.0) > UNIT_TOLERANCE
     return int((bad | (n[..., 2] <= 0)).sum())

@@ -90,6 +90,51 @@ def split_lh(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return v[0::2], v[1::2]
 
 
+#: rendered pixels per band: a render goes through in row bands of about this many
+#: pixels (about 1.1 KB each while in flight, two bands at a time), so its memory is
+#: the four 8-bit images and the map, whatever the size
+BAND_PIXELS = 1 << 17
+
+
+class _Diff:
+    """The 8-bit comparison of an image with the reference (shade.image_stats),
+    accumulated band by band in exact integer sums."""
+
+    def __init__(self) -> None:
+        self.n = self.sq = self.abs = self.max = self.over = self.pixels = 0
+
+    def add(self, img: np.ndarray, ref: np.ndarray, mask: np.ndarray) -> None:
+        d = np.abs(img[mask].astype(np.int64) - ref[mask].astype(np.int64))
+        self.n += d.size
+        self.sq += int((d * d).sum())
+        self.abs += int(d.sum())
+        self.max = max(self.max, int(d.max()) if d.size else 0)
+        self.over += int((d.max(1) > 1).sum()) if d.size else 0
+        self.pixels += len(d)
+
+    def stats(self) -> dict[str, float | None]:
+        mse = self.sq / self.n if self.n else 0.0
+        return {
+            "psnr_db": None if mse == 0 else float(10 * np.log10(255.0**2 / mse)),
+            "max_abs_lsb": self.max,
+            "mean_abs_lsb": self.abs / self.n if self.n else 0.0,
+            "frac_gt_1lsb": self.over / self.pixels if self.pixels else 0.0,
+        }
+
+
+@dataclass
+class _Band:
+    """One row band in flight: its geometry, inputs, RTL run and references."""
+
+    rows: tuple[int, int]
+    geo: sc.Geometry
+    n_ts: np.ndarray
+    rtl_in: Vectors
+    rtl_run: object  # the Future of its batch run
+    refs: dict[str, np.ndarray] = field(default_factory=dict)
+    expect: np.ndarray | None = None
+
+
 def render_scene(
     nmap: np.ndarray,
     scene: str,
@@ -101,60 +146,98 @@ def render_scene(
     log=print,
     extra: dict[str, object] | None = None,
 ) -> dict[str, object]:
-    """Render ``scene`` through ``variant``'s RTL beside the references; write the
-    scene folder ``out_dir`` (its images, stats.json with ``extra`` added, stats.md)."""
+    """Render ``scene`` through ``variant``'s RTL beside the references, in row bands
+    (the RTL run of one band overlaps the references of the next); write the scene
+    folder ``out_dir`` (its images, stats.json with ``extra`` added, stats.md)."""
     t0 = time.perf_counter()
-    geo = sc.make(scene, size, nmap.shape[:2])
-    n_ts = nmap.reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
-    inp = scene_inputs(geo)
-    count = len(inp.a)
+    width, height = sc.frame(scene, size, nmap.shape[:2])
+    step = max(1, BAND_PIXELS // width)
+    bands = [(r, min(r + step, height)) for r in range(0, height, step)]
+    names = ("rtl", "tbn_float", "tbn_fixed", "f9_float")
+    images = {name: np.empty((height, width, 3), dtype=np.uint8) for name in names}
+    mask = np.zeros((height, width), dtype=bool)
+    diffs = {name: _Diff() for name in ("rtl", "tbn_fixed", "f9_float")}
+    ang_sum, ang_n, ang_max = 0.0, 0, -np.inf
+    count = mismatches = cycles = 0
+    sim_s, first_bad = 0.0, None
+    bar = Progress(
+        f"{scene}: {len(bands)} band(s) of {width}x{min(step, height)} through {variant.name} on {sim}", height
+    )
 
-    # the RTL runs (in simulator processes) while the references are computed here
-    rtl_in = rtl_vectors(inp, variant, spec)
-    bar = Progress(f"{scene}: {count:,} vectors through {variant.name} on {sim}", count)
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        rtl_run = pool.submit(
-            run_batch, rtl_in, variant, spec, sim=sim, check=False, chunk=1 << 18, progress=lambda k: bar.advance(k)
-        )
-        ref = tbn_float(inp.a, inp.t, inp.b, inp.n)
+    def start(rows: tuple[int, int]) -> _Band:
+        geo = sc.make(scene, size, nmap.shape[:2], rows)
+        n_ts = nmap[rows[0] : rows[1]].reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
+        inp = scene_inputs(geo)
+        rtl_in = rtl_vectors(inp, variant, spec)
+        run = pool.submit(run_batch, rtl_in, variant, spec, sim=sim, check=False, chunk=1 << 18)
+        band = _Band(rows, geo, n_ts, rtl_in, run)
+        band.refs["tbn_float"] = tbn_float(inp.a, inp.t, inp.b, inp.n)
         q = [quantize(x, spec) for x in (inp.a, inp.t, inp.b, inp.n)]
-        tbn_q = dequantize(tbn_fixed(*q, spec), spec.frac_bits)
+        band.refs["tbn_fixed"] = dequantize(tbn_fixed(*q, spec), spec.frac_bits)
         with np.errstate(invalid="ignore", over="ignore"):
-            f9_f = f9_float(inp.a, inp.n)
-        expect = variant.outputs(rtl_in, spec)
-        res = rtl_run.result()
+            band.refs["f9_float"] = f9_float(inp.a, inp.n)
+        band.expect = variant.outputs(rtl_in, spec)
+        return band
+
+    def finish(band: _Band) -> None:
+        nonlocal ang_sum, ang_n, ang_max, count, mismatches, cycles, sim_s, first_bad
+        res = band.rtl_run.result()
+        bad = (res.outputs != band.expect).any(1)
+        if bad.any() and first_bad is None:
+            i = int(np.flatnonzero(bad)[0])
+            first_bad = (count + i, res.outputs[i].tolist(), band.expect[i].tolist())
+        mismatches += int(bad.sum())
+        count += len(res.outputs)
+        cycles += res.cycles
+        sim_s += res.sim_seconds
+        rtl = dequantize(res.outputs, spec.frac_bits)
+        r0, r1 = band.rows
+        geo = band.geo
+        mask[r0:r1] = geo.mask
+        for name, vecs in (("rtl", rtl), *band.refs.items()):
+            images[name][r0:r1] = to_image(geo.mask, shade(band.n_ts, *split_lh(vecs)))
+        for name, diff in diffs.items():
+            diff.add(images[name][r0:r1], images["tbn_float"][r0:r1], geo.mask)
+        ang = angle_deg(rtl, band.refs["tbn_float"])
+        ang_sum += float(np.nansum(ang))
+        ang_n += int(np.count_nonzero(~np.isnan(ang)))
+        if ang_n:
+            ang_max = max(ang_max, float(np.nanmax(ang)))
+        bar.advance(r1 - r0)
+
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        previous = None
+        for rows in bands:
+            band = start(rows)  # its RTL runs while the last band is shaded
+            if previous is not None:
+                finish(previous)
+            previous = band
+        if previous is not None:
+            finish(previous)
     bar.close()
-    bad = (res.outputs != expect).any(1)
-    mismatches = int(bad.sum())
-    rtl = dequantize(res.outputs, spec.frac_bits)
 
-    images = {}
-    for name, vecs in (("rtl", rtl), ("tbn_float", ref), ("tbn_fixed", tbn_q), ("f9_float", f9_f)):
-        l_ts, h_ts = split_lh(vecs)
-        images[name] = to_image(geo.mask, shade(n_ts, l_ts, h_ts))
-
-    ang = angle_deg(rtl, ref)
     stats: dict[str, object] = {
         "scene": scene,
         "variant": variant.name,
         "sim": sim,
-        "width": geo.width,
-        "height": geo.height,
-        "pixels": geo.pixels,
+        "width": width,
+        "height": height,
+        "pixels": int(mask.sum()),
         "vectors": count,
         "mismatches": mismatches,
-        **image_stats(images["rtl"], images["tbn_float"], geo.mask),
-        "mean_ang_deg": float(np.nanmean(ang)),
-        "max_ang_deg": float(np.nanmax(ang)),
+        **diffs["rtl"].stats(),
+        "mean_ang_deg": ang_sum / ang_n if ang_n else None,
+        "max_ang_deg": ang_max if ang_n else None,
         "spec": spec.tag,
-        "rtl_sim_s": res.sim_seconds,
-        "rtl_cycles": res.cycles,
+        "rtl_sim_s": sim_s,
+        "rtl_cycles": cycles,
         **(extra or {}),
     }
     for name in ("tbn_fixed", "f9_float"):
-        s = image_stats(images[name], images["tbn_float"], geo.mask)
+        s = diffs[name].stats()
         stats[f"{name}_psnr_db"] = s["psnr_db"]
         stats[f"{name}_max_abs_lsb"] = s["max_abs_lsb"]
+    pixels = stats["pixels"]
 
     # the scene folder appears complete or not at all: written beside its place, then
     # swapped in (an interrupted run leaves no half-written folder, only the old one)
@@ -164,7 +247,7 @@ def render_scene(
         work.mkdir()
         for name, img in images.items():
             Image.fromarray(img).save(work / f"{name}.png", compress_level=1)
-        Image.fromarray(geo.mask).save(work / "mask.png")
+        Image.fromarray(mask).save(work / "mask.png")
         title = f"{scene}, {variant.name} on {sim} ({spec.tag})"
         write_diff(work / "diff.png", images["rtl"], images["tbn_float"], title)
         psnr_txt = psnr_text(stats["psnr_db"])
@@ -186,21 +269,21 @@ def render_scene(
         )
         wall = time.perf_counter() - t0
         stats["wall_s"] = wall
-        stats["pixels_per_s"] = geo.pixels / wall
+        stats["pixels_per_s"] = pixels / wall
         (work / "stats.json").write_text(json.dumps(stats, indent=2, allow_nan=False) + "\n")
         (work / "stats.md").write_text(stats_markdown(stats))
         if out_dir.exists():
             shutil.rmtree(out_dir)
         work.rename(out_dir)
     log(
-        f"{scene}: {geo.pixels:,} pixels, {mismatches} mismatches, PSNR {psnr_txt} dB, "
+        f"{scene}: {pixels:,} pixels, {mismatches} mismatches, PSNR {psnr_txt} dB, "
         f"max {stats['max_abs_lsb']} LSB, {wall:.1f} s -> {out_dir}"
     )
     if mismatches:
-        i = int(np.flatnonzero(bad)[0])
+        i, got, want = first_bad
         raise RenderFailed(
             f"{scene}: {mismatches} of {count} RTL outputs differ from the model (first: vector {i}, "
-            f"RTL {res.outputs[i].tolist()}, model {expect[i].tolist()}); stats in {out_dir / 'stats.json'}"
+            f"RTL {got}, model {want}); stats in {out_dir / 'stats.json'}"
         )
     return stats
 

@@ -52,13 +52,20 @@ class Geometry:
         return lvec, h
 
 
-def sphere(width: int, height: int, elevation_deg: float = 25.0, tiles: tuple[int, int] = (4, 2)) -> Geometry:
+def sphere(
+    width: int,
+    height: int,
+    elevation_deg: float = 25.0,
+    tiles: tuple[int, int] = (4, 2),
+    rows: tuple[int, int] | None = None,
+) -> Geometry:
     e = np.radians(elevation_deg)
     view = np.array([0.0, np.sin(e), np.cos(e)])
     right = np.array([1.0, 0.0, 0.0])
     up = np.cross(view, right)  # (0, cos e, -sin e)
     r = 0.46 * min(width, height)
-    rows, cols = np.mgrid[0:height, 0:width].astype(np.float64)
+    r0, r1 = rows or (0, height)
+    rows, cols = np.mgrid[r0:r1, 0:width].astype(np.float64)
     px = (cols + 0.5 - width / 2) / r
     py = (height / 2 - rows - 0.5) / r
     rho2 = px * px + py * py
@@ -79,8 +86,11 @@ def sphere(width: int, height: int, elevation_deg: float = 25.0, tiles: tuple[in
     return Geometry("sphere", width, height, mask, p, n, t, b, u, v, view, light, False, "y")
 
 
-def _plane(scene: str, width: int, height: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    rows, cols = np.mgrid[0:height, 0:width].astype(np.float64)
+def _plane(
+    width: int, height: int, rows: tuple[int, int] | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    r0, r1 = rows or (0, height)
+    rows, cols = np.mgrid[r0:r1, 0:width].astype(np.float64)
     aspect = width / max(width, height), height / max(width, height)
     x = ((cols + 0.5) / width - 0.5) * 2 * aspect[0]
     y = (0.5 - (rows + 0.5) / height) * 2 * aspect[1]
@@ -89,28 +99,28 @@ def _plane(scene: str, width: int, height: int) -> tuple[np.ndarray, np.ndarray,
     return x.ravel(), y.ravel(), u.ravel(), v.ravel()
 
 
-def wall(width: int, height: int) -> Geometry:
-    x, y, u, v = _plane("wall", width, height)
+def wall(width: int, height: int, rows: tuple[int, int] | None = None) -> Geometry:
+    x, y, u, v = _plane(width, height, rows)
     m = x.size
     p = np.stack([x, y, np.zeros(m)], axis=1)
     n = np.tile([0.0, 0.0, 1.0], (m, 1))
     t = np.tile([1.0, 0.0, 0.0], (m, 1))
     b = np.tile([0.0, 1.0, 0.0], (m, 1))
-    mask = np.ones((height, width), dtype=bool)
+    mask = np.ones((x.size // width, width), dtype=bool)
     return Geometry(
         "wall", width, height, mask, p, n, t, b, u, v, np.array([0.0, 0.0, 1.0]), np.array([-0.7, 0.8, 1.4]), True, "y"
     )
 
 
-def floor(width: int, height: int) -> Geometry:
-    x, y, u, v = _plane("floor", width, height)
+def floor(width: int, height: int, rows: tuple[int, int] | None = None) -> Geometry:
+    x, y, u, v = _plane(width, height, rows)
     m = x.size
     # seen from above: image right = +x, image up = -z
     p = np.stack([x, np.zeros(m), -y], axis=1)
     n = np.tile([0.0, 1.0, 0.0], (m, 1))
     t = np.tile([1.0, 0.0, 0.0], (m, 1))
     b = np.tile([0.0, 0.0, -1.0], (m, 1))
-    mask = np.ones((height, width), dtype=bool)
+    mask = np.ones((x.size // width, width), dtype=bool)
     return Geometry(
         "floor",
         width,
@@ -129,9 +139,17 @@ def floor(width: int, height: int) -> Geometry:
     )
 
 
-def make(scene: str, size: tuple[int, int], map_shape: tuple[int, int]) -> Geometry:
-    """The scene's geometry: the sphere at ``size`` (W, H), the planes at the map's size."""
+def frame(scene: str, size: tuple[int, int], map_shape: tuple[int, int]) -> tuple[int, int]:
+    """The image's (W, H): the sphere at ``size``, the planes at the map's size."""
+    return size if scene == "sphere" else (map_shape[1], map_shape[0])
+
+
+def make(
+    scene: str, size: tuple[int, int], map_shape: tuple[int, int], rows: tuple[int, int] | None = None
+) -> Geometry:
+    """The scene's geometry, of the whole image or of its rows ``rows`` = (first, end):
+    every pixel's values are the same either way (a render goes through in bands)."""
+    w, h = frame(scene, size, map_shape)
     if scene == "sphere":
-        return sphere(*size)
-    h, w = map_shape
-    return wall(w, h) if scene == "wall" else floor(w, h)
+        return sphere(w, h, rows=rows)
+    return wall(w, h, rows) if scene == "wall" else floor(w, h, rows)
