@@ -177,18 +177,35 @@ def invalid_texels(rgb: np.ndarray, full_scale: int) -> int:
     return int((bad | (n[..., 2] <= 0)).sum())
 
 
+class CodedMap:
+    """A normal map kept as its 8- or 16-bit codes (3 or 6 bytes a texel, not the 24
+    of float64 normals) and decoded where it is read: indexing it (rows, or gathered
+    texels) gives what indexing the decoded map would, texel for texel."""
+
+    def __init__(self, codes: np.ndarray, full_scale: int, directx: bool) -> None:
+        self.codes, self.full_scale, self.directx = codes, full_scale, directx
+        self.shape = codes.shape
+
+    def __getitem__(self, key) -> np.ndarray:
+        return decode_normals(self.codes[key], self.full_scale, self.directx)
+
+    def decoded(self) -> np.ndarray:
+        """The whole map, float64 (H, W, 3)."""
+        return decode_normals(self.codes, self.full_scale, self.directx)
+
+
 def load_normal_map(path: Path, directx: bool = False) -> np.ndarray:
     """An 8- or 16-bit RGB(A) normal map as unit normals (H, W, 3)."""
-    return load_normal_map_checked(path, directx)[0]
+    return load_normal_map_checked(path, directx)[0].decoded()
 
 
-def load_normal_map_checked(path: Path, directx: bool = False) -> tuple[np.ndarray, int]:
-    """The map as :func:`load_normal_map` gives it, and how many of its texels are
-    not valid normals (:func:`invalid_texels`); they are normalised as they are."""
+def load_normal_map_checked(path: Path, directx: bool = False) -> tuple[CodedMap, int]:
+    """The map, still coded (:class:`CodedMap`), and how many of its texels are not
+    valid normals (:func:`invalid_texels`); those are normalised as they are."""
     path = Path(path)
     im, rgb16 = _open(path)
     if rgb16 is not None:
-        return decode_normals(rgb16, 65535, directx), invalid_texels(rgb16, 65535)
+        return CodedMap(rgb16, 65535, directx), invalid_texels(rgb16, 65535)
     mode = im.mode
     if mode in ("RGBA", "LA", "PA") or (mode == "P" and "transparency" in im.info):
         rgba = np.asarray(im.convert("RGBA"))
@@ -198,8 +215,8 @@ def load_normal_map_checked(path: Path, directx: bool = False) -> tuple[np.ndarr
     if mode in ("LA", "PA"):
         raise MapError(f"{path}: mode {mode}: grey plus alpha; expected an RGB normal map (or pass it as --height)")
     if mode in ("RGB", "RGBA", "RGBX", "P", "CMYK", "YCbCr"):
-        rgb = np.asarray(im.convert("RGB"))
-        return decode_normals(rgb, 255, directx), invalid_texels(rgb, 255)
+        rgb = np.asarray(im if mode == "RGB" else im.convert("RGB"))
+        return CodedMap(rgb, 255, directx), invalid_texels(rgb, 255)
     if mode in ("L", "I;16", "I;16B", "I;16L", "I", "F", "1"):
         raise MapError(f"{path}: mode {mode}: one channel; expected an RGB normal map (a height map goes to --height)")
     raise MapError(f"{path}: mode {mode}: expected an 8- or 16-bit RGB normal map")
