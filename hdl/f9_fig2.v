@@ -25,11 +25,8 @@
 // Throughput 1 vector / 4 cycles (MUL5 is busy every cycle). The stream front and
 // back are the shell every core shares (ts_shell): a vector arriving in C0-C2 waits
 // in its skid, and the result enters its output FIFO at the end of C3.
-module f9_fig2 #(
-    `TS_F9_PARAMS  // W, G, the A_R PROM (ts_core.vh)
-) (
-    `TS_CORE_PORTS(6 * W)  // in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x} (ts_core.vh)
-);
+// Parameters W, G and the A_R PROM's; ports in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x} (ts_core.vh).
+module f9_fig2 #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     `TS_F9_WIDTHS;
     localparam integer M5A_W = WM;  // MX1: Az, an_q, dx_q, dy_q
     localparam integer M5B_W = (ROM_WORD_BITS + 1 > W) ? ROM_WORD_BITS + 1 : W;  // MX2: Nx, Ny, A_R

@@ -39,21 +39,15 @@
 //   A'x, A'y rounded: the result             | L_DY + M + A + N
 //
 // M = `TS_MUL_LAT, Q = `TS_ROM_LAT, N = `TS_NARROW_LAT, A = `TS_ADD_LAT.
-module f9_fig2_ii2 #(
-    `TS_F9_PARAMS  // W, G, the A_R PROM (ts_core.vh)
-) (
-    `TS_CORE_PORTS(6 * W)  // in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x} (ts_core.vh)
-);
+// Parameters W, G and the A_R PROM's; ports in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x} (ts_core.vh).
+module f9_fig2_ii2 #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     `TS_F9_WIDTHS;
     localparam integer ARL_W = ROM_WORD_BITS - 1;  // A_R': the low bits, zero-extended to a signed operand
     localparam integer MA_W = WM;  // MUL1-MUL3 operand a: Ax/Ay/Az or A_N/dx/dy
     localparam integer MB_W = (ARL_W + 1 > W) ? ARL_W + 1 : W;  // operand b: Nx/Ny/Nz or A_R'
     localparam integer MP_W = MA_W + MB_W;
     localparam integer P7_W = WM + ROM_WORD_BITS;  // dx * A_R, signed
-    localparam integer M = `TS_MUL_LAT;
-    localparam integer Q = `TS_ROM_LAT;
-    localparam integer N = `TS_NARROW_LAT;
-    localparam integer A = `TS_ADD_LAT;
+    `TS_F9_LATENCIES;
     localparam integer L_AR = 3 + Q;
     localparam integer L_DX = M + A + N;
     localparam integer L_AN = M + 2 * A + N;
@@ -81,21 +75,10 @@ module f9_fig2_ii2 #(
     `TS_F9_OPERANDS;
 
     // ---- PROM: A_R at L_AR ---------------------------------------------------------------------------
-    wire [ROM_ADDR_BITS-1:0] addr;
     wire [ROM_WORD_BITS-1:0] ar;
-    f9_ar_addr #(.W(W), .ROM_ADDR_BITS(ROM_ADDR_BITS), .PIPELINED(1)) u_addr (.clk(clk), .en(en), .ny(ny), .addr(addr));
-    ts_rom #(
-        .ADDR_BITS(ROM_ADDR_BITS),
-        .WORD_BITS(ROM_WORD_BITS),
-        .OUTREG   (1),
-        .ROM_FILE (ROM_FILE),
-        .INIT     (ROM_INIT)
-    ) u_prom (
-        .clk   (clk),
-        .en    (en),
-        .addr  (addr),
-        .data_q(ar)
-    );
+    f9_ar_prom #(
+        .W(W), .ROM_ADDR_BITS(ROM_ADDR_BITS), .ROM_WORD_BITS(ROM_WORD_BITS), .ROM_FILE(ROM_FILE), .ROM_INIT(ROM_INIT)
+    ) u_ar (.clk(clk), .en(en), .ny(ny), .ar(ar));
 
     // ---- values waiting for their odd slot ------------------------------------------------------------
     wire signed [WM-1:0] an, dx, dy, dx_dy;

@@ -32,18 +32,12 @@
 //
 // The shell (ts_shell) holds the operand register, the valid bits, the credit that
 // sets in_ready and the output FIFO; its DEPTH is the result's level + 1.
-module f9_pipe #(
-    `TS_F9_PARAMS  // W, G, the A_R PROM (ts_core.vh)
-) (
-    `TS_CORE_PORTS(6 * W)  // in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x} (ts_core.vh)
-);
+// Parameters W, G and the A_R PROM's; ports in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x} (ts_core.vh).
+module f9_pipe #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     `TS_F9_WIDTHS;
     localparam integer P6_W = WM + W;
     localparam integer P7_W = WM + ROM_WORD_BITS;  // signed dx or dy times unsigned A_R
-    localparam integer M = `TS_MUL_LAT;
-    localparam integer Q = `TS_ROM_LAT;
-    localparam integer N = `TS_NARROW_LAT;
-    localparam integer A = `TS_ADD_LAT;
+    `TS_F9_LATENCIES;
     localparam integer L_AR = 3 + Q;  // A_R
     localparam integer L_DX = M + A + N;  // dx rounded
     localparam integer L_AN = M + 2 * A + N;  // A_N and A'z rounded
@@ -71,31 +65,10 @@ module f9_pipe #(
     ts_mul #(.A_W(W), .B_W(W)) u_mul5 (.clk(clk), .en(en), .a(az), .b(nx), .p(p5));
 
     // ---- PROM: the address (Ny copied at level 1, |Ny| at 2, clamped at 3), then the read ---------------------
-    wire [ROM_ADDR_BITS-1:0] addr;
-    f9_ar_addr #(
-        .W            (W),
-        .ROM_ADDR_BITS(ROM_ADDR_BITS),
-        .PIPELINED    (1)
-    ) u_addr (
-        .clk (clk),
-        .en  (en),
-        .ny  (ny),
-        .addr(addr)
-    );
-
     wire [ROM_WORD_BITS-1:0] ar;  // level L_AR
-    ts_rom #(
-        .ADDR_BITS(ROM_ADDR_BITS),
-        .WORD_BITS(ROM_WORD_BITS),
-        .OUTREG   (1),
-        .ROM_FILE (ROM_FILE),
-        .INIT     (ROM_INIT)
-    ) u_prom (
-        .clk   (clk),
-        .en    (en),
-        .addr  (addr),
-        .data_q(ar)
-    );
+    f9_ar_prom #(
+        .W(W), .ROM_ADDR_BITS(ROM_ADDR_BITS), .ROM_WORD_BITS(ROM_WORD_BITS), .ROM_FILE(ROM_FILE), .ROM_INIT(ROM_INIT)
+    ) u_ar (.clk(clk), .en(en), .ny(ny), .ar(ar));
 
     // ---- the exact sums: Ax Nx + Ay Ny and dx at M + A, dot at M + 2A --------------------------
     wire signed [DOT_W-1:0] s12, dot;

@@ -67,6 +67,14 @@
     localparam integer DOT_W = PW + 2; \
     localparam integer DY_W = WM + W + 1
 
+// The pipelined formula (9) cores' block latencies (ts_lat.vh): M a multiplier, Q the
+// PROM read, N a narrowing, A an exact sum.
+`define TS_F9_LATENCIES \
+    localparam integer M = `TS_MUL_LAT; \
+    localparam integer Q = `TS_ROM_LAT; \
+    localparam integer N = `TS_NARROW_LAT; \
+    localparam integer A = `TS_ADD_LAT
+
 // A formula (9) core's operands, signed sQ1.(W-2), from the operand register `ops`
 // ({Nz, Ny, Nx, Az, Ay, Ax}, the registry's A, N blocks).
 `define TS_F9_OPERANDS \
