@@ -15,9 +15,14 @@ import numpy as np
 DIFF_RANGE = 16
 
 
-def diff_map(img: np.ndarray, ref: np.ndarray) -> np.ndarray:
-    """Largest channel |difference| per pixel, in 8-bit LSB."""
-    return np.abs(img.astype(np.int16) - ref.astype(np.int16)).max(-1)
+def diff_map(img: np.ndarray, ref: np.ndarray, rows: int = 512) -> np.ndarray:
+    """Largest channel |difference| per pixel, in 8-bit LSB (int16), ``rows`` image
+    rows at a time so that the int16 temporaries stay small."""
+    out = np.empty(img.shape[:2], dtype=np.int16)
+    for r in range(0, img.shape[0], rows):
+        d = img[r : r + rows].astype(np.int16) - ref[r : r + rows].astype(np.int16)
+        out[r : r + rows] = np.abs(d).max(-1)
+    return out
 
 
 def _max_pool(d: np.ndarray, limit: int) -> np.ndarray:
