@@ -80,6 +80,9 @@ def cmd_render(args: argparse.Namespace) -> int:
 
     try:
         invalid = 0
+        source = args.normal_map or args.height
+        if source is not None and source.is_file() and source.stat().st_size > 8 << 20:
+            _log(f"reading {source} ({source.stat().st_size >> 20} MB)")
         if args.normal_map:
             (nmap, invalid), stem = load_normal_map_checked(args.normal_map, args.directx), args.normal_map.stem
         elif args.height:

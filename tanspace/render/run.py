@@ -32,7 +32,7 @@ from tanspace.render import scenes as sc
 from tanspace.render.figures import diff_map, write_compare, write_diff
 from tanspace.render.maps import sample_bilinear
 from tanspace.render.shade import image_stats, psnr_text, shade, to_image
-from tanspace.sim.batch import run_batch
+from tanspace.sim.batch import build_batch, run_batch
 
 STAT_KEYS = (
     "scene",
@@ -94,6 +94,8 @@ def split_lh(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 #: pixels (about 1.1 KB each while in flight, two bands at a time), so its memory is
 #: the four 8-bit images and the map, whatever the size
 BAND_PIXELS = 1 << 17
+#: renders above this many pixels say when they start writing their images (seconds of PNG)
+LOG_WRITES_ABOVE = 1 << 21
 
 
 class _Diff:
@@ -205,6 +207,7 @@ def render_scene(
             ang_max = max(ang_max, float(np.nanmax(ang)))
         bar.advance(r1 - r0)
 
+    build_batch(variant, spec, sim, log=log)  # a first build takes 15-25 s: say so before it starts
     with ThreadPoolExecutor(max_workers=1) as pool:
         previous = None
         for rows in bands:
@@ -245,6 +248,8 @@ def render_scene(
     with tempfile.TemporaryDirectory(prefix=f".{out_dir.name}.", dir=out_dir.parent) as tmp:
         work = Path(tmp) / out_dir.name
         work.mkdir()
+        if pixels > LOG_WRITES_ABOVE:
+            log(f"{scene}: writing the images ({pixels:,} pixels)")
         for name, img in images.items():
             Image.fromarray(img).save(work / f"{name}.png", compress_level=1)
         Image.fromarray(mask).save(work / "mask.png")

@@ -92,7 +92,9 @@ endmodule
 """
 
 
-def build_batch(variant: Design, spec: Spec, sim: str, netlist: Path | None = None) -> tuple[list[str], float]:
+def build_batch(
+    variant: Design, spec: Spec, sim: str, netlist: Path | None = None, log=None
+) -> tuple[list[str], float]:
     """Compile the batch testbench (if its inputs changed); return (run command, seconds).
     With ``netlist`` (a Yosys ``write_verilog`` of ``variant`` at ``spec``), the DUT is
     that gate-level netlist, simulated with the ECP5 cell models (tanspace.synth.gate).
@@ -164,11 +166,15 @@ def build_batch(variant: Design, spec: Spec, sim: str, netlist: Path | None = No
     with build_lock(bdir):
         if not (exe.exists() and stamp.exists() and stamp.read_text() == key):
             stamp.unlink(missing_ok=True)
+            if log:
+                log(f"{sim}: building the batch simulator of {variant.name} ({spec.tag}), once per format set")
             res = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=bdir)
             if res.returncode != 0:
                 tail = "\n".join((res.stdout + res.stderr).strip().splitlines()[-20:])
                 raise RtlCheckFailed(f"building the {sim} batch testbench for {variant.name} failed:\n{tail}")
             stamp.write_text(key)
+            if log:
+                log(f"{sim}: built in {time.perf_counter() - t0:.0f} s")
     return run, time.perf_counter() - t0
 
 
@@ -255,7 +261,7 @@ def run_batch(
     if chunk is None:
         chunk = max(1 << 16, -(-m // max(1, jobs)))
     chunk = max(1, min(chunk, MAX_VECTORS))
-    run_cmd, build_s = build_batch(variant, spec, sim, netlist)
+    run_cmd, build_s = build_batch(variant, spec, sim, netlist, log=log)
     tag = f"{sim}_{variant.name}_{spec.tag}"
     env = verilator_env() if sim == "verilator" else None
     plusargs = [f"+gap={gap}", f"+bp={backpressure}", f"+seed={seed}"]
