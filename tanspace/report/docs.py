@@ -40,6 +40,14 @@ class DocsError(RuntimeError):
     pass
 
 
+def read_block(text: str, name: str) -> str:
+    """The body of README block ``name`` (between its begin and end markers)."""
+    m = re.search(rf"<!-- {name}:begin -->\n(.*?)<!-- {name}:end -->", text, re.S)
+    if not m:
+        raise DocsError(f"README.md has no <!-- {name}:begin --> ... <!-- {name}:end --> block")
+    return m.group(1)
+
+
 def replace_block(text: str, name: str, body: str) -> str:
     pattern = re.compile(rf"(<!-- {name}:begin -->\n).*?(<!-- {name}:end -->)", re.S)
     if not pattern.search(text):
@@ -129,6 +137,12 @@ def report_block(renders: Path, docs: Path) -> str:
             dst.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(src, dst)
     shutil.copyfile(renders / "report.md", docs / "report.md")
+    return report_summary(data)
+
+
+def report_summary(data: ReportData) -> str:
+    """The README's report block: the default-format table, the robust target and the
+    conclusions, from the report's data."""
     return (
         f"From [docs/report.md](docs/report.md) ({FORM_LABEL[data.form]}; refreshed by `make docs`):\n\n"
         f"{default_section(data).strip()}\n\n{robust_lead(data)}\n\n{conclusions(data).strip()}\n"
