@@ -13,6 +13,7 @@ import argparse
 import fcntl
 import os
 import sys
+import zlib
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -99,11 +100,15 @@ def run_testbench(
     extra_env: dict[str, str] | None = None,
 ) -> Path:
     """Build (if its sources changed) and run ``variant``'s cocotb test module (or
-    ``module``) on ``sim``; return the results file. Raises TestbenchFailed naming the
+    ``module``) on ``sim``, with cocotb's seed ``seed`` (default: fixed per variant and
+    format set); return the results file. Raises TestbenchFailed naming the
     first failing test."""
     from cocotb_test.simulator import Icarus, Verilator
 
     use(sim)
+    if seed is None:
+        # fixed per build, so a failure repeats; each test mixes its own name in (tb.bench)
+        seed = zlib.crc32(f"{variant.name}/{spec.tag}".encode()) & 0x7FFFFFFF
     _, inc_dir = generated(spec)
     kind = "cocotb-waves" if waves else ("cocotb-cov" if coverage else "cocotb")
     bdir = build_dir(sim, variant, spec, kind)
