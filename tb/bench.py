@@ -96,7 +96,9 @@ class Bench:
         return rows[idx], outs
 
     def problems(self) -> list[str]:
-        return self.board.report(unpack) + self.loop.x_seen[:10]
+        """The scoreboard's problems (each mismatch with its input row, in sQ1.FI codes,
+        and the bench's name, which says the stimulus group) and any X seen."""
+        return self.board.report(unpack, rows=self.all_rows().tolist()) + self.loop.x_seen[:10]
 
     def passed(self) -> tuple[np.ndarray, np.ndarray]:
         """Log every scoreboard problem and fail on any (mismatch, loss, extra output,

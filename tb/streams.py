@@ -198,11 +198,18 @@ class Scoreboard:
         self.flushed_by_reset += len(self.expected)
         self.expected.clear()
 
-    def report(self, decode: Callable[[int], tuple]) -> list[str]:
-        """Human-readable problems (empty when clean)."""
+    def report(
+        self, decode: Callable[[int], tuple], rows=None, fields: tuple[str, ...] = ("A'x", "A'y", "A'z")
+    ) -> list[str]:
+        """Human-readable problems (empty when clean): each mismatch names the input
+        (its row of ``rows`` when given) and the output fields that differ."""
         out = []
         for m in self.mismatches[:10]:
-            out.append(f"{self.name}: input #{m.index}: got {decode(m.got)}, model {decode(m.expect)} ({m.diagnosis})")
+            got, want = decode(m.got), decode(m.expect)
+            names = fields if len(fields) == len(got) else tuple(f"[{i}]" for i in range(len(got)))
+            diff = ", ".join(f"{n} {g} (model {e})" for n, g, e in zip(names, got, want, strict=True) if g != e)
+            given = f" {list(rows[m.index])}" if rows is not None and m.index < len(rows) else ""
+            out.append(f"{self.name}: input #{m.index}{given}: {diff or 'same fields'} ({m.diagnosis})")
         if len(self.mismatches) > 10:
             out.append(f"{self.name}: ... {len(self.mismatches) - 10} more mismatches")
         if self.expected:

@@ -54,3 +54,11 @@ def test_wrong_value_and_reset_flush():
     assert b.mismatches[0].diagnosis == "wrong value"
     b.reset()
     assert b.flushed_by_reset == 3 and not b.expected
+
+
+def test_a_mismatch_names_its_input_and_the_fields_that_differ():
+    b = board_with(2)
+    b.observe(100)
+    b.observe(7)
+    (line,) = b.report(lambda w: (w, 0, 1), rows=[[1, 2, 3], [4, 5, 6]])
+    assert "input #1 [4, 5, 6]: A'x 7 (model 101)" in line and "A'y" not in line
