@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import os
 import shutil
 import subprocess
 import tempfile
@@ -145,7 +146,11 @@ def test_mult18x18d_model_against_numpy(tmp_path):
 
 # ---- DP16KD and ts_rom's INITVAL packing --------------------------------------------------------------
 
-SHAPES = [(10, 18), (11, 9), (11, 18), (8, 18), (10, 14), (11, 14)]
+# the tables the regression's formats use (A_R and rsqrt 1024 x 18, robust rsqrt 2048 x 18,
+# the narrow format's 1024 and 2048 x 14); LONG=1 adds a 2048 x 9 and a 256-entry image
+SHAPES = [(10, 18), (11, 18), (10, 14), (11, 14)]
+if os.environ.get("LONG", "0") not in ("", "0"):
+    SHAPES += [(11, 9), (8, 18)]
 
 
 def image(tmp: Path, abits: int, wbits: int, seed: int) -> list[int]:
