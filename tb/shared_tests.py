@@ -64,15 +64,17 @@ async def stall_patterns(dut, rows: Rows, finish: Finish, gap: float, bp: float)
         assert per < VARIANT.cycles_per_vector + 0.2
 
 
-async def reset_midstream(dut, rows: Rows, finish: Finish) -> None:
-    """Reset with vectors in flight, then correct operation: what was in flight is
-    flushed (and counted), everything sent afterwards comes out right."""
-    bench = Bench(dut, "reset_midstream", gap=0.1, backpressure=0.3)
+async def reset_midstream(dut, rows: Rows, finish: Finish, reset_cycles: int = 2) -> None:
+    """Reset (``reset_cycles`` clock edges, out_ready low) with vectors in flight, then
+    correct operation: what was in flight is flushed (and counted), nothing comes out
+    of the reset (an output then is a phantom the scoreboard names), and everything
+    sent afterwards comes out right."""
+    bench = Bench(dut, f"reset_midstream_{reset_cycles}", gap=0.1, backpressure=0.3)
     await bench.start()
     bench.submit(rows(bench, 400))
     await bench.loop.run(cycles=150 * VARIANT.cycles_per_vector)
     in_flight = len(bench.board.expected)
-    await bench.loop.reset(cycles=2)
+    await bench.loop.reset(cycles=reset_cycles)
     flushed = bench.board.flushed_by_reset
     assert flushed == in_flight
     capacity = int(dut.u_shell.CAP.value)  # the shell's credit: what the core may hold
@@ -107,9 +109,10 @@ def stream_tests(module: str, rows: Rows, finish: Finish, final: Callable[[objec
         """Idle gaps, backpressure, both, at several rates; also the full-rate case."""
         await stall_patterns(dut, rows, finish, *stalls)
 
-    async def test_reset_midstream(dut):
-        """Reset with vectors in flight, then correct operation."""
-        await reset_midstream(dut, rows, finish)
+    async def test_reset_midstream(dut, reset_cycles):
+        """Reset with vectors in flight (for one cycle, the README's minimum, and for
+        two), the output stalled, then correct operation."""
+        await reset_midstream(dut, rows, finish, reset_cycles)
 
     async def test_idle_inputs_ignored(dut, idle):
         """X, Z or noise on in_data while in_valid is low never reaches an output."""
@@ -124,7 +127,7 @@ def stream_tests(module: str, rows: Rows, finish: Finish, final: Callable[[objec
         fn.__module__, fn.__qualname__ = module, fn.__name__
     return {
         "test_stall_patterns": cocotb.test()(cocotb.parametrize(stalls=STALL_RATES)(test_stall_patterns)),
-        "test_reset_midstream": cocotb.test()(test_reset_midstream),
+        "test_reset_midstream": cocotb.test()(cocotb.parametrize(reset_cycles=[1, 2])(test_reset_midstream)),
         "test_idle_inputs_ignored": cocotb.test()(cocotb.parametrize(idle=IDLE_DRIVES)(test_idle_inputs_ignored)),
         "test_coverage_and_float_error": cocotb.test()(test_coverage_and_float_error),
     }
