@@ -31,7 +31,7 @@ from tanspace.registry import Design, Vectors
 from tanspace.render import scenes as sc
 from tanspace.render.figures import diff_map, write_compare, write_diff
 from tanspace.render.maps import sample_bilinear
-from tanspace.render.shade import image_stats, psnr_text, shade, to_image
+from tanspace.render.shade import ImageDiff, image_stats, psnr_text, shade, to_image
 from tanspace.sim.batch import build_batch, run_batch
 
 STAT_KEYS = (
@@ -98,32 +98,6 @@ BAND_PIXELS = 1 << 17
 LOG_WRITES_ABOVE = 1 << 21
 
 
-class _Diff:
-    """The 8-bit comparison of an image with the reference (shade.image_stats),
-    accumulated band by band in exact integer sums."""
-
-    def __init__(self) -> None:
-        self.n = self.sq = self.abs = self.max = self.over = self.pixels = 0
-
-    def add(self, img: np.ndarray, ref: np.ndarray, mask: np.ndarray) -> None:
-        d = np.abs(img[mask].astype(np.int64) - ref[mask].astype(np.int64))
-        self.n += d.size
-        self.sq += int((d * d).sum())
-        self.abs += int(d.sum())
-        self.max = max(self.max, int(d.max()) if d.size else 0)
-        self.over += int((d.max(1) > 1).sum()) if d.size else 0
-        self.pixels += len(d)
-
-    def stats(self) -> dict[str, float | None]:
-        mse = self.sq / self.n if self.n else 0.0
-        return {
-            "psnr_db": None if mse == 0 else float(10 * np.log10(255.0**2 / mse)),
-            "max_abs_lsb": self.max,
-            "mean_abs_lsb": self.abs / self.n if self.n else 0.0,
-            "frac_gt_1lsb": self.over / self.pixels if self.pixels else 0.0,
-        }
-
-
 @dataclass
 class _Band:
     """One row band in flight: its geometry, inputs, RTL run and references."""
@@ -158,7 +132,7 @@ def render_scene(
     names = ("rtl", "tbn_float", "tbn_fixed", "f9_float")
     images = {name: np.empty((height, width, 3), dtype=np.uint8) for name in names}
     mask = np.zeros((height, width), dtype=bool)
-    diffs = {name: _Diff() for name in ("rtl", "tbn_fixed", "f9_float")}
+    diffs = {name: ImageDiff() for name in ("rtl", "tbn_fixed", "f9_float")}
     ang_sum, ang_n, ang_max = 0.0, 0, -np.inf
     count = mismatches = cycles = 0
     sim_s, first_bad = 0.0, None

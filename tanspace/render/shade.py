@@ -52,18 +52,37 @@ def psnr_text(psnr: float | None, spec: str = ".1f") -> str:
     return "inf" if psnr is None else format(psnr, spec)
 
 
+class ImageDiff:
+    """The 8-bit comparison of an image with its reference over the rendered pixels,
+    accumulated part by part (a render's row bands) in exact integer sums, so the
+    result does not depend on how the image was split."""
+
+    def __init__(self) -> None:
+        self.n = self.sq = self.abs = self.max = self.over = self.pixels = 0
+
+    def add(self, img: np.ndarray, ref: np.ndarray, mask: np.ndarray) -> None:
+        d = np.abs(img[mask].astype(np.int64) - ref[mask].astype(np.int64))
+        self.n += d.size
+        self.sq += int((d * d).sum())
+        self.abs += int(d.sum())
+        self.max = max(self.max, int(d.max()) if d.size else 0)
+        self.over += int((d.max(1) > 1).sum()) if d.size else 0
+        self.pixels += len(d)
+
+    def stats(self) -> dict[str, float | None]:
+        mse = self.sq / self.n if self.n else 0.0
+        return {
+            "psnr_db": None if mse == 0 else float(10 * np.log10(255.0**2 / mse)),
+            "max_abs_lsb": self.max,
+            "mean_abs_lsb": self.abs / self.n if self.n else 0.0,
+            "frac_gt_1lsb": self.over / self.pixels if self.pixels else 0.0,
+        }
+
+
 def image_stats(img: np.ndarray, ref: np.ndarray, mask: np.ndarray) -> dict[str, float | None]:
-    """8-bit comparison over the rendered pixels: PSNR, max and mean |difference|
-    in LSB, and the fraction of pixels with a channel more than 1 LSB off."""
-    a = img[mask].astype(np.int64)
-    b = ref[mask].astype(np.int64)
-    d = np.abs(a - b)
-    mse = float((d * d).mean()) if d.size else 0.0
-    # identical images have no finite PSNR: null in stats.json (strict JSON), "inf" in text
-    psnr = None if mse == 0 else float(10 * np.log10(255.0**2 / mse))
-    return {
-        "psnr_db": psnr,
-        "max_abs_lsb": int(d.max()) if d.size else 0,
-        "mean_abs_lsb": float(d.mean()) if d.size else 0.0,
-        "frac_gt_1lsb": float((d.max(1) > 1).mean()) if d.size else 0.0,
-    }
+    """8-bit comparison over the rendered pixels: PSNR (None for identical images:
+    null in stats.json, "inf" in text), max and mean |difference| in LSB, and the
+    fraction of pixels with a channel more than 1 LSB off."""
+    diff = ImageDiff()
+    diff.add(img, ref, mask)
+    return diff.stats()

@@ -5,7 +5,8 @@ read it and nothing else, so a figure in the README is the figure of the report.
 
 Angles are in degrees, Fmax in MHz, throughput in Mvectors/s. Synthesis results and
 accuracy rows are keyed by design name and :class:`Spec`, never by a tag string.
-Non-finite floats are written as ``null`` (strict JSON) and read back as NaN.
+Non-finite floats are written as ``null`` (strict JSON) and read back as None, which
+the tables print as "-" (a render's PSNR of None: identical images, "inf").
 """
 
 from __future__ import annotations
@@ -123,7 +124,6 @@ class ReportData:
     def from_json(cls, d: dict) -> ReportData:
         if d.get("schema") != SCHEMA:
             raise ValueError(f"report data schema {d.get('schema')!r}: expected {SCHEMA} (run `make report` again)")
-        d = _restore(d)
         return cls(
             form=d["form"],
             written=d["written"],
@@ -166,16 +166,4 @@ def _strict(x):
         return {k: _strict(v) for k, v in x.items()}
     if isinstance(x, list | tuple):
         return [_strict(v) for v in x]
-    return x
-
-
-def _restore(x):
-    """null back to NaN (the nulls the writer makes), but a render's ``psnr_db``, where
-    null means identical images (tanspace.render.shade.image_stats)."""
-    if x is None:
-        return math.nan
-    if isinstance(x, dict):
-        return {k: v if k.endswith("psnr_db") and v is None else _restore(v) for k, v in x.items()}
-    if isinstance(x, list):
-        return [_restore(v) for v in x]
     return x
