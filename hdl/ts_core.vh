@@ -44,15 +44,26 @@
 
 // The shell (ts_shell.v) between the ports and the datapath, with its datapath-side
 // wires: `ops` the operand register (stage 1), `res` the result of stage DEPTH_,
-// `phase` the cycle within the II_ cycles of a vector.
+// `phase` the cycle within the II_ cycles of a vector. The stream proofs
+// (tanspace/formal.py) define TS_FORMAL_FREE_RESULT: the shell then takes a result
+// that may be anything in every cycle, so they hold whatever the datapath computes
+// (and the solver drops the datapath).
+`ifdef TS_FORMAL_FREE_RESULT
+`define TS_SHELL_RESULT res_free
+`define TS_SHELL_RESULT_DECL (* anyseq *) wire [3*W-1:0] res_free;
+`else
+`define TS_SHELL_RESULT res
+`define TS_SHELL_RESULT_DECL
+`endif
 `define TS_CORE_SHELL(IN_W_, DEPTH_, II_) \
     wire [(IN_W_)-1:0] ops; \
     wire [3*W-1:0] res; \
     wire [2:0] phase; \
+    `TS_SHELL_RESULT_DECL \
     ts_shell #(.IN_W(IN_W_), .OUT_W(3 * W), .DEPTH(DEPTH_), .II(II_)) u_shell ( \
         .clk(clk), .rst(rst), .in_valid(in_valid), .in_ready(in_ready), .in_data(in_data), \
         .out_valid(out_valid), .out_ready(out_ready), .out_data(out_data), \
-        .phase(phase), .ops(ops), .res(res) \
+        .phase(phase), .ops(ops), .res(`TS_SHELL_RESULT) \
     )
 
 // The formula (9) cores' derived widths: FI fraction bits of inputs and outputs; WM

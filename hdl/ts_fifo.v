@@ -34,6 +34,9 @@ module ts_fifo #(
     output wire              out_valid,
     input  wire              out_ready,
     output wire [DATA_W-1:0] out_data
+`ifdef FORMAL
+    , output wire [ADDR_BITS+2:0] f_words  // words held (formal only: ts_shell's invariants)
+`endif
 );
     localparam integer MEM_D = 1 << ADDR_BITS;
 
@@ -158,6 +161,29 @@ module ts_fifo #(
 
     assign out_valid = v_q[0];
     assign out_data = e0_q;
+
+`ifdef FORMAL
+    // ---- formal: words pushed and not read, against where the FIFO keeps them --------------------
+    reg [ADDR_BITS+2:0] f_words_q = 0;
+    always @(posedge clk) begin
+        if (rst) f_words_q <= 0;
+        else f_words_q <= f_words_q + push - pop;
+    end
+    assign f_words = f_words_q;
+    // words in the memory: the rest are in the read register and the queue
+    wire [ADDR_BITS+2:0] f_mem = f_words_q - rd_valid_q - v_q[0] - v_q[1] - v_q[2];
+    wire [MEM_D:0] f_occ_expect = ({{MEM_D{1'b0}}, 1'b1} << f_mem) - 1'b1;  // a shift, not a count
+    wire [ADDR_BITS-1:0] f_ptr_diff = wptr_q - rptr_q;
+    reg f_past = 1'b0;
+    always @(posedge clk) f_past <= 1'b1;
+    always @(*) begin
+        if (f_past && !rst) begin
+            queue : assert (v_q == 3'b000 || v_q == 3'b001 || v_q == 3'b011 || v_q == 3'b111);
+            words : assert (f_mem <= MEM_D && f_words_q >= rd_valid_q + v_q[0] + v_q[1] + v_q[2]);
+            occupancy : assert ({1'b0, occ_q} == f_occ_expect && f_ptr_diff == f_mem[ADDR_BITS-1:0]);
+        end
+    end
+`endif
 endmodule
 
 `default_nettype wire

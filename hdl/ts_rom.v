@@ -147,7 +147,7 @@ module ts_rom #(
 
     initial begin
         $readmemh(ROM_FILE, mem);
-`ifndef VERILATOR
+`ifdef __ICARUS__
         // Icarus only warns on a missing or short image; a ROM of X must not run silently.
         if (^mem[0] === 1'bx || ^mem[DEPTH-1] === 1'bx) $fatal(1, "ts_rom: %0s: missing or short image", ROM_FILE);
 `endif

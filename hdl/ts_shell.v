@@ -99,6 +99,9 @@ module ts_shell #(
     end
     wire push = valid_q[DEPTH];
 
+`ifdef FORMAL
+    wire [MEM_AW+2:0] f_fifo_words;  // words the FIFO holds (its own count, checked there)
+`endif
     // ---- output FIFO ----------------------------------------------------------------------------------
     ts_fifo #(
         .DATA_W   (OUT_W),
@@ -111,6 +114,9 @@ module ts_shell #(
         .out_valid(out_valid),
         .out_ready(out_ready),
         .out_data (out_data)
+`ifdef FORMAL
+        , .f_words(f_fifo_words)
+`endif
     );
     wire pop = out_valid & out_ready;
 
@@ -135,6 +141,66 @@ module ts_shell #(
     assign in_ready = in_ready_q;
     assign phase = phase_q;
     assign ops = ops_q;
+
+`ifdef FORMAL
+`ifndef TS_FORMAL_LATENCY_BOUND
+    // the core's promised latency (tanspace/registry.py, set by tanspace/formal.py); this
+    // default is what the shell's structure gives: DEPTH stages, up to II - 1 cycles in the skid, the FIFO's head
+`define TS_FORMAL_LATENCY_BOUND (DEPTH + II)
+`endif
+    // ---- formal: the ports' contract (formal/ts_stream_contract.v), and the invariants
+    // that tie its count of vectors inside to this shell's state (for k-induction) -------------------
+    localparam integer CNT_W = $clog2(CAP + 2);
+    wire [CNT_W-1:0] f_inflight;
+    ts_stream_contract #(
+        .OUT_W       (OUT_W),
+        .II          (II),
+        .CAPACITY    (CAP),
+        .LATENCY     (`TS_FORMAL_LATENCY_BOUND),
+        .FIRST_ACCEPT(2)
+    ) u_contract (
+        .clk(clk), .rst(rst), .in_valid(in_valid), .in_ready(in_ready), .out_valid(out_valid),
+        .out_ready(out_ready), .out_data(out_data), .inflight(f_inflight)
+    );
+
+    function automatic [CNT_W-1:0] f_ones(input [DEPTH-1:0] bits);
+        integer k;
+        begin
+            f_ones = 0;
+            for (k = 0; k < DEPTH; k = k + 1) f_ones = f_ones + bits[k];
+        end
+    endfunction
+    // the credit's thermometer with f_inflight bits set (a shift, not a count: easier on the solver)
+    wire [CAP:0] f_used_expect = ({{CAP{1'b0}}, 1'b1} << f_inflight) - 1'b1;
+    // stage k marked while one of the II - 1 stages behind it is: two vectors too close
+    reg [DEPTH:1] f_within_ii;
+    integer f_k;
+    always @(*) begin
+        f_within_ii = {DEPTH{1'b0}};
+        for (f_k = 1; f_k < II; f_k = f_k + 1) f_within_ii = f_within_ii | (valid_q >> f_k);
+    end
+    reg f_past = 1'b0;
+    always @(posedge clk) f_past <= 1'b1;
+    always @(*) begin
+        if (f_past && !rst) begin
+            // a vector is in exactly one place: the skid, a stage, or the FIFO
+            in_one_place : assert (f_inflight == skid_valid_q + f_ones(valid_q) + f_fifo_words);
+            credit : assert ({1'b0, used_q} == f_used_expect);
+            phase_take : assert (take == (phase_q == LAST) && phase_q <= LAST);
+            // the operand register loads once every II cycles, so vectors are II stages apart
+            spaced : assert ((valid_q & f_within_ii) == 0);
+`ifdef TS_FORMAL_SINK_READY
+            // a ready sink reads every word the cycle after it arrives
+            drained : assert (f_fifo_words <= 1);
+`endif
+`ifdef TS_FORMAL_FULL_RATE
+            // at full rate an II > 1 core takes a vector into the skid, never straight in:
+            // acceptance and the operand register's load alternate
+            aligned : assert (II == 1 || !(in_ready_q && take));
+`endif
+        end
+    end
+`endif
 endmodule
 
 `default_nettype wire

@@ -68,6 +68,9 @@ class Design:
     tables: tuple[str, ...]  # the ROM images it reads (keys of tanspace.model.rom.rom_paths)
     model: Callable[[Vectors, Spec], np.ndarray]  # the bit-exact model: int64 (M, 3) sQ1.FI
     cycles_per_vector: int  # by construction (measured in simulation too)
+    # clock edges from the edge that accepts a vector to the edge that reads its result,
+    # the sink ready: proven as a bound by `make formal`, measured by the report
+    latency: int
     multipliers: int  # multiplications per vector, counted in the RTL
     testbench: str  # the cocotb test module (tb.<name>)
     limits: Limits = Limits()
@@ -217,7 +220,9 @@ _F9 = dict(
 )
 
 
-def _robust_core(name: str, summary: str, normalize_n: bool, multipliers: int, axis_select: bool = True) -> Design:
+def _robust_core(
+    name: str, summary: str, normalize_n: bool, multipliers: int, latency: int, axis_select: bool = True
+) -> Design:
     """One f9_robust configuration (1 vector per cycle); without the axis select it is
     built for the synthesis comparison only."""
     return Design(
@@ -229,6 +234,7 @@ def _robust_core(name: str, summary: str, normalize_n: bool, multipliers: int, a
         tables=("rsqrt_robust",),
         model=_robust(normalize_n, axis_select),
         cycles_per_vector=1,
+        latency=latency,
         multipliers=multipliers,
         testbench="tb.test_robust",
         limits=Limits(width=(8, 20), guard=(1, None)),
@@ -248,6 +254,7 @@ DESIGNS: dict[str, Design] = {
             "Fig. 2 as drawn: 5 multipliers, MUL5 time-shared, 4 cycles/vector",
             _sources("f9_fig2", "f9_ar_addr.v", "ts_rnd_sat.v"),
             cycles_per_vector=4,
+            latency=8,
             multipliers=5,
             **_F9,
         ),
@@ -257,6 +264,7 @@ DESIGNS: dict[str, Design] = {
             "Fig. 2's 5 multipliers on a pipelined modulo schedule, 2 cycles/vector",
             _sources("f9_fig2_ii2", "f9_ar_addr.v", "f9_ar_prom.v"),
             cycles_per_vector=2,
+            latency=24,
             multipliers=5,
             limits=Limits(rom_word_bits_max=18),
             **_F9,
@@ -267,6 +275,7 @@ DESIGNS: dict[str, Design] = {
             "formula (9) fully pipelined: 8 multipliers, 1 vector/cycle",
             _sources("f9_pipe", "f9_ar_addr.v", "f9_ar_prom.v"),
             cycles_per_vector=1,
+            latency=20,
             multipliers=8,
             **_F9,
         ),
@@ -279,14 +288,15 @@ DESIGNS: dict[str, Design] = {
             tables=("rsqrt",),
             model=_tbn,
             cycles_per_vector=1,
+            latency=55,
             multipliers=18,
             testbench="tb.test_tbn",
             family="tbn",
         ),
-        _robust_core("robust", "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select", True, 14),
-        _robust_core("robust_u", "robust for unit normals (no |N| division), axis select", False, 11),
+        _robust_core("robust", "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select", True, 14, 34),
+        _robust_core("robust_u", "robust for unit normals (no |N| division), axis select", False, 11, 29),
         _robust_core(
-            "robust_noaxis", "robust without the polar-axis select (synthesis comparison only)", True, 14, False
+            "robust_noaxis", "robust without the polar-axis select (synthesis comparison only)", True, 14, 34, False
         ),
     )
 }

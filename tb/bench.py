@@ -18,7 +18,7 @@ from cocotb.clock import Clock
 from tanspace.model.spec import parse_spec
 from tanspace.registry import get_design
 from tanspace.sim.words import input_words, output_words, unpack_word
-from tb.streams import ClockedLoop, Item, Port, Scoreboard, StreamDriver, StreamSink
+from tb.streams import ClockedLoop, Item, Port, Schedule, Scoreboard, StreamDriver, StreamSink
 
 SPEC = parse_spec(os.environ.get("TS_SPEC", "default"))
 VARIANT = get_design(os.environ.get("TS_VARIANT", "fig2"))
@@ -57,7 +57,9 @@ class Bench:
         self.driver = StreamDriver(Port(dut.in_valid), Port(dut.in_data), self.rng, gap, idle_data)
         self.sink = StreamSink(Port(dut.out_ready), self.rng, backpressure)
         self.board = Scoreboard(name)
-        self.loop = ClockedLoop(dut, self.driver, self.sink, self.board, watch_x=(idle != "hold"))
+        # the shell's credit: what the core may hold
+        schedule = Schedule(VARIANT.cycles_per_vector, int(dut.u_shell.CAP.value))
+        self.loop = ClockedLoop(dut, self.driver, self.sink, self.board, watch_x=(idle != "hold"), schedule=schedule)
         self.rows: list[np.ndarray] = []
         self.expect_words: list[int] = []
         self.accepted: list[int] = []
@@ -98,7 +100,8 @@ class Bench:
     def problems(self) -> list[str]:
         """The scoreboard's problems (each mismatch with its input row, in sQ1.FI codes,
         and the bench's name, which says the stimulus group) and any X seen."""
-        return self.board.report(unpack, rows=self.all_rows().tolist()) + self.loop.x_seen[:10]
+        board = self.board.report(unpack, rows=self.all_rows().tolist())
+        return board + self.loop.x_seen[:10] + [f"{self.name}: {s}" for s in self.loop.needless_stalls]
 
     def passed(self) -> tuple[np.ndarray, np.ndarray]:
         """Log every scoreboard problem and fail on any (mismatch, loss, extra output,
@@ -114,5 +117,5 @@ class Bench:
         return (
             f"{self.name}: {self.driver.accepted} in, {b.matched} matched, {len(b.mismatches)} mismatched, "
             f"{len(b.expected)} missing, {len(b.unexpected)} unexpected, {b.flushed_by_reset} flushed by reset, "
-            f"{self.loop.cycles} cycles"
+            f"{self.loop.cycles} cycles, {self.loop.waited} refused, {len(self.loop.needless_stalls)} needlessly"
         )

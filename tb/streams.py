@@ -221,9 +221,21 @@ class Scoreboard:
         return out
 
 
+@dataclass(frozen=True)
+class Schedule:
+    """What a core's schedule allows (ts_shell.v): one acceptance per ``ii`` cycles, at
+    most ``capacity`` vectors accepted and not yet read, and in_ready low for the one
+    cycle after a reset. in_ready low at any other time is a needless stall."""
+
+    ii: int
+    capacity: int
+
+
 class ClockedLoop:
     """Steps the driver, the sink and the monitor once per clock cycle, at the
-    falling edge, with a single await. Counts the stall patterns it produces."""
+    falling edge, with a single await. Counts the stall patterns it produces and,
+    given the core's :class:`Schedule`, every cycle a vector waited that the
+    schedule does not explain (``needless_stalls``)."""
 
     def __init__(
         self,
@@ -232,8 +244,14 @@ class ClockedLoop:
         sink: StreamSink,
         board: Scoreboard,
         watch_x: bool = False,
+        schedule: Schedule | None = None,
     ) -> None:
         self.dut, self.driver, self.sink, self.board = dut, driver, sink, board
+        self.schedule = schedule
+        self.needless_stalls: list[str] = []
+        self.waited = 0  # cycles a presented vector was refused
+        self._last_accept = -(1 << 30)  # the cycle whose edge accepted the last vector
+        self._reset_end = 0  # the last cycle of the last reset
         self.fall = FallingEdge(dut.clk)
         self.cycles = 0
         self.in_reset = False
@@ -266,12 +284,16 @@ class ClockedLoop:
                 self._check_x()
             in_ready = in_ready_p.read_str() == "1"
             out_valid = out_valid_p.read_str() == "1"
+            inside = len(board.expected)  # after the last edge: what in_ready was computed from
             ready = sink.step(self.in_reset)
             if out_valid and ready:
                 board.observe(out_data_p.read())
                 stale = 0
             item, gap = drv.step(in_ready, self.in_reset)
+            if drv.presented is not None and not in_ready and not self.in_reset:
+                self._audit_stall(inside)
             if item is not None:
+                self._last_accept = self.cycles
                 board.expect(item)
                 if self.on_accept:
                     self.on_accept(item)
@@ -285,6 +307,23 @@ class ClockedLoop:
             stale += 1
             if cycles is None and stale > timeout:
                 return
+
+    def _audit_stall(self, inside: int) -> None:
+        """A vector waits this cycle: the schedule must say why."""
+        self.waited += 1
+        sch = self.schedule
+        if sch is None:
+            return
+        since_accept = self.cycles - self._last_accept
+        if inside >= sch.capacity or since_accept < sch.ii or self.cycles - self._reset_end <= 1:
+            return
+        if len(self.needless_stalls) < 10:
+            self.needless_stalls.append(
+                f"cycle {self.cycles}: in_ready low with a vector waiting, {inside} inside (capacity "
+                f"{sch.capacity}), {since_accept} cycles since the last acceptance (II {sch.ii}): a needless stall"
+            )
+        else:
+            self.needless_stalls[-1] = "... more needless stalls"
 
     def _check_x(self) -> None:
         """in_ready and out_valid are never X or Z; out_data is not while out_valid is high
@@ -308,4 +347,5 @@ class ClockedLoop:
         await self.run(cycles=cycles, until_idle=False)
         self.ports["rst"].write(0)
         self.in_reset = False
+        self._reset_end = self.cycles
         self.board.reset()

@@ -1,6 +1,7 @@
 """ROM generation: sample points, quantisation, the last entry, the images."""
 
 import math
+from decimal import ROUND_FLOOR, Decimal, getcontext
 
 import numpy as np
 import pytest
@@ -11,6 +12,7 @@ from tanspace.model.rom import (
     ar_rom,
     ar_rom_rel_error,
     ar_values,
+    robust_rsqrt_rom,
     rsqrt_rom,
     rsqrt_rom_rel_error,
     write_roms,
@@ -73,6 +75,62 @@ def test_minimax_entries_lie_between_their_intervals_ends(spec):
         assert lo_w <= words[k] <= hi_w, (k, lo_w, words[k], hi_w)
     err = ar_rom_rel_error(s)
     assert np.isfinite(err).all() and (err[:-1] < 0.5).all()
+
+
+def _decimal_word(value: Decimal, frac: int, width: int) -> int:
+    """round half up(value 2^frac), saturated to ``width`` bits."""
+    return min(int((value * (1 << frac) + Decimal("0.5")).to_integral_value(rounding=ROUND_FLOOR)), (1 << width) - 1)
+
+
+def _decimal_sample(lo: Decimal, hi: Decimal, f, how: str) -> Decimal:
+    """An entry's value at its sample point; minimax, for a monotonic f, is the
+    harmonic mean 2 f(lo) f(hi) / (f(lo) + f(hi)) of the ends."""
+    if how == "left":
+        return f(lo)
+    if how == "mid":
+        return f((lo + hi) / 2)
+    return 2 * f(lo) * f(hi) / (f(lo) + f(hi))
+
+
+def test_minimax_entries_equal_the_formula_in_decimal(spec):
+    """Every minimax A_R entry, the top one included, from its interval's smallest
+    and largest representable |Ny| (integers), in 60-digit decimal arithmetic: no
+    float64, none of the model's code."""
+    getcontext().prec = 60
+    s = spec.with_(rom_sample="minimax")
+    fi, r = s.frac_bits, s.rom_addr_bits
+    assert fi >= r  # every entry is reached by some |Ny| at the regression's formats
+
+    def a_r_dec(y: Decimal) -> Decimal:
+        return 1 / (1 - y * y).sqrt()
+
+    expect = []
+    for k in range(s.rom_depth):
+        lo = Decimal(k << (fi - r)) / (1 << fi)
+        hi = Decimal(min(((k + 1) << (fi - r)) - 1, (1 << fi) - 1)) / (1 << fi)  # |Ny| < 1
+        expect.append(_decimal_word(_decimal_sample(lo, hi, a_r_dec, "minimax"), s.rom_frac, s.rom_word_bits))
+    np.testing.assert_equal(ar_rom(s), expect)
+
+
+@pytest.mark.parametrize("sample", SAMPLES)
+@pytest.mark.parametrize("table", ["rsqrt", "rsqrt_robust"])
+def test_rsqrt_entries_equal_the_formula_in_decimal(spec, table, sample):
+    """Every entry of both rsqrt tables at every sample point: entry p 2^(S-1) + k
+    covers the mantissas (1 + p) [1 + k / 2^(S-1), 1 + (k + 1) / 2^(S-1)); its word is
+    1/sqrt at the sample point, round half up to uQ1.(W+1), in 60-digit decimal."""
+    getcontext().prec = 60
+    s = spec.with_(rsqrt_sample=sample)
+    bits = s.robust_rsqrt_addr_bits if table == "rsqrt_robust" else s.rsqrt_addr_bits
+    half = (1 << bits) // 2
+    expect = []
+    for parity in (0, 1):
+        for k in range(half):
+            lo = (1 + parity) * (1 + Decimal(k) / half)
+            hi = (1 + parity) * (1 + Decimal(k + 1) / half)
+            v = _decimal_sample(lo, hi, lambda m: 1 / m.sqrt(), sample)
+            expect.append(_decimal_word(v, s.rsqrt_frac, s.rsqrt_word_bits))
+    words = robust_rsqrt_rom(s) if table == "rsqrt_robust" else rsqrt_rom(s)
+    np.testing.assert_equal(words, expect)
 
 
 def test_rsqrt_table(spec):

@@ -1,0 +1,231 @@
+"""``make mutants``: plausible bugs, each an exact textual edit, applied one at a time
+in a scratch copy of the repository; the regressions that cover the edited file run
+there, and a mutant is *killed* when one of them fails. Prints the kill score and a
+table of survivors. A mutant listed as equivalent cannot change any output or any
+timing (the reason is given); it is run anyway, and must survive (else the claim is
+wrong and the run fails).
+
+Checks: ``sim:<core>`` the core's cocotb regression on Icarus at the default formats
+(``make sim``), ``sim:<core>:narrow`` at the narrow ones, ``pytest:<path>`` a model
+test file, ``formal:<core>:<task>`` a stream proof (tanspace/formal.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@dataclass(frozen=True)
+class Mutant:
+    name: str
+    path: str  # relative to the repository
+    old: str  # must occur exactly once
+    new: str
+    checks: tuple[str, ...]
+    equivalent: str = ""  # why it cannot change any output or timing
+
+
+MUTANTS: tuple[Mutant, ...] = (
+    # ---- shared blocks ----------------------------------------------------------------------
+    Mutant("narrow: truncate instead of round", "hdl/ts_narrow.v",
+           "t1 = {t[T_W-1], t} + {{T_W{1'b0}}, 1'b1};", "t1 = {t[T_W-1], t} + {{T_W{1'b0}}, 1'b0};", ("sim:pipe",)),
+    Mutant("narrow: saturation ends swapped", "hdl/ts_narrow.v",
+           "(q_q[Q_W-1] ? MIN_CODE : MAX_CODE)", "(q_q[Q_W-1] ? MAX_CODE : MIN_CODE)", ("sim:pipe",)),
+    Mutant("narrow: range check one bit short", "hdl/ts_narrow.v",
+           "wire fits = &q_q[Q_W-1:OUT_W-1] | ~|q_q[Q_W-1:OUT_W-1];",
+           "wire fits = &q_q[Q_W-1:OUT_W] | ~|q_q[Q_W-1:OUT_W];", ("sim:pipe",)),
+    Mutant("rnd_sat (fig2): no rounding bias", "hdl/ts_rnd_sat.v",
+           "                q = biased[SUM_W-1:SHIFT];\n                // in range",
+           "                q = {din[IN_W-1], din} >>> SHIFT;\n                // in range", ("sim:fig2",)),
+    Mutant("add: subtract becomes add", "hdl/f9_pipe.v",
+           "ts_add #(.W(PW + 1), .SUB(1)) u_dx", "ts_add #(.W(PW + 1), .SUB(0)) u_dx", ("sim:pipe",)),
+    Mutant("ar_addr: |Ny| as ones' complement", "hdl/f9_ar_addr.v",
+           "mag_q  <= inv_q + {{(W - 1) {1'b0}}, sign_q};", "mag_q  <= inv_q;", ("sim:pipe",)),
+    # ---- the shell and its FIFO ---------------------------------------------------------------
+    Mutant("shell: credit one short (needless stall)", "hdl/ts_shell.v",
+           "in_ready_q <= ~skid_valid_d & ~used_d[CAP-1];", "in_ready_q <= ~skid_valid_d & ~used_d[CAP-2];",
+           ("sim:pipe",)),
+    Mutant("shell: credit ignored (FIFO overrun)", "hdl/ts_shell.v",
+           "in_ready_q <= ~skid_valid_d & ~used_d[CAP-1];", "in_ready_q <= ~skid_valid_d;",
+           ("formal:pipe:contract", "sim:pipe")),
+    Mutant("shell: skid bypassed", "hdl/ts_shell.v",
+           "ops_q <= skid_valid_q ? skid_q : in_data;", "ops_q <= in_data;", ("sim:fig2",)),
+    Mutant("shell: skid data not held", "hdl/ts_shell.v",
+           "if (!skid_valid_q) skid_q <= in_data;", "skid_q <= in_data;", ("sim:fig2",)),
+    Mutant("shell: reset shifts the valid bits (one-cycle reset leaves them)", "hdl/ts_shell.v",
+           "if (rst) valid_q <= {DEPTH{1'b0}};", "if (rst) valid_q <= {valid_q[DEPTH-1:1], 1'b0};",
+           ("sim:pipe",)),
+    Mutant("shell: phase reset to 0 (first vector late)", "hdl/ts_shell.v",
+           "phase_q <= LAST;  // the first vector", "phase_q <= 3'd0;  // the first vector",
+           ("formal:fig2:rate",)),
+    Mutant("shell: skid ignores the phase", "hdl/ts_shell.v",
+           "wire            skid_valid_d = ~take & op_valid;", "wire            skid_valid_d = 1'b0;",
+           ("sim:fig2",)),
+    Mutant("fifo: bypass past a landing word", "hdl/ts_fifo.v",
+           "wire bypass = push & mem_empty & ~landing & ~v_q[2];", "wire bypass = push & mem_empty & ~v_q[2];",
+           ("sim:pipe",)),
+    Mutant("fifo: read issued without room", "hdl/ts_fifo.v",
+           "wire issue = ~mem_empty & ~v_q[2] & ~(v_q[1] & landing);", "wire issue = ~mem_empty & ~v_q[2];",
+           ("sim:pipe",)),
+    Mutant("fifo: head refilled from the ring's tail", "hdl/ts_fifo.v",
+           "if (head_from_ring) e0_q <= ring_q[ring_head_q];", "if (head_from_ring) e0_q <= ring_q[ring_tail_q];",
+           ("sim:pipe",)),
+    Mutant("fifo: head free on out_ready alone", "hdl/ts_fifo.v",
+           "wire head_free = ~v_q[0] | pop;", "wire head_free = ~v_q[0] | out_ready;", ("sim:pipe",),
+           equivalent="pop is v_q[0] & out_ready, so ~v_q[0] | pop equals ~v_q[0] | out_ready"),
+    # ---- the cores ---------------------------------------------------------------------------
+    Mutant("pipe: A_R one stage late", "hdl/f9_pipe.v",
+           ".DEPTH(L_DY - L_AR)) u_ar_dy", ".DEPTH(L_DY - L_AR + 1)) u_ar_dy", ("sim:pipe",)),
+    Mutant("pipe: A'z one stage early", "hdl/f9_pipe.v",
+           ".DEPTH(L_RES - L_AN)) u_az_res", ".DEPTH(L_RES - L_AN - 1)) u_az_res", ("sim:pipe",)),
+    Mutant("pipe: operands swapped in Ax*Nz", "hdl/f9_pipe.v",
+           "u_mul4 (.clk(clk), .en(en), .a(ax), .b(nz), .p(p4));",
+           "u_mul4 (.clk(clk), .en(en), .a(az), .b(nz), .p(p4));",
+           ("sim:pipe",)),
+    Mutant("fig2: MUL5 takes dy in C2", "hdl/f9_fig2.v",
+           "                mx1 = dx_q;", "                mx1 = dy_q;", ("sim:fig2",)),
+    Mutant("fig2: A'x latched in C3", "hdl/f9_fig2.v",
+           "                2'd2: ax_q <= prod_d;", "                2'd3: ax_q <= prod_d;", ("sim:fig2",)),
+    Mutant("fig2_ii2: dx's subtraction reversed", "hdl/f9_fig2_ii2.v",
+           ".a({mul4[PW-1], mul4}), .b({mul5[PW-1], mul5}), .s(dx_full));",
+           ".a({mul5[PW-1], mul5}), .b({mul4[PW-1], mul4}), .s(dx_full));", ("sim:fig2_ii2",)),
+    Mutant("robust: no pole fallback for d_x", "hdl/f9_robust.v",
+           "dx_f_q <= pole_q ? {{3{ax_m[W-1]}}, ax_m, {FI{1'b0}}} : dx_m;", "dx_f_q <= dx_m;", ("sim:robust",)),
+    Mutant("robust: no pole fallback for 1/c", "hdl/f9_robust.v",
+           "yc_q <= pole_rc ? {1'b1, {FR{1'b0}}} : y_c;", "yc_q <= y_c;", ("sim:robust",)),
+    Mutant("axis swap: Ny not swapped", "hdl/f9_axis_swap.v",
+           "assign dout[4*W+:W] = axis_z ? din[5*W+:W] : din[4*W+:W];", "assign dout[4*W+:W] = din[4*W+:W];",
+           ("sim:robust",)),
+    Mutant("rsqrt: Newton constant 3 - 1 LSB", "hdl/ts_rsqrt.v",
+           "localparam [H_W-1:0] THREE = 3 << FN;", "localparam [H_W-1:0] THREE = (3 << FN) - 1;", ("sim:tbn",)),
+    # ---- the table generators (RTL and model read the same image: only the table tests see these) ----
+    Mutant("rom: minimax as the arithmetic mean", "model/rom.py",
+           "return 2.0 * flo * fhi / (flo + fhi)", "return 0.5 * (flo + fhi)", ("pytest:tests/test_rom.py",)),
+    Mutant("rom: A_R's midpoint a quarter off", "model/rom.py",
+           "mid = (k + 0.5) / (1 << r)", "mid = (k + 0.25) / (1 << r)", ("pytest:tests/test_rom.py",)),
+    Mutant("rom: top interval not clamped below the pole", "model/rom.py",
+           "hi_q = np.minimum(hi_q, (1 << fi) - 1)", "hi_q = np.minimum(hi_q, (1 << fi) - 2)",
+           ("pytest:tests/test_rom.py",)),
+    Mutant("rom: rsqrt odd exponents' mantissa range", "model/rom.py",
+           "base = 1.0 + parity", "base = 1.0 + 2.0 * parity", ("pytest:tests/test_rom.py",)),
+    Mutant("rom: quantiser truncates", "model/rom.py",
+           "q = np.floor(np.asarray(v, dtype=np.float64) * (1 << frac) + 0.5)",
+           "q = np.floor(np.asarray(v, dtype=np.float64) * (1 << frac))", ("pytest:tests/test_rom.py",)),
+)
+
+
+class CheckBroken(RuntimeError):
+    """A check ended without a verdict (exit code other than 0 or 1)."""
+
+
+def scratch_copy(dest: Path) -> None:
+    """The tracked files (and the generated nothing: the copy makes its own build/)."""
+    files = subprocess.run(["git", "ls-files"], cwd=ROOT, capture_output=True, text=True, check=True).stdout.split()
+    for f in files:
+        src = ROOT / f
+        if src.is_file():
+            (dest / f).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, dest / f)
+    # tanspace.model is model/ (pyproject's package-dir); the venv's editable install
+    # maps it to the checkout, so the copy links it where Python looks first
+    (dest / "tanspace" / "model").symlink_to("../model")
+
+
+def apply(m: Mutant, tree: Path) -> None:
+    path = tree / m.path
+    text = path.read_text()
+    n = text.count(m.old)
+    if n != 1:
+        raise SystemExit(f"mutants: {m.name}: the edit's text occurs {n} times in {m.path}, expected once")
+    path.write_text(text.replace(m.old, m.new))
+
+
+def run_check(check: str, tree: Path, log) -> bool:
+    """True when the check passes (the mutant survives it)."""
+    kind, _, rest = check.partition(":")
+    env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    if kind == "sim":
+        variant, _, spec = rest.partition(":")
+        env.update(SIM="icarus", VARIANT=variant, SPEC=spec or "default", SEED="")
+        cmd = [sys.executable, "-m", "tanspace.sim.build"]
+    elif kind == "pytest":
+        cmd = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", rest]
+    elif kind == "formal":
+        variant, _, task = rest.partition(":")
+        cmd = [sys.executable, "-m", "tanspace.formal", "--variant", variant, "--task", task]
+    else:
+        raise SystemExit(f"mutants: unknown check {check!r}")
+    res = subprocess.run(cmd, cwd=tree, env=env, stdout=log, stderr=subprocess.STDOUT)
+    if res.returncode not in (0, 1):
+        # not a verdict on the mutant: a tool or the run itself broke
+        raise CheckBroken(f"{check} exited with {res.returncode} (see {log.name})")
+    return res.returncode == 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="make mutants", description=__doc__.splitlines()[0])
+    ap.add_argument("--only", help="run the mutants whose name contains this text")
+    ap.add_argument("--list", action="store_true", help="list the mutants and stop")
+    args = ap.parse_args(argv)
+    mutants = [m for m in MUTANTS if not args.only or args.only in m.name]
+    if args.list:
+        for m in mutants:
+            print(f"{m.name:60s} {m.path:22s} {', '.join(m.checks)}{'  (equivalent)' if m.equivalent else ''}")
+        return 0
+    logs = ROOT / "build" / "mutants"
+    logs.mkdir(parents=True, exist_ok=True)
+    survivors, wrong_equivalents, killed = [], [], 0
+    with tempfile.TemporaryDirectory(prefix="tanspace-mutants-") as tmp:
+        base = Path(tmp) / "base"
+        scratch_copy(base)
+        for i, m in enumerate(mutants, 1):
+            tree = Path(tmp) / f"m{i}"
+            shutil.copytree(base, tree, symlinks=True)
+            apply(m, tree)
+            t0 = time.monotonic()
+            with open(logs / f"{i:02d}.log", "w") as log:
+                log.write(f"{m.name}\n{m.path}: {m.old!r} -> {m.new!r}\n\n")
+                log.flush()
+                try:
+                    by = next((c for c in m.checks if not run_check(c, tree, log)), None)
+                except CheckBroken as exc:
+                    print(f"mutants: error: mutant {i} ({m.name}): {exc}", file=sys.stderr)
+                    return 3
+            took = time.monotonic() - t0
+            if by:
+                killed += 1
+                verdict = f"killed by {by}"
+                if m.equivalent:
+                    wrong_equivalents.append(m)
+                    verdict += " (listed as equivalent: the claim is wrong)"
+            else:
+                verdict = "survived" + (" (equivalent)" if m.equivalent else "")
+                if not m.equivalent:
+                    survivors.append(m)
+            print(f"mutant {i:2d}/{len(mutants)} {m.name:58s} {verdict} ({took:.0f} s)", flush=True)
+            shutil.rmtree(tree)
+    equivalent = [m for m in mutants if m.equivalent and m not in wrong_equivalents]
+    live = len(mutants) - len(equivalent)
+    print(f"\nkill score: {killed} of {live} non-equivalent mutants ({100.0 * killed / max(live, 1):.0f}%); "
+          f"{len(equivalent)} equivalent; logs in {logs.relative_to(ROOT)}/")
+    if survivors:
+        print("\n| survivor | file | checks |\n|---|---|---|")
+        for m in survivors:
+            print(f"| {m.name} | {m.path} | {', '.join(m.checks)} |")
+    for m in equivalent:
+        print(f"equivalent: {m.name}: {m.equivalent}")
+    return 1 if survivors or wrong_equivalents else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

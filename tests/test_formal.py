@@ -1,0 +1,40 @@
+"""The quick form of ``make formal``: every core's stream contract and rate proven
+(k-induction, tanspace/formal.py), and a proof that must fail does (a latency one
+cycle shorter than fig2's). The latency proofs of the deep cores and the bounded
+data check run in ``make formal`` (LONG=1 runs them here too)."""
+
+import os
+
+import pytest
+
+from tanspace.formal import depth_for, run_equiv, run_proof
+from tanspace.model.spec import DEFAULT
+from tanspace.registry import CORES, DESIGNS
+
+LONG = os.environ.get("LONG") == "1"
+QUICK_TASKS = ("contract", "rate", "latency") if LONG else ("contract", "rate")
+
+
+@pytest.mark.parametrize("task", QUICK_TASKS)
+@pytest.mark.parametrize("core", CORES)
+def test_stream_contract_proven(core, task):
+    d = DESIGNS[core]
+    p = run_proof(d, DEFAULT, task, depth_for(task, d))
+    assert p.status == "PASS", f"{core} {task}: {p.status}: {p.detail} (log {p.log})"
+
+
+def test_fig2_latency_proven_and_tight():
+    """fig2's latency (the registry's 8 cycles) is proven, and 7 is refuted."""
+    from dataclasses import replace
+
+    d = DESIGNS["fig2"]
+    assert run_proof(d, DEFAULT, "latency", depth_for("latency", d)).status == "PASS"
+    short = replace(d, latency=d.latency - 1)
+    p = run_proof(short, DEFAULT, "latency", depth_for("latency", short))
+    assert p.status == "FAIL", f"a latency of {short.latency} was not refuted: {p.status} {p.detail}"
+
+
+@pytest.mark.skipif(not LONG, reason="the bounded data check takes minutes: make formal, or LONG=1")
+def test_cores_agree_on_one_stream():
+    for p in run_equiv(32, 2):
+        assert p.status == "PASS", f"{p.task}: {p.status}: {p.detail} (log {p.log})"
