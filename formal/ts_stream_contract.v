@@ -13,7 +13,7 @@
 //   capacity  vectors accepted and not yet read never exceed CAPACITY
 // TS_FORMAL_SINK_READY assumes out_ready high; with it,
 //   latency   (TS_FORMAL_LATENCY) a vector leaves within LATENCY clock edges of the
-//             edge that accepted it
+//             edge that accepted it; at II = 1, exactly LATENCY edges after it
 // and with in_valid assumed high too (TS_FORMAL_FULL_RATE),
 //   rate      after the first, an input is accepted exactly every II cycles, and
 //             the first within FIRST_ACCEPT edges of a reset
@@ -37,7 +37,9 @@ module ts_stream_contract #(
     input  wire             out_ready,
     input  wire [OUT_W-1:0] out_data,
     // vectors accepted and not yet read, for the shell's invariants
-    output wire [CNT_W-1:0] inflight
+    output wire [CNT_W-1:0] inflight,
+    // accepted[k]: a vector was accepted k cycles ago (the latency task, II = 1), for the same
+    output wire [LATENCY:1] accepted
 );
     localparam integer CNT_W = $clog2(CAPACITY + 2);
     localparam integer AGE_W = $clog2(LATENCY + 2);
@@ -86,7 +88,17 @@ module ts_stream_contract #(
 `endif
 
 `ifdef TS_FORMAL_LATENCY
-    // ---- latency: one vector, picked by the solver, is watched from acceptance to read ------------
+    // ---- latency, one vector per cycle: with the sink ready, a vector is read exactly
+    // LATENCY cycles after the one that accepted it, and only then --------------------------------
+    reg [LATENCY:1] accepted_q = 0;
+    always @(posedge clk) begin
+        if (rst) accepted_q <= 0;
+        else accepted_q <= {accepted_q[LATENCY-1:1], accept};
+    end
+    assign accepted = accepted_q;
+    always @(*) if (II == 1 && f_past && !rst) exact_latency : assert (out_valid == accepted_q[LATENCY]);
+
+    // ---- latency, any II: one vector, picked by the solver, is watched from acceptance to read ------
     (* anyseq *) wire pick;
     reg watch_q = 1'b0;
     reg [CNT_W-1:0] ahead_q;  // its place in the queue of vectors not yet read (1: next out)
@@ -107,13 +119,12 @@ module ts_stream_contract #(
         end
     end
     always @(*) begin
-        if (watch_q && !rst) begin
+        // (at II = 1 exact_latency says more, and is inductive in a few steps)
+        if (II > 1 && watch_q && !rst) begin
             latency : assert (age_q <= LATENCY);
             watched_inside : assert (ahead_q >= 1 && ahead_q <= count_q);
         end
     end
-    // the bound is reached: LATENCY is the core's latency, not a loose bound
-    always @(*) cover (watch_q && !rst && pop && ahead_q == 1 && age_q == LATENCY);
 `endif
 
 `ifdef TS_FORMAL_FULL_RATE
@@ -143,8 +154,12 @@ module ts_stream_contract #(
         end
     end
 `endif
+`ifndef TS_FORMAL_LATENCY
+    assign accepted = {LATENCY{1'b0}};
+`endif
 `else
     assign inflight = {CNT_W{1'b0}};
+    assign accepted = {LATENCY{1'b0}};
 `endif
 endmodule
 

@@ -152,6 +152,7 @@ module ts_shell #(
     // that tie its count of vectors inside to this shell's state (for k-induction) -------------------
     localparam integer CNT_W = $clog2(CAP + 2);
     wire [CNT_W-1:0] f_inflight;
+    wire [`TS_FORMAL_LATENCY_BOUND:1] f_accepted;
     ts_stream_contract #(
         .OUT_W       (OUT_W),
         .II          (II),
@@ -160,7 +161,7 @@ module ts_shell #(
         .FIRST_ACCEPT(2)
     ) u_contract (
         .clk(clk), .rst(rst), .in_valid(in_valid), .in_ready(in_ready), .out_valid(out_valid),
-        .out_ready(out_ready), .out_data(out_data), .inflight(f_inflight)
+        .out_ready(out_ready), .out_data(out_data), .inflight(f_inflight), .accepted(f_accepted)
     );
 
     function automatic [CNT_W-1:0] f_ones(input [DEPTH-1:0] bits);
@@ -192,6 +193,14 @@ module ts_shell #(
 `ifdef TS_FORMAL_SINK_READY
             // a ready sink reads every word the cycle after it arrives
             drained : assert (f_fifo_words <= 1);
+`endif
+`ifdef TS_FORMAL_LATENCY
+            // one vector per cycle: a vector accepted p cycles ago is at stage p, or in the
+            // FIFO's head at DEPTH + 1 (the checker's history of acceptances, for induction)
+            if (II == 1) begin
+                at_its_stage : assert (valid_q == f_accepted[DEPTH:1]);
+                at_the_head : assert (f_fifo_words == f_accepted[DEPTH+1]);
+            end
 `endif
 `ifdef TS_FORMAL_FULL_RATE
             // at full rate an II > 1 core takes a vector into the skid, never straight in:

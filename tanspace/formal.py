@@ -75,9 +75,12 @@ def _tool(name: str) -> str:
 
 
 def depth_for(task: str, design: Design) -> int:
-    """The induction depth: the shell's invariants make the contract and the rate
-    inductive in a few steps; the latency task must see a whole vector's trip."""
-    return {"contract": 4, "latency": design.latency + 5, "rate": 6}[task]
+    """The induction depth: the shell's invariants make every task inductive in a few
+    steps, except the latency of an II > 1 core (a watched vector), which must see a
+    whole vector's trip."""
+    if task == "latency" and design.cycles_per_vector > 1:
+        return design.latency + 5
+    return {"contract": 4, "latency": 4, "rate": 6}[task]
 
 
 def _sby(mode: str, depth: int, script: list[str], files: list[Path], work: Path, timeout: int = 0) -> str:
