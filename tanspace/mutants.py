@@ -57,7 +57,7 @@ MUTANTS: tuple[Mutant, ...] = (
            ("sim:pipe",)),
     Mutant("shell: credit ignored (FIFO overrun)", "hdl/ts_shell.v",
            "in_ready_q <= ~skid_valid_d & ~used_d[CAP-1];", "in_ready_q <= ~skid_valid_d;",
-           ("formal:pipe:contract", "sim:pipe")),
+           ("sim:pipe", "formal:pipe:contract")),
     Mutant("shell: skid bypassed", "hdl/ts_shell.v",
            "ops_q <= skid_valid_q ? skid_q : in_data;", "ops_q <= in_data;", ("sim:fig2",)),
     Mutant("shell: skid data not held", "hdl/ts_shell.v",
