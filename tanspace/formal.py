@@ -180,7 +180,7 @@ EQUIV = FORMAL / "ts_equiv_f9.v"
 
 
 #: seconds the bounded data check may take before it reports the depth it reached
-EQUIV_TIMEOUT = 900
+EQUIV_TIMEOUT = 600
 
 
 def equiv_text(spec: Spec, mode: str, depth: int, n_vec: int, work: Path) -> str:

@@ -1,22 +1,24 @@
-"""The quick form of ``make formal``: every core's stream contract and rate proven
-(k-induction, tanspace/formal.py), and a proof that must fail does (a latency one
-cycle shorter than fig2's). The latency proofs of the deep cores and the bounded
-data check run in ``make formal`` (LONG=1 runs them here too)."""
+"""The quick form of ``make formal``: the stream contract of the four cheaper cores and
+the rate of the two time-shared ones proven (k-induction, tanspace/formal.py), and a
+proof that must fail does (a latency one cycle shorter than fig2's). ``make formal``
+proves every task of every core and runs the bounded data check; LONG=1 runs all of
+that here too (about two minutes more on two cores)."""
 
 import os
 
 import pytest
 
-from tanspace.formal import depth_for, run_equiv, run_proof
+from tanspace.formal import TASKS, depth_for, run_equiv, run_proof
 from tanspace.model.spec import DEFAULT
 from tanspace.registry import CORES, DESIGNS
 
 LONG = os.environ.get("LONG") == "1"
-QUICK_TASKS = ("contract", "rate", "latency") if LONG else ("contract", "rate")
+QUICK = [("fig2", "contract"), ("fig2", "rate"), ("fig2_ii2", "contract"), ("fig2_ii2", "rate"),
+         ("pipe", "contract"), ("robust_u", "contract")]
+PROOFS = [(c, t) for c in CORES for t in TASKS] if LONG else QUICK
 
 
-@pytest.mark.parametrize("task", QUICK_TASKS)
-@pytest.mark.parametrize("core", CORES)
+@pytest.mark.parametrize(("core", "task"), PROOFS)
 def test_stream_contract_proven(core, task):
     d = DESIGNS[core]
     p = run_proof(d, DEFAULT, task, depth_for(task, d))
