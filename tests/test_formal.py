@@ -5,6 +5,7 @@ proves every task of every core and runs the bounded data check; LONG=1 runs all
 that here too (about two minutes more on two cores)."""
 
 import os
+from dataclasses import replace
 
 import pytest
 
@@ -27,8 +28,6 @@ def test_stream_contract_proven(core, task):
 
 def test_fig2_latency_proven_and_tight():
     """fig2's latency (the registry's 8 cycles) is proven, and 7 is refuted."""
-    from dataclasses import replace
-
     d = DESIGNS["fig2"]
     assert run_proof(d, DEFAULT, "latency", depth_for("latency", d)).status == "PASS"
     short = replace(d, latency=d.latency - 1)
