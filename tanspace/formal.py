@@ -250,7 +250,11 @@ def main(argv: list[str] | None = None) -> int:
             proofs.append(p)
     # a bounded check stopped by its time limit reports its depth; it is not a failure
     bad = [p for p in proofs if p.status not in ("PASS", "TIMEOUT") or (p.status == "TIMEOUT" and "bmc" not in p.task)]
-    print(f"formal: {len(proofs) - len(bad)} of {len(proofs)} passed" + (f"; logs: {bad[0].log}" if bad else ""))
+    bounded = sum(p.status == "TIMEOUT" for p in proofs if p not in bad)
+    print(
+        f"formal: {len(proofs) - len(bad) - bounded} of {len(proofs)} passed, {bounded} bounded by the time limit, "
+        f"{len(bad)} failed" + (f"; logs: {bad[0].log}" if bad else "")
+    )
     # 1: a property is refuted or not proven; 3: a run did not get as far as the solver's verdict
     if any(p.status == "ERROR" for p in bad):
         return 3
