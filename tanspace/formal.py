@@ -27,7 +27,6 @@ from __future__ import annotations
 import argparse
 import os
 import re
-import shutil
 import subprocess
 import sys
 import time
@@ -37,6 +36,7 @@ from pathlib import Path
 from tanspace.model.spec import NAMED, Spec
 from tanspace.registry import DESIGNS, Design
 from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
+from tanspace.sim.toolchain import ToolchainError, pinned_tool
 
 FORMAL = ROOT / "formal"
 CONTRACT = FORMAL / "ts_stream_contract.v"
@@ -65,13 +65,10 @@ class Proof:
 
 
 def _tool(name: str) -> str:
-    local = Path(sys.executable).parent / name
-    if local.exists():
-        return str(local)
-    found = shutil.which(name)
-    if found is None:
-        raise FormalError(f"{name} not found: run `make` (it is a pinned dependency)")
-    return found
+    try:
+        return pinned_tool(name)
+    except ToolchainError as exc:
+        raise FormalError(str(exc)) from None
 
 
 def depth_for(task: str, design: Design) -> int:

@@ -25,6 +25,18 @@ class ToolchainError(RuntimeError):
     """A simulator is missing or too old; the message names found and needed."""
 
 
+def pinned_tool(name: str) -> str:
+    """A pinned Python-packaged tool (yowasp-*): the one next to this Python (the
+    venv), else on PATH."""
+    local = Path(sys.executable).parent / name
+    if local.exists():
+        return str(local)
+    found = shutil.which(name)
+    if found is None:
+        raise ToolchainError(f"{name} not found: run `make` (it is a pinned dependency)")
+    return found
+
+
 @dataclass(frozen=True)
 class Tool:
     name: str

@@ -27,7 +27,6 @@ import argparse
 import hashlib
 import json
 import os
-import shutil
 import subprocess
 import sys
 import threading
@@ -41,6 +40,7 @@ from pathlib import Path
 from tanspace.model.spec import Spec, parse_spec
 from tanspace.registry import DESIGNS, Design, get_design
 from tanspace.sim.build import BUILD, HDL, generated, hdl_params, rom_files
+from tanspace.sim.toolchain import ToolchainError, pinned_tool
 
 DEVICE = ["--85k", "--package", "CABGA381"]
 TARGET_MHZ = 250
@@ -121,13 +121,10 @@ class SynthError(RuntimeError):
 
 def _tool(name: str) -> str:
     """The yowasp tool next to this Python (the venv), else on PATH."""
-    local = Path(sys.executable).parent / name
-    if local.exists():
-        return str(local)
-    found = shutil.which(name)
-    if found is None:
-        raise SynthError(f"{name} not found: run `make` (it is a pinned dependency)")
-    return found
+    try:
+        return pinned_tool(name)
+    except ToolchainError as exc:
+        raise SynthError(str(exc)) from None
 
 
 def _rel(path: Path, work: Path) -> str:
