@@ -56,11 +56,10 @@ def quantize(x: np.ndarray, spec: Spec, what: str = "value") -> Int:
     column when ``x`` is 2-D) when a value is not finite or does not fit.
     """
     x = np.asarray(x, dtype=np.float64)
-    bad = ~np.isfinite(x)
-    q = np.floor(np.where(bad, 0.0, x) * (1 << spec.frac_bits) + 0.5)
-    bad |= (q < spec.qmin) | (q > spec.qmax)
-    if bad.any():
-        idx = np.argwhere(bad)[0]
+    q = np.floor(x * (1 << spec.frac_bits) + 0.5)
+    fits = (q >= spec.qmin) & (q <= spec.qmax)  # False for NaN and inf too
+    if not fits.all():
+        idx = np.argwhere(~fits)[0]
         lo, hi = spec.qmin * spec.lsb, spec.qmax * spec.lsb
         where = f"row {idx[0]}, column {idx[1]}" if x.ndim == 2 else f"index {tuple(idx)}"
         raise RangeError(

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import rows
+
 #: |Ny| bands of every per-band summary: [lo, hi), the last one closed.
 BANDS: tuple[tuple[float, float], ...] = (
     (0.0, 0.5),
@@ -27,16 +29,14 @@ def angle_deg(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     at 0 and 180). NaN where either vector is zero or not finite."""
     u = np.asarray(u, dtype=np.float64)
     v = np.asarray(v, dtype=np.float64)
-    cross = np.linalg.norm(np.cross(u, v), axis=1)
-    dot = (u * v).sum(1)
-    ang = np.degrees(np.arctan2(cross, dot))
-    zero = (np.linalg.norm(u, axis=1) == 0) | (np.linalg.norm(v, axis=1) == 0)
+    ang = np.degrees(np.arctan2(rows.norm(np.cross(u, v)), rows.dot(u, v)))
+    zero = (rows.dot(u, u) == 0) | (rows.dot(v, v) == 0)
     return np.where(zero | ~np.isfinite(ang), np.nan, ang)
 
 
 def length_error(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """|u| - |v| per row."""
-    return np.linalg.norm(u, axis=1) - np.linalg.norm(v, axis=1)
+    return rows.norm(u) - rows.norm(v)
 
 
 def lsb_error(u: np.ndarray, v: np.ndarray, lsb: float) -> np.ndarray:

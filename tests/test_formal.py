@@ -14,8 +14,14 @@ from tanspace.model.spec import DEFAULT
 from tanspace.registry import CORES, DESIGNS
 
 LONG = os.environ.get("LONG") == "1"
-QUICK = [("fig2", "contract"), ("fig2", "rate"), ("fig2_ii2", "contract"), ("fig2_ii2", "rate"),
-         ("pipe", "contract"), ("robust_u", "contract")]
+QUICK = [
+    ("fig2", "contract"),
+    ("fig2", "rate"),
+    ("fig2_ii2", "contract"),
+    ("fig2_ii2", "rate"),
+    ("pipe", "contract"),
+    ("robust_u", "contract"),
+]
 PROOFS = [(c, t) for c in CORES for t in TASKS] if LONG else QUICK
 
 

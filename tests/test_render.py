@@ -63,6 +63,29 @@ def test_small_render_through_rtl(tmp_path, sim):
     assert wall["max_abs_lsb"] <= 2 < floor["max_abs_lsb"]
 
 
+@pytest.mark.sim
+def test_bands_in_parallel_change_nothing(tmp_path, monkeypatch):
+    """Many small bands, two computed at once and finishing out of order, give the
+    images and statistics of a single band."""
+    import tanspace.render.run as run
+
+    args = ["render", "--scene", "sphere", "--variant", "fig2", "--sim", "icarus", "--size", "40x36"]
+    timing = {"wall_s", "pixels_per_s", "rtl_sim_s", "rtl_cycles"}  # each band's run fills its own pipeline
+    results = {}
+    for band_pixels in (1 << 20, 90):
+        monkeypatch.setattr(run, "BAND_PIXELS", band_pixels)
+        assert main([*args, "--out", str(tmp_path), "--name", str(band_pixels)]) == 0
+        d = tmp_path / str(band_pixels) / "sphere"
+        stats = {k: v for k, v in json.loads((d / "stats.json").read_text()).items() if k not in timing}
+        images = {n: np.asarray(Image.open(d / f"{n}.png")) for n in (*run.IMAGES, "mask")}
+        results[band_pixels] = stats, images
+    (one_stats, one_images), (many_stats, many_images) = results[1 << 20], results[90]
+    assert many_stats.pop("mean_ang_deg") == pytest.approx(one_stats.pop("mean_ang_deg"), rel=1e-12)  # summed by band
+    assert many_stats == one_stats
+    for name, img in one_images.items():
+        np.testing.assert_equal(many_images[name], img, err_msg=name)
+
+
 def _render_error(tmp_path, capsys, *args):
     code = main(["render", "--scene", "wall", "--out", str(tmp_path / "r"), *args])
     err = capsys.readouterr().err.strip().splitlines()

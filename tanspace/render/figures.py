@@ -16,12 +16,12 @@ DIFF_RANGE = 16
 
 
 def diff_map(img: np.ndarray, ref: np.ndarray, rows: int = 512) -> np.ndarray:
-    """Largest channel |difference| per pixel, in 8-bit LSB (int16), ``rows`` image
+    """Largest channel |difference| per pixel, in 8-bit LSB (uint8), ``rows`` image
     rows at a time so that the int16 temporaries stay small."""
-    out = np.empty(img.shape[:2], dtype=np.int16)
+    out = np.empty(img.shape[:2], dtype=np.uint8)
     for r in range(0, img.shape[0], rows):
-        d = img[r : r + rows].astype(np.int16) - ref[r : r + rows].astype(np.int16)
-        out[r : r + rows] = np.abs(d).max(-1)
+        d = np.abs(img[r : r + rows].astype(np.int16) - ref[r : r + rows])
+        out[r : r + rows] = np.maximum(np.maximum(d[..., 0], d[..., 1]), d[..., 2])
     return out
 
 
@@ -34,9 +34,10 @@ def _max_pool(d: np.ndarray, limit: int) -> np.ndarray:
     return d[:h, :w].reshape(h // k, k, w // k, k).max(axis=(1, 3))
 
 
-def write_diff(path: Path, img: np.ndarray, ref: np.ndarray, title: str) -> None:
+def write_diff(path: Path, heat: np.ndarray, title: str) -> None:
+    """The heat map ``heat`` (:func:`diff_map`) with its colour bar, titled."""
     # a figure at most 1280 pixels wide: a heat map beyond 2048 pixels is max-pooled first
-    d = _max_pool(diff_map(img, ref), 2048)
+    d = _max_pool(heat, 2048)
     h, w = d.shape
     fig, ax = plt.subplots(figsize=(6.4, 6.4 * h / w + 0.6), dpi=max(100, min(200, w // 4)))
     im = ax.imshow(d, cmap="inferno", vmin=0, vmax=DIFF_RANGE, interpolation="nearest")

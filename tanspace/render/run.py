@@ -14,12 +14,13 @@ import json
 import shutil
 import tempfile
 import time
-from concurrent.futures import ThreadPoolExecutor
+from collections import deque
+from concurrent.futures import Future, ThreadPoolExecutor
+from contextlib import ExitStack
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from PIL import Image
 
 from tanspace.cli.progress import Progress
 from tanspace.model.f9 import f9_float
@@ -31,6 +32,7 @@ from tanspace.registry import Design, Vectors
 from tanspace.render import scenes as sc
 from tanspace.render.figures import diff_map, write_compare, write_diff
 from tanspace.render.maps import sample_bilinear
+from tanspace.render.png import PngStream
 from tanspace.render.shade import ImageDiff, image_stats, psnr_text, shade, to_image
 from tanspace.sim.batch import build_batch, run_batch
 
@@ -77,13 +79,17 @@ def scene_inputs(geo: sc.Geometry) -> Inputs:
     return Inputs(a, rep(geo.n), rep(geo.t), rep(geo.b), {"axis": axis})
 
 
-def rtl_vectors(inp: Inputs, variant: Design, spec: Spec) -> Vectors:
-    """The blocks ``variant`` takes, quantised; an axis block gets the scene's polar axis."""
+def quantized(inp: Inputs, spec: Spec, names: tuple[str, ...] = ("A", "T", "B", "N")) -> Vectors:
+    """The blocks ``names`` of ``inp``, quantised to sQ1.FI."""
     have = {"A": inp.a, "T": inp.t, "B": inp.b, "N": inp.n}
-    out: Vectors = {}
-    for name in variant.blocks:
-        out[name] = inp.extra["axis"] if name == "axis" else quantize(have[name], spec, name)
-    return out
+    return {name: quantize(have[name], spec, name) for name in names}
+
+
+def rtl_vectors(inp: Inputs, variant: Design, spec: Spec, q: Vectors | None = None) -> Vectors:
+    """The blocks ``variant`` takes, quantised (from ``q``, the :func:`quantized`
+    blocks, when given); an axis block gets the scene's polar axis."""
+    q = q if q is not None else quantized(inp, spec, tuple(b for b in variant.blocks if b != "axis"))
+    return {name: inp.extra["axis"] if name == "axis" else q[name] for name in variant.blocks}
 
 
 def split_lh(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -91,24 +97,97 @@ def split_lh(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 #: rendered pixels per band: a render goes through in row bands of about this many
-#: pixels (about 1.1 KB each while in flight, two bands at a time), so its memory is
-#: the four 8-bit images and the map, whatever the size
+#: pixels (about 1.1 KB each while in flight), so its memory is the four 8-bit images,
+#: the heat map and the map, whatever the size
 BAND_PIXELS = 1 << 17
-#: renders above this many pixels say when they start writing their images (seconds of PNG)
+#: bands computed at once, each its RTL run beside its references (2 cores: while one
+#: band's simulator runs, the other band's NumPy work does)
+BAND_WORKERS = 2
+#: renders above this many pixels say when they start drawing their figures (seconds)
 LOG_WRITES_ABOVE = 1 << 21
+IMAGES = ("rtl", "tbn_float", "tbn_fixed", "f9_float")
 
 
 @dataclass
-class _Band:
-    """One row band in flight: its geometry, inputs, RTL run and references."""
+class _BandResult:
+    """What one row band adds to the scene's statistics (its pixels are already in
+    the scene's images)."""
 
     rows: tuple[int, int]
-    geo: sc.Geometry
-    n_ts: np.ndarray
-    rtl_in: Vectors
-    rtl_run: object  # the Future of its batch run
-    refs: dict[str, np.ndarray] = field(default_factory=dict)
-    expect: np.ndarray | None = None
+    diffs: dict[str, ImageDiff]
+    vectors: int
+    mismatches: int
+    first_bad: tuple[int, list[int], list[int]] | None  # (vector in the band, RTL, model)
+    cycles: int
+    sim_s: float
+    ang_sum: float
+    ang_n: int
+    ang_max: float
+
+
+@dataclass
+class _Canvas:
+    """The scene's images, filled band by band (bands write disjoint rows)."""
+
+    images: dict[str, np.ndarray]
+    mask: np.ndarray
+    heat: np.ndarray  # uint8 (H, W): largest channel |rtl - tbn_float|, 8-bit LSB
+
+
+def _render_band(
+    rows: tuple[int, int],
+    nmap: np.ndarray,
+    scene: str,
+    size: tuple[int, int],
+    variant: Design,
+    sim: str,
+    spec: Spec,
+    canvas: _Canvas,
+    rtl_pool: ThreadPoolExecutor,
+) -> _BandResult:
+    """One row band: its RTL run (on ``rtl_pool``) beside its references, shaded into
+    ``canvas``; runs in a worker thread."""
+    geo = sc.make(scene, size, nmap.shape[:2], rows)
+    n_ts = nmap[rows[0] : rows[1]].reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
+    inp = scene_inputs(geo)
+    q = quantized(inp, spec)
+    rtl_in = rtl_vectors(inp, variant, spec, q)
+    run = rtl_pool.submit(run_batch, rtl_in, variant, spec, sim=sim, check=False, chunk=1 << 18, jobs=1)
+    refs = {"tbn_float": tbn_float(inp.a, inp.t, inp.b, inp.n)}
+    refs["tbn_fixed"] = dequantize(tbn_fixed(q["A"], q["T"], q["B"], q["N"], spec), spec.frac_bits)
+    with np.errstate(invalid="ignore", over="ignore"):
+        refs["f9_float"] = f9_float(inp.a, inp.n)
+    expect = variant.outputs(rtl_in, spec)
+    res = run.result()
+    bad = (res.outputs != expect).any(1)
+    first_bad = None
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        first_bad = (i, res.outputs[i].tolist(), expect[i].tolist())
+    rtl = dequantize(res.outputs, spec.frac_bits)
+    r0, r1 = rows
+    canvas.mask[r0:r1] = geo.mask
+    images = {name: canvas.images[name][r0:r1] for name in IMAGES}
+    for name, vecs in (("rtl", rtl), *refs.items()):
+        to_image(geo.mask, shade(n_ts, *split_lh(vecs)), out=images[name])
+    diffs = {name: ImageDiff() for name in ("rtl", "tbn_fixed", "f9_float")}
+    for name, diff in diffs.items():
+        diff.add(images[name], images["tbn_float"], geo.mask)
+    canvas.heat[r0:r1] = diff_map(images["rtl"], images["tbn_float"])
+    ang = angle_deg(rtl, refs["tbn_float"])
+    ang_n = int(np.count_nonzero(~np.isnan(ang)))
+    return _BandResult(
+        rows,
+        diffs,
+        len(res.outputs),
+        int(bad.sum()),
+        first_bad,
+        res.cycles,
+        res.sim_seconds,
+        float(np.nansum(ang)),
+        ang_n,
+        float(np.nanmax(ang)) if ang_n else -np.inf,
+    )
 
 
 def render_scene(
@@ -123,15 +202,18 @@ def render_scene(
     extra: dict[str, object] | None = None,
 ) -> dict[str, object]:
     """Render ``scene`` through ``variant``'s RTL beside the references, in row bands
-    (the RTL run of one band overlaps the references of the next); write the scene
-    folder ``out_dir`` (its images, stats.json with ``extra`` added, stats.md)."""
+    (BAND_WORKERS at a time, each band's RTL run beside its references; the images
+    are compressed band by band as they come, in order); write the scene folder
+    ``out_dir`` (its images, stats.json with ``extra`` added, stats.md)."""
     t0 = time.perf_counter()
     width, height = sc.frame(scene, size, nmap.shape[:2])
     step = max(1, BAND_PIXELS // width)
     bands = [(r, min(r + step, height)) for r in range(0, height, step)]
-    names = ("rtl", "tbn_float", "tbn_fixed", "f9_float")
-    images = {name: np.empty((height, width, 3), dtype=np.uint8) for name in names}
-    mask = np.zeros((height, width), dtype=bool)
+    canvas = _Canvas(
+        {name: np.empty((height, width, 3), dtype=np.uint8) for name in IMAGES},
+        np.zeros((height, width), dtype=bool),
+        np.empty((height, width), dtype=np.uint8),
+    )
     diffs = {name: ImageDiff() for name in ("rtl", "tbn_fixed", "f9_float")}
     ang_sum, ang_n, ang_max = 0.0, 0, -np.inf
     count = mismatches = cycles = 0
@@ -139,96 +221,87 @@ def render_scene(
     bar = Progress(
         f"{scene}: {len(bands)} band(s) of {width}x{min(step, height)} through {variant.name} on {sim}", height
     )
-
-    def start(rows: tuple[int, int]) -> _Band:
-        geo = sc.make(scene, size, nmap.shape[:2], rows)
-        n_ts = nmap[rows[0] : rows[1]].reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
-        inp = scene_inputs(geo)
-        rtl_in = rtl_vectors(inp, variant, spec)
-        run = pool.submit(run_batch, rtl_in, variant, spec, sim=sim, check=False, chunk=1 << 18)
-        band = _Band(rows, geo, n_ts, rtl_in, run)
-        band.refs["tbn_float"] = tbn_float(inp.a, inp.t, inp.b, inp.n)
-        q = [quantize(x, spec) for x in (inp.a, inp.t, inp.b, inp.n)]
-        band.refs["tbn_fixed"] = dequantize(tbn_fixed(*q, spec), spec.frac_bits)
-        with np.errstate(invalid="ignore", over="ignore"):
-            band.refs["f9_float"] = f9_float(inp.a, inp.n)
-        band.expect = variant.outputs(rtl_in, spec)
-        return band
-
-    def finish(band: _Band) -> None:
-        nonlocal ang_sum, ang_n, ang_max, count, mismatches, cycles, sim_s, first_bad
-        res = band.rtl_run.result()
-        bad = (res.outputs != band.expect).any(1)
-        if bad.any() and first_bad is None:
-            i = int(np.flatnonzero(bad)[0])
-            first_bad = (count + i, res.outputs[i].tolist(), band.expect[i].tolist())
-        mismatches += int(bad.sum())
-        count += len(res.outputs)
-        cycles += res.cycles
-        sim_s += res.sim_seconds
-        rtl = dequantize(res.outputs, spec.frac_bits)
-        r0, r1 = band.rows
-        geo = band.geo
-        mask[r0:r1] = geo.mask
-        for name, vecs in (("rtl", rtl), *band.refs.items()):
-            images[name][r0:r1] = to_image(geo.mask, shade(band.n_ts, *split_lh(vecs)))
-        for name, diff in diffs.items():
-            diff.add(images[name][r0:r1], images["tbn_float"][r0:r1], geo.mask)
-        ang = angle_deg(rtl, band.refs["tbn_float"])
-        ang_sum += float(np.nansum(ang))
-        ang_n += int(np.count_nonzero(~np.isnan(ang)))
-        if ang_n:
-            ang_max = max(ang_max, float(np.nanmax(ang)))
-        bar.advance(r1 - r0)
-
     build_batch(variant, spec, sim, log=log)  # a first build takes 15-25 s: say so before it starts
-    with ThreadPoolExecutor(max_workers=1) as pool:
-        previous = None
-        for rows in bands:
-            band = start(rows)  # its RTL runs while the last band is shaded
-            if previous is not None:
-                finish(previous)
-            previous = band
-        if previous is not None:
-            finish(previous)
-    bar.close()
-
-    stats: dict[str, object] = {
-        "scene": scene,
-        "variant": variant.name,
-        "sim": sim,
-        "width": width,
-        "height": height,
-        "pixels": int(mask.sum()),
-        "vectors": count,
-        "mismatches": mismatches,
-        **diffs["rtl"].stats(),
-        "mean_ang_deg": ang_sum / ang_n if ang_n else None,
-        "max_ang_deg": ang_max if ang_n else None,
-        "spec": spec.tag,
-        "rtl_sim_s": sim_s,
-        "rtl_cycles": cycles,
-        **(extra or {}),
-    }
-    for name in ("tbn_fixed", "f9_float"):
-        s = diffs[name].stats()
-        stats[f"{name}_psnr_db"] = s["psnr_db"]
-        stats[f"{name}_max_abs_lsb"] = s["max_abs_lsb"]
-    pixels = stats["pixels"]
 
     # the scene folder appears complete or not at all: written beside its place, then
     # swapped in (an interrupted run leaves no half-written folder, only the old one)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix=f".{out_dir.name}.", dir=out_dir.parent) as tmp:
+    with (
+        tempfile.TemporaryDirectory(prefix=f".{out_dir.name}.", dir=out_dir.parent) as tmp,
+        ExitStack() as files,
+        ThreadPoolExecutor(max_workers=BAND_WORKERS) as band_pool,
+        ThreadPoolExecutor(max_workers=BAND_WORKERS) as rtl_pool,
+    ):
         work = Path(tmp) / out_dir.name
         work.mkdir()
+        pngs = {name: files.enter_context(PngStream(work / f"{name}.png", width, height, 3)) for name in IMAGES}
+        mask_png = files.enter_context(PngStream(work / "mask.png", width, height, 1))
+        pending: deque[Future] = deque()
+
+        def collect(band: _BandResult) -> None:
+            """Merge a finished band, in order, and compress its rows."""
+            nonlocal ang_sum, ang_n, ang_max, count, mismatches, cycles, sim_s, first_bad
+            if band.first_bad is not None and first_bad is None:
+                i, got, want = band.first_bad
+                first_bad = (count + i, got, want)
+            mismatches += band.mismatches
+            count += band.vectors
+            cycles += band.cycles
+            sim_s += band.sim_s
+            for name, diff in diffs.items():
+                diff.merge(band.diffs[name])
+            ang_sum += band.ang_sum
+            ang_n += band.ang_n
+            ang_max = max(ang_max, band.ang_max)
+            r0, r1 = band.rows
+            for name, png in pngs.items():
+                png.rows(canvas.images[name][r0:r1])
+            mask_png.rows(canvas.mask[r0:r1].astype(np.uint8) * 255)
+            bar.advance(r1 - r0)
+
+        try:
+            for rows in bands:
+                pending.append(
+                    band_pool.submit(_render_band, rows, nmap, scene, size, variant, sim, spec, canvas, rtl_pool)
+                )
+                if len(pending) > BAND_WORKERS:  # bounded: at most BAND_WORKERS + 1 bands in memory
+                    collect(pending.popleft().result())
+            while pending:
+                collect(pending.popleft().result())
+        except BaseException:
+            for fut in pending:
+                fut.cancel()
+            raise
+        bar.close()
+        files.close()  # the PNG streams, each checked complete
+
+        stats: dict[str, object] = {
+            "scene": scene,
+            "variant": variant.name,
+            "sim": sim,
+            "width": width,
+            "height": height,
+            "pixels": int(canvas.mask.sum()),
+            "vectors": count,
+            "mismatches": mismatches,
+            **diffs["rtl"].stats(),
+            "mean_ang_deg": ang_sum / ang_n if ang_n else None,
+            "max_ang_deg": ang_max if ang_n else None,
+            "spec": spec.tag,
+            "rtl_sim_s": sim_s,
+            "rtl_cycles": cycles,
+            **(extra or {}),
+        }
+        for name in ("tbn_fixed", "f9_float"):
+            s = diffs[name].stats()
+            stats[f"{name}_psnr_db"] = s["psnr_db"]
+            stats[f"{name}_max_abs_lsb"] = s["max_abs_lsb"]
+        pixels = stats["pixels"]
+
         if pixels > LOG_WRITES_ABOVE:
-            log(f"{scene}: writing the images ({pixels:,} pixels)")
-        for name, img in images.items():
-            Image.fromarray(img).save(work / f"{name}.png", compress_level=1)
-        Image.fromarray(mask).save(work / "mask.png")
+            log(f"{scene}: drawing diff.png and compare.png ({pixels:,} pixels)")
         title = f"{scene}, {variant.name} on {sim} ({spec.tag})"
-        write_diff(work / "diff.png", images["rtl"], images["tbn_float"], title)
+        write_diff(work / "diff.png", canvas.heat, title)
         psnr_txt = psnr_text(stats["psnr_db"])
         caption = (
             f"{title}: PSNR {psnr_txt} dB against float TBN, max {stats['max_abs_lsb']} LSB, "
@@ -238,12 +311,12 @@ def render_scene(
         write_compare(
             work / "compare.png",
             [
-                (f"rtl ({variant.name})", images["rtl"]),
-                ("tbn_float (reference)", images["tbn_float"]),
-                ("tbn_fixed", images["tbn_fixed"]),
-                ("f9_float", images["f9_float"]),
+                (f"rtl ({variant.name})", canvas.images["rtl"]),
+                ("tbn_float (reference)", canvas.images["tbn_float"]),
+                ("tbn_fixed", canvas.images["tbn_fixed"]),
+                ("f9_float", canvas.images["f9_float"]),
             ],
-            diff_map(images["rtl"], images["tbn_float"]),
+            canvas.heat,
             caption,
         )
         wall = time.perf_counter() - t0

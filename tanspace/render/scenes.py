@@ -19,6 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tanspace.model import rows
+
 SCENES = ("sphere", "wall", "floor")
 
 
@@ -46,9 +48,9 @@ class Geometry:
     def light_half(self) -> tuple[np.ndarray, np.ndarray]:
         """L (to the light) and H = normalize(L + V), unit, (M, 3)."""
         lvec = self.light[None, :] - self.p
-        lvec /= np.linalg.norm(lvec, axis=1, keepdims=True)
+        lvec /= rows.norm(lvec)[:, None]
         h = lvec + self.view[None, :]
-        h /= np.linalg.norm(h, axis=1, keepdims=True)
+        h /= rows.norm(h)[:, None]
         return lvec, h
 
 

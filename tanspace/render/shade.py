@@ -15,33 +15,43 @@ from __future__ import annotations
 
 import numpy as np
 
+from tanspace.model import rows
+
 ALBEDO = np.array([0.78, 0.55, 0.42])
+ALBEDO_255 = 255.0 * ALBEDO
 AMBIENT = 0.08
 KD = 0.85
 KS = 0.35
-SHININESS = 32.0
+SHININESS_SQUARINGS = 5  # the specular power is taken by squaring
+SHININESS = 2**SHININESS_SQUARINGS
 BACKGROUND = np.array([24, 24, 28], dtype=np.uint8)
 UNDEFINED = np.array([255, 0, 255], dtype=np.uint8)
 
 
 def shade(n_map: np.ndarray, l_ts: np.ndarray, h_ts: np.ndarray) -> np.ndarray:
     """uint8 (M, 3) colours of the rendered pixels."""
-    ndl = (n_map * l_ts).sum(1)
-    ndh = (n_map * h_ts).sum(1)
-    diffuse = np.clip(ndl, 0.0, None)
-    with np.errstate(invalid="ignore"):
-        spec = np.where(diffuse > 0, np.clip(ndh, 0.0, None) ** SHININESS, 0.0)
-    colour = ALBEDO[None, :] * (AMBIENT + KD * diffuse)[:, None] + KS * spec[:, None]
-    bad = ~(np.isfinite(l_ts).all(1) & np.isfinite(h_ts).all(1))
+    diffuse = np.maximum(rows.dot(n_map, l_ts), 0.0)
+    spec = np.maximum(rows.dot(n_map, h_ts), 0.0)
+    for _ in range(SHININESS_SQUARINGS):  # x^32 by squaring: a fifth of np.power's time
+        spec *= spec
+    spec[~(diffuse > 0)] = 0.0
+    colour = ALBEDO_255[None, :] * (AMBIENT + KD * diffuse)[:, None]  # in 8-bit levels
+    colour += (255.0 * KS) * spec[:, None]
+    fin_l, fin_h = np.isfinite(l_ts), np.isfinite(h_ts)  # column by column: .all(1) is slow
+    bad = ~(fin_l[:, 0] & fin_l[:, 1] & fin_l[:, 2] & fin_h[:, 0] & fin_h[:, 1] & fin_h[:, 2])
     colour[bad] = 0.0
-    rgb = np.rint(np.clip(colour, 0.0, 1.0) * 255.0).astype(np.uint8)
+    rgb = np.rint(np.clip(colour, 0.0, 255.0, out=colour)).astype(np.uint8)
     rgb[bad] = UNDEFINED
     return rgb
 
 
-def to_image(mask: np.ndarray, rgb: np.ndarray) -> np.ndarray:
-    """Place the rendered pixels (row-major order of ``mask``) on the background."""
-    img = np.empty((*mask.shape, 3), dtype=np.uint8)
+def to_image(mask: np.ndarray, rgb: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """Place the rendered pixels (row-major order of ``mask``) on the background, in
+    ``out`` (H, W, 3) uint8 when given."""
+    img = np.empty((*mask.shape, 3), dtype=np.uint8) if out is None else out
+    if mask.all():  # walls and floors: every pixel rendered, no scatter needed
+        img.reshape(-1, 3)[:] = rgb
+        return img
     img[:] = BACKGROUND
     img[mask] = rgb
     return img
@@ -61,13 +71,28 @@ class ImageDiff:
         self.n = self.sq = self.abs = self.max = self.over = self.pixels = 0
 
     def add(self, img: np.ndarray, ref: np.ndarray, mask: np.ndarray) -> None:
-        d = np.abs(img[mask].astype(np.int64) - ref[mask].astype(np.int64))
+        if mask.all():
+            a, b = img.reshape(-1, 3), ref.reshape(-1, 3)
+        else:
+            a, b = img[mask], ref[mask]
+        d = np.abs(a.astype(np.int16) - b).astype(np.uint8)  # |difference| in LSB, 0..255
+        hist = np.bincount(d.ravel(), minlength=256)  # the sums below are exact from it
+        levels = np.arange(256, dtype=np.int64)
         self.n += d.size
-        self.sq += int((d * d).sum())
-        self.abs += int(d.sum())
-        self.max = max(self.max, int(d.max()) if d.size else 0)
-        self.over += int((d.max(1) > 1).sum()) if d.size else 0
+        self.sq += int(hist @ (levels * levels))
+        self.abs += int(hist @ levels)
+        self.max = max(self.max, int(np.flatnonzero(hist)[-1]) if d.size else 0)
+        self.over += int(((d[:, 0] > 1) | (d[:, 1] > 1) | (d[:, 2] > 1)).sum())
         self.pixels += len(d)
+
+    def merge(self, other: ImageDiff) -> None:
+        """Add the sums of ``other`` (another part of the same image)."""
+        self.n += other.n
+        self.sq += other.sq
+        self.abs += other.abs
+        self.max = max(self.max, other.max)
+        self.over += other.over
+        self.pixels += other.pixels
 
     def stats(self) -> dict[str, float | None]:
         mse = self.sq / self.n if self.n else 0.0

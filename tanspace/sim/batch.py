@@ -1,6 +1,6 @@
 """The batch path: vectors through the RTL without Python per vector.
 
-A stimulus file (``$readmemh``) is played by ts_batch_tb.v (beside this module) through
+A binary stimulus file (``$fread``) is played by ts_batch_tb.v (beside this module) through
 a per-core wrapper generated here from the registry, the outputs
 are dumped with ``$writememh`` and checked once, in NumPy, against the bit-exact
 model. Used by ``tanspace vectors --engine rtl``, the renders and the sweep.
@@ -24,9 +24,10 @@ from tanspace.model.spec import Spec
 from tanspace.registry import Design, Vectors
 from tanspace.sim.build import HDL, build_dir, build_lock, generated, hdl_params, rom_files
 from tanspace.sim.toolchain import use, verilator_env
-from tanspace.sim.words import WordError, decode_hex, input_hex
+from tanspace.sim.words import WordError, decode_hex, input_bytes
 
 BATCH_TB = Path(__file__).resolve().parent / "ts_batch_tb.v"
+BATCH_MAIN = BATCH_TB.with_name("ts_batch_main.cpp")  # its Verilator harness
 MAX_VECTORS = 1 << 20  # per simulator run; larger inputs are split
 
 
@@ -131,8 +132,11 @@ def build_batch(
         exe = bdir / "sim"
         cmd = [
             "verilator",
-            "--binary",
-            "--timing",
+            # the harness (BATCH_MAIN) drives the clock: no --timing, whose scheduler costs more than the datapath
+            "--cc",
+            "--exe",
+            "--build",
+            "--no-timing",
             "-j",
             "2",
             "-Wno-fatal",
@@ -157,6 +161,7 @@ def build_batch(
             str(exe),
             *includes,
         ]
+        sources.append(BATCH_MAIN)
         cmd += [f"-G{k}={v}" for k, v in params.items()] + [str(s) for s in sources]
         run = [str(exe)]
         env = verilator_env()
@@ -205,8 +210,8 @@ def _run_chunk(
     plusargs: list[str],
 ) -> _Run:
     n = len(part["A"])
-    stim, out = work / f"{tag}_{start}.in.hex", work / f"{tag}_{start}.out.hex"
-    stim.write_bytes(input_hex(part, variant, spec))
+    stim, out = work / f"{tag}_{start}.in.bin", work / f"{tag}_{start}.out.hex"
+    stim.write_bytes(input_bytes(part, variant, spec))
     t0 = time.perf_counter()
     res = subprocess.run([*run_cmd, f"+stim={stim}", f"+out={out}", f"+n={n}", *plusargs], capture_output=True, env=env)
     seconds = time.perf_counter() - t0

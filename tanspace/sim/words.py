@@ -2,7 +2,7 @@
 port, and its ``out_data`` words back as components. One layout (the registry's
 ``blocks``: the W-bit components of the blocks in order, component 0 in the lowest
 bits, then the one-bit blocks above them) serves the cocotb benches (Python ints,
-one per vector) and the batch path (``$readmemh`` hex lines).
+one per vector) and the batch path (``$fread`` bytes in, ``$writememh`` hex lines out).
 """
 
 from __future__ import annotations
@@ -14,9 +14,6 @@ from tanspace.model.spec import Spec
 from tanspace.registry import BLOCK_COMPONENTS, Design, Vectors
 
 _HEX = np.frombuffer(b"0123456789abcdef", dtype=np.uint8)
-_UNHEX = np.full(256, 255, dtype=np.uint8)  # hex digit -> value; 255 for anything else (x, z)
-for _i, _c in enumerate(b"0123456789abcdef"):
-    _UNHEX[_c] = _UNHEX[ord(chr(_c).upper())] = _i
 
 
 class WordError(ValueError):
@@ -51,18 +48,14 @@ def _limbs(flds: list[tuple[np.ndarray, int]], total: int) -> np.ndarray:
     return limbs
 
 
-def input_hex(vectors: Vectors, design: Design, spec: Spec) -> bytes:
-    """One ``$readmemh`` line per vector: the input words in hex, most significant digit first."""
+def input_bytes(vectors: Vectors, design: Design, spec: Spec) -> bytes:
+    """The input words as ``$fread`` reads a memory: ceil(in_width / 8) bytes per vector,
+    most significant byte first (the unused top bits of the first byte are 0)."""
     total = design.in_width(spec)
     limbs = _limbs(fields(vectors, design, spec), total)
-    nhex = (total + 3) // 4
-    m = len(limbs)
-    chars = np.empty((m, nhex + 1), dtype=np.uint8)
-    chars[:, nhex] = ord("\n")
-    for d in range(nhex):  # digit d counts from the least significant end; none straddles a limb
-        j, off = divmod(4 * d, 64)
-        chars[:, nhex - 1 - d] = _HEX[((limbs[:, j] >> np.uint64(off)) & np.uint64(0xF)).astype(np.intp)]
-    return chars.tobytes()
+    nbytes = (total + 7) // 8
+    little = limbs.astype("<u8", copy=False).view(np.uint8).reshape(len(limbs), -1)
+    return np.ascontiguousarray(little[:, nbytes - 1 :: -1]).tobytes()
 
 
 def input_words(vectors: Vectors, design: Design, spec: Spec) -> list[int]:
@@ -104,21 +97,25 @@ def decode_hex(text: bytes, count: int, width: int) -> np.ndarray:
     chars = raw.reshape(-1, nhex + 1)
     if not (chars[:, nhex] == ord("\n")).all():
         raise WordError(f"output dump: lines are not {nhex} hex digits long")
-    digits = _UNHEX[chars[:, :nhex]]
-    if (digits == 255).any():
-        raise WordError("output holds X or Z bits (non-hex digits in the dump)")
-    m = len(chars)
-    val = digits.astype(np.uint64)
-    limbs = np.zeros((m, (nhex * 4 + 63) // 64), dtype=np.uint64)
-    for d in range(nhex):
-        j, off = divmod(4 * d, 64)
-        limbs[:, j] |= val[:, nhex - 1 - d] << np.uint64(off)
-    mask = np.uint64((1 << width) - 1)
-    comps = np.empty((m, count), dtype=np.int64)
+    body = chars[:, :nhex]
+    if nhex % 2:  # bytes.fromhex takes whole bytes: a leading 0 evens an odd count
+        body = np.concatenate([np.full((len(body), 1), ord("0"), np.uint8), body], axis=1)
+    try:
+        if body.min() < ord("0"):  # whitespace, which bytes.fromhex would skip
+            raise ValueError
+        big = np.frombuffer(bytes.fromhex(body.tobytes().decode("ascii")), np.uint8).reshape(len(body), -1)
+    except (UnicodeDecodeError, ValueError):
+        raise WordError("output holds X or Z bits (non-hex digits in the dump)") from None
+    nlimbs = (big.shape[1] + 7) // 8
+    little = np.zeros((len(big), 8 * nlimbs), dtype=np.uint8)
+    little[:, : big.shape[1]] = big[:, ::-1]  # most significant byte first -> little-endian limbs
+    limbs = little.view("<u8")
+    mask, half = np.uint64((1 << width) - 1), np.int64(1 << (width - 1))
+    comps = np.empty((len(big), count), dtype=np.int64)
     for c in range(count):
         j, off = divmod(c * width, 64)
         part = limbs[:, j] >> np.uint64(off)
         if off + width > 64:
             part |= limbs[:, j + 1] << np.uint64(64 - off)
-        comps[:, c] = (part & mask).astype(np.int64)
-    return from_unsigned(comps, width)
+        comps[:, c] = (part & mask).view(np.int64)
+    return (comps ^ half) - half  # two's complement of width bits
