@@ -8,11 +8,13 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # one core, as the issue measures
 
 
+from tanspace.exits import guarded
 from tanspace.model.f9 import f9_float, implied_frame
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import quantize
@@ -31,13 +33,19 @@ def best_rate(fn, m: int, repeat: int) -> float:
     return m / best
 
 
-def main() -> None:
+def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--m", type=int, default=1_000_000)
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--spec", default="default")
     args = ap.parse_args()
-    spec = parse_spec(args.spec)
+    try:
+        spec = parse_spec(args.spec)
+        if args.m < 1 or args.repeat < 1:
+            raise ValueError(f"--m {args.m}, --repeat {args.repeat}: expected at least 1 each")
+    except ValueError as exc:
+        print(f"model_speed: error: {exc}", file=sys.stderr)
+        return 2
     a, n = pairs("sphere", args.m, seed=1)
     a_q, n_q = quantize(a, spec), quantize(n, spec)
     t, b = implied_frame(n)
@@ -52,7 +60,8 @@ def main() -> None:
     print(f"{args.m:,} unit vectors, {spec.tag}, best of {args.repeat}, one thread")
     for name, fn in cases.items():
         print(f"{name:45s} {best_rate(fn, args.m, args.repeat) / 1e6:8.2f} M vectors/s")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(guarded("model_speed", main))

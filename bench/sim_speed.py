@@ -10,9 +10,11 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 
 import numpy as np
 
+from tanspace.exits import guarded
 from tanspace.model.fixed import quantize
 from tanspace.model.spec import parse_spec
 from tanspace.model.vectorsets import pairs
@@ -20,14 +22,21 @@ from tanspace.registry import get_design
 from tanspace.sim.speed import all_rates, batch_rate
 
 
-def main() -> None:
+def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variant", default="pipe")
     ap.add_argument("--spec", default="default")
     ap.add_argument("--m", type=int, default=100_000, help="vectors per path")
     ap.add_argument("--batch-m", type=int, default=1_000_000, help="vectors for the large Verilator batch run")
     args = ap.parse_args()
-    variant, spec = get_design(args.variant), parse_spec(args.spec)
+    try:
+        variant, spec = get_design(args.variant), parse_spec(args.spec)
+        variant.check(spec)
+        if args.m < 1 or args.batch_m < 1:
+            raise ValueError(f"--m {args.m}, --batch-m {args.batch_m}: expected at least 1 each")
+    except ValueError as exc:
+        print(f"sim_speed: error: {exc}", file=sys.stderr)
+        return 2
     a, n = pairs("sphere", max(args.m, args.batch_m), seed=5)
     rows = np.concatenate([quantize(a, spec), quantize(n, spec)], axis=1)
     results = [(name, args.m, rate) for name, rate in all_rates(variant, spec, rows[: args.m])]
@@ -39,7 +48,8 @@ def main() -> None:
     print(f"{'path':34s} {'vectors':>9s} {'vectors/s':>12s}")
     for name, m, rate in results:
         print(f"{name:34s} {m:9,d} {rate:12,.0f}")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(guarded("sim_speed", main))

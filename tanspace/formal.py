@@ -33,6 +33,7 @@ import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from tanspace.exits import guarded
 from tanspace.model.spec import NAMED, Spec
 from tanspace.registry import DESIGNS, Design
 from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
@@ -268,4 +269,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(guarded("make formal", main))

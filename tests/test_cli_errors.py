@@ -174,3 +174,22 @@ def test_a_scene_folder_is_replaced_whole(tmp_path, capsys):
     assert code == 0
     assert not (old / "stale.png").exists() and (old / "stats.json").exists()
     assert sorted(p.name for p in (tmp_path / "r").iterdir()) == ["wall"]
+
+
+def test_an_interrupted_first_render_leaves_nothing(tmp_path, capsys, monkeypatch):
+    """Ctrl-C in the middle of the bands: 130, one line, and no folder of the render
+    (not even an empty one); an older scene folder beside it is untouched."""
+    import tanspace.render.run as render_run
+
+    (tmp_path / "out" / "older").mkdir(parents=True)
+    calls = []
+
+    def interrupted(*args, **kwargs):
+        calls.append(args[0])
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(render_run, "_render_band", interrupted)
+    argv = ["render", "--scene", "wall", "--variant", "pipe", "--sim", "icarus", "--map-size", "16x8"]
+    code, err = run(capsys, *argv, "--out", tmp_path / "out" / "new", "--name", "r")
+    assert calls and code == 130 and err.strip().splitlines()[-1] == "tanspace: interrupted"
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["older"]

@@ -1,15 +1,12 @@
-"""The ``tanspace`` command line. Exit codes: 0 success; 1 the check failed (the
-RTL differs from the model, outputs lost or extra); 2 bad input or usage (one line
-on stderr naming the file, row or value); 130 interrupted; 3 an internal error (a
-bug: the traceback, then a line saying so)."""
+"""The ``tanspace`` command line; its exit codes are :mod:`tanspace.exits`'."""
 
 from __future__ import annotations
 
 import argparse
 import sys
-import traceback
 from pathlib import Path
 
+from tanspace import exits
 from tanspace.model.spec import SpecError, parse_spec
 from tanspace.registry import CORES, get_design
 
@@ -245,36 +242,22 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     from tanspace.cli.vectors import InputError
+    from tanspace.sim.batch import RtlCheckFailed
+    from tanspace.sim.toolchain import ToolchainError
 
     args = build_parser().parse_args(argv)
-    try:
-        return args.func(args)
-    except InputError as exc:
-        print(f"tanspace: error: {exc}", file=sys.stderr)
-        return 2
-    except CheckFailed as exc:
-        print(f"tanspace: check failed: {exc}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print("tanspace: interrupted", file=sys.stderr)
-        return 130
-    except Exception as exc:  # the RTL batch path and the toolchain report with their own types
-        from tanspace.sim.batch import RtlCheckFailed
-        from tanspace.sim.toolchain import ToolchainError
 
-        if isinstance(exc, RtlCheckFailed):
-            print(f"tanspace: check failed: {exc}", file=sys.stderr)
-            return 1
-        if isinstance(exc, ToolchainError):
+    def run() -> int:
+        try:
+            return args.func(args)
+        except (InputError, ToolchainError) as exc:
             print(f"tanspace: error: {exc}", file=sys.stderr)
-            return 2
-        traceback.print_exc()
-        print(
-            f"tanspace: internal error ({type(exc).__name__}): a bug in tanspace; please report it with the "
-            "traceback above",
-            file=sys.stderr,
-        )
-        return 3
+            return exits.BAD_INPUT
+        except (CheckFailed, RtlCheckFailed) as exc:
+            print(f"tanspace: check failed: {exc}", file=sys.stderr)
+            return exits.CHECK_FAILED
+
+    return exits.guarded("tanspace", run)
 
 
 if __name__ == "__main__":

@@ -15,8 +15,9 @@ import shutil
 import tempfile
 import time
 from collections import deque
+from collections.abc import Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
-from contextlib import ExitStack
+from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -134,6 +135,21 @@ class _Canvas:
     heat: np.ndarray  # uint8 (H, W): largest channel |rtl - tbn_float|, 8-bit LSB
 
 
+@contextmanager
+def _made_for(folder: Path) -> Iterator[None]:
+    """Make ``folder`` (and its missing parents); if the block fails, remove the ones
+    made here that are still empty, so an interrupted first render leaves nothing."""
+    made = [d for d in (folder, *folder.parents) if not d.exists()]  # deepest first
+    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        yield
+    except BaseException:
+        for d in made:
+            if d.is_dir() and not any(d.iterdir()):
+                d.rmdir()
+        raise
+
+
 def _render_band(
     rows: tuple[int, int],
     nmap: np.ndarray,
@@ -225,8 +241,8 @@ def render_scene(
 
     # the scene folder appears complete or not at all: written beside its place, then
     # swapped in (an interrupted run leaves no half-written folder, only the old one)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
     with (
+        _made_for(out_dir.parent),
         tempfile.TemporaryDirectory(prefix=f".{out_dir.name}.", dir=out_dir.parent) as tmp,
         ExitStack() as files,
         ThreadPoolExecutor(max_workers=BAND_WORKERS) as band_pool,

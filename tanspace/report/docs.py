@@ -24,6 +24,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from PIL import Image
 
+from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT
 from tanspace.render.figures import DIFF_RANGE, diff_map
 from tanspace.render.run import STAT_KEYS, stat_text
@@ -188,4 +189,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(guarded("make docs", main))

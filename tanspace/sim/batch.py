@@ -93,6 +93,25 @@ endmodule
 """
 
 
+#: a build that takes longer says so this often (seconds)
+BUILD_HEARTBEAT_S = 10.0
+
+
+def _run_saying(cmd: list[str], env, cwd: Path, log, what: str) -> subprocess.CompletedProcess:
+    """``subprocess.run(cmd)``, its output captured; with ``log``, a line every
+    BUILD_HEARTBEAT_S seconds while it runs ("<what> (20 s)")."""
+    t0 = time.perf_counter()
+    with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=cwd) as proc:
+        while True:
+            try:
+                out, err = proc.communicate(timeout=BUILD_HEARTBEAT_S)
+                break
+            except subprocess.TimeoutExpired:
+                if log:
+                    log(f"{what} ({time.perf_counter() - t0:.0f} s)")
+    return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
+
+
 def build_batch(
     variant: Design, spec: Spec, sim: str, netlist: Path | None = None, log=None
 ) -> tuple[list[str], float]:
@@ -173,7 +192,7 @@ def build_batch(
             stamp.unlink(missing_ok=True)
             if log:
                 log(f"{sim}: building the batch simulator of {variant.name} ({spec.tag}), once per format set")
-            res = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=bdir)
+            res = _run_saying(cmd, env, bdir, log, f"{sim}: still building {variant.name}")
             if res.returncode != 0:
                 tail = "\n".join((res.stdout + res.stderr).strip().splitlines()[-20:])
                 raise RtlCheckFailed(f"building the {sim} batch testbench for {variant.name} failed:\n{tail}")

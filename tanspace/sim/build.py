@@ -18,6 +18,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from tanspace.exits import guarded
 from tanspace.model.spec import Spec, parse_spec
 from tanspace.registry import Design, get_design
 from tanspace.sim.generated import BUILD, HDL, ROOT, generated
@@ -220,4 +221,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(guarded("make sim", main))

@@ -20,6 +20,7 @@ import sys
 from collections import defaultdict
 from pathlib import Path
 
+from tanspace.exits import guarded
 from tanspace.model.spec import parse_spec
 from tanspace.registry import get_design
 from tanspace.sim.build import BUILD, FUNCOV, TestbenchFailed, build_dir, count_results, run_testbench
@@ -184,4 +185,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(guarded("make cov", main))

@@ -9,6 +9,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from tanspace.exits import guarded
 from tanspace.model.rom import write_atomic, write_roms
 from tanspace.model.spec import DEFAULT, NAMED, Spec, verilog_defines
 from tanspace.registry import limit_defines
@@ -42,4 +43,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(guarded("make roms", main))

@@ -12,6 +12,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
+from tanspace.exits import guarded
 from tanspace.model.spec import NAMED
 from tanspace.registry import DESIGNS
 from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
@@ -81,4 +82,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(guarded("make lint", main))

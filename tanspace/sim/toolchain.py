@@ -17,6 +17,8 @@ from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
+from tanspace.exits import guarded
+
 VERILATOR_MIN = (5, 36)
 ICARUS_MIN = (11, 0)
 
@@ -144,4 +146,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(guarded("toolchain", main))

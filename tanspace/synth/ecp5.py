@@ -37,6 +37,7 @@ from dataclasses import asdict, dataclass, field
 from importlib import metadata
 from pathlib import Path
 
+from tanspace.exits import guarded
 from tanspace.model.spec import Spec, parse_spec
 from tanspace.registry import DESIGNS, Design, get_design
 from tanspace.sim.build import BUILD, HDL, generated, hdl_params, rom_files
@@ -394,4 +395,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(guarded("make synth", main))

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tanspace.exits import guarded
 from tanspace.model.fixed import quantize
 from tanspace.model.spec import Spec, parse_spec
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
@@ -109,4 +110,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(guarded("make gate", main))

@@ -1,0 +1,42 @@
+"""The exit codes every tanspace command keeps (``tanspace``, and the modules behind
+the make targets), and the guard that keeps them for what a command does not catch.
+
+0 success; 1 the check failed (RTL differs from the model, outputs lost or extra, a
+proof refuted, a design that does not build); 2 bad input or usage, one line naming
+the file, row or value; 130 interrupted; 3 an internal error: the traceback, then a
+line saying it is a bug.
+"""
+
+from __future__ import annotations
+
+import sys
+import traceback
+from collections.abc import Callable
+
+OK = 0
+CHECK_FAILED = 1
+BAD_INPUT = 2
+INTERNAL_ERROR = 3
+INTERRUPTED = 130
+
+
+def internal_error(name: str, exc: BaseException) -> int:
+    """Print the traceback of ``exc`` and the line saying it is a bug; the code."""
+    traceback.print_exception(exc)
+    print(
+        f"{name}: internal error ({type(exc).__name__}): a bug in tanspace; please report it with the traceback above",
+        file=sys.stderr,
+    )
+    return INTERNAL_ERROR
+
+
+def guarded(name: str, main: Callable[[], int]) -> int:
+    """``main()``'s code; Ctrl-C is one line and 130, an uncaught exception a bug (3).
+    ``SystemExit`` (argparse's usage errors: 2) passes through."""
+    try:
+        return main()
+    except KeyboardInterrupt:
+        print(f"{name}: interrupted", file=sys.stderr)
+        return INTERRUPTED
+    except Exception as exc:  # the last handler: what no command catches is a bug
+        return internal_error(name, exc)
