@@ -3,13 +3,15 @@ the make targets), and the guard that keeps them for what a command does not cat
 
 0 success; 1 the check failed (RTL differs from the model, outputs lost or extra, a
 proof refuted, a design that does not build); 2 bad input or usage, one line naming
-the file, row or value; 130 interrupted; 3 an internal error: the traceback, then a
-line saying it is a bug.
+the file, row or value; 130 interrupted (Ctrl-C or SIGTERM); 3 an internal error: the
+traceback, then a line saying it is a bug.
 """
 
 from __future__ import annotations
 
+import signal
 import sys
+import threading
 import traceback
 from collections.abc import Callable
 
@@ -30,13 +32,27 @@ def internal_error(name: str, exc: BaseException) -> int:
     return INTERNAL_ERROR
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the main thread is, so that every cleanup a Ctrl-C runs
+    (temporary folders, half-written scene folders) runs for it too."""
+
+
+def _terminated(signum: int, frame: object) -> None:
+    raise Terminated
+
+
 def guarded(name: str, main: Callable[[], int]) -> int:
-    """``main()``'s code; Ctrl-C is one line and 130, an uncaught exception a bug (3).
-    ``SystemExit`` (argparse's usage errors: 2) passes through."""
+    """``main()``'s code; Ctrl-C or SIGTERM is one line and 130, an uncaught
+    exception a bug (3). ``SystemExit`` (argparse's usage errors: 2) passes through."""
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminated) if in_main else None
     try:
         return main()
-    except KeyboardInterrupt:
-        print(f"{name}: interrupted", file=sys.stderr)
+    except KeyboardInterrupt as exc:
+        print(f"{name}: {'terminated' if isinstance(exc, Terminated) else 'interrupted'}", file=sys.stderr)
         return INTERRUPTED
     except Exception as exc:  # the last handler: what no command catches is a bug
         return internal_error(name, exc)
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, previous)

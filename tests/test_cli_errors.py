@@ -59,6 +59,14 @@ def test_render_paths_are_checked_before_any_work(tmp_path, capsys):
     assert not (tmp_path.parent.parent / "x").exists()
 
 
+def test_an_output_under_a_folder_no_one_can_write_is_refused_even_as_root(vec_in, capsys):
+    """Permission bits do not stop root; writing does. /proc takes no new files."""
+    code, err = run(capsys, "render", "--out", "/proc/tanspace-test", "--scene", "wall")
+    assert code == 2 and "--out /proc/tanspace-test: cannot write under /proc" in err
+    code, err = run(capsys, "vectors", vec_in, "/proc/tanspace-test/o.npy")
+    assert code == 2 and "cannot write under /proc" in err
+
+
 def test_too_small_a_render_is_a_usage_error(capsys):
     with pytest.raises(SystemExit) as exc:
         main(["render", "--size", "2x1"])
@@ -193,3 +201,41 @@ def test_an_interrupted_first_render_leaves_nothing(tmp_path, capsys, monkeypatc
     code, err = run(capsys, *argv, "--out", tmp_path / "out" / "new", "--name", "r")
     assert calls and code == 130 and err.strip().splitlines()[-1] == "tanspace: interrupted"
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["older"]
+
+
+def test_sigterm_in_mid_render_cleans_up_like_ctrl_c(tmp_path, capsys, monkeypatch):
+    import os
+    import signal
+    import time
+
+    import tanspace.render.run as render_run
+
+    def terminated(*args, **kwargs):
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(1)  # still at work when the main thread stops waiting
+        raise AssertionError("not reached: the render stops first")
+
+    monkeypatch.setattr(render_run, "_render_band", terminated)
+    before = signal.getsignal(signal.SIGTERM)
+    argv = ["render", "--scene", "wall", "--variant", "pipe", "--sim", "icarus", "--map-size", "16x8"]
+    code, err = run(capsys, *argv, "--out", tmp_path / "out", "--name", "r")
+    assert code == 130 and err.strip().splitlines()[-1] == "tanspace: terminated"
+    assert not (tmp_path / "out").exists()
+    assert signal.getsignal(signal.SIGTERM) is before  # the command's handler is put back
+
+
+def test_a_killed_renders_work_folder_is_removed_by_the_next(tmp_path, capsys):
+    """SIGKILL leaves the hidden work folder; the next render of that scene removes it,
+    and leaves one whose writer is still running."""
+    import os
+
+    scene_dir = tmp_path / "r"
+    orphan = scene_dir / ".wall.999999999.x1"  # no such process
+    live = scene_dir / f".wall.{os.getppid()}.x2"
+    for d in (orphan, live):
+        d.mkdir(parents=True)
+        (d / "rtl.png").write_bytes(b"half")
+    argv = ["render", "--scene", "wall", "--variant", "pipe", "--sim", "icarus", "--map-size", "16x8"]
+    code, _ = run(capsys, *argv, "--out", tmp_path, "--name", "r")
+    assert code == 0
+    assert sorted(p.name for p in scene_dir.iterdir()) == sorted([live.name, "wall"])

@@ -9,7 +9,7 @@ dequantised from sQ1.FI. ``--raw`` also writes the int64 words to
 
 from __future__ import annotations
 
-import os
+import tempfile
 import time
 from pathlib import Path
 
@@ -32,8 +32,13 @@ def writable_target(path: Path, what: str, folder: bool = False) -> None:
     parent = path if folder and path.exists() else path.parent
     while not parent.exists():
         parent = parent.parent
-    if not parent.is_dir() or not os.access(parent, os.W_OK):
-        raise InputError(f"{what} {path}: cannot write under {parent}")
+    if not parent.is_dir():
+        raise InputError(f"{what} {path}: cannot write under {parent} (not a folder)")
+    try:  # a probe, not os.access: root passes that everywhere, /proc and read-only mounts included
+        with tempfile.TemporaryFile(dir=parent):
+            pass
+    except OSError as exc:
+        raise InputError(f"{what} {path}: cannot write under {parent} ({exc.strerror})") from None
 
 
 def check_paths(in_path: Path, out_path: Path) -> None:

@@ -11,6 +11,7 @@ compare.png, mask.png (the rendered pixels), stats.json and stats.md.
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import tempfile
 import time
@@ -135,6 +136,30 @@ class _Canvas:
     heat: np.ndarray  # uint8 (H, W): largest channel |rtl - tbn_float|, 8-bit LSB
 
 
+def _work_prefix(out_dir: Path) -> str:
+    """The name a scene folder is written under, beside it, before it is swapped in:
+    hidden, then the writer's process id."""
+    return f".{out_dir.name}."
+
+
+def _remove_orphans(out_dir: Path) -> None:
+    """Remove the work folders of ``out_dir`` whose writer is gone (a SIGKILL gives no
+    process a chance to clean up): a later render of the same scene tidies them."""
+    prefix = _work_prefix(out_dir)
+    if not out_dir.parent.is_dir():
+        return
+    for work in out_dir.parent.glob(f"{prefix}*"):
+        pid = work.name[len(prefix) :].split(".", 1)[0]
+        if not pid.isdigit() or int(pid) == os.getpid():
+            continue
+        try:
+            os.kill(int(pid), 0)
+        except ProcessLookupError:
+            shutil.rmtree(work, ignore_errors=True)
+        except PermissionError:
+            pass  # alive, another user's
+
+
 @contextmanager
 def _made_for(folder: Path) -> Iterator[None]:
     """Make ``folder`` (and its missing parents); if the block fails, remove the ones
@@ -241,9 +266,10 @@ def render_scene(
 
     # the scene folder appears complete or not at all: written beside its place, then
     # swapped in (an interrupted run leaves no half-written folder, only the old one)
+    _remove_orphans(out_dir)
     with (
         _made_for(out_dir.parent),
-        tempfile.TemporaryDirectory(prefix=f".{out_dir.name}.", dir=out_dir.parent) as tmp,
+        tempfile.TemporaryDirectory(prefix=f"{_work_prefix(out_dir)}{os.getpid()}.", dir=out_dir.parent) as tmp,
         ExitStack() as files,
         ThreadPoolExecutor(max_workers=BAND_WORKERS) as band_pool,
         ThreadPoolExecutor(max_workers=BAND_WORKERS) as rtl_pool,

@@ -58,7 +58,8 @@ def lint_batch(env: dict[str, str]) -> int:
         wrapper = BUILD / "lint" / variant.name / "ts_batch_dut.v"
         wrapper.parent.mkdir(parents=True, exist_ok=True)
         wrapper.write_text(dut_wrapper(variant, spec))
-        cmd = ["verilator", "--lint-only", "-Wall", "--timing", f"-I{inc_dir}", f"-I{HDL}"]
+        # as batch.py builds it: the Verilator branch, its clock from the C++ harness, no --timing
+        cmd = ["verilator", "--lint-only", "-Wall", "--no-timing", f"-I{inc_dir}", f"-I{HDL}"]
         widths = {"IN_W": variant.in_width(spec), "OUT_W": variant.out_width(spec), "MAX_VECTORS": MAX_VECTORS}
         cmd += ["--top-module", "ts_batch_tb", *(f"-G{k}={v}" for k, v in widths.items())]
         cmd += [str(HDL / f) for f in variant.sources] + [str(wrapper), str(BATCH_TB)]

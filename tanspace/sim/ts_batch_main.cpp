@@ -6,7 +6,7 @@
 // vector, most significant first, as $fread would fill the memory) and the outputs
 // written in one go as $writememh lines (ceil(out_bits / 4) hex digits, most
 // significant first). Verilator's own $fread reads a byte per call under a lock, and
-// its --timing scheduler allocates per edge: together four times the datapath's cost.
+// its --timing scheduler allocates per edge: together they took most of a run's time.
 
 #include <cstdint>
 #include <cstdio>

@@ -8,8 +8,8 @@
 // seed, so they are reproducible per simulator.
 //
 // Under Verilator, its C++ harness (ts_batch_main.cpp) drives the clock and does the
-// file work through DPI: Verilator's $fread, $writememh and --timing scheduler cost
-// four times what the datapath's simulation does.
+// file work through DPI: Verilator's $fread (a locked read per byte), $writememh and
+// --timing scheduler took most of a run's time, more than the datapath's evaluation.
 //
 // Plusargs: +stim=FILE +out=FILE +n=COUNT [+gap=PERCENT] [+bp=PERCENT] [+seed=N]
 //           [+timeout=CYCLES without progress]
