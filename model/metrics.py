@@ -29,7 +29,7 @@ def angle_deg(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     at 0 and 180). NaN where either vector is zero or not finite."""
     u = np.asarray(u, dtype=np.float64)
     v = np.asarray(v, dtype=np.float64)
-    ang = np.degrees(np.arctan2(rows.norm(np.cross(u, v)), rows.dot(u, v)))
+    ang = np.degrees(np.arctan2(rows.norm(rows.cross(u, v)), rows.dot(u, v)))
     zero = (rows.dot(u, u) == 0) | (rows.dot(v, v) == 0)
     return np.where(zero | ~np.isfinite(ang), np.nan, ang)
 

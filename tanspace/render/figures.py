@@ -53,9 +53,19 @@ def write_diff(path: Path, heat: np.ndarray, title: str) -> None:
     plt.close(fig)
 
 
-def _thumb(img: np.ndarray, limit: int = 512) -> np.ndarray:
+#: the longest side of a compare.png panel, in pixels
+THUMB_LIMIT = 512
+
+
+def thumb_step(shape: tuple[int, ...], limit: int = THUMB_LIMIT) -> int:
+    """k such that every k-th row and column of an image of ``shape`` (H, W, ...) is
+    at most ``limit`` on a side: a panel is ``img[::k, ::k]``."""
+    return max(1, -(-max(shape[:2]) // limit))
+
+
+def _thumb(img: np.ndarray, limit: int = THUMB_LIMIT) -> np.ndarray:
     """Every k-th pixel, so that the side is at most ``limit`` (the panels are small)."""
-    k = max(1, -(-max(img.shape[:2]) // limit))
+    k = thumb_step(img.shape, limit)
     return img[::k, ::k]
 
 

@@ -32,7 +32,7 @@ from tanspace.model.spec import Spec
 from tanspace.model.tbn import tbn_fixed, tbn_float
 from tanspace.registry import Design, Vectors
 from tanspace.render import scenes as sc
-from tanspace.render.figures import diff_map, write_compare, write_diff
+from tanspace.render.figures import diff_map, thumb_step, write_compare, write_diff
 from tanspace.render.maps import sample_bilinear
 from tanspace.render.png import PngStream
 from tanspace.render.shade import ImageDiff, image_stats, psnr_text, shade, to_image
@@ -99,8 +99,8 @@ def split_lh(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 #: rendered pixels per band: a render goes through in row bands of about this many
-#: pixels (about 1.1 KB each while in flight), so its memory is the four 8-bit images,
-#: the heat map and the map, whatever the size
+#: pixels (about 1.1 KB each while in flight), so its memory is the map and the heat
+#: map (a byte a pixel), whatever the size: the images leave band by band
 BAND_PIXELS = 1 << 17
 #: bands computed at once, each its RTL run beside its references (2 cores: while one
 #: band's simulator runs, the other band's NumPy work does)
@@ -112,10 +112,11 @@ IMAGES = ("rtl", "tbn_float", "tbn_fixed", "f9_float")
 
 @dataclass
 class _BandResult:
-    """What one row band adds to the scene's statistics (its pixels are already in
-    the scene's images)."""
+    """One row band's images and what it adds to the scene's statistics."""
 
     rows: tuple[int, int]
+    images: dict[str, np.ndarray]  # uint8 (rows, W, 3) each of IMAGES
+    mask: np.ndarray  # (rows, W) bool: the pixels rendered
     diffs: dict[str, ImageDiff]
     vectors: int
     mismatches: int
@@ -127,18 +128,9 @@ class _BandResult:
     ang_max: float
 
 
-@dataclass
-class _Canvas:
-    """The scene's images, filled band by band (bands write disjoint rows)."""
-
-    images: dict[str, np.ndarray]
-    mask: np.ndarray
-    heat: np.ndarray  # uint8 (H, W): largest channel |rtl - tbn_float|, 8-bit LSB
-
-
 def _work_prefix(out_dir: Path) -> str:
-    """The name a scene folder is written under, beside it, before it is swapped in:
-    hidden, then the writer's process id."""
+    """How the hidden name starts that a scene folder is written under, beside its
+    place, before it is swapped in; the writer's process id follows."""
     return f".{out_dir.name}."
 
 
@@ -183,17 +175,21 @@ def _render_band(
     variant: Design,
     sim: str,
     spec: Spec,
-    canvas: _Canvas,
+    heat: np.ndarray,
     rtl_pool: ThreadPoolExecutor,
+    run_cmd: list[str],
 ) -> _BandResult:
-    """One row band: its RTL run (on ``rtl_pool``) beside its references, shaded into
-    ``canvas``; runs in a worker thread."""
+    """One row band: its RTL run (on ``rtl_pool``) beside its references, shaded; its
+    rows of ``heat`` (uint8 (H, W), largest channel |rtl - tbn_float|) filled. Runs in
+    a worker thread; bands write disjoint rows."""
     geo = sc.make(scene, size, nmap.shape[:2], rows)
     n_ts = nmap[rows[0] : rows[1]].reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
     inp = scene_inputs(geo)
     q = quantized(inp, spec)
     rtl_in = rtl_vectors(inp, variant, spec, q)
-    run = rtl_pool.submit(run_batch, rtl_in, variant, spec, sim=sim, check=False, chunk=1 << 18, jobs=1)
+    run = rtl_pool.submit(
+        run_batch, rtl_in, variant, spec, sim=sim, check=False, chunk=1 << 18, jobs=1, run_cmd=run_cmd
+    )
     refs = {"tbn_float": tbn_float(inp.a, inp.t, inp.b, inp.n)}
     refs["tbn_fixed"] = dequantize(tbn_fixed(q["A"], q["T"], q["B"], q["N"], spec), spec.frac_bits)
     with np.errstate(invalid="ignore", over="ignore"):
@@ -207,18 +203,19 @@ def _render_band(
         first_bad = (i, res.outputs[i].tolist(), expect[i].tolist())
     rtl = dequantize(res.outputs, spec.frac_bits)
     r0, r1 = rows
-    canvas.mask[r0:r1] = geo.mask
-    images = {name: canvas.images[name][r0:r1] for name in IMAGES}
+    images = {}
     for name, vecs in (("rtl", rtl), *refs.items()):
-        to_image(geo.mask, shade(n_ts, *split_lh(vecs)), out=images[name])
+        images[name] = to_image(geo.mask, shade(n_ts, *split_lh(vecs)))
     diffs = {name: ImageDiff() for name in ("rtl", "tbn_fixed", "f9_float")}
     for name, diff in diffs.items():
         diff.add(images[name], images["tbn_float"], geo.mask)
-    canvas.heat[r0:r1] = diff_map(images["rtl"], images["tbn_float"])
+    heat[r0:r1] = diff_map(images["rtl"], images["tbn_float"])
     ang = angle_deg(rtl, refs["tbn_float"])
     ang_n = int(np.count_nonzero(~np.isnan(ang)))
     return _BandResult(
         rows,
+        images,
+        geo.mask,
         diffs,
         len(res.outputs),
         int(bad.sum()),
@@ -250,11 +247,10 @@ def render_scene(
     width, height = sc.frame(scene, size, nmap.shape[:2])
     step = max(1, BAND_PIXELS // width)
     bands = [(r, min(r + step, height)) for r in range(0, height, step)]
-    canvas = _Canvas(
-        {name: np.empty((height, width, 3), dtype=np.uint8) for name in IMAGES},
-        np.zeros((height, width), dtype=bool),
-        np.empty((height, width), dtype=np.uint8),
-    )
+    heat = np.empty((height, width), dtype=np.uint8)
+    k = thumb_step((height, width))  # compare.png's panels: every k-th row and column
+    thumbs: dict[str, list[np.ndarray]] = {name: [] for name in IMAGES}
+    pixels = 0
     diffs = {name: ImageDiff() for name in ("rtl", "tbn_fixed", "f9_float")}
     ang_sum, ang_n, ang_max = 0.0, 0, -np.inf
     count = mismatches = cycles = 0
@@ -262,7 +258,7 @@ def render_scene(
     bar = Progress(
         f"{scene}: {len(bands)} band(s) of {width}x{min(step, height)} through {variant.name} on {sim}", height
     )
-    build_batch(variant, spec, sim, log=log)  # a first build takes 15-25 s: say so before it starts
+    run_cmd, _ = build_batch(variant, spec, sim, log=log)  # a first build takes 15-25 s: it says so
 
     # the scene folder appears complete or not at all: written beside its place, then
     # swapped in (an interrupted run leaves no half-written folder, only the old one)
@@ -282,7 +278,7 @@ def render_scene(
 
         def collect(band: _BandResult) -> None:
             """Merge a finished band, in order, and compress its rows."""
-            nonlocal ang_sum, ang_n, ang_max, count, mismatches, cycles, sim_s, first_bad
+            nonlocal ang_sum, ang_n, ang_max, count, mismatches, cycles, sim_s, first_bad, pixels
             if band.first_bad is not None and first_bad is None:
                 i, got, want = band.first_bad
                 first_bad = (count + i, got, want)
@@ -296,15 +292,18 @@ def render_scene(
             ang_n += band.ang_n
             ang_max = max(ang_max, band.ang_max)
             r0, r1 = band.rows
+            keep = np.arange(-r0 % k, r1 - r0, k)  # the band's rows of the panels
             for name, png in pngs.items():
-                png.rows(canvas.images[name][r0:r1])
-            mask_png.rows(canvas.mask[r0:r1].astype(np.uint8) * 255)
+                png.rows(band.images[name])
+                thumbs[name].append(band.images[name][keep, ::k])
+            mask_png.rows(band.mask.astype(np.uint8) * 255)
+            pixels += int(band.mask.sum())
             bar.advance(r1 - r0)
 
         try:
             for rows in bands:
                 pending.append(
-                    band_pool.submit(_render_band, rows, nmap, scene, size, variant, sim, spec, canvas, rtl_pool)
+                    band_pool.submit(_render_band, rows, nmap, scene, size, variant, sim, spec, heat, rtl_pool, run_cmd)
                 )
                 if len(pending) > BAND_WORKERS:  # bounded: at most BAND_WORKERS + 1 bands in memory
                     collect(pending.popleft().result())
@@ -323,7 +322,7 @@ def render_scene(
             "sim": sim,
             "width": width,
             "height": height,
-            "pixels": int(canvas.mask.sum()),
+            "pixels": pixels,
             "vectors": count,
             "mismatches": mismatches,
             **diffs["rtl"].stats(),
@@ -338,27 +337,27 @@ def render_scene(
             s = diffs[name].stats()
             stats[f"{name}_psnr_db"] = s["psnr_db"]
             stats[f"{name}_max_abs_lsb"] = s["max_abs_lsb"]
-        pixels = stats["pixels"]
 
         if pixels > LOG_WRITES_ABOVE:
             log(f"{scene}: drawing diff.png and compare.png ({pixels:,} pixels)")
         title = f"{scene}, {variant.name} on {sim} ({spec.tag})"
-        write_diff(work / "diff.png", canvas.heat, title)
+        write_diff(work / "diff.png", heat, title)
         psnr_txt = psnr_text(stats["psnr_db"])
         caption = (
             f"{title}: PSNR {psnr_txt} dB against float TBN, max {stats['max_abs_lsb']} LSB, "
             f"A' angle mean {stats['mean_ang_deg']:.3g} / max {stats['max_ang_deg']:.3g} deg, "
             f"{mismatches} RTL/model mismatches"
         )
+        panels = {name: np.concatenate(parts) for name, parts in thumbs.items()}
         write_compare(
             work / "compare.png",
             [
-                (f"rtl ({variant.name})", canvas.images["rtl"]),
-                ("tbn_float (reference)", canvas.images["tbn_float"]),
-                ("tbn_fixed", canvas.images["tbn_fixed"]),
-                ("f9_float", canvas.images["f9_float"]),
+                (f"rtl ({variant.name})", panels["rtl"]),
+                ("tbn_float (reference)", panels["tbn_float"]),
+                ("tbn_fixed", panels["tbn_fixed"]),
+                ("f9_float", panels["f9_float"]),
             ],
-            canvas.heat,
+            heat,
             caption,
         )
         wall = time.perf_counter() - t0

@@ -269,6 +269,7 @@ def run_batch(
     progress=None,
     jobs: int = 2,
     netlist: Path | None = None,
+    run_cmd: list[str] | None = None,
 ) -> BatchResult:
     """Push ``vectors`` (the registry's blocks, sQ1.FI) through the RTL of ``variant``;
     with ``check``, raise :class:`RtlCheckFailed` on any mismatch with the model or
@@ -278,6 +279,8 @@ def run_batch(
     ``chunk`` vectors go through each simulator run (default: the rows split over
     ``jobs`` runs, at least 64k each), ``jobs`` runs at a time; ``progress(n)`` is
     called as each run ends. With ``netlist`` the DUT is that gate-level netlist.
+    ``run_cmd`` is :func:`build_batch`'s command, for a caller that runs many batches
+    of one build: it skips the build check (about 35 ms: it regenerates the ROM text).
     """
     from concurrent.futures import ThreadPoolExecutor
 
@@ -285,7 +288,9 @@ def run_batch(
     if chunk is None:
         chunk = max(1 << 16, -(-m // max(1, jobs)))
     chunk = max(1, min(chunk, MAX_VECTORS))
-    run_cmd, build_s = build_batch(variant, spec, sim, netlist, log=log)
+    build_s = 0.0
+    if run_cmd is None:
+        run_cmd, build_s = build_batch(variant, spec, sim, netlist, log=log)
     tag = f"{sim}_{variant.name}_{spec.tag}"
     env = verilator_env() if sim == "verilator" else None
     plusargs = [f"+gap={gap}", f"+bp={backpressure}", f"+seed={seed}"]
