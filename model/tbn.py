@@ -19,7 +19,6 @@ import numpy as np
 from . import rows
 from .fixed import narrow
 from .rom import rsqrt_rom
-from .rows import dot
 from .rsqrt import rsqrt_fixed
 from .spec import Spec
 
@@ -27,7 +26,7 @@ from .spec import Spec
 def tbn_float(a: np.ndarray, t: np.ndarray, b: np.ndarray, n: np.ndarray) -> np.ndarray:
     """float64 TBN transform then renormalisation to unit length (0 stays 0)."""
     a = np.asarray(a, dtype=np.float64)
-    v = np.stack([dot(t, a), dot(b, a), dot(n, a)], axis=1)
+    v = np.stack([rows.dot(t, a), rows.dot(b, a), rows.dot(n, a)], axis=1)
     norm = rows.norm(v)[:, None]
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(norm > 0, v / norm, 0.0)
@@ -47,7 +46,7 @@ def tbn_fixed(
         table = rsqrt_rom(spec)
     a_q = np.asarray(a_q, dtype=np.int64)
     fi, g, wm = spec.frac_bits, spec.guard, spec.mid_width
-    v = [narrow(dot(np.asarray(r, dtype=np.int64), a_q), fi - g, wm) for r in (t_q, b_q, n_q)]
+    v = [narrow(rows.dot(np.asarray(r, dtype=np.int64), a_q), fi - g, wm) for r in (t_q, b_q, n_q)]
     s = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
     y, j, det = rsqrt_fixed(s, 2 * spec.mid_frac, spec, table, newton=True)
     shift = g + spec.rsqrt_frac - j

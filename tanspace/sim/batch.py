@@ -280,7 +280,8 @@ def run_batch(
     ``jobs`` runs, at least 64k each), ``jobs`` runs at a time; ``progress(n)`` is
     called as each run ends. With ``netlist`` the DUT is that gate-level netlist.
     ``run_cmd`` is :func:`build_batch`'s command, for a caller that runs many batches
-    of one build: it skips the build check (about 35 ms: it regenerates the ROM text).
+    of one build: it skips the build check (the toolchain check, the ROM images and
+    the hash of every source, each time).
     """
     from concurrent.futures import ThreadPoolExecutor
 
