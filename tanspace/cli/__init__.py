@@ -43,6 +43,8 @@ def cmd_vectors(args: argparse.Namespace) -> int:
 
 
 MIN_SIZE = 8  # the smallest render whose sphere still covers pixels
+#: maps larger than this say so before they are decoded (a 2.8 MB 16-bit Paeth PNG of 2048^2 took about 2 s)
+READ_LOG_BYTES = 1 << 20
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -78,8 +80,8 @@ def cmd_render(args: argparse.Namespace) -> int:
     try:
         invalid = 0
         source = args.normal_map or args.height
-        if source is not None and source.is_file() and source.stat().st_size > 8 << 20:
-            _log(f"reading {source} ({source.stat().st_size >> 20} MB)")
+        if source is not None and source.is_file() and source.stat().st_size > READ_LOG_BYTES:
+            _log(f"reading {source} ({source.stat().st_size / 2**20:.1f} MB)")
         if args.normal_map:
             (nmap, invalid), stem = load_normal_map_checked(args.normal_map, args.directx), args.normal_map.stem
         elif args.height:
