@@ -221,6 +221,12 @@ EQUIV_DEPTH = 32
 EQUIV_VECTORS = 2
 
 
+def _say(p: Proof) -> None:
+    print(
+        f"formal {p.design:9s} {p.task:12s} {p.status:7s} depth {p.depth:3d} {p.seconds:6.1f} s  {p.detail}", flush=True
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="make formal", description=__doc__.splitlines()[0])
     ap.add_argument("--variant", action="append", choices=sorted(DESIGNS), help="one core (repeatable); default all")
@@ -243,17 +249,11 @@ def main(argv: list[str] | None = None) -> int:
             d = replace(d, latency=args.latency)
         for task in args.task or list(TASKS):
             p = run_proof(d, spec, task, args.depth or depth_for(task, d))
-            print(
-                f"formal {p.design:9s} {p.task:12s} {p.status:7s} depth {p.depth:3d} {p.seconds:6.1f} s  {p.detail}",
-                flush=True,
-            )
+            _say(p)
             proofs.append(p)
     if args.equiv:
         for p in run_equiv(EQUIV_DEPTH, EQUIV_VECTORS):
-            print(
-                f"formal {p.design:9s} {p.task:12s} {p.status:7s} depth {p.depth:3d} {p.seconds:6.1f} s  {p.detail}",
-                flush=True,
-            )
+            _say(p)
             proofs.append(p)
     # a bounded check stopped by its time limit reports its depth; it is not a failure
     bad = [p for p in proofs if p.status not in ("PASS", "TIMEOUT") or (p.status == "TIMEOUT" and "bmc" not in p.task)]

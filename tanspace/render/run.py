@@ -167,28 +167,32 @@ def _made_for(folder: Path) -> Iterator[None]:
         raise
 
 
-def _render_band(
-    rows: tuple[int, int],
-    nmap: np.ndarray,
-    scene: str,
-    size: tuple[int, int],
-    variant: Design,
-    sim: str,
-    spec: Spec,
-    heat: np.ndarray,
-    rtl_pool: ThreadPoolExecutor,
-    run_cmd: list[str],
-) -> _BandResult:
-    """One row band: its RTL run (on ``rtl_pool``) beside its references, shaded; its
-    rows of ``heat`` (uint8 (H, W), largest channel |rtl - tbn_float|) filled. Runs in
-    a worker thread; bands write disjoint rows."""
-    geo = sc.make(scene, size, nmap.shape[:2], rows)
+@dataclass(frozen=True)
+class _Scene:
+    """What every band of one render shares."""
+
+    nmap: np.ndarray
+    scene: str
+    size: tuple[int, int]
+    variant: Design
+    sim: str
+    spec: Spec
+    run_cmd: list[str]  # build_batch's, built once for the render
+    rtl_pool: ThreadPoolExecutor  # where the bands' RTL runs go
+    heat: np.ndarray  # uint8 (H, W): largest channel |rtl - tbn_float|, filled band by band
+
+
+def _render_band(rows: tuple[int, int], job: _Scene) -> _BandResult:
+    """One row band: its RTL run (on ``job.rtl_pool``) beside its references, shaded;
+    its rows of ``job.heat`` filled. Runs in a worker thread; bands write disjoint rows."""
+    nmap, variant, spec = job.nmap, job.variant, job.spec
+    geo = sc.make(job.scene, job.size, nmap.shape[:2], rows)
     n_ts = nmap[rows[0] : rows[1]].reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
     inp = scene_inputs(geo)
     q = quantized(inp, spec)
     rtl_in = rtl_vectors(inp, variant, spec, q)
-    run = rtl_pool.submit(
-        run_batch, rtl_in, variant, spec, sim=sim, check=False, chunk=1 << 18, jobs=1, run_cmd=run_cmd
+    run = job.rtl_pool.submit(
+        run_batch, rtl_in, variant, spec, sim=job.sim, check=False, chunk=1 << 18, jobs=1, run_cmd=job.run_cmd
     )
     refs = {"tbn_float": tbn_float(inp.a, inp.t, inp.b, inp.n)}
     refs["tbn_fixed"] = dequantize(tbn_fixed(q["A"], q["T"], q["B"], q["N"], spec), spec.frac_bits)
@@ -209,7 +213,7 @@ def _render_band(
     diffs = {name: ImageDiff() for name in ("rtl", "tbn_fixed", "f9_float")}
     for name, diff in diffs.items():
         diff.add(images[name], images["tbn_float"], geo.mask)
-    heat[r0:r1] = diff_map(images["rtl"], images["tbn_float"])
+    job.heat[r0:r1] = diff_map(images["rtl"], images["tbn_float"])
     ang = angle_deg(rtl, refs["tbn_float"])
     ang_n = int(np.count_nonzero(~np.isnan(ang)))
     return _BandResult(
@@ -275,6 +279,7 @@ def render_scene(
         pngs = {name: files.enter_context(PngStream(work / f"{name}.png", width, height, 3)) for name in IMAGES}
         mask_png = files.enter_context(PngStream(work / "mask.png", width, height, 1))
         pending: deque[Future] = deque()
+        job = _Scene(nmap, scene, size, variant, sim, spec, run_cmd, rtl_pool, heat)
 
         def collect(band: _BandResult) -> None:
             """Merge a finished band, in order, and compress its rows."""
@@ -302,9 +307,7 @@ def render_scene(
 
         try:
             for rows in bands:
-                pending.append(
-                    band_pool.submit(_render_band, rows, nmap, scene, size, variant, sim, spec, heat, rtl_pool, run_cmd)
-                )
+                pending.append(band_pool.submit(_render_band, rows, job))
                 if len(pending) > BAND_WORKERS:  # bounded: at most BAND_WORKERS + 1 bands in memory
                     collect(pending.popleft().result())
             while pending:
