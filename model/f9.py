@@ -54,3 +54,18 @@ def swizzle_z(v: np.ndarray) -> np.ndarray:
     Applied to both A and N, it moves formula (9)'s singular axis from y to z."""
     v = np.asarray(v)
     return np.stack([v[:, 0], -v[:, 2], v[:, 1]], axis=1)
+
+
+def implied_rotation(n: np.ndarray, axis_z: np.ndarray | None = None) -> np.ndarray:
+    """The rotation formula (9) applies, as (M, 3, 3) rows (T, B, N) in world
+    coordinates: A' = R A. With ``axis_z`` (bool (M,)) true, the polar-axis select's
+    frame: formula (9) on the signed swizzle (x, -z, y) of A and N, so R = R9(S N) S.
+    NaN where the (swizzled) normal sits on the pole (c = 0)."""
+    n = np.asarray(n, dtype=np.float64)
+    sel = np.zeros(len(n), dtype=bool) if axis_z is None else np.asarray(axis_z, dtype=bool)
+    local = np.where(sel[:, None], swizzle_z(n), n)
+    t, b = implied_frame(local)
+    r = np.stack([t, b, local], axis=1)
+    # a local row r maps to the world row r S, S the swizzle: (x, y, z) -> (x, -z, y)
+    world = np.stack([r[:, :, 0], r[:, :, 2], -r[:, :, 1]], axis=2)
+    return np.where(sel[:, None, None], world, r)

@@ -9,6 +9,7 @@ from pathlib import Path
 from tanspace import exits
 from tanspace.model.spec import SpecError, parse_spec
 from tanspace.registry import CORES, get_design
+from tanspace.render.scenes import MAP_SCENES
 
 
 class CheckFailed(RuntimeError):
@@ -71,11 +72,10 @@ def pick_sim(choice: str) -> str:
         return "icarus"
 
 
-def cmd_render(args: argparse.Namespace) -> int:
-    from tanspace.cli.vectors import InputError, writable_target
+def _load_map(args: argparse.Namespace):
+    """(the normal map of the map scenes, its name stem, invalid texels)."""
+    from tanspace.cli.vectors import InputError
     from tanspace.render.maps import MapError, default_map, load_height, load_normal_map_checked, normals_from_height
-    from tanspace.render.run import RenderFailed, render_scene
-    from tanspace.render.scenes import SCENES
 
     try:
         invalid = 0
@@ -99,39 +99,120 @@ def cmd_render(args: argparse.Namespace) -> int:
         if args.strict_map:
             raise InputError(f"{what}; --strict-map refuses them")
         _log(f"warning: {what}; they are normalised and rendered as they are")
+    return nmap, stem, invalid
+
+
+def _mesh_request(args: argparse.Namespace):
+    """The mesh scene's request, its arguments checked (before anything is loaded)."""
+    from tanspace.cli.vectors import InputError
+    from tanspace.mesh.camera import View, parse_view
+    from tanspace.render.scenes import Request
+
+    if args.height is not None:
+        raise InputError("--height with --mesh: a mesh takes a normal map (--normal-map) or its materials' own")
+    if args.scene not in ("all", "mesh"):
+        raise InputError(f"--scene {args.scene} with --mesh: a mesh render draws the mesh (leave --scene out)")
+    try:
+        az, el = parse_view(args.view)
+    except ValueError as exc:
+        raise InputError(f"--view: {exc}") from None
+    if args.maps is not None and not args.maps.is_dir():
+        raise InputError(f"--maps {args.maps}: no such folder (expected the --out folder of `tanspace rebake`)")
+    return Request(
+        size=args.size,
+        mesh=args.mesh,
+        normal_map=args.normal_map,
+        directx=args.directx,
+        maps=args.maps,
+        mirror_x=args.mirror_x,
+        view=View(args.camera, az, el),
+        log=_log,
+    )
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    from tanspace.cli.vectors import InputError, writable_target
+    from tanspace.render.run import RenderFailed, render_scene
+    from tanspace.render.scenes import MAP_SCENES, SCENES, Request
+
     variant = get_design(args.variant)
     try:
         variant.check(args.spec)
     except SpecError as exc:
         raise InputError(str(exc)) from None
+    if args.mesh is not None:
+        req = _mesh_request(args)
+        scenes, stem, invalid = ("mesh",), args.mesh.stem, None
+        what = f"mesh {args.mesh.name}"
+    else:
+        for flag in ("maps", "mirror_x"):
+            if getattr(args, flag):
+                raise InputError(f"--{flag.replace('_', '-')} needs --mesh")
+        nmap, stem, invalid = _load_map(args)
+        req = Request(nmap=nmap, size=args.size, log=_log)
+        scenes = MAP_SCENES if args.scene == "all" else (args.scene,)
+        what = f"map {nmap.shape[1]}x{nmap.shape[0]}"
     name = args.name or f"{stem}-{variant.name}"
     if Path(name).name != name or name in (".", ".."):
         raise InputError(f"--name {name!r}: expected a folder name inside --out, without / or ..")
     writable_target(args.out, "--out", folder=True)
     sim = pick_sim(args.sim)
-    scenes = SCENES if args.scene == "all" else (args.scene,)
-    _log(
-        f"render {name}: map {nmap.shape[1]}x{nmap.shape[0]}, scenes {', '.join(scenes)}, "
-        f"{variant.name} on {sim}, {args.spec.tag}"
-    )
+    _log(f"render {name}: {what}, scenes {', '.join(scenes)}, {variant.name} on {sim}, {args.spec.tag}")
     failed = []
     for scene in scenes:
+        prepared = _prepare(SCENES[scene], req)
+        extra = {} if invalid is None else {"map_invalid_texels": invalid}
         try:
-            render_scene(
-                nmap,
-                scene,
-                args.size,
-                variant,
-                sim,
-                args.spec,
-                args.out / name / scene,
-                log=_log,
-                extra={"map_invalid_texels": invalid},
-            )
+            render_scene(prepared, variant, sim, args.spec, args.out / name / scene, log=_log, extra=extra)
         except RenderFailed as exc:
             failed.append(str(exc))
     if failed:
         raise CheckFailed("; ".join(failed))
+    return 0
+
+
+def _prepare(kind, req):
+    """The scene made ready; a mesh's problems become one line (exit 2)."""
+    from tanspace.cli.vectors import InputError
+    from tanspace.mesh.load import MeshError
+
+    try:
+        return kind.ready(req)
+    except MeshError as exc:
+        raise InputError(str(exc)) from None
+
+
+def cmd_rebake(args: argparse.Namespace) -> int:
+    from tanspace.cli.vectors import InputError, writable_target
+    from tanspace.mesh.asset import load_asset, manifest, rebake_asset
+    from tanspace.mesh.load import MeshError
+    from tanspace.mesh.rebake import write_baked
+
+    writable_target(args.out, "--out", folder=True)
+    try:
+        asset = load_asset(args.mesh, args.normal_map, args.directx, _log)
+        mesh = asset.mesh
+        _log(
+            f"rebake {mesh.path.name}: {mesh.triangles:,} triangles, {mesh.vertices:,} vertices, "
+            f"{len(mesh.materials)} material(s); tangents "
+            + ("from the file" if asset.frames.tangents_from_file else "computed from the UVs")
+            + (f"; {asset.frames.degenerate_uv} triangle(s) with zero UV area" if asset.frames.degenerate_uv else "")
+        )
+        baked = rebake_asset(asset, args.mirror_x, _log)
+    except MeshError as exc:
+        raise InputError(str(exc)) from None
+    write_baked(args.out, [b for b in baked if b is not None], manifest(asset, baked, args.mirror_x))
+    for b in baked:
+        if b is None:
+            continue
+        c = b.counts
+        _log(
+            f"{b.stem}: {c['covered']:,} texels covered, {c['shared']:,} shared, {c['conflicting']:,} conflicting "
+            f"({100 * c['conflicting'] / max(c['covered'], 1):.1f}%)"
+            + (f"; without the flip {c['conflicting_without_flip']:,}" if args.mirror_x else "")
+            + f", {c['pole']} on the pole, {c['gutter']:,} gutter"
+        )
+    _log(f"-> {args.out}")
     return 0
 
 
@@ -206,20 +287,33 @@ def build_parser() -> argparse.ArgumentParser:
     src = p.add_mutually_exclusive_group()
     src.add_argument("--normal-map", type=Path, help="8/16-bit RGB tangent-space normal map (PNG, JPEG)")
     src.add_argument("--height", type=Path, help="height map to derive the normal map from")
+    p.add_argument("--mesh", type=Path, help="render a mesh (OBJ, glTF .gltf/.glb) with its materials' normal maps")
+    p.add_argument("--maps", type=Path, help="with --mesh: the re-baked maps `tanspace rebake` wrote (else baked here)")
+    p.add_argument("--mirror-x", action="store_true", help="with --mesh and no --maps: re-bake with the mirror flip")
+    p.add_argument("--view", default="30,20", help="with --mesh: camera azimuth,elevation in degrees")
+    p.add_argument("--camera", choices=("perspective", "ortho"), default="perspective", help="with --mesh")
     p.add_argument("--strength", type=float, default=4.0, help="height-map slope scale (height units per texel)")
     p.add_argument("--directx", action="store_true", help="the map is DirectX convention (-Y): flip green")
     p.add_argument(
         "--strict-map", action="store_true", help="refuse a map with texels that are not unit normals (exit 2)"
     )
-    p.add_argument("--scene", choices=("sphere", "wall", "floor", "all"), default="all")
+    p.add_argument("--scene", choices=(*MAP_SCENES, "all"), default="all", help="the map scenes (not with --mesh)")
     p.add_argument("--variant", choices=CORES, default="pipe")
     p.add_argument("--sim", choices=("auto", "icarus", "verilator"), default="auto")
-    p.add_argument("--size", type=_size, default=(384, 384), help="sphere render size WxH")
+    p.add_argument("--size", type=_size, default=(384, 384), help="render size WxH of the sphere and of a mesh")
     p.add_argument("--map-size", type=_size, default=(256, 256), help="size of the built-in default map")
     p.add_argument("--spec", type=_spec_arg, default=parse_spec("default"), help="format set")
     p.add_argument("--out", type=Path, default=Path("renders"))
     p.add_argument("--name", help="output folder under --out (default: <map>-<variant>)")
     p.set_defaults(func=cmd_render)
+
+    p = sub.add_parser("rebake", help="re-bake a mesh's normal maps into formula (9)'s frame")
+    p.add_argument("--mesh", type=Path, required=True, help="the mesh (OBJ, glTF .gltf/.glb)")
+    p.add_argument("--normal-map", type=Path, help="a map in place of the file's own (a one-material mesh)")
+    p.add_argument("--directx", action="store_true", help="the map is DirectX convention (-Y): flip green")
+    p.add_argument("--mirror-x", action="store_true", help="bake one side of an x-mirrored mesh; flip n'x on the other")
+    p.add_argument("--out", type=Path, required=True, help="folder for the maps and rebake.json")
+    p.set_defaults(func=cmd_rebake)
 
     p = sub.add_parser("sweep", help="the speed-against-error sweep: writes <out>/report.md and its plots")
     p.add_argument("--out", type=Path, default=Path("renders"))

@@ -8,6 +8,7 @@ surface. Row 0 is the top of the image.
 
 from __future__ import annotations
 
+import io
 import struct
 import zlib
 from pathlib import Path
@@ -114,22 +115,24 @@ def _check_size(path: Path, w: int, h: int) -> None:
         )
 
 
-def _open(path: Path) -> tuple[Image.Image | None, np.ndarray | None]:
-    """(Pillow image, or uint16 RGB for 16-bit PNGs); the size is checked from the
-    header, before anything is inflated."""
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise MapError(f"{path}: no such file") from None
-    except OSError as exc:
-        raise MapError(f"{path}: cannot read ({exc.strerror})") from None
+def _open(path: Path, data: bytes | None = None) -> tuple[Image.Image | None, np.ndarray | None]:
+    """(Pillow image, or uint16 RGB for 16-bit PNGs) of the file ``path``, or of
+    ``data`` (an image embedded in another file; ``path`` then names it); the size is
+    checked from the header, before anything is inflated."""
+    if data is None:
+        try:
+            data = path.read_bytes()
+        except FileNotFoundError:
+            raise MapError(f"{path}: no such file") from None
+        except OSError as exc:
+            raise MapError(f"{path}: cannot read ({exc.strerror})") from None
     head = _png_header(data)
     if head:
         _check_size(path, head[0], head[1])
     if head and head[2] == 16 and head[3] in (2, 6):
         return None, read_png16(path, data)
     try:
-        im = Image.open(path)
+        im = Image.open(io.BytesIO(data))
         _check_size(path, *im.size)
         im.load()
     except Image.DecompressionBombError:
@@ -147,17 +150,20 @@ def _open(path: Path) -> tuple[Image.Image | None, np.ndarray | None]:
 DECODE_ROWS = 256
 
 
-def decode_normals(rgb: np.ndarray, full_scale: int, directx: bool = False) -> np.ndarray:
+def decode_normals(rgb: np.ndarray, full_scale: int, directx: bool = False, scale: float = 1.0) -> np.ndarray:
     """Codes in [0, full_scale] to unit tangent-space normals (OpenGL +Y up;
-    ``directx`` flips Y), DECODE_ROWS rows at a time."""
+    ``directx`` flips Y; ``scale`` multiplies X and Y before normalising, as glTF's
+    normalTexture.scale and MTL's -bm do), DECODE_ROWS rows at a time."""
     if rgb.ndim == 3 and len(rgb) > DECODE_ROWS:
         out = np.empty(rgb.shape, dtype=np.float64)
         for r in range(0, len(rgb), DECODE_ROWS):
-            out[r : r + DECODE_ROWS] = decode_normals(rgb[r : r + DECODE_ROWS], full_scale, directx)
+            out[r : r + DECODE_ROWS] = decode_normals(rgb[r : r + DECODE_ROWS], full_scale, directx, scale)
         return out
     n = rgb.astype(np.float64) / full_scale * 2.0 - 1.0
     if directx:
         n[..., 1] = -n[..., 1]
+    if scale != 1.0:
+        n[..., :2] *= scale
     norm = np.linalg.norm(n, axis=-1, keepdims=True)
     return np.where(norm > 0, n / np.where(norm > 0, norm, 1.0), np.array([0.0, 0.0, 1.0]))
 
@@ -182,16 +188,16 @@ class CodedMap:
     of float64 normals) and decoded where it is read: indexing it (rows, or gathered
     texels) gives what indexing the decoded map would, texel for texel."""
 
-    def __init__(self, codes: np.ndarray, full_scale: int, directx: bool) -> None:
-        self.codes, self.full_scale, self.directx = codes, full_scale, directx
+    def __init__(self, codes: np.ndarray, full_scale: int, directx: bool, scale: float = 1.0) -> None:
+        self.codes, self.full_scale, self.directx, self.scale = codes, full_scale, directx, scale
         self.shape = codes.shape
 
     def __getitem__(self, key) -> np.ndarray:
-        return decode_normals(self.codes[key], self.full_scale, self.directx)
+        return decode_normals(self.codes[key], self.full_scale, self.directx, self.scale)
 
     def decoded(self) -> np.ndarray:
         """The whole map, float64 (H, W, 3)."""
-        return decode_normals(self.codes, self.full_scale, self.directx)
+        return decode_normals(self.codes, self.full_scale, self.directx, self.scale)
 
 
 def load_normal_map(path: Path, directx: bool = False) -> np.ndarray:
@@ -199,13 +205,16 @@ def load_normal_map(path: Path, directx: bool = False) -> np.ndarray:
     return load_normal_map_checked(path, directx)[0].decoded()
 
 
-def load_normal_map_checked(path: Path, directx: bool = False) -> tuple[CodedMap, int]:
+def load_normal_map_checked(
+    path: Path, directx: bool = False, data: bytes | None = None, scale: float = 1.0
+) -> tuple[CodedMap, int]:
     """The map, still coded (:class:`CodedMap`), and how many of its texels are not
-    valid normals (:func:`invalid_texels`); those are normalised as they are."""
+    valid normals (:func:`invalid_texels`); those are normalised as they are.
+    ``data``: the image's bytes when it is embedded in another file (``path`` names it)."""
     path = Path(path)
-    im, rgb16 = _open(path)
+    im, rgb16 = _open(path, data)
     if rgb16 is not None:
-        return CodedMap(rgb16, 65535, directx), invalid_texels(rgb16, 65535)
+        return CodedMap(rgb16, 65535, directx, scale), invalid_texels(rgb16, 65535)
     mode = im.mode
     if mode in ("RGBA", "LA", "PA") or (mode == "P" and "transparency" in im.info):
         rgba = np.asarray(im.convert("RGBA"))
@@ -216,7 +225,7 @@ def load_normal_map_checked(path: Path, directx: bool = False) -> tuple[CodedMap
         raise MapError(f"{path}: mode {mode}: grey plus alpha; expected an RGB normal map (or pass it as --height)")
     if mode in ("RGB", "RGBA", "RGBX", "P", "CMYK", "YCbCr"):
         rgb = np.asarray(im if mode == "RGB" else im.convert("RGB"))
-        return CodedMap(rgb, 255, directx), invalid_texels(rgb, 255)
+        return CodedMap(rgb, 255, directx, scale), invalid_texels(rgb, 255)
     if mode in ("L", "I;16", "I;16B", "I;16L", "I", "F", "1"):
         raise MapError(f"{path}: mode {mode}: one channel; expected an RGB normal map (a height map goes to --height)")
     raise MapError(f"{path}: mode {mode}: expected an 8- or 16-bit RGB normal map")
@@ -285,16 +294,22 @@ def default_map(width: int = 256, height: int = 256) -> np.ndarray:
     return normals_from_height(default_height(width, height), strength=6.0)
 
 
-def sample_bilinear(nmap: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Sample unit normals at texture coordinates (u right, v up; both wrap),
-    bilinearly, renormalised."""
-    h, w, _ = nmap.shape
+def bilinear_taps(shape: tuple[int, ...], u: np.ndarray, v: np.ndarray):
+    """The four texels a bilinear sample at (u right, v up; both wrap) reads, and their
+    weights: ((y0, y1), (x0, x1)) index arrays and (fx, fy) in [0, 1)."""
+    h, w = shape[:2]
     x = (np.asarray(u) % 1.0) * w - 0.5
     y = (1.0 - np.asarray(v) % 1.0) * h - 0.5
     x0, y0 = np.floor(x).astype(np.int64), np.floor(y).astype(np.int64)
-    fx, fy = (x - x0)[..., None], (y - y0)[..., None]
-    x0, x1 = x0 % w, (x0 + 1) % w
-    y0, y1 = y0 % h, (y0 + 1) % h
+    fx, fy = x - x0, y - y0
+    return ((y0 % h, (y0 + 1) % h), (x0 % w, (x0 + 1) % w)), (fx, fy)
+
+
+def sample_bilinear(nmap: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Sample unit normals at texture coordinates (u right, v up; both wrap),
+    bilinearly, renormalised."""
+    ((y0, y1), (x0, x1)), (fx, fy) = bilinear_taps(nmap.shape, u, v)
+    fx, fy = fx[..., None], fy[..., None]
     n = (
         nmap[y0, x0] * (1 - fx) * (1 - fy)
         + nmap[y0, x1] * fx * (1 - fy)

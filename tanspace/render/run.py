@@ -5,7 +5,9 @@ Per scene, every rendered pixel's L and H (in this order, interleaved) go
 through the RTL of the chosen variant on the batch path; each output is
 compared bit for bit with the model. Written to ``<out>/<name>/<scene>/``:
 rtl.png, tbn_float.png (the reference), tbn_fixed.png, f9_float.png, diff.png,
-compare.png, mask.png (the rendered pixels), stats.json and stats.md.
+compare.png, mask.png (the rendered pixels), stats.json and stats.md; a mesh
+scene adds rtl_original.png (the RTL's output shaded with the original map: the
+frame mismatch) and causes.png (each pixel's error coloured by its cause).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from tanspace.cli.progress import Progress
+from tanspace.model import rows
 from tanspace.model.f9 import f9_float
 from tanspace.model.fixed import dequantize, quantize
 from tanspace.model.metrics import angle_deg
@@ -32,11 +35,10 @@ from tanspace.model.spec import Spec
 from tanspace.model.tbn import tbn_fixed, tbn_float
 from tanspace.registry import Design, Vectors
 from tanspace.render import scenes as sc
-from tanspace.render.figures import diff_map, thumb_step, write_compare, write_diff
-from tanspace.render.maps import sample_bilinear
+from tanspace.render.figures import DIFF_RANGE, diff_map, thumb_step, write_compare, write_diff
 from tanspace.render.png import PngStream
-from tanspace.render.shade import ImageDiff, image_stats, psnr_text, shade, to_image
-from tanspace.sim.batch import build_batch, run_batch
+from tanspace.render.shade import ImageDiff, psnr_text, shade, to_image
+from tanspace.sim.batch import BatchResult, build_batch, run_batch
 
 STAT_KEYS = (
     "scene",
@@ -73,12 +75,12 @@ class Inputs:
     extra: dict = field(default_factory=dict)
 
 
-def scene_inputs(geo: sc.Geometry) -> Inputs:
+def scene_inputs(geo: sc.Geometry, axis: np.ndarray) -> Inputs:
+    """L and H per pixel, interleaved, with the pixel's N, T, B and polar-axis bit."""
     lvec, hvec = geo.light_half()
     a = np.stack([lvec, hvec], axis=1).reshape(-1, 3)
     rep = lambda x: np.repeat(x, 2, axis=0)  # noqa: E731
-    axis = np.full(len(a), 1 if geo.pole == "z" else 0, dtype=np.int64)
-    return Inputs(a, rep(geo.n), rep(geo.t), rep(geo.b), {"axis": axis})
+    return Inputs(a, rep(geo.n), rep(geo.t), rep(geo.b), {"axis": rep(axis)})
 
 
 def quantized(inp: Inputs, spec: Spec, names: tuple[str, ...] = ("A", "T", "B", "N")) -> Vectors:
@@ -110,12 +112,54 @@ LOG_WRITES_ABOVE = 1 << 21
 IMAGES = ("rtl", "tbn_float", "tbn_fixed", "f9_float")
 
 
+#: normal-error histogram: 0, then log-spaced bin edges in degrees (quantiles are read
+#: as a bin's upper edge: at most 1.2% above the true value)
+ERR_EDGES = np.concatenate([[0.0], np.logspace(-5, np.log10(180.0), 1400)])
+CAUSE_COLOURS = np.array([[160, 160, 160], [230, 40, 40], [60, 110, 230], [240, 200, 40], [200, 70, 220]], np.uint8)
+
+
+class ErrorStats:
+    """Per-pixel errors (degrees) accumulated band by band: a histogram for the
+    quantiles, the exact maximum, the count."""
+
+    def __init__(self) -> None:
+        self.hist = np.zeros(len(ERR_EDGES), dtype=np.int64)
+        self.max = 0.0
+        self.n = 0
+
+    def add(self, err: np.ndarray) -> None:
+        if err.size:
+            self.hist += np.bincount(np.searchsorted(ERR_EDGES, err, side="left"), minlength=len(ERR_EDGES))[
+                : len(ERR_EDGES)
+            ]
+            self.max = max(self.max, float(err.max()))
+            self.n += err.size
+
+    def merge(self, other: ErrorStats) -> None:
+        self.hist += other.hist
+        self.max = max(self.max, other.max)
+        self.n += other.n
+
+    def quantile(self, q: float) -> float | None:
+        if not self.n:
+            return None
+        k = int(np.searchsorted(np.cumsum(self.hist), q * self.n, side="left"))
+        return float(min(ERR_EDGES[min(k, len(ERR_EDGES) - 1)], self.max))
+
+    def stats(self) -> dict[str, float | None]:
+        return {
+            "median_deg": self.quantile(0.5),
+            "p99_deg": self.quantile(0.99),
+            "max_deg": self.max if self.n else None,
+        }
+
+
 @dataclass
 class _BandResult:
     """One row band's images and what it adds to the scene's statistics."""
 
     rows: tuple[int, int]
-    images: dict[str, np.ndarray]  # uint8 (rows, W, 3) each of IMAGES
+    images: dict[str, np.ndarray]  # uint8 (rows, W, 3) each of the render's images
     mask: np.ndarray  # (rows, W) bool: the pixels rendered
     diffs: dict[str, ImageDiff]
     vectors: int
@@ -126,6 +170,15 @@ class _BandResult:
     ang_sum: float
     ang_n: int
     ang_max: float
+    normal_err: dict[str, ErrorStats]  # mesh scenes: per image, the shading normal's error
+    causes: dict[str, tuple[ErrorStats, ImageDiff]]  # mesh scenes: per cause, rtl's error
+    cause_img: np.ndarray | None  # uint8 (rows, W, 3)
+
+
+def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Degrees between rows of u and v (unit or not)."""
+    cos = rows.dot(u, v) / np.maximum(rows.norm(u) * rows.norm(v), 1e-300)
+    return np.degrees(np.arccos(np.clip(cos, -1.0, 1.0)))
 
 
 def _work_prefix(out_dir: Path) -> str:
@@ -171,53 +224,87 @@ def _made_for(folder: Path) -> Iterator[None]:
 class _Scene:
     """What every band of one render shares."""
 
-    nmap: np.ndarray
-    scene: str
-    size: tuple[int, int]
+    scene: sc.Prepared
     variant: Design
     sim: str
     spec: Spec
-    run_cmd: list[str]  # build_batch's, built once for the render
-    rtl_pool: ThreadPoolExecutor  # where the bands' RTL runs go
+    images: tuple[str, ...]
+    run_cmd: list[str] | None  # build_batch's, built once for the render; None: the model stands in
+    rtl_pool: ThreadPoolExecutor | None  # where the bands' RTL runs go
     heat: np.ndarray  # uint8 (H, W): largest channel |rtl - tbn_float|, filled band by band
 
 
-def _render_band(rows: tuple[int, int], job: _Scene) -> _BandResult:
+def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
     """One row band: its RTL run (on ``job.rtl_pool``) beside its references, shaded;
     its rows of ``job.heat`` filled. Runs in a worker thread; bands write disjoint rows."""
-    nmap, variant, spec = job.nmap, job.variant, job.spec
-    geo = sc.make(job.scene, job.size, nmap.shape[:2], rows)
-    n_ts = nmap[rows[0] : rows[1]].reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
-    inp = scene_inputs(geo)
+    variant, spec = job.variant, job.spec
+    band = job.scene.band(rows_, variant.blocks)
+    geo = band.geo
+    inp = scene_inputs(geo, band.axis)
     q = quantized(inp, spec)
     rtl_in = rtl_vectors(inp, variant, spec, q)
-    run = job.rtl_pool.submit(
-        run_batch, rtl_in, variant, spec, sim=job.sim, check=False, chunk=1 << 18, jobs=1, run_cmd=job.run_cmd
-    )
+    run = None
+    if job.run_cmd is not None:
+        run = job.rtl_pool.submit(
+            run_batch, rtl_in, variant, spec, sim=job.sim, check=False, chunk=1 << 18, jobs=1, run_cmd=job.run_cmd
+        )
     refs = {"tbn_float": tbn_float(inp.a, inp.t, inp.b, inp.n)}
     refs["tbn_fixed"] = dequantize(tbn_fixed(q["A"], q["T"], q["B"], q["N"], spec), spec.frac_bits)
     with np.errstate(invalid="ignore", over="ignore"):
         refs["f9_float"] = f9_float(inp.a, inp.n)
     expect = variant.outputs(rtl_in, spec)
-    res = run.result()
+    res = run.result() if run is not None else BatchResult(expect, 0, 0.0, 0.0, 0)
     bad = (res.outputs != expect).any(1)
     first_bad = None
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         first_bad = (i, res.outputs[i].tolist(), expect[i].tolist())
     rtl = dequantize(res.outputs, spec.frac_bits)
-    r0, r1 = rows
-    images = {}
-    for name, vecs in (("rtl", rtl), *refs.items()):
-        images[name] = to_image(geo.mask, shade(n_ts, *split_lh(vecs)))
-    diffs = {name: ImageDiff() for name in ("rtl", "tbn_fixed", "f9_float")}
+    r0, r1 = rows_
+    shaded = {
+        "rtl": (band.core_map, rtl),
+        "tbn_float": (band.n_map, refs["tbn_float"]),
+        "tbn_fixed": (band.n_map, refs["tbn_fixed"]),
+        "f9_float": (band.f9_map if band.f9_map is not None else band.core_map, refs["f9_float"]),
+        "rtl_original": (band.n_map, rtl),
+    }
+    images = {name: to_image(geo.mask, shade(shaded[name][0], *split_lh(shaded[name][1]))) for name in job.images}
+    diffs = {name: ImageDiff() for name in job.images if name != "tbn_float"}
     for name, diff in diffs.items():
         diff.add(images[name], images["tbn_float"], geo.mask)
     job.heat[r0:r1] = diff_map(images["rtl"], images["tbn_float"])
-    ang = angle_deg(rtl, refs["tbn_float"])
+    if band.core_frame is None:
+        exact = refs["tbn_float"]
+    else:  # A' against the exact transform of the float inputs into the core's own frame
+        exact = np.einsum("mij,mj->mi", np.repeat(band.core_frame, 2, axis=0), inp.a)
+    ang = angle_deg(rtl, exact)
     ang_n = int(np.count_nonzero(~np.isnan(ang)))
+    normal_err: dict[str, ErrorStats] = {}
+    causes: dict[str, tuple[ErrorStats, ImageDiff]] = {}
+    cause_img = None
+    if band.core_frame is not None:
+        # the object-space normal each image is shaded with, against the truth's
+        n_obj = geo.t * band.n_map[:, 0:1] + geo.b * band.n_map[:, 1:2] + geo.n * band.n_map[:, 2:3]
+        to_obj = np.transpose(band.core_frame, (0, 2, 1))
+        for name, nmap in (("rtl", band.core_map), ("rtl_original", band.n_map)):
+            normal_err[name] = ErrorStats()
+            normal_err[name].add(_angle(np.einsum("mij,mj->mi", to_obj, nmap), n_obj))
+        err = _angle(np.einsum("mij,mj->mi", to_obj, band.core_map), n_obj)
+        flat_rtl = images["rtl"][geo.mask] if not geo.mask.all() else images["rtl"].reshape(-1, 3)
+        flat_ref = images["tbn_float"][geo.mask] if not geo.mask.all() else images["tbn_float"].reshape(-1, 3)
+        for k, name in enumerate(sc.CAUSES):
+            sel = band.cause == k
+            es, diff = ErrorStats(), ImageDiff()
+            es.add(err[sel])
+            if sel.any():
+                diff.add(flat_rtl[sel][None], flat_ref[sel][None], np.ones((1, int(sel.sum())), dtype=bool))
+            causes[name] = (es, diff)
+        heat = job.heat[r0:r1][geo.mask].astype(np.float64)
+        level = 0.3 + 0.7 * np.minimum(heat / DIFF_RANGE, 1.0)
+        cause_img = np.zeros((r1 - r0, geo.width, 3), dtype=np.uint8)
+        cause_img[geo.mask] = np.rint(CAUSE_COLOURS[band.cause] * level[:, None]).astype(np.uint8)
     return _BandResult(
-        rows,
+        rows_,
         images,
         geo.mask,
         diffs,
@@ -229,13 +316,77 @@ def _render_band(rows: tuple[int, int], job: _Scene) -> _BandResult:
         float(np.nansum(ang)),
         ang_n,
         float(np.nanmax(ang)) if ang_n else -np.inf,
+        normal_err,
+        causes,
+        cause_img,
     )
 
 
+class _Totals:
+    """A render's statistics, merged band by band in order, and compare.png's panel rows."""
+
+    def __init__(self, images: tuple[str, ...], thumb_k: int) -> None:
+        self.k = thumb_k
+        self.thumbs: dict[str, list[np.ndarray]] = {name: [] for name in images}
+        self.diffs = {name: ImageDiff() for name in images if name != "tbn_float"}
+        self.normal_err: dict[str, ErrorStats] = {}
+        self.causes: dict[str, tuple[ErrorStats, ImageDiff]] = {}
+        self.pixels = self.count = self.mismatches = self.cycles = self.ang_n = 0
+        self.sim_s, self.ang_sum, self.ang_max = 0.0, 0.0, -np.inf
+        self.first_bad: tuple[int, list[int], list[int]] | None = None
+
+    def merge(self, band: _BandResult) -> None:
+        if band.first_bad is not None and self.first_bad is None:
+            i, got, want = band.first_bad
+            self.first_bad = (self.count + i, got, want)
+        self.mismatches += band.mismatches
+        self.count += band.vectors
+        self.cycles += band.cycles
+        self.sim_s += band.sim_s
+        for name, diff in self.diffs.items():
+            diff.merge(band.diffs[name])
+        for name, es in band.normal_err.items():
+            self.normal_err.setdefault(name, ErrorStats()).merge(es)
+        for name, (es, diff) in band.causes.items():
+            mine = self.causes.setdefault(name, (ErrorStats(), ImageDiff()))
+            mine[0].merge(es)
+            mine[1].merge(diff)
+        self.ang_sum += band.ang_sum
+        self.ang_n += band.ang_n
+        self.ang_max = max(self.ang_max, band.ang_max)
+        r0, r1 = band.rows
+        keep = np.arange(-r0 % self.k, r1 - r0, self.k)  # the band's rows of the panels
+        for name in self.thumbs:
+            self.thumbs[name].append(band.images[name][keep, :: self.k])
+        self.pixels += int(band.mask.sum())
+
+    def stats(self) -> dict[str, object]:
+        out: dict[str, object] = {
+            "pixels": self.pixels,
+            "vectors": self.count,
+            "mismatches": self.mismatches,
+            **self.diffs["rtl"].stats(),
+            "mean_ang_deg": self.ang_sum / self.ang_n if self.ang_n else None,
+            "max_ang_deg": self.ang_max if self.ang_n else None,
+        }
+        for name, diff in self.diffs.items():
+            if name != "rtl":
+                st = diff.stats()
+                out[f"{name}_psnr_db"] = st["psnr_db"]
+                out[f"{name}_max_abs_lsb"] = st["max_abs_lsb"]
+        for name, es in self.normal_err.items():
+            out[f"{name}_normal_err"] = es.stats()
+        if self.causes:
+            total = sum(es.n for es, _ in self.causes.values())
+            out["causes"] = {
+                name: {"pixels": es.n, "frac": es.n / total if total else 0.0, **es.stats(), **diff.stats()}
+                for name, (es, diff) in self.causes.items()
+            }
+        return out
+
+
 def render_scene(
-    nmap: np.ndarray,
-    scene: str,
-    size: tuple[int, int],
+    scene: sc.Prepared,
     variant: Design,
     sim: str,
     spec: Spec,
@@ -243,24 +394,20 @@ def render_scene(
     log=print,
     extra: dict[str, object] | None = None,
 ) -> dict[str, object]:
-    """Render ``scene`` through ``variant``'s RTL beside the references, in row bands
-    (BAND_WORKERS at a time, each band's RTL run beside its references; the images
-    are compressed band by band as they come, in order); write the scene folder
-    ``out_dir`` (its images, stats.json with ``extra`` added, stats.md)."""
+    """Render the prepared ``scene`` through ``variant``'s RTL beside the references,
+    in row bands (BAND_WORKERS at a time, each band's RTL run beside its references;
+    the images are compressed band by band as they come, in order); write the scene
+    folder ``out_dir`` (its images, stats.json with ``extra`` added, stats.md)."""
     t0 = time.perf_counter()
-    width, height = sc.frame(scene, size, nmap.shape[:2])
+    name = scene.kind.name
+    width, height = scene.width, scene.height
     step = max(1, BAND_PIXELS // width)
     bands = [(r, min(r + step, height)) for r in range(0, height, step)]
     heat = np.empty((height, width), dtype=np.uint8)
-    k = thumb_step((height, width))  # compare.png's panels: every k-th row and column
-    thumbs: dict[str, list[np.ndarray]] = {name: [] for name in IMAGES}
-    pixels = 0
-    diffs = {name: ImageDiff() for name in ("rtl", "tbn_fixed", "f9_float")}
-    ang_sum, ang_n, ang_max = 0.0, 0, -np.inf
-    count = mismatches = cycles = 0
-    sim_s, first_bad = 0.0, None
+    images = (*IMAGES, *scene.images(variant.blocks))
+    totals = _Totals(images, thumb_step((height, width)))  # compare.png's panels: every k-th row and column
     bar = Progress(
-        f"{scene}: {len(bands)} band(s) of {width}x{min(step, height)} through {variant.name} on {sim}", height
+        f"{name}: {len(bands)} band(s) of {width}x{min(step, height)} through {variant.name} on {sim}", height
     )
     run_cmd, _ = build_batch(variant, spec, sim, log=log)  # a first build takes 15-25 s: it says so
 
@@ -276,38 +423,28 @@ def render_scene(
     ):
         work = Path(tmp) / out_dir.name
         work.mkdir()
-        pngs = {name: files.enter_context(PngStream(work / f"{name}.png", width, height, 3)) for name in IMAGES}
+        pngs = {n: files.enter_context(PngStream(work / f"{n}.png", width, height, 3)) for n in images}
         mask_png = files.enter_context(PngStream(work / "mask.png", width, height, 1))
+        cause_png = None
         pending: deque[Future] = deque()
-        job = _Scene(nmap, scene, size, variant, sim, spec, run_cmd, rtl_pool, heat)
+        job = _Scene(scene, variant, sim, spec, images, run_cmd, rtl_pool, heat)
 
         def collect(band: _BandResult) -> None:
             """Merge a finished band, in order, and compress its rows."""
-            nonlocal ang_sum, ang_n, ang_max, count, mismatches, cycles, sim_s, first_bad, pixels
-            if band.first_bad is not None and first_bad is None:
-                i, got, want = band.first_bad
-                first_bad = (count + i, got, want)
-            mismatches += band.mismatches
-            count += band.vectors
-            cycles += band.cycles
-            sim_s += band.sim_s
-            for name, diff in diffs.items():
-                diff.merge(band.diffs[name])
-            ang_sum += band.ang_sum
-            ang_n += band.ang_n
-            ang_max = max(ang_max, band.ang_max)
-            r0, r1 = band.rows
-            keep = np.arange(-r0 % k, r1 - r0, k)  # the band's rows of the panels
-            for name, png in pngs.items():
-                png.rows(band.images[name])
-                thumbs[name].append(band.images[name][keep, ::k])
+            nonlocal cause_png
+            totals.merge(band)
+            for n, png in pngs.items():
+                png.rows(band.images[n])
             mask_png.rows(band.mask.astype(np.uint8) * 255)
-            pixels += int(band.mask.sum())
-            bar.advance(r1 - r0)
+            if band.cause_img is not None:
+                if cause_png is None:
+                    cause_png = files.enter_context(PngStream(work / "causes.png", width, height, 3))
+                cause_png.rows(band.cause_img)
+            bar.advance(band.rows[1] - band.rows[0])
 
         try:
-            for rows in bands:
-                pending.append(band_pool.submit(_render_band, rows, job))
+            for rows_ in bands:
+                pending.append(band_pool.submit(_render_band, rows_, job))
                 if len(pending) > BAND_WORKERS:  # bounded: at most BAND_WORKERS + 1 bands in memory
                     collect(pending.popleft().result())
             while pending:
@@ -320,82 +457,79 @@ def render_scene(
         files.close()  # the PNG streams, each checked complete
 
         stats: dict[str, object] = {
-            "scene": scene,
+            "scene": name,
             "variant": variant.name,
             "sim": sim,
             "width": width,
             "height": height,
-            "pixels": pixels,
-            "vectors": count,
-            "mismatches": mismatches,
-            **diffs["rtl"].stats(),
-            "mean_ang_deg": ang_sum / ang_n if ang_n else None,
-            "max_ang_deg": ang_max if ang_n else None,
+            **totals.stats(),
             "spec": spec.tag,
-            "rtl_sim_s": sim_s,
-            "rtl_cycles": cycles,
+            "rtl_sim_s": totals.sim_s,
+            "rtl_cycles": totals.cycles,
+            **scene.stats(),
             **(extra or {}),
         }
-        for name in ("tbn_fixed", "f9_float"):
-            s = diffs[name].stats()
-            stats[f"{name}_psnr_db"] = s["psnr_db"]
-            stats[f"{name}_max_abs_lsb"] = s["max_abs_lsb"]
-
-        if pixels > LOG_WRITES_ABOVE:
-            log(f"{scene}: drawing diff.png and compare.png ({pixels:,} pixels)")
-        title = f"{scene}, {variant.name} on {sim} ({spec.tag})"
-        write_diff(work / "diff.png", heat, title)
-        psnr_txt = psnr_text(stats["psnr_db"])
-        caption = (
-            f"{title}: PSNR {psnr_txt} dB against float TBN, max {stats['max_abs_lsb']} LSB, "
-            f"A' angle mean {stats['mean_ang_deg']:.3g} / max {stats['max_ang_deg']:.3g} deg, "
-            f"{mismatches} RTL/model mismatches"
-        )
-        panels = {name: np.concatenate(parts) for name, parts in thumbs.items()}
-        write_compare(
-            work / "compare.png",
-            [
-                (f"rtl ({variant.name})", panels["rtl"]),
-                ("tbn_float (reference)", panels["tbn_float"]),
-                ("tbn_fixed", panels["tbn_fixed"]),
-                ("f9_float", panels["f9_float"]),
-            ],
-            heat,
-            caption,
-        )
+        if totals.pixels > LOG_WRITES_ABOVE:
+            log(f"{name}: drawing diff.png and compare.png ({totals.pixels:,} pixels)")
+        _write_figures(work, stats, totals, heat, images, f"{name}, {variant.name} on {sim} ({spec.tag})")
         wall = time.perf_counter() - t0
         stats["wall_s"] = wall
-        stats["pixels_per_s"] = pixels / wall
+        stats["pixels_per_s"] = totals.pixels / wall
         (work / "stats.json").write_text(json.dumps(stats, indent=2, allow_nan=False) + "\n")
         (work / "stats.md").write_text(stats_markdown(stats))
         if out_dir.exists():
             shutil.rmtree(out_dir)
         work.rename(out_dir)
     log(
-        f"{scene}: {pixels:,} pixels, {mismatches} mismatches, PSNR {psnr_txt} dB, "
+        f"{name}: {totals.pixels:,} pixels, {totals.mismatches} mismatches, PSNR {psnr_text(stats['psnr_db'])} dB, "
         f"max {stats['max_abs_lsb']} LSB, {wall:.1f} s -> {out_dir}"
     )
-    if mismatches:
-        i, got, want = first_bad
+    if totals.mismatches:
+        i, got, want = totals.first_bad
         raise RenderFailed(
-            f"{scene}: {mismatches} of {count} RTL outputs differ from the model (first: vector {i}, "
+            f"{name}: {totals.mismatches} of {totals.count} RTL outputs differ from the model (first: vector {i}, "
             f"RTL {got}, model {want}); stats in {out_dir / 'stats.json'}"
         )
     return stats
 
 
-def model_render(
-    nmap: np.ndarray, scene: str, size: tuple[int, int], variant: Design, spec: Spec
-) -> dict[str, float | str]:
-    """8-bit statistics of a render whose L', H' come from ``variant``'s bit-exact
-    model, against the float TBN render; no files written."""
-    geo = sc.make(scene, size, nmap.shape[:2])
-    n_ts = nmap.reshape(-1, 3) if geo.texel_exact else sample_bilinear(nmap, geo.u, geo.v)
-    inp = scene_inputs(geo)
-    ref = to_image(geo.mask, shade(n_ts, *split_lh(tbn_float(inp.a, inp.t, inp.b, inp.n))))
-    out = dequantize(variant.outputs(rtl_vectors(inp, variant, spec), spec), spec.frac_bits)
-    img = to_image(geo.mask, shade(n_ts, *split_lh(out)))
-    return image_stats(img, ref, geo.mask)
+#: compare.png's panel titles
+PANEL_TITLES = {
+    "rtl": "rtl ({variant})",
+    "tbn_float": "tbn_float (reference)",
+    "tbn_fixed": "tbn_fixed",
+    "f9_float": "f9_float",
+    "rtl_original": "rtl, original map",
+}
+
+
+def _write_figures(work: Path, stats: dict, totals: _Totals, heat: np.ndarray, images, title: str) -> None:
+    write_diff(work / "diff.png", heat, title)
+    caption = (
+        f"{title}: PSNR {psnr_text(stats['psnr_db'])} dB against float TBN, max {stats['max_abs_lsb']} LSB, "
+        f"A' angle mean {stats['mean_ang_deg']:.3g} / max {stats['max_ang_deg']:.3g} deg, "
+        f"{stats['mismatches']} RTL/model mismatches"
+    )
+    panels = {n: np.concatenate(parts) for n, parts in totals.thumbs.items()}
+    write_compare(
+        work / "compare.png",
+        [(PANEL_TITLES[n].format(variant=stats["variant"]), panels[n]) for n in images],
+        heat,
+        caption,
+    )
+
+
+def model_render(scene: sc.Prepared, variant: Design, spec: Spec) -> dict[str, object]:
+    """The statistics of a render whose L', H' come from ``variant``'s bit-exact model
+    (its RTL's outputs, by the contract) instead of a simulator; no files written."""
+    images = (*IMAGES, *scene.images(variant.blocks))
+    heat = np.empty((scene.height, scene.width), dtype=np.uint8)
+    totals = _Totals(images, 1 << 30)
+    job = _Scene(scene, variant, "model", spec, images, None, None, heat)
+    step = max(1, BAND_PIXELS // scene.width)
+    for r in range(0, scene.height, step):
+        totals.merge(_render_band((r, min(r + step, scene.height)), job))
+    return totals.stats()
 
 
 def stat_text(key: str, val: object) -> str:
@@ -405,8 +539,21 @@ def stat_text(key: str, val: object) -> str:
     return f"{val:.4g}" if isinstance(val, float) else str(val)
 
 
+def _flat(key: str, val: object):
+    """(key, value) pairs of a stats value, nested dicts and lists spelled out as key.sub."""
+    if isinstance(val, dict):
+        for k, v in val.items():
+            yield from _flat(f"{key}.{k}", v)
+    elif isinstance(val, list) and any(isinstance(v, dict) for v in val):
+        for i, v in enumerate(val):
+            yield from _flat(f"{key}.{i}", v)
+    else:
+        yield key, val
+
+
 def stats_markdown(stats: dict[str, object]) -> str:
     rows = ["| key | value |", "|---|---|"]
     for key in (*STAT_KEYS, *[k for k in stats if k not in STAT_KEYS]):
-        rows.append(f"| {key} | {stat_text(key, stats[key])} |")
+        for sub, val in _flat(key, stats[key]):
+            rows.append(f"| {sub} | {stat_text(sub, val)} |")
     return "\n".join(rows) + "\n"

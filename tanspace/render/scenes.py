@@ -1,7 +1,10 @@
-"""The three scenes, no more than they need: an orthographic camera, one point
-light, and per rendered pixel the object-space position, normal N, the UV
-frame T, B (for the TBN baseline), the texture coordinates and the light and
-half vectors L and H.
+"""The scene registry, and the three built-in surfaces. A scene is what a render
+draws; per rendered pixel it gives the object-space position, normal N, the UV frame
+T, B (for the TBN baseline), the texture coordinates, the light and half vectors L
+and H, and the map's normal there. Every tool that names a scene reads
+:data:`SCENES`: the CLI's choices, the render loop, the report and the tests.
+
+The built-in surfaces (an orthographic camera, one point light):
 
 * sphere: lat-long unit sphere, y up, seen from 25 degrees above so that the
   north polar cap is in view; u = longitude (grows with atan2(x, z)),
@@ -15,13 +18,13 @@ half vectors L and H.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from tanspace.model import rows
-
-SCENES = ("sphere", "wall", "floor")
 
 
 @dataclass
@@ -36,7 +39,7 @@ class Geometry:
     b: np.ndarray  # (M, 3) unit bitangents (dP/dv)
     u: np.ndarray  # (M,) texture coordinates, 1 = one map width
     v: np.ndarray  # (M,) 1 = one map height, upwards
-    view: np.ndarray  # (3,) unit vector to the (orthographic) camera
+    view: np.ndarray  # (3,) unit vector to the (orthographic) camera, or (M, 3) per pixel
     light: np.ndarray  # (3,) point light position
     texel_exact: bool  # True: one texel per pixel, sample without filtering
     pole: str  # the polar axis the scene asks for: "y" (the paper's), "z" for the floor (axis select)
@@ -49,7 +52,7 @@ class Geometry:
         """L (to the light) and H = normalize(L + V), unit, (M, 3)."""
         lvec = self.light[None, :] - self.p
         lvec /= rows.norm(lvec)[:, None]
-        h = lvec + self.view[None, :]
+        h = lvec + (self.view if self.view.ndim == 2 else self.view[None, :])
         h /= rows.norm(h)[:, None]
         return lvec, h
 
@@ -141,17 +144,141 @@ def floor(width: int, height: int, rows: tuple[int, int] | None = None) -> Geome
     )
 
 
-def frame(scene: str, size: tuple[int, int], map_shape: tuple[int, int]) -> tuple[int, int]:
-    """The image's (W, H): the sphere at ``size``, the planes at the map's size."""
-    return size if scene == "sphere" else (map_shape[1], map_shape[0])
+# ---- the registry ------------------------------------------------------------------------------------
 
 
-def make(
-    scene: str, size: tuple[int, int], map_shape: tuple[int, int], rows: tuple[int, int] | None = None
-) -> Geometry:
-    """The scene's geometry, of the whole image or of its rows ``rows`` = (first, end):
-    every pixel's values are the same either way (a render goes through in bands)."""
-    w, h = frame(scene, size, map_shape)
-    if scene == "sphere":
-        return sphere(w, h, rows=rows)
-    return wall(w, h, rows) if scene == "wall" else floor(w, h, rows)
+@dataclass
+class Band:
+    """One row band of a scene, ready for the engines and the shader."""
+
+    geo: Geometry
+    n_map: np.ndarray  # (M, 3) the normal map's value at each pixel, in the UV frame (t, b, n)
+    core_map: np.ndarray  # (M, 3) the map the core's A' is shaded with (its own frame's)
+    axis: np.ndarray  # (M,) int64: the polar-axis bit a robust core is given (1 = z)
+    cause: np.ndarray | None = None  # (M,) uint8 index into CAUSES, where the scene tells causes apart
+    core_frame: np.ndarray | None = None  # (M, 3, 3) rows of the frame the core's A' is in (float), if not t, b, n
+    f9_map: np.ndarray | None = None  # (M, 3) the map in formula (9)'s frame, polar axis y, if not core_map
+
+
+#: what a pixel's error is put down to, where a scene tells them apart (mesh scenes)
+CAUSES = ("other", "shared texel", "island edge", "pole", "axis seam")
+
+
+@dataclass
+class Request:
+    """What a render asks of a scene; each scene reads the fields it needs."""
+
+    nmap: object = None  # the normal map (tanspace.render.maps.CodedMap or float (H, W, 3)) of map scenes
+    size: tuple[int, int] = (384, 384)
+    mesh: Path | None = None  # mesh scenes: the file
+    normal_map: Path | None = None  # mesh scenes: a map in place of the file's own (one material)
+    directx: bool = False
+    maps: Path | None = None  # mesh scenes: a `tanspace rebake` folder
+    mirror_x: bool = False
+    view: object = None  # mesh scenes: tanspace.mesh.camera.View
+    log: Callable[[str], None] = print
+    extra: dict = field(default_factory=dict)
+
+
+class Prepared:
+    """A scene made ready for one render: its size, and its bands on demand."""
+
+    kind: SceneKind
+    width: int
+    height: int
+    texel_exact: bool = False
+
+    def band(self, rows_: tuple[int, int], blocks: tuple[str, ...]) -> Band:
+        """The band of rows [first, end) for a core taking ``blocks``."""
+        raise NotImplementedError
+
+    def images(self, blocks: tuple[str, ...]) -> tuple[str, ...]:
+        """The images a render of this scene writes besides rtl and the references."""
+        return ()
+
+    def stats(self) -> dict[str, object]:
+        """What stats.json adds for this scene."""
+        return {}
+
+
+class _MapScene(Prepared):
+    """A built-in surface holding a normal map: its geometry from the scene's function."""
+
+    def __init__(self, kind: SceneKind, req: Request) -> None:
+        self.kind, self.nmap, self.size = kind, req.nmap, req.size
+        map_h, map_w = self.nmap.shape[:2]
+        self.width, self.height = req.size if kind.framing == "size" else (map_w, map_h)
+        self.texel_exact = kind.framing == "map"
+
+    def band(self, rows_: tuple[int, int], blocks: tuple[str, ...]) -> Band:
+        from tanspace.render.maps import sample_bilinear
+
+        geo = self.kind.surface(self.width, self.height, rows_)
+        if geo.texel_exact:
+            n_ts = self.nmap[rows_[0] : rows_[1]].reshape(-1, 3)
+        else:
+            n_ts = sample_bilinear(self.nmap, geo.u, geo.v)
+        axis = np.full(len(geo.p), 1 if geo.pole == "z" else 0, dtype=np.int64)
+        return Band(geo, n_ts, n_ts, axis)
+
+
+@dataclass(frozen=True)
+class SceneKind:
+    """One scene of the registry."""
+
+    name: str
+    summary: str
+    needs: str  # "map": a built-in surface holding a normal map; "mesh": a mesh file (--mesh)
+    # the UV frame is the frame formula (9) implies (exact), or only where the map is re-baked
+    frame_exact: bool
+    framing: str = "size"  # "size": --size pixels; "map": one texel per pixel
+    surface: Callable[..., Geometry] | None = None  # map scenes: (width, height, rows) -> Geometry
+    prepare: Callable[[SceneKind, Request], Prepared] | None = None
+
+    def ready(self, req: Request) -> Prepared:
+        return (self.prepare or _MapScene)(self, req)
+
+
+def _mesh_scene(kind: SceneKind, req: Request) -> Prepared:
+    from tanspace.mesh.scene import MeshScene  # trimesh and Embree load only for mesh renders
+
+    return MeshScene(kind, req)
+
+
+SCENES: dict[str, SceneKind] = {
+    k.name: k
+    for k in (
+        SceneKind(
+            "sphere",
+            "lat-long sphere from 25 degrees above, north cap in view: formula (9)'s frame exactly",
+            "map",
+            True,
+            surface=lambda w, h, r: sphere(w, h, rows=r),
+        ),
+        SceneKind("wall", "the map on a wall, a texel a pixel: formula (9)'s frame exactly", "map", True, "map", wall),
+        SceneKind(
+            "floor",
+            "the map on a floor seen from above, a texel a pixel: formula (9)'s pole, the axis select's frame",
+            "map",
+            True,
+            "map",
+            floor,
+        ),
+        SceneKind(
+            "mesh",
+            "an OBJ or glTF mesh with its own maps, ray cast: its UV frame is not formula (9)'s until re-baked",
+            "mesh",
+            False,
+            prepare=_mesh_scene,
+        ),
+    )
+}
+#: the scenes a normal map alone renders (`--scene all`)
+MAP_SCENES = tuple(name for name, k in SCENES.items() if k.needs == "map")
+
+
+def get_scene(name: str) -> SceneKind:
+    """The registry entry ``name``; ValueError naming the choices otherwise."""
+    if name not in SCENES:
+        raise ValueError(f"scene {name!r}: expected one of {', '.join(SCENES)}")
+    return SCENES[name]

@@ -24,6 +24,7 @@ from tanspace.model.spec import DEFAULT, Spec
 from tanspace.registry import CORES, families, family_design, get_design
 from tanspace.render.maps import default_map
 from tanspace.render.run import model_render, render_scene
+from tanspace.render.scenes import SCENES, Request
 from tanspace.report.cost import measure as measure_core
 from tanspace.report.cost import synthesis
 from tanspace.report.data import Plan, ReportData
@@ -95,6 +96,7 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
     img_dir.mkdir(parents=True, exist_ok=True)
     sets = vector_sets(form == "quick")
     nmap = default_map(*p.map_size)
+    sphere = SCENES["sphere"].ready(Request(nmap=nmap, size=p.render_size))
 
     # ---- accuracy sweep -------------------------------------------------------------------
     rows: dict[str, list[Accuracy]] = {}
@@ -103,7 +105,7 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         for spec in design_specs:
             acc = accuracy(design, spec, sets)
             if design != "ny_limit":
-                acc.render = model_render(nmap, "sphere", p.render_size, family_design(design), spec)
+                acc.render = model_render(sphere, family_design(design), spec)
             rows[design].append(acc)
     log(f"sweep: {sum(len(v) for v in rows.values())} designs measured ({time.perf_counter() - t_start:.0f} s)")
 
@@ -126,8 +128,9 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
     for variant in ("fig2", "robust"):
         for scene in ("sphere", "floor"):
             d = img_dir / "renders" / f"{variant}_{scene}"
+            prepared = SCENES[scene].ready(Request(nmap=nmap, size=p.render_size))
             renders[(variant, scene)] = render_scene(
-                nmap, scene, p.render_size, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None
+                prepared, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None
             )
     log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
 

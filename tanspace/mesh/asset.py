@@ -1,0 +1,232 @@
+"""A mesh with its frames and its materials' normal maps, ready to render or re-bake;
+the re-baked maps, written by ``tanspace rebake`` and read back by ``render --maps``."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from tanspace.mesh.frames import Frames, mesh_frames
+from tanspace.mesh.load import Mesh, MeshError, load_mesh
+from tanspace.mesh.rebake import COVERAGE_COLOURS, FORMAT_VERSION, MANIFEST, Baked, RebakeError, rebake_map
+from tanspace.render.maps import CodedMap, MapError, load_normal_map_checked
+
+#: maps above this many bytes say so before they are decoded
+READ_LOG_BYTES = 1 << 20
+
+
+@dataclass
+class Asset:
+    mesh: Mesh
+    frames: Frames
+    maps: list[CodedMap | None]  # per material; None: no normal map (shaded with its normals)
+    sources: list[str | None]  # per material: where its map came from
+    invalid: list[int]  # per material: texels that are not unit tangent-space normals
+    digest: str  # sha1 of the mesh file: a re-bake is for this file only
+
+    def stem(self, material: int) -> str:
+        """A file-name stem for a material's re-baked map (after its source), unique
+        within the asset."""
+        base = self._stem_base(material)
+        taken = [self._stem_base(i) for i in range(material)]
+        return base if base not in taken else f"{base}-{material}"
+
+    def _stem_base(self, material: int) -> str:
+        src = self.sources[material] or f"material{material}"
+        name = Path(src).name
+        if ":" in name:  # an embedded image, <mesh file>:image<k>
+            name = name.replace(".", "_").replace(":", "-")
+        elif "." in name:
+            name = name.rsplit(".", 1)[0]
+        return re.sub(r"[^A-Za-z0-9_-]+", "_", name) or "map"
+
+
+def _file_digest(path: Path) -> str:
+    h = hashlib.sha1()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def load_asset(
+    path: Path, normal_map: Path | None = None, directx: bool = False, log: Callable[[str], None] = print
+) -> Asset:
+    """The mesh in ``path`` and its maps; ``normal_map`` replaces the file's own (a
+    one-material mesh only). MeshError naming the file on any problem."""
+    mesh = load_mesh(path)
+    for note in mesh.notes:
+        log(f"{path.name}: {note}")
+    if normal_map is not None and len(mesh.materials) > 1:
+        names = ", ".join(m.name for m in mesh.materials)
+        raise MeshError(
+            f"--normal-map {normal_map}: {path} has {len(mesh.materials)} materials ({names}), each with its own "
+            "map; expected a one-material mesh (or leave --normal-map out)"
+        )
+    maps: list[CodedMap | None] = []
+    sources: list[str | None] = []
+    invalid: list[int] = []
+    for mat in mesh.materials:
+        where, data, scale = mat.map_path, mat.map_data, mat.scale
+        if normal_map is not None:
+            where, data, scale = normal_map, None, 1.0
+        if where is None:
+            maps.append(None)
+            sources.append(None)
+            invalid.append(0)
+            continue
+        size = len(data) if data is not None else (where.stat().st_size if where.is_file() else 0)
+        if size > READ_LOG_BYTES:
+            log(f"reading {where} ({size / 2**20:.1f} MB)")
+        try:
+            cmap, bad = load_normal_map_checked(where, directx, data=data, scale=scale)
+        except MapError as exc:
+            raise MeshError(f"{path}: material {mat.name}'s normal map: {exc}") from None
+        maps.append(cmap)
+        sources.append(str(where))
+        invalid.append(bad)
+    if all(m is None for m in maps):
+        raise MeshError(
+            f"{path}: none of its {len(mesh.materials)} material(s) names a normal map "
+            "(glTF normalTexture; MTL map_Bump, bump or norm); give one with --normal-map"
+        )
+    frames = mesh_frames(mesh)
+    return Asset(mesh, frames, maps, sources, invalid, _file_digest(path))
+
+
+def rebake_asset(asset: Asset, mirror_x: bool, log: Callable[[str], None] = print) -> list[Baked | None]:
+    """Every material map re-baked into formula (9)'s frame (None where a material has no map)."""
+    out: list[Baked | None] = []
+    for i, cmap in enumerate(asset.maps):
+        if cmap is None:
+            out.append(None)
+            continue
+        try:
+            out.append(rebake_map(asset.mesh, asset.frames, i, cmap, mirror_x, asset.stem(i), asset.sources[i], log))
+        except RebakeError as exc:
+            raise MeshError(f"{asset.mesh.path}: material {asset.mesh.materials[i].name}: {exc}") from None
+    return out
+
+
+def manifest(asset: Asset, baked: list[Baked | None], mirror_x: bool) -> dict:
+    mesh = asset.mesh
+    return {
+        "format": FORMAT_VERSION,
+        "mesh": mesh.path.name,
+        "mesh_sha1": asset.digest,
+        "mirror_x": mirror_x,
+        "triangles": mesh.triangles,
+        "vertices": mesh.vertices,
+        "degenerate_uv_triangles": asset.frames.degenerate_uv,
+        "tangents_from_file": asset.frames.tangents_from_file,
+        "maps": [
+            None
+            if b is None
+            else {
+                "material": b.material,
+                "source": b.source,
+                "stem": b.stem,
+                "width": int(b.f9.shape[1]),
+                "height": int(b.f9.shape[0]),
+                "counts": b.counts,
+            }
+            for b in baked
+        ],
+    }
+
+
+def read_baked(folder: Path, asset: Asset) -> tuple[list[Baked | None], bool]:
+    """The re-baked maps in ``folder`` (a `tanspace rebake` output) for ``asset``, and
+    whether they were baked with the mirror flip; MeshError if they are for another
+    mesh or map."""
+    folder = Path(folder)
+    path = folder / MANIFEST
+    if not path.is_file():
+        raise MeshError(f"--maps {folder}: no {MANIFEST} there; expected a folder written by `tanspace rebake`")
+    try:
+        man = json.loads(path.read_text())
+        entries, mirror_x = man["maps"], bool(man["mirror_x"])
+    except (ValueError, KeyError, TypeError):
+        raise MeshError(f"{path}: not a {MANIFEST} that `tanspace rebake` writes") from None
+    if man.get("format") != FORMAT_VERSION:
+        raise MeshError(f"{path}: format {man.get('format')}, expected {FORMAT_VERSION}: re-bake it")
+    if man.get("mesh_sha1") != asset.digest:
+        raise MeshError(
+            f"--maps {folder}: baked for {man.get('mesh')} (sha1 {str(man.get('mesh_sha1'))[:12]}), "
+            f"not for {asset.mesh.path} (sha1 {asset.digest[:12]}): re-bake it"
+        )
+    if len(entries) != len(asset.maps):
+        raise MeshError(f"--maps {folder}: {len(entries)} material(s), the mesh has {len(asset.maps)}: re-bake it")
+    out: list[Baked | None] = []
+    for i, (entry, cmap) in enumerate(zip(entries, asset.maps, strict=True)):
+        if entry is None or cmap is None:
+            if (entry is None) != (cmap is None):
+                raise MeshError(f"--maps {folder}: material {i} has a map on one side only: re-bake it")
+            out.append(None)
+            continue
+        if entry["source"] != asset.sources[i]:
+            raise MeshError(
+                f"--maps {folder}: material {entry['material']} was baked from {entry['source']}, "
+                f"this render's map is {asset.sources[i]}: re-bake it"
+            )
+        stem = entry["stem"]
+        maps = {}
+        for kind in ("f9", "robust"):
+            try:
+                coded, _ = load_normal_map_checked(folder / f"{stem}.{kind}.png")
+            except MapError as exc:
+                raise MeshError(f"--maps {folder}: {exc}") from None
+            if coded.full_scale != 65535 or coded.shape[:2] != cmap.shape[:2]:
+                raise MeshError(
+                    f"{folder / f'{stem}.{kind}.png'}: expected a 16-bit map of {cmap.shape[1]}x{cmap.shape[0]}: "
+                    "re-bake it"
+                )
+            maps[kind] = coded.codes
+        axis = _read_grey(folder / f"{stem}.axis.png", cmap.shape[:2]) > 127
+        cov_rgb = _read_rgb(folder / f"{stem}.coverage.png", cmap.shape[:2])
+        coverage = np.zeros(cmap.shape[:2], dtype=np.uint8)
+        for k, colour in enumerate(COVERAGE_COLOURS):
+            coverage[(cov_rgb == colour).all(-1)] = k
+        out.append(
+            Baked(
+                entry["material"],
+                entry["source"],
+                stem,
+                maps["f9"],
+                maps["robust"],
+                axis.astype(np.uint8),
+                coverage,
+                None,
+                None,
+                entry.get("counts", {}),
+                mirror_x,
+            )
+        )
+    return out, mirror_x
+
+
+def _read_grey(path: Path, shape: tuple[int, int]) -> np.ndarray:
+    try:
+        img = np.asarray(Image.open(path).convert("L"))
+    except (OSError, ValueError):
+        raise MeshError(f"{path}: missing or not an image; expected `tanspace rebake`'s output: re-bake it") from None
+    if img.shape != shape:
+        raise MeshError(f"{path}: {img.shape[1]}x{img.shape[0]}, expected {shape[1]}x{shape[0]}: re-bake it")
+    return img
+
+
+def _read_rgb(path: Path, shape: tuple[int, int]) -> np.ndarray:
+    try:
+        img = np.asarray(Image.open(path).convert("RGB"))
+    except (OSError, ValueError):
+        raise MeshError(f"{path}: missing or not an image; expected `tanspace rebake`'s output: re-bake it") from None
+    if img.shape[:2] != shape:
+        raise MeshError(f"{path}: {img.shape[1]}x{img.shape[0]}, expected {shape[1]}x{shape[0]}: re-bake it")
+    return img

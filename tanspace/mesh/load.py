@@ -1,0 +1,523 @@
+"""Meshes from Wavefront OBJ (with its MTL) and glTF 2.0 (.gltf, .glb), flattened to
+one triangle list in object space, with each material's normal map.
+
+* OBJ: trimesh (``process=False``: vertices stay split where their UVs or normals
+  differ, as the file has them; quads and n-gons become triangle fans). The normal
+  maps come from the MTL's ``map_Bump``, ``bump`` or ``norm`` lines (``-bm`` is the
+  normal scale), paths relative to the MTL file. OBJ's V grows upwards: taken as is.
+* glTF: pygltflib, read here primitive by primitive (trimesh 5.2 drops TANGENT and
+  decodes normal textures to 8 bits): the default scene's node transforms applied,
+  triangles, strips and fans; points and lines skipped. glTF's V grows downwards from
+  the image's top row: v = 1 - V here. The normal map is ``normalTexture`` with its
+  ``scale`` and ``texCoord`` set.
+
+UVs are in units of one map (1 = its width or height), v upwards, as
+tanspace.render.maps.sample_bilinear takes them; outside [0, 1] they wrap (repeat,
+glTF's default sampler and what OBJ viewers do). Every problem with a file is a
+:class:`MeshError` naming it, raised before anything is rendered.
+"""
+
+from __future__ import annotations
+
+import base64
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from urllib.parse import unquote
+
+import numpy as np
+
+MESH_SUFFIXES = (".obj", ".gltf", ".glb")
+#: the most triangles a mesh may have (the ray caster's scene and the frames stay in memory)
+MAX_TRIANGLES = 4_000_000
+
+
+class MeshError(ValueError):
+    """A mesh file that cannot be used; the message names the file and what was expected."""
+
+
+@dataclass
+class Material:
+    """One material: its name and where its normal map is (a file, or bytes embedded
+    in the mesh file; neither: no normal map, the surface is shaded flat)."""
+
+    name: str
+    map_path: Path | None = None  # the map's file, or for embedded bytes a label naming it
+    map_data: bytes | None = None  # an image embedded in a .glb or a data URI
+    scale: float = 1.0  # normal scale: X and Y of the decoded map are multiplied by it
+
+    @property
+    def has_map(self) -> bool:
+        return self.map_path is not None
+
+
+@dataclass
+class Mesh:
+    """Triangles in object space. Per vertex: position, unit normal, UV (v up) and,
+    when the file has them, a tangent (xyz) with its handedness w = +-1 (B = w N x T)."""
+
+    path: Path
+    kind: str  # "obj" or "gltf"
+    positions: np.ndarray  # float64 (V, 3)
+    normals: np.ndarray | None  # float64 (V, 3), None where the file has none
+    uv: np.ndarray  # float64 (V, 2)
+    tangents: np.ndarray | None  # float64 (V, 4) from the file, or None
+    faces: np.ndarray  # int64 (F, 3)
+    face_material: np.ndarray  # int64 (F,), index into materials
+    materials: list[Material]
+    notes: list[str] = field(default_factory=list)  # what the loader skipped or assumed, for the log
+
+    @property
+    def triangles(self) -> int:
+        return len(self.faces)
+
+    @property
+    def vertices(self) -> int:
+        return len(self.positions)
+
+
+def load_mesh(path: Path) -> Mesh:
+    """The mesh in ``path`` (.obj, .gltf, .glb), checked: faces, UVs and finite
+    positions present, indices in range."""
+    path = Path(path)
+    if not path.is_file():
+        raise MeshError(f"{path}: no such file" if not path.exists() else f"{path}: not a file")
+    suffix = path.suffix.lower()
+    if suffix == ".obj":
+        mesh = _load_obj(path)
+    elif suffix in (".gltf", ".glb"):
+        mesh = _load_gltf(path)
+    else:
+        raise MeshError(f"{path}: unknown mesh format {suffix or '(no suffix)'}; expected one of {MESH_SUFFIXES}")
+    _check(mesh)
+    return mesh
+
+
+def _check(mesh: Mesh) -> None:
+    p = mesh.path
+    if mesh.triangles == 0:
+        raise MeshError(f"{p}: no triangles (expected a mesh with faces; points and lines are not rendered)")
+    if mesh.triangles > MAX_TRIANGLES:
+        raise MeshError(f"{p}: {mesh.triangles:,} triangles: more than the {MAX_TRIANGLES:,} a render takes")
+    if mesh.faces.min() < 0 or mesh.faces.max() >= mesh.vertices:
+        raise MeshError(f"{p}: a face refers to vertex {int(mesh.faces.max())}, but there are {mesh.vertices}")
+    bad = ~np.isfinite(mesh.positions).all(1)
+    if bad.any():
+        raise MeshError(f"{p}: vertex {int(np.flatnonzero(bad)[0])} has a non-finite position; expected numbers")
+    if not np.isfinite(mesh.uv).all():
+        row = int(np.flatnonzero(~np.isfinite(mesh.uv).all(1))[0])
+        raise MeshError(f"{p}: vertex {row} has a non-finite UV; expected numbers")
+    for name in ("normals", "tangents"):
+        arr = getattr(mesh, name)
+        if arr is not None and not np.isfinite(arr).all():
+            row = int(np.flatnonzero(~np.isfinite(arr).all(1))[0])
+            raise MeshError(f"{p}: vertex {row} has a non-finite {name[:-1]}; expected numbers")
+
+
+# ---- OBJ ------------------------------------------------------------------------------------------
+
+#: MTL map options and how many values each takes (the file name follows them)
+_MTL_OPTIONS = {
+    "-bm": 1,
+    "-blendu": 1,
+    "-blendv": 1,
+    "-boost": 1,
+    "-cc": 1,
+    "-clamp": 1,
+    "-imfchan": 1,
+    "-mm": 2,
+    "-o": 3,
+    "-s": 3,
+    "-t": 3,
+    "-texres": 1,
+    "-type": 1,
+}
+_MTL_NORMAL_KEYS = ("norm", "map_bump", "bump")  # in order of preference
+
+
+def parse_mtl_normal_maps(mtl: Path) -> dict[str, tuple[Path, float]]:
+    """Material name -> (normal map path, scale) from an MTL file's map_Bump / bump /
+    norm lines (options skipped; ``-bm`` read; the name is what follows them)."""
+    found: dict[str, dict[str, tuple[Path, float]]] = {}
+    current = None
+    for raw in mtl.read_text(errors="replace").splitlines():
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        key, _, rest = line.partition(" ")
+        key = key.lower()
+        if key == "newmtl":
+            current = rest.strip()
+            found.setdefault(current, {})
+        elif key in _MTL_NORMAL_KEYS and current is not None:
+            tokens = rest.split()
+            scale, i = 1.0, 0
+            while i < len(tokens) and tokens[i].lower() in _MTL_OPTIONS:
+                opt, n = tokens[i].lower(), _MTL_OPTIONS[tokens[i].lower()]
+                if opt == "-bm" and i + 1 < len(tokens):
+                    try:
+                        scale = float(tokens[i + 1])
+                    except ValueError:
+                        bad = tokens[i + 1]
+                        raise MeshError(f"{mtl}: material {current}: -bm {bad!r}: expected a number") from None
+                i += 1 + n
+            name = " ".join(tokens[i:])
+            if name:
+                found[current][key] = ((mtl.parent / name.replace("\\", "/")), scale)
+    out = {}
+    for mat, maps in found.items():
+        for key in _MTL_NORMAL_KEYS:
+            if key in maps:
+                out[mat] = maps[key]
+                break
+    return out
+
+
+def _obj_mtl_files(path: Path, text: str) -> list[Path]:
+    out = []
+    for m in re.finditer(r"^\s*mtllib\s+(.+?)\s*$", text, flags=re.MULTILINE):
+        out.append(path.parent / m.group(1).replace("\\", "/"))
+    return out
+
+
+def _load_obj(path: Path) -> Mesh:
+    import trimesh
+
+    try:
+        text = path.read_text(errors="strict")
+    except UnicodeDecodeError:
+        raise MeshError(f"{path}: not a text file, so not a Wavefront OBJ") from None
+    if not re.search(r"^\s*v\s", text, flags=re.MULTILINE):
+        raise MeshError(f"{path}: no vertex lines ('v x y z'): not a Wavefront OBJ mesh")
+    if not re.search(r"^\s*f\s", text, flags=re.MULTILINE):
+        raise MeshError(f"{path}: no faces ('f ...' lines); expected a mesh with faces")
+    normal_maps: dict[str, tuple[Path, float]] = {}
+    notes = []
+    for mtl in _obj_mtl_files(path, text):
+        if mtl.is_file():
+            normal_maps.update(parse_mtl_normal_maps(mtl))
+        else:
+            notes.append(f"its material library {mtl} is missing: no normal maps from it")
+    try:
+        scene = trimesh.load(str(path), process=False, force="scene")
+    except Exception as exc:  # trimesh raises many kinds on a malformed file
+        raise MeshError(f"{path}: trimesh could not read it as OBJ ({type(exc).__name__}: {exc})") from None
+    parts = []
+    materials: list[Material] = []
+    by_name: dict[str, int] = {}
+    for node in scene.graph.nodes_geometry:
+        transform, geom_name = scene.graph[node]
+        geom = scene.geometry[geom_name]
+        if not hasattr(geom, "faces") or len(geom.faces) == 0:
+            continue
+        uv = getattr(geom.visual, "uv", None)
+        if uv is None or len(uv) != len(geom.vertices):
+            raise MeshError(
+                f"{path}: no texture coordinates ('vt' lines referenced by the faces); a normal map needs UVs"
+            )
+        mat = getattr(geom.visual, "material", None)
+        mat_name = getattr(mat, "name", None) or "(none)"
+        if mat_name not in by_name:
+            by_name[mat_name] = len(materials)
+            mp, scale = normal_maps.get(mat_name, (None, 1.0))
+            materials.append(Material(mat_name, mp, None, scale))
+        has_normals = "vertex_normals" in getattr(getattr(geom, "_cache", None), "cache", {})
+        pos = np.asarray(geom.vertices, dtype=np.float64)
+        nrm = np.asarray(geom.vertex_normals, dtype=np.float64) if has_normals else None
+        pos, nrm, _ = _apply(transform, pos, nrm, None)
+        parts.append((pos, nrm, np.asarray(uv, dtype=np.float64), None, np.asarray(geom.faces), by_name[mat_name]))
+    if not parts:
+        raise MeshError(f"{path}: no faces trimesh could read; expected a mesh with faces")
+    return _join(path, "obj", parts, materials, notes)
+
+
+# ---- glTF ------------------------------------------------------------------------------------------
+
+_COMPONENT = {5120: "i1", 5121: "u1", 5122: "i2", 5123: "u2", 5125: "u4", 5126: "f4"}
+_WIDTH = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
+_NORM_SCALE = {"i1": 127.0, "u1": 255.0, "i2": 32767.0, "u2": 65535.0}
+
+
+class _Gltf:
+    """A loaded glTF document and its buffers, read lazily."""
+
+    def __init__(self, path: Path) -> None:
+        import pygltflib
+
+        self.path = path
+        try:
+            if path.suffix.lower() == ".glb":
+                head = path.read_bytes()[:4]
+                if head != b"glTF":
+                    raise MeshError(f"{path}: not a binary glTF file (expected the magic 'glTF' at its start)")
+            self.doc = pygltflib.GLTF2().load(str(path))
+        except MeshError:
+            raise
+        except Exception as exc:
+            raise MeshError(f"{path}: not a glTF 2.0 file ({type(exc).__name__}: {str(exc)[:200]})") from None
+        if self.doc is None:
+            raise MeshError(f"{path}: not a glTF 2.0 file (no JSON chunk)")
+        self._buffers: dict[int, bytes] = {}
+
+    def buffer(self, i: int) -> bytes:
+        if i in self._buffers:
+            return self._buffers[i]
+        try:
+            buf = self.doc.buffers[i]
+        except IndexError:
+            raise MeshError(f"{self.path}: buffer {i} is referred to but not defined") from None
+        if buf.uri is None:
+            data = self.doc.binary_blob()
+            if data is None:
+                raise MeshError(f"{self.path}: buffer {i} has no uri and the file has no binary chunk")
+        elif buf.uri.startswith("data:"):
+            try:
+                data = base64.b64decode(buf.uri.split(",", 1)[1])
+            except (IndexError, ValueError):
+                raise MeshError(f"{self.path}: buffer {i}: a data URI that does not decode") from None
+        else:
+            file = self.path.parent / unquote(buf.uri)
+            if not file.is_file():
+                raise MeshError(f"{self.path}: buffer {i}'s file {file} is missing (expected it beside the .gltf)")
+            data = file.read_bytes()
+        if buf.byteLength is not None and len(data) < buf.byteLength:
+            raise MeshError(f"{self.path}: buffer {i} holds {len(data)} bytes, the file says {buf.byteLength}")
+        self._buffers[i] = data
+        return data
+
+    def view(self, i: int) -> tuple[bytes, int, int | None]:
+        """(buffer bytes, start offset, stride) of buffer view ``i``."""
+        try:
+            bv = self.doc.bufferViews[i]
+        except (IndexError, TypeError):
+            raise MeshError(f"{self.path}: buffer view {i} is referred to but not defined") from None
+        return self.buffer(bv.buffer), bv.byteOffset or 0, bv.byteStride
+
+    def accessor(self, i: int, what: str) -> np.ndarray:
+        """Accessor ``i`` as float64 (count, width) (normalised integers scaled to [0, 1]
+        or [-1, 1]); indices keep their integers."""
+        try:
+            acc = self.doc.accessors[i]
+        except (IndexError, TypeError):
+            raise MeshError(f"{self.path}: {what}: accessor {i} is not defined") from None
+        dtype = _COMPONENT.get(acc.componentType)
+        width = _WIDTH.get(acc.type)
+        if dtype is None or width is None:
+            raise MeshError(f"{self.path}: {what}: accessor {i} has component type {acc.componentType} / {acc.type}")
+        if acc.sparse is not None:
+            raise MeshError(f"{self.path}: {what}: accessor {i} is sparse, which is not supported")
+        if acc.bufferView is None:
+            return np.zeros((acc.count, width))
+        data, start, stride = self.view(acc.bufferView)
+        start += acc.byteOffset or 0
+        item = np.dtype("<" + dtype)
+        elem = item.itemsize * width
+        stride = stride or elem
+        need = start + stride * (acc.count - 1) + elem if acc.count else start
+        if need > len(data):
+            raise MeshError(f"{self.path}: {what}: accessor {i} needs bytes up to {need}, its buffer holds {len(data)}")
+        raw = np.ndarray((acc.count, width), dtype=item, buffer=data, offset=start, strides=(stride, item.itemsize))
+        out = np.array(raw, dtype=np.float64 if dtype == "f4" else np.int64)
+        if acc.normalized and dtype in _NORM_SCALE:
+            out = np.maximum(out / _NORM_SCALE[dtype], -1.0)
+        return out
+
+    def image(self, texture: int, what: str) -> tuple[Path, bytes | None]:
+        """(path, bytes) of a texture's image: bytes for embedded images, a path for files."""
+        try:
+            src = self.doc.textures[texture].source
+            img = self.doc.images[src]
+        except (IndexError, TypeError):
+            raise MeshError(f"{self.path}: {what}: texture {texture} or its image is not defined") from None
+        if img.bufferView is not None:
+            data, start, _ = self.view(img.bufferView)
+            length = self.doc.bufferViews[img.bufferView].byteLength
+            return Path(f"{self.path}:image{src}"), data[start : start + length]
+        if img.uri is None:
+            raise MeshError(f"{self.path}: {what}: image {src} has neither a uri nor a buffer view")
+        if img.uri.startswith("data:"):
+            try:
+                return Path(f"{self.path}:image{src}"), base64.b64decode(img.uri.split(",", 1)[1])
+            except (IndexError, ValueError):
+                raise MeshError(f"{self.path}: {what}: image {src}: a data URI that does not decode") from None
+        return self.path.parent / unquote(img.uri), None
+
+
+def _node_matrix(node) -> np.ndarray:
+    if node.matrix:
+        return np.asarray(node.matrix, dtype=np.float64).reshape(4, 4).T  # column-major
+    m = np.eye(4)
+    if node.scale:
+        m = np.diag([*node.scale, 1.0]) @ m
+    if node.rotation:
+        x, y, z, w = node.rotation
+        r = np.array(
+            [
+                [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+            ]
+        )
+        rot = np.eye(4)
+        rot[:3, :3] = r
+        m = rot @ m
+    if node.translation:
+        t = np.eye(4)
+        t[:3, 3] = node.translation
+        m = t @ m
+    return m
+
+
+def _triangles(indices: np.ndarray, mode: int) -> np.ndarray:
+    if mode == 4:
+        return indices[: len(indices) // 3 * 3].reshape(-1, 3)
+    k = np.arange(max(len(indices) - 2, 0))
+    if mode == 5:  # strip: every other triangle reversed to keep the winding
+        tri = np.stack([indices[k], indices[k + 1], indices[k + 2]], axis=1)
+        odd = k % 2 == 1
+        tri[odd] = tri[odd][:, [1, 0, 2]]
+        return tri
+    return np.stack([np.full_like(k, indices[0]), indices[k + 1], indices[k + 2]], axis=1)  # fan
+
+
+def _load_gltf(path: Path) -> Mesh:
+    g = _Gltf(path)
+    doc = g.doc
+    scene_index = doc.scene if doc.scene is not None else 0
+    if not doc.scenes:
+        roots = list(range(len(doc.nodes or [])))
+    else:
+        try:
+            roots = list(doc.scenes[scene_index].nodes or [])
+        except IndexError:
+            raise MeshError(f"{path}: scene {scene_index} is not defined") from None
+    parts, notes = [], []
+    materials: list[Material] = []
+    mat_index: dict[tuple[int | None, int], int] = {}
+    skipped_modes, skinned = 0, False
+    stack = [(r, np.eye(4)) for r in roots]
+    seen = 0
+    while stack:
+        ni, parent = stack.pop()
+        seen += 1
+        if seen > 100_000:
+            raise MeshError(f"{path}: the node hierarchy does not end (a cycle?)")
+        try:
+            node = doc.nodes[ni]
+        except (IndexError, TypeError):
+            raise MeshError(f"{path}: node {ni} is referred to but not defined") from None
+        world = parent @ _node_matrix(node)
+        stack.extend((c, world) for c in (node.children or []))
+        if node.mesh is None:
+            continue
+        skinned |= node.skin is not None
+        for pi, prim in enumerate(doc.meshes[node.mesh].primitives):
+            what = f"mesh {node.mesh} primitive {pi}"
+            mode = 4 if prim.mode is None else prim.mode
+            if mode not in (4, 5, 6):
+                skipped_modes += 1
+                continue
+            attrs = prim.attributes
+            if attrs.POSITION is None:
+                raise MeshError(f"{path}: {what} has no POSITION")
+            pos = g.accessor(attrs.POSITION, what + " POSITION")[:, :3]
+            nrm = g.accessor(attrs.NORMAL, what + " NORMAL")[:, :3] if attrs.NORMAL is not None else None
+            tan = g.accessor(attrs.TANGENT, what + " TANGENT")[:, :4] if attrs.TANGENT is not None else None
+            material = _gltf_material(g, prim.material, what)
+            coord = getattr(attrs, f"TEXCOORD_{material[1]}", None)
+            if coord is None:
+                if material[0].has_map:
+                    raise MeshError(
+                        f"{path}: {what} has no TEXCOORD_{material[1]}: its normal map needs texture coordinates"
+                    )
+                uv = np.zeros((len(pos), 2))
+            else:
+                uv = g.accessor(coord, what + f" TEXCOORD_{material[1]}")[:, :2].copy()
+                uv[:, 1] = 1.0 - uv[:, 1]  # glTF's V runs down from the image's top row
+            if prim.indices is not None:
+                idx = g.accessor(prim.indices, what + " indices")[:, 0].astype(np.int64)
+            else:
+                idx = np.arange(len(pos), dtype=np.int64)
+            if len(idx) and (idx.min() < 0 or idx.max() >= len(pos)):
+                raise MeshError(f"{path}: {what}: an index is {int(idx.max())}, but it has {len(pos)} vertices")
+            faces = _triangles(idx, mode)
+            key = (prim.material, material[1])
+            if key not in mat_index:
+                mat_index[key] = len(materials)
+                materials.append(material[0])
+            pos, nrm, tan = _apply(world, pos, nrm, tan)
+            if np.linalg.det(world[:3, :3]) < 0:  # a mirroring node flips the front face's winding
+                faces = faces[:, [0, 2, 1]]
+            parts.append((pos, nrm, uv, tan, faces, mat_index[key]))
+    if skipped_modes:
+        notes.append(f"{skipped_modes} primitive(s) of points or lines skipped")
+    if skinned:
+        notes.append("skinned: rendered in its bind pose (skinning is not applied)")
+    if not parts:
+        raise MeshError(f"{path}: no triangle primitives in its scene; expected a mesh with faces")
+    return _join(path, "gltf", parts, materials, notes)
+
+
+def _gltf_material(g: _Gltf, index: int | None, what: str) -> tuple[Material, int]:
+    """(the material, the TEXCOORD set its normal map uses)."""
+    if index is None:
+        return Material("(default)"), 0
+    try:
+        mat = g.doc.materials[index]
+    except (IndexError, TypeError):
+        raise MeshError(f"{g.path}: {what}: material {index} is not defined") from None
+    name = mat.name or f"material{index}"
+    nt = mat.normalTexture
+    if nt is None or nt.index is None:
+        return Material(name), 0
+    path, data = g.image(nt.index, what + " normalTexture")
+    scale = 1.0 if nt.scale is None else float(nt.scale)
+    return Material(name, path, data, scale), int(nt.texCoord or 0)
+
+
+# ---- shared ------------------------------------------------------------------------------------------
+
+
+def _apply(m: np.ndarray, pos, nrm, tan):
+    """Positions by the 4x4 ``m``, normals by its inverse transpose, tangents' xyz by
+    its 3x3 (w times the sign of its determinant)."""
+    if np.allclose(m, np.eye(4)):
+        return pos, nrm, tan
+    a = m[:3, :3]
+    pos = pos @ a.T + m[:3, 3]
+    if nrm is not None:
+        nrm = nrm @ np.linalg.inv(a)  # (A^-T n) as rows
+    if tan is not None:
+        tan = np.concatenate([tan[:, :3] @ a.T, tan[:, 3:4] * np.sign(np.linalg.det(a))], axis=1)
+    return pos, nrm, tan
+
+
+def _join(path: Path, kind: str, parts, materials: list[Material], notes: list[str]) -> Mesh:
+    pos, nrm, uv, tan, faces, fmat = [], [], [], [], [], []
+    base = 0
+    have_normals = all(p[1] is not None for p in parts)
+    have_tangents = all(p[3] is not None for p in parts)
+    if not have_normals and any(p[1] is not None for p in parts):
+        notes.append("some parts have no normals: normals computed for the whole mesh")
+    if not have_tangents and any(p[3] is not None for p in parts):
+        notes.append("some parts have no tangents: tangents computed from the UVs for the whole mesh")
+    for p, n, t, tg, f, m in parts:
+        pos.append(p)
+        nrm.append(n)
+        uv.append(t)
+        tan.append(tg)
+        faces.append(np.asarray(f, dtype=np.int64) + base)
+        fmat.append(np.full(len(f), m, dtype=np.int64))
+        base += len(p)
+    return Mesh(
+        path,
+        kind,
+        np.concatenate(pos),
+        np.concatenate(nrm) if have_normals else None,
+        np.concatenate(uv),
+        np.concatenate(tan) if have_tangents else None,
+        np.concatenate(faces),
+        np.concatenate(fmat),
+        materials,
+        notes,
+    )

@@ -1,0 +1,379 @@
+"""Re-baking a UV-tangent normal map into the frame formula (9) implies.
+
+A map baked against the mesh's UV frame stores n_ts with n_obj = nx T + ny B + nz N
+(the orthonormal frame at the point, tanspace.mesh.frames). Formula (9) hands the
+shader A' = R(N) A, R its rotation (tanspace.model.f9.implied_rotation), so the map it
+needs is n' = R(N) n_obj = Q n_ts, Q = R(N) [T B N]: per texel, from the texel's own
+point on the mesh. Per material map:
+
+1. Rasterise the mesh's triangles in UV space (texel centres, UVs wrapping: repeat):
+   every (texel, triangle) pair that covers it, with barycentrics.
+2. Per pair, the frame at that point and Q. One pair per texel is stored: with
+   ``mirror_x``, a positive-UV-winding one first (the renderer flips n'x on
+   negative-winding triangles, so a negative-winding pair stores D Q n_ts,
+   D = diag(-1, 1, 1)); otherwise the first triangle in file order.
+3. A texel is *shared* when several triangles cover it and *conflicting* when one of
+   them needs a different Q (rotation angle above CONFLICT_DEG): no single value
+   serves them all. Counted with and without the mirror flip.
+4. Two maps: ``f9`` in formula (9)'s frame (polar axis y: fig2, fig2_ii2, pipe), and
+   ``robust`` with a polar axis per texel (z where |Ny| > |Nz|, the one farther from
+   the texel's normal), its bit in a companion image; NaN frames (a texel whose normal
+   is exactly on the pole) store (0, 0, 1) and are counted.
+5. Texels no triangle covers get the mean of their covered neighbours, GUTTER rings
+   deep, so bilinear filtering at an island's edge reads values of that island.
+
+Written per map: ``<stem>.f9.png`` and ``<stem>.robust.png`` (16-bit RGB, the
+project's usual [0, 65535] -> [-1, 1] coding), ``<stem>.axis.png`` (8-bit grey: 255
+where the robust map's polar axis is z), ``<stem>.coverage.png`` (8-bit RGB: black
+uncovered, blue gutter, grey covered once, green shared without conflict, red
+conflicting) and ``rebake.json`` (the counts, the source and settings; what
+``tanspace render --maps`` reads).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from tanspace.mesh.frames import Frames, point_frames
+from tanspace.mesh.load import Mesh
+from tanspace.model import rows
+from tanspace.model.f9 import implied_rotation
+from tanspace.render.maps import CodedMap, decode_normals, write_png16
+
+#: pairs whose Q differ by more than this rotation (degrees) need different map values
+CONFLICT_DEG = 0.5
+#: rings of uncovered texels filled from their neighbours
+GUTTER = 4
+#: (texel, triangle) candidates tested at a time (about 100 bytes each while in flight)
+CHUNK = 1 << 18
+#: a map whose triangles' UV boxes hold more than this many texels per map texel is
+#: refused: its UVs repeat the map many times over (a tiled map cannot be re-baked)
+MAX_COVER = 64
+MANIFEST = "rebake.json"
+FORMAT_VERSION = 1
+D = np.array([-1.0, 1.0, 1.0])  # the mirror flip of n'x
+
+
+class RebakeError(ValueError):
+    """A mesh or map that cannot be re-baked; the message says why."""
+
+
+@dataclass
+class Baked:
+    """One material map re-baked (codes as written), and its counts."""
+
+    material: str
+    source: str
+    stem: str
+    f9: np.ndarray  # uint16 (H, W, 3)
+    robust: np.ndarray  # uint16 (H, W, 3)
+    axis: np.ndarray  # uint8 (H, W): 1 where the robust map's polar axis is z
+    coverage: np.ndarray  # uint8 (H, W): 0 uncovered, 1 gutter, 2 once, 3 shared, 4 conflicting
+    face: np.ndarray  # int32 (H, W): the stored pair's triangle, -1 where none
+    bary: np.ndarray  # float32 (H, W, 3): its barycentrics
+    counts: dict[str, int] = field(default_factory=dict)
+    mirror_x: bool = False  # baked with the mirror flip (the renderer flips n'x on negative winding)
+
+    def coded(self, robust: bool) -> CodedMap:
+        """The map a core reads, as a :class:`CodedMap` (decoded where sampled)."""
+        return CodedMap(self.robust if robust else self.f9, 65535, False)
+
+
+def stored_q(frames: Frames, faces: np.ndarray, face: np.ndarray, bary: np.ndarray, axis_z=None) -> np.ndarray:
+    """Q = R(N) [T B N] (M, 3, 3) at points of triangles ``face`` with ``bary``."""
+    t, b, n = point_frames(frames, faces, face, bary)
+    r = implied_rotation(n, axis_z)
+    f = np.stack([t, b, n], axis=1)  # rows T, B, N: object -> tangent
+    return np.einsum("mij,mkj->mik", r, f)  # R F^T
+
+
+def _rotation_cos(qa: np.ndarray, qb: np.ndarray) -> np.ndarray:
+    """cos of the rotation angle of qa qb^T, per row (NaN-safe: NaN compares False)."""
+    return (np.einsum("mij,mij->m", qa, qb) - 1.0) / 2.0
+
+
+def _texel_coords(mesh: Mesh, shape: tuple[int, int]) -> np.ndarray:
+    """Vertex UVs in texel units (x right, y down from the top row), unwrapped."""
+    h, w = shape
+    return np.stack([mesh.uv[:, 0] * w, (1.0 - mesh.uv[:, 1]) * h], axis=1)
+
+
+def rasterize(mesh: Mesh, faces_sel: np.ndarray, shape: tuple[int, int]):
+    """Yield, chunk by chunk, (texel index (K,), triangle (K,), barycentrics (K, 3)) of
+    every texel centre inside a triangle of ``faces_sel``, UVs wrapping."""
+    h, w = shape
+    xy = _texel_coords(mesh, shape)
+    tri = mesh.faces[faces_sel]
+    p0, p1, p2 = xy[tri[:, 0]], xy[tri[:, 1]], xy[tri[:, 2]]
+    det = (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p2[:, 0] - p0[:, 0]) * (p1[:, 1] - p0[:, 1])
+    span = np.maximum(np.abs(p1 - p0).max(1), np.abs(p2 - p0).max(1))
+    ok = np.abs(det) > 1e-12 * np.maximum(span * span, 1e-300)  # degenerate UV triangles cover nothing
+    lo = np.floor(np.minimum(np.minimum(p0, p1), p2) - 0.5).astype(np.int64) + 1
+    hi = np.ceil(np.maximum(np.maximum(p0, p1), p2) - 0.5).astype(np.int64) - 1
+    lo, hi = lo - 1, hi + 1  # one texel of margin: the edge test below decides
+    bw, bh = np.maximum(hi[:, 0] - lo[:, 0] + 1, 0), np.maximum(hi[:, 1] - lo[:, 1] + 1, 0)
+    counts = np.where(ok, bw * bh, 0)
+    total = int(counts.sum())
+    if total > MAX_COVER * h * w:
+        raise RebakeError(
+            f"the UVs cover the {w}x{h} map about {total / (h * w):.0f} times over (a tiled map): every texel "
+            "would serve many surface points, so no re-baked value can serve them; expected UVs within one map"
+        )
+    order = np.flatnonzero(counts)
+    start = 0
+    eps = 1e-9
+    while start < len(order):
+        csum = np.cumsum(counts[order[start:]])
+        stop = start + max(1, int(np.searchsorted(csum, CHUNK, side="right")))
+        sel = order[start:stop]
+        start = stop
+        c = counts[sel]
+        rep = np.repeat(np.arange(len(sel)), c)
+        local = np.arange(int(c.sum())) - np.repeat(np.cumsum(c) - c, c)
+        fi = sel[rep]
+        ix = lo[fi, 0] + local % bw[fi]
+        iy = lo[fi, 1] + local // bw[fi]
+        px, py = ix + 0.5 - p0[fi, 0], iy + 0.5 - p0[fi, 1]
+        d1, d2 = p1[fi] - p0[fi], p2[fi] - p0[fi]
+        inv = 1.0 / det[fi]
+        b1 = (px * d2[:, 1] - d2[:, 0] * py) * inv
+        b2 = (d1[:, 0] * py - px * d1[:, 1]) * inv
+        b0 = 1.0 - b1 - b2
+        inside = (b0 >= -eps) & (b1 >= -eps) & (b2 >= -eps)
+        texel = (iy[inside] % h) * w + (ix[inside] % w)
+        bary = np.clip(np.stack([b0[inside], b1[inside], b2[inside]], axis=1), 0.0, None)
+        bary /= bary.sum(1, keepdims=True)
+        yield texel, faces_sel[fi[inside]], bary
+
+
+def _encode(n: np.ndarray) -> np.ndarray:
+    return np.rint((np.clip(n, -1.0, 1.0) + 1.0) * (65535 / 2)).astype(np.uint16)
+
+
+_NEIGHBOURS = [(dy, dx) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if (dy, dx) != (0, 0)]
+
+
+def _fill_gutter(maps: list[np.ndarray], axis: np.ndarray, covered: np.ndarray, rings: int) -> np.ndarray:
+    """Fill uncovered texels next to covered ones with their covered neighbours' mean
+    (decoded, renormalised, coded again; the axis bit by majority), ``rings`` times, in
+    place on the flat arrays; returns the gutter mask. Neighbours wrap, as the UVs do."""
+    h, w = covered.shape
+    have = covered.reshape(-1).copy()
+    gutter = np.zeros(h * w, dtype=bool)
+    for _ in range(rings):
+        grid = have.reshape(h, w)
+        near = np.zeros((h, w), dtype=bool)
+        for dy, dx in _NEIGHBOURS:
+            near |= np.roll(np.roll(grid, dy, 0), dx, 1)
+        new = np.flatnonzero(near.reshape(-1) & ~have)
+        if not new.size:
+            break
+        y, x = np.divmod(new, w)
+        nbrs = np.stack([((y - dy) % h) * w + (x - dx) % w for dy, dx in _NEIGHBOURS], axis=1)  # (K, 8)
+        ok = have[nbrs]
+        cnt = ok.sum(1)
+        for codes in maps:
+            vec = decode_normals(codes[nbrs], 65535) * ok[..., None]
+            mean = vec.sum(1)
+            mean /= np.maximum(rows.norm(mean), 1e-300)[:, None]
+            codes[new] = _encode(mean)
+        axis[new] = (axis[nbrs] & ok).sum(1) * 2 > cnt
+        have[new] = True
+        gutter[new] = True
+    return gutter.reshape(h, w)
+
+
+def rebake_map(
+    mesh: Mesh,
+    frames: Frames,
+    material: int,
+    nmap: CodedMap,
+    mirror_x: bool,
+    stem: str,
+    source: str,
+    log: Callable[[str], None] = lambda _m: None,
+) -> Baked:
+    """Re-bake material ``material``'s map ``nmap`` (see the module docstring)."""
+    h, w = nmap.shape[:2]
+    faces_sel = np.flatnonzero(mesh.face_material == material)
+    winding = frames.uv_winding
+    parts = list(rasterize(mesh, faces_sel, (h, w)))
+    texel = np.concatenate([p[0] for p in parts]).astype(np.int32) if parts else np.zeros(0, dtype=np.int32)
+    face = np.concatenate([p[1] for p in parts]).astype(np.int32) if parts else np.zeros(0, dtype=np.int32)
+    bary = np.concatenate([p[2] for p in parts]).astype(np.float32) if parts else np.zeros((0, 3), np.float32)
+    del parts
+    # the stored pair per texel: with the mirror flip, positive winding first; then file order
+    key = face.astype(np.int64) + (np.where(winding[face] < 0, len(mesh.faces), 0) if mirror_x else 0)
+    order = np.lexsort((key, texel))
+    texel, face, bary = texel[order], face[order], bary[order]
+    first = np.ones(texel.size, dtype=bool)
+    first[1:] = texel[1:] != texel[:-1]
+    tex_idx = texel[first]
+    src_face = np.full(h * w, -1, dtype=np.int32)
+    src_face[tex_idx] = face[first]
+    src_bary = np.zeros((h * w, 3), dtype=np.float32)
+    src_bary[tex_idx] = bary[first]
+    covered = src_face >= 0
+    cover_n = np.bincount(texel, minlength=h * w)
+    log(f"{stem}: {tex_idx.size:,} of {h * w:,} texels covered, {int((cover_n > 1).sum()):,} by several triangles")
+    # conflicts: every other pair against its texel's stored one, with and without the flip
+    bad_raw = np.zeros(h * w, dtype=bool)
+    bad_flip = np.zeros(h * w, dtype=bool)
+    others = np.flatnonzero(~first)
+    cos_max = np.cos(np.radians(CONFLICT_DEG))
+    for s in range(0, others.size, CHUNK):
+        k = others[s : s + CHUNK]
+        tt, ff = texel[k], face[k]
+        q = stored_q(frames, mesh.faces, ff, bary[k].astype(np.float64))
+        qs = stored_q(frames, mesh.faces, src_face[tt], src_bary[tt].astype(np.float64))
+        bad_raw[tt[~(_rotation_cos(q, qs) >= cos_max)]] = True
+        qf = np.where((winding[ff] < 0)[:, None, None], D[None, :, None] * q, q)
+        qsf = np.where((winding[src_face[tt]] < 0)[:, None, None], D[None, :, None] * qs, qs)
+        bad_flip[tt[~(_rotation_cos(qf, qsf) >= cos_max)]] = True
+    del texel, face, bary
+    bad = bad_flip if mirror_x else bad_raw
+    # the values: n' = Q n_ts (f9), and with the per-texel axis (robust), coded as they come
+    tex_idx = np.flatnonzero(covered)
+    flat = _encode(np.array([0.0, 0.0, 1.0]))
+    f9 = np.tile(flat, (h * w, 1))
+    robust = f9.copy()
+    axis = np.zeros(h * w, dtype=bool)
+    pole = 0
+    for s in range(0, tex_idx.size, CHUNK):
+        ti = tex_idx[s : s + CHUNK]
+        iy, ix = np.divmod(ti, w)
+        n_ts = nmap[iy, ix]
+        face = src_face[ti]
+        t, b, n = point_frames(frames, mesh.faces, face, src_bary[ti].astype(np.float64))
+        n_obj = t * n_ts[:, 0:1] + b * n_ts[:, 1:2] + n * n_ts[:, 2:3]
+        n_obj /= rows.norm(n_obj)[:, None]
+        flip = (winding[face] < 0) if mirror_x else np.zeros(len(ti), dtype=bool)
+        az = np.abs(n[:, 1]) > np.abs(n[:, 2])
+        for out, sel in ((f9, None), (robust, az)):
+            val = np.einsum("mij,mj->mi", implied_rotation(n, sel), n_obj)
+            val[flip, 0] *= -1.0
+            undefined = ~np.isfinite(val).all(1)
+            if sel is None:
+                pole += int(undefined.sum())
+            val[undefined] = [0.0, 0.0, 1.0]
+            out[ti] = _encode(val)
+        axis[ti] = az
+    cov2 = covered.reshape(h, w)
+    gutter = _fill_gutter([f9, robust], axis, cov2, GUTTER)
+    f9, robust, axis2 = f9.reshape(h, w, 3), robust.reshape(h, w, 3), axis.reshape(h, w)
+    coverage = np.zeros((h, w), dtype=np.uint8)
+    coverage[gutter] = 1
+    coverage[cov2] = 2
+    coverage[(cover_n > 1).reshape(h, w)] = 3
+    coverage[bad.reshape(h, w)] = 4
+    counts = {
+        "texels": h * w,
+        "covered": int(cov2.sum()),
+        "shared": int((cover_n > 1).sum()),
+        "conflicting": int(bad.sum()),
+        "conflicting_without_flip": int(bad_raw.sum()),
+        "conflicting_with_flip": int(bad_flip.sum()),
+        "pole": pole,
+        "gutter": int(gutter.sum()),
+        "axis_z": int(axis2[cov2].sum()),
+        "triangles": int(faces_sel.size),
+        "degenerate_uv_triangles": int(np.count_nonzero(winding[faces_sel] == 0)),
+    }
+    return Baked(
+        mesh.materials[material].name,
+        source,
+        stem,
+        f9,
+        robust,
+        axis2.astype(np.uint8),
+        coverage,
+        src_face.reshape(h, w),
+        src_bary.reshape(h, w, 3),
+        counts,
+        mirror_x,
+    )
+
+
+COVERAGE_COLOURS = np.array([[0, 0, 0], [40, 60, 160], [110, 110, 110], [60, 200, 80], [230, 40, 40]], dtype=np.uint8)
+
+
+def write_baked(out_dir: Path, baked: list[Baked], manifest: dict) -> None:
+    """Write the maps and rebake.json into ``out_dir``, whole or not at all (a hidden
+    folder beside it, renamed into place)."""
+    out_dir = Path(out_dir)
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    work = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.{os.getpid()}.", dir=out_dir.parent))
+    try:
+        for b in baked:
+            write_png16(work / f"{b.stem}.f9.png", b.f9)
+            write_png16(work / f"{b.stem}.robust.png", b.robust)
+            Image.fromarray(b.axis * 255).save(work / f"{b.stem}.axis.png")
+            Image.fromarray(COVERAGE_COLOURS[b.coverage]).save(work / f"{b.stem}.coverage.png")
+        (work / MANIFEST).write_text(json.dumps(manifest, indent=2) + "\n")
+        if out_dir.exists():
+            keep = out_dir.parent / f".{out_dir.name}.{os.getpid()}.old"
+            out_dir.rename(keep)
+            work.rename(out_dir)
+            shutil.rmtree(keep, ignore_errors=True)
+        else:
+            work.rename(out_dir)
+    except BaseException:
+        shutil.rmtree(work, ignore_errors=True)
+        raise
+
+
+#: a stored 16-bit texel is within this of the unit vector it codes: half a code (1/65535)
+#: on each component, then the decoder's renormalisation at most doubles it
+CODE_ERR = 2.0 * np.sqrt(3.0) / 65535.0
+
+
+def footprint_bound(
+    baked: Baked, frames: Frames, faces: np.ndarray, u: np.ndarray, v: np.ndarray, q_pixel: np.ndarray, s_norm
+) -> np.ndarray:
+    """Per pixel, a bound on |bilinear(stored n') - Q_p n_map| (chord length) for the
+    ``f9`` map (polar axis y), where
+    n_map is the original map's bilinear sample (renormalised) and Q_p the pixel's own
+    rotation (with the renderer's mirror flip applied, as the stored values have it).
+
+    Derivation: with n_i the four original texels, w_i their weights and s = sum w_i n_i,
+    the truth is Q_p s / |s|; the stored texels are m_i, within CODE_ERR of Q_i n_i (Q_i
+    the rotation at the texel's own point, with its flip), so
+    |sum w_i m_i - Q_p s| <= CODE_ERR + max_i |Q_i - Q_p|_2, and |Q_i - Q_p|_2 =
+    2 sin(theta_i / 2), theta_i the angle of Q_i Q_p^T; renormalising at most doubles
+    the error relative to |s| (``s_norm``). Infinite where a texel has no stored pair
+    (gutter, uncovered) or no frame (the exact pole). Needs the re-bake's own
+    ``face``/``bary`` (an in-memory re-bake)."""
+    from tanspace.render.maps import bilinear_taps
+
+    if baked.face is None:
+        raise ValueError("footprint_bound needs a re-bake made in this process (face and bary)")
+    (ys, xs), _ = bilinear_taps(baked.f9.shape, u, v)
+    worst = np.zeros(len(u))
+    for y in ys:
+        for x in xs:
+            face = baked.face[y, x].astype(np.int64)
+            ok = face >= 0
+            q = np.full((len(u), 3, 3), np.nan)
+            if ok.any():
+                q[ok] = stored_q(frames, faces, face[ok], baked.bary[y, x][ok].astype(np.float64))
+                flip = np.zeros(len(u), dtype=bool)
+                flip[ok] = frames.uv_winding[face[ok]] < 0
+                q[flip] *= D[None, :, None] if baked.mirror_x else 1.0
+            cos = np.clip(_rotation_cos(q, q_pixel), -1.0, 1.0)
+            chord = 2.0 * np.sin(np.arccos(cos) / 2.0)
+            worst = np.maximum(worst, np.where(np.isfinite(chord), chord, np.inf))
+    return 2.0 * (worst + CODE_ERR) / np.asarray(s_norm)
+
+
+def decode(codes: np.ndarray) -> np.ndarray:
+    """A re-baked map's codes as unit vectors (float64)."""
+    return decode_normals(codes, 65535)

@@ -1,0 +1,163 @@
+"""The project's own test meshes, generated (nothing downloaded, nothing committed):
+
+* ``torus``: about the z axis, one UV chart with seams where u and v wrap; two lines
+  of it have N = +-y, formula (9)'s pole.
+* ``mirrored``: a closed ellipsoid whose x < 0 half is the exact mirror image of its
+  x >= 0 half, sharing its UVs (so every covered texel serves two points; the mirrored
+  side's triangles wind the other way in UV); its UV poles on the z axis, formula (9)'s
+  poles (N = +-y) on the mirror plane.
+* ``seam``: an open cylinder about x, a UV seam where u wraps, and one triangle whose
+  UVs are collinear (zero UV area: it has no tangent and must inherit one).
+
+None is a surface of revolution about y with u its longitude (the sphere scene's
+case, where the UV frame is formula (9)'s): the original maps do not fit formula (9).
+
+Each has a normal map baked from a known height function over its UVs
+(tanspace.render.maps.normals_from_height: a tangent-space map against the UV frame,
+as any baker's) and is written as OBJ (+ MTL) and glTF (.gltf + .bin, and .glb with the
+map embedded).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from tanspace.mesh.load import Material, Mesh
+from tanspace.mesh.write import write_gltf, write_obj
+from tanspace.render.maps import normals_from_height, write_png16
+
+MAP_SIZE = 256
+
+
+@dataclass(frozen=True)
+class TestMesh:
+    name: str
+    summary: str
+    build: Callable[[], tuple[Mesh, np.ndarray]]  # (the mesh, its height field (H, W))
+
+
+def _grid_faces(rows_: int, cols: int, start: int = 0) -> np.ndarray:
+    """Two counter-clockwise triangles per cell of a (rows + 1) x (cols + 1) vertex grid."""
+    r, c = np.mgrid[0:rows_, 0:cols]
+    a = start + r * (cols + 1) + c
+    b, d = a + 1, a + (cols + 1)
+    e = d + 1
+    return np.concatenate([np.stack([a, d, b], -1).reshape(-1, 3), np.stack([b, d, e], -1).reshape(-1, 3)])
+
+
+def _bumps(u: np.ndarray, v: np.ndarray, ku: int, kv: int) -> np.ndarray:
+    """A smooth, periodic height field with no mirror symmetry of its own."""
+    return 0.5 * np.sin(2 * np.pi * ku * u) * np.cos(2 * np.pi * kv * v) + 0.25 * np.sin(2 * np.pi * (u + 2 * v))
+
+
+def _height_grid(f: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> np.ndarray:
+    y, x = np.mgrid[0:MAP_SIZE, 0:MAP_SIZE].astype(np.float64)
+    u, v = (x + 0.5) / MAP_SIZE, 1.0 - (y + 0.5) / MAP_SIZE  # row 0 is the top: v near 1
+    return f(u, v)
+
+
+def _mesh(name: str, pos, nrm, uv, faces) -> Mesh:
+    return Mesh(
+        Path(f"{name}.generated"),
+        "generated",
+        np.asarray(pos, dtype=np.float64),
+        np.asarray(nrm, dtype=np.float64),
+        np.asarray(uv, dtype=np.float64),
+        None,
+        np.asarray(faces, dtype=np.int64),
+        np.zeros(len(faces), dtype=np.int64),
+        [Material(f"{name}_mat", scale=1.0)],
+    )
+
+
+def torus(n_major: int = 64, n_minor: int = 32, big: float = 1.0, small: float = 0.4) -> tuple[Mesh, np.ndarray]:
+    phi = np.linspace(0.0, 2 * np.pi, n_major + 1)  # u, around z
+    theta = np.linspace(0.0, 2 * np.pi, n_minor + 1)  # v, around the tube
+    th, ph = np.meshgrid(theta, phi, indexing="ij")  # rows: theta
+    ring = big + small * np.cos(th)
+    pos = np.stack([ring * np.cos(ph), ring * np.sin(ph), small * np.sin(th)], -1).reshape(-1, 3)
+    nrm = np.stack([np.cos(th) * np.cos(ph), np.cos(th) * np.sin(ph), np.sin(th)], -1).reshape(-1, 3)
+    uv = np.stack([ph / (2 * np.pi), th / (2 * np.pi)], -1).reshape(-1, 2)
+    faces = _grid_faces(n_minor, n_major)[:, [0, 2, 1]]  # outward
+    return _mesh("torus", pos, nrm, uv, faces), _height_grid(lambda u, v: _bumps(u, v, 6, 3))
+
+
+def mirrored(n_phi: int = 24, n_theta: int = 32, axes=(0.8, 1.0, 0.6)) -> tuple[Mesh, np.ndarray]:
+    a, b, c = axes
+    theta = np.linspace(0.0, np.pi, n_theta + 1)  # from +z
+    phi = np.linspace(0.0, np.pi, n_phi + 1)  # from +y towards +x: the x >= 0 half
+    th, ph = np.meshgrid(theta, phi, indexing="ij")
+    pos = np.stack([a * np.sin(th) * np.sin(ph), b * np.sin(th) * np.cos(ph), c * np.cos(th)], -1).reshape(-1, 3)
+    grad = pos / np.array([a * a, b * b, c * c])
+    nrm = grad / np.linalg.norm(grad, axis=1, keepdims=True)
+    uv = np.stack([0.05 + 0.9 * ph / np.pi, 0.95 - 0.9 * th / np.pi], -1).reshape(-1, 2)
+    faces = _grid_faces(n_theta, n_phi)
+    keep = ~(  # the triangles that collapse onto a pole vertex row
+        (np.isin(faces // (n_phi + 1), [0]).sum(1) >= 2) | (np.isin(faces // (n_phi + 1), [n_theta]).sum(1) >= 2)
+    )
+    faces = faces[keep][:, [0, 2, 1]]  # outward
+    mirror = np.array([-1.0, 1.0, 1.0])
+    n = len(pos)
+    all_pos = np.concatenate([pos, pos * mirror])
+    all_nrm = np.concatenate([nrm, nrm * mirror])
+    all_uv = np.concatenate([uv, uv])
+    all_faces = np.concatenate([faces, faces[:, [0, 2, 1]] + n])  # mirrored: the winding reversed to stay outward
+    return _mesh("mirrored", all_pos, all_nrm, all_uv, all_faces), _height_grid(lambda u, v: _bumps(u, v, 5, 4))
+
+
+def seam(n_around: int = 48, n_up: int = 8) -> tuple[Mesh, np.ndarray]:
+    phi = np.linspace(0.0, 2 * np.pi, n_around + 1)  # around x
+    y = np.linspace(-1.0, 1.0, n_up + 1)  # along x
+    yy, ph = np.meshgrid(y, phi, indexing="ij")
+    pos = np.stack([yy, np.sin(ph), np.cos(ph)], -1).reshape(-1, 3)
+    nrm = np.stack([0 * yy, np.sin(ph), np.cos(ph)], -1).reshape(-1, 3)
+    uv = np.stack([ph / (2 * np.pi), 0.5 + yy * 0.45], -1).reshape(-1, 2)
+    faces = _grid_faces(n_up, n_around)
+    # one triangle gets its own vertices, all at the first one's UV: zero UV area
+    k = len(faces) // 3
+    tri = faces[k]
+    base = len(pos)
+    pos = np.concatenate([pos, pos[tri]])
+    nrm = np.concatenate([nrm, nrm[tri]])
+    uv = np.concatenate([uv, np.repeat(uv[tri[:1]], 3, axis=0)])
+    faces = faces.copy()
+    faces[k] = [base, base + 1, base + 2]
+    return _mesh("seam", pos, nrm, uv, faces), _height_grid(lambda u, v: _bumps(u, v, 8, 2))
+
+
+TEST_MESHES: dict[str, TestMesh] = {
+    t.name: t
+    for t in (
+        TestMesh("torus", "torus about z: UV seams on both axes, two lines of poles", torus),
+        TestMesh("mirrored", "ellipsoid mirrored across x = 0, halves sharing their UVs", mirrored),
+        TestMesh("seam", "open cylinder about x with a UV seam and one zero-UV-area triangle", seam),
+    )
+}
+STRENGTH = 6.0  # height units per texel of the maps' slopes
+
+
+def write_test_mesh(name: str, folder: Path) -> dict[str, Path]:
+    """Write test mesh ``name`` into ``folder``: its map (<name>_normal.png, 16-bit),
+    <name>.obj (+ .mtl), <name>.gltf (+ .bin) and <name>.glb (map embedded). Returns
+    the paths by kind (``map``, ``obj``, ``gltf``, ``glb``)."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    mesh, height = TEST_MESHES[name].build()
+    nmap = normals_from_height(height, STRENGTH)
+    map_path = folder / f"{name}_normal.png"
+    write_png16(map_path, np.rint((nmap + 1.0) * (65535 / 2)).astype(np.uint16))
+    maps = {mesh.materials[0].name: map_path.name}
+    out = {
+        "map": map_path,
+        "obj": folder / f"{name}.obj",
+        "gltf": folder / f"{name}.gltf",
+        "glb": folder / f"{name}.glb",
+    }
+    write_obj(out["obj"], mesh, maps)
+    write_gltf(out["gltf"], mesh, maps)
+    write_gltf(out["glb"], mesh, maps, embed=True)
+    return out

@@ -1,0 +1,118 @@
+"""Writers for the generated test meshes: OBJ with its MTL, glTF 2.0 (.gltf + .bin, or
+.glb). They write what tanspace.mesh.load reads back, nothing more."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from tanspace.mesh.load import Mesh
+
+
+def write_obj(path: Path, mesh: Mesh, mtl_maps: dict[str, str] | None = None) -> None:
+    """Write ``mesh`` as OBJ (+ MTL when ``mtl_maps`` names each material's normal map
+    file): v, vt, vn, one usemtl group per material (the test assets' writer)."""
+    path = Path(path)
+    lines = []
+    if mtl_maps is not None:
+        mtl = path.with_suffix(".mtl")
+        body = []
+        for m in mesh.materials:
+            body += [f"newmtl {m.name}", "Kd 0.8 0.8 0.8"]
+            if m.name in mtl_maps:
+                body.append(f"map_Bump -bm {m.scale:g} {mtl_maps[m.name]}")
+            body.append("")
+        mtl.write_text("\n".join(body))
+        lines.append(f"mtllib {mtl.name}")
+    fmt = lambda prefix, arr: [f"{prefix} " + " ".join(f"{x:.17g}" for x in row) for row in arr]  # noqa: E731
+    lines += fmt("v", mesh.positions)
+    lines += fmt("vt", mesh.uv)
+    if mesh.normals is not None:
+        lines += fmt("vn", mesh.normals)
+    for mi, m in enumerate(mesh.materials):
+        lines.append(f"usemtl {m.name}")
+        for f in mesh.faces[mesh.face_material == mi] + 1:
+            if mesh.normals is not None:
+                lines.append("f " + " ".join(f"{i}/{i}/{i}" for i in f))
+            else:
+                lines.append("f " + " ".join(f"{i}/{i}" for i in f))
+    path.write_text("\n".join(lines) + "\n")
+
+
+def write_gltf(path: Path, mesh: Mesh, map_files: dict[str, str], tangents: bool = False, embed: bool = False) -> None:
+    """Write ``mesh`` as glTF 2.0 (.gltf with a .bin beside it, or .glb when the suffix
+    says so): one primitive per material, its normal map by uri relative to ``path``,
+    or with ``embed`` its bytes in the buffer. glTF's V is 1 - v; ``tangents`` writes
+    TANGENT too."""
+    import pygltflib as gl
+
+    path = Path(path)
+    blob = bytearray()
+    accessors, views = [], []
+
+    def add(arr: np.ndarray, kind: str, ctype: int, target: int | None) -> int:
+        data = np.ascontiguousarray(arr, dtype="<u4" if ctype == gl.UNSIGNED_INT else "<f4").tobytes()
+        while len(blob) % 4:
+            blob.append(0)
+        views.append(gl.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data), target=target))
+        blob.extend(data)
+        acc = gl.Accessor(bufferView=len(views) - 1, componentType=ctype, count=len(arr), type=kind)
+        if kind == "VEC3" and ctype == gl.FLOAT:
+            acc.min, acc.max = arr.min(0).tolist(), arr.max(0).tolist()
+        accessors.append(acc)
+        return len(accessors) - 1
+
+    prims, materials, textures, images = [], [], [], []
+    for mi, m in enumerate(mesh.materials):
+        f = mesh.faces[mesh.face_material == mi]
+        used = np.unique(f)
+        remap = np.full(mesh.vertices, -1, dtype=np.int64)
+        remap[used] = np.arange(len(used))
+        uv = mesh.uv[used].copy()
+        uv[:, 1] = 1.0 - uv[:, 1]
+        attrs = gl.Attributes(
+            POSITION=add(mesh.positions[used], "VEC3", gl.FLOAT, gl.ARRAY_BUFFER),
+            TEXCOORD_0=add(uv, "VEC2", gl.FLOAT, gl.ARRAY_BUFFER),
+        )
+        if mesh.normals is not None:
+            attrs.NORMAL = add(mesh.normals[used], "VEC3", gl.FLOAT, gl.ARRAY_BUFFER)
+        if tangents and mesh.tangents is not None:
+            attrs.TANGENT = add(mesh.tangents[used], "VEC4", gl.FLOAT, gl.ARRAY_BUFFER)
+        idx = add(remap[f].reshape(-1), "SCALAR", gl.UNSIGNED_INT, gl.ELEMENT_ARRAY_BUFFER)
+        mat = gl.Material(name=m.name)
+        if m.name in map_files:
+            if embed:
+                data = (path.parent / map_files[m.name]).read_bytes()
+                while len(blob) % 4:
+                    blob.append(0)
+                views.append(gl.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data)))
+                blob.extend(data)
+                images.append(gl.Image(bufferView=len(views) - 1, mimeType="image/png"))
+            else:
+                images.append(gl.Image(uri=map_files[m.name]))
+            textures.append(gl.Texture(source=len(images) - 1))
+            mat.normalTexture = gl.NormalMaterialTexture(index=len(textures) - 1, scale=m.scale)
+        materials.append(mat)
+        prims.append(gl.Primitive(attributes=attrs, indices=idx, material=mi))
+    doc = gl.GLTF2(
+        asset=gl.Asset(version="2.0", generator="tanspace test assets"),
+        scene=0,
+        scenes=[gl.Scene(nodes=[0])],
+        nodes=[gl.Node(mesh=0)],
+        meshes=[gl.Mesh(primitives=prims)],
+        accessors=accessors,
+        bufferViews=views,
+        materials=materials,
+        textures=textures,
+        images=images,
+        buffers=[gl.Buffer(byteLength=len(blob))],
+    )
+    if path.suffix.lower() == ".glb":
+        doc.set_binary_blob(bytes(blob))
+        doc.save_binary(str(path))
+    else:
+        bin_path = path.with_suffix(".bin")
+        bin_path.write_bytes(bytes(blob))
+        doc.buffers[0].uri = bin_path.name
+        doc.save_json(str(path))

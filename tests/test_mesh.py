@@ -1,0 +1,345 @@
+"""Meshes: the loaders, the frames, the re-bake and mesh renders, on the project's own
+generated meshes (tanspace.mesh.testmeshes); bad mesh files, one line each."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from tanspace.cli import main
+from tanspace.mesh.camera import View
+from tanspace.mesh.frames import mesh_frames
+from tanspace.mesh.load import MeshError, load_mesh
+from tanspace.mesh.rebake import D, footprint_bound
+from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
+from tanspace.model import rows
+from tanspace.model.bounds import f9_bound_lsb, f9_unsaturated
+from tanspace.model.f9 import f9_float, implied_rotation
+from tanspace.model.f9_fixed import f9_fixed
+from tanspace.model.fixed import dequantize
+from tanspace.model.spec import DEFAULT
+from tanspace.registry import get_design
+from tanspace.render.maps import bilinear_taps
+from tanspace.render.run import quantized, rtl_vectors, scene_inputs
+from tanspace.render.scenes import CAUSES, SCENES, Request
+
+
+@pytest.fixture(scope="session")
+def assets(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("meshes")
+    return {name: write_test_mesh(name, folder) for name in TEST_MESHES}
+
+
+# ---- loaders and frames ------------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", list(TEST_MESHES))
+def test_obj_and_gltf_give_the_same_mesh_and_frames(assets, name):
+    """The three files of one mesh load to the same vertices, UVs (glTF's V flipped
+    back) and normals (glTF stores float32), and so the same tangent frames."""
+    meshes = {kind: load_mesh(assets[name][kind]) for kind in ("obj", "gltf", "glb")}
+    frames = {kind: mesh_frames(m) for kind, m in meshes.items()}
+    ref, fref = meshes["obj"], frames["obj"]
+    for kind in ("gltf", "glb"):
+        m, f = meshes[kind], frames[kind]
+        np.testing.assert_equal(m.faces, ref.faces)
+        np.testing.assert_allclose(m.positions, ref.positions, atol=1e-6)
+        np.testing.assert_allclose(m.uv, ref.uv, atol=1e-6)
+        np.testing.assert_allclose(f.normals, fref.normals, atol=1e-6)
+        np.testing.assert_allclose(f.tangents, fref.tangents, atol=1e-5)
+        np.testing.assert_equal(f.handedness, fref.handedness)
+    assert meshes["glb"].materials[0].map_data is not None  # embedded, not a file
+    assert meshes["gltf"].materials[0].map_path == assets[name]["map"]
+
+
+def test_uv_conventions(tmp_path):
+    """OBJ's v and glTF's V run opposite ways: a vertex at the top row of the map has
+    v = 1 in the OBJ and V = 0 in the glTF, and both load as v = 1 (v up)."""
+    (tmp_path / "q.obj").write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nf 1/1 2/2 3/3\n")
+    obj = load_mesh(tmp_path / "q.obj")
+    from tanspace.mesh.write import write_gltf
+
+    write_gltf(tmp_path / "q.gltf", obj, {})
+    raw = json.loads((tmp_path / "q.gltf").read_text())
+    acc = raw["accessors"][raw["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"]]
+    data = (tmp_path / "q.bin").read_bytes()
+    view = raw["bufferViews"][acc["bufferView"]]
+    stored = np.frombuffer(data[view["byteOffset"] : view["byteOffset"] + view["byteLength"]], "<f4").reshape(-1, 2)
+    np.testing.assert_allclose(stored[:, 1], 1.0 - obj.uv[:, 1])  # the file holds glTF's V
+    np.testing.assert_allclose(load_mesh(tmp_path / "q.gltf").uv, obj.uv)
+    # sampling: v = 1 reads the top row of the image
+    from tanspace.render.maps import sample_bilinear
+
+    img = np.zeros((4, 4, 3))
+    img[..., 2] = 1.0
+    img[0] = [0.6, 0.0, 0.8]  # the top row
+    top = sample_bilinear(img, np.array([0.375]), np.array([1.0 - 0.125]))
+    np.testing.assert_allclose(top[0], [0.6, 0.0, 0.8])
+
+
+def test_degenerate_uv_triangle_inherits_a_frame(assets):
+    mesh = load_mesh(assets["seam"]["obj"])
+    f = mesh_frames(mesh)
+    assert f.degenerate_uv == 1
+    assert f.inherited >= 1
+    np.testing.assert_allclose(rows.norm(f.tangents), 1.0)
+    np.testing.assert_allclose(rows.dot(f.tangents, f.normals), 0.0, atol=1e-12)
+
+
+def test_computed_tangents_follow_the_uvs(assets):
+    """Where the UV frame is known in closed form (the torus: T along the major circle,
+    B around the tube), the computed tangents are it, up to the mesh's facets."""
+    mesh = load_mesh(assets["torus"]["obj"])
+    f = mesh_frames(mesh)
+    phi = mesh.uv[:, 0] * 2 * np.pi
+    t_exact = np.stack([-np.sin(phi), np.cos(phi), 0 * phi], axis=1)
+    assert np.degrees(np.arccos(np.clip(rows.dot(f.tangents, t_exact), -1, 1))).max() < 3.0
+    assert (f.handedness == f.handedness[0]).all()
+
+
+# ---- the re-bake ------------------------------------------------------------------------------------------
+
+
+def _scene(path: Path, mirror_x: bool, view=(30.0, 20.0), size=(160, 160)):
+    req = Request(size=size, mesh=path, mirror_x=mirror_x, view=View("perspective", *view), log=lambda _m: None)
+    return SCENES["mesh"].ready(req)
+
+
+def test_mirror_flip_removes_the_mirrored_meshs_conflicts(assets):
+    """Every covered texel of the mirrored mesh serves both halves; without the flip
+    each conflicts, with it none does (the halves are exact mirror images across x = 0)."""
+    plain = _scene(assets["mirrored"]["obj"], False).baked[0].counts
+    flipped = _scene(assets["mirrored"]["obj"], True).baked[0].counts
+    assert plain["shared"] == plain["covered"] > 40_000
+    assert plain["conflicting"] == plain["shared"]
+    assert flipped["conflicting"] == 0 and flipped["conflicting_without_flip"] == plain["conflicting"]
+
+
+def _dot_errors(scene):
+    """Per shaded dot product (L then H per pixel) with pipe's bit-exact model: the
+    error against float TBN shading with the mesh's frame, its derived bound, and the
+    error with the original map; with each pixel's cause."""
+    spec, pipe = DEFAULT, get_design("pipe")
+    band = scene.band((0, scene.height), pipe.blocks)
+    geo = band.geo
+    inp = scene_inputs(geo, band.axis)
+    vec = rtl_vectors(inp, pipe, spec, quantized(inp, spec))
+    out_q, detail = f9_fixed(vec["A"], vec["N"], spec, detail=True)
+    out = dequantize(out_q, spec.frac_bits)
+    assert f9_unsaturated(detail, out_q, spec)[np.repeat(band.cause, 2) == 0].all()
+    # the transform: the model's derived bound against formula (9) on the quantised
+    # inputs, plus what quantising the inputs moves (computed exactly in float64)
+    rot = implied_rotation(geo.n)
+    ref_q = f9_float(dequantize(vec["A"], spec.frac_bits), dequantize(vec["N"], spec.frac_bits))
+    e_transform = np.linalg.norm(f9_bound_lsb(vec["N"], spec, ref_q), axis=1) * spec.lsb
+    e_transform += rows.norm(ref_q - np.einsum("mij,mj->mi", np.repeat(rot, 2, 0), inp.a))
+    # the map: the re-bake's derived footprint bound
+    frames, mesh = scene.asset.frames, scene.asset.mesh
+    tri = scene.rig.cast((0, scene.height))[1]
+    q_pix = np.einsum("mij,mkj->mik", rot, np.stack([geo.t, geo.b, geo.n], axis=1))
+    if scene.mirror_x:
+        flip = frames.uv_winding[tri] < 0
+        q_pix[flip] = D[None, :, None] * q_pix[flip]
+    cmap = scene.asset.maps[0]
+    (ys, xs), (fx, fy) = bilinear_taps(cmap.shape, geo.u, geo.v)
+    s = sum(
+        cmap[y, x] * (wy * wx)[:, None]
+        for y, wy in ((ys[0], 1 - fy), (ys[1], fy))
+        for x, wx in ((xs[0], 1 - fx), (xs[1], fx))
+    )
+    e_map = footprint_bound(scene.baked[0], frames, mesh.faces, geo.u, geo.v, q_pix, rows.norm(s))
+    n_obj = geo.t * band.n_map[:, :1] + geo.b * band.n_map[:, 1:2] + geo.n * band.n_map[:, 2:]
+    truth = rows.dot(np.repeat(n_obj, 2, 0), inp.a)
+    err = np.abs(rows.dot(np.repeat(band.core_map, 2, 0), out) - truth)
+    bound = np.repeat(e_map, 2) * rows.norm(out) + e_transform
+    err_original = np.abs(rows.dot(np.repeat(band.n_map, 2, 0), out) - truth)
+    return err, bound, err_original, np.repeat(band.cause, 2)
+
+
+@pytest.mark.parametrize("name, mirror_x, view", [("mirrored", True, (30, 20)), ("torus", False, (20, 50))])
+def test_rebaked_map_shades_within_the_derived_bounds(assets, name, mirror_x, view):
+    """Formula (9) (pipe's bit-exact model) with the re-baked map shades every pixel
+    whose texels are unshared, inside an island and away from the pole within the
+    derived bounds of float TBN with the mesh's frame: |n' . L' - n_obj . L| <=
+    (footprint bound) |L'| + (the model's bound) + (input quantisation), for L and H.
+    The original map, fed to the same core, is off by far more."""
+    scene = _scene(assets[name]["obj"], mirror_x, view)
+    err, bound, err_original, cause = _dot_errors(scene)
+    other = cause == CAUSES.index("other")
+    assert other.mean() > 0.8, "the test mesh's view must be mostly of ordinary pixels"
+    worst = np.argmax(err[other] - bound[other])
+    assert (err[other] <= bound[other]).all(), (
+        f"error {err[other][worst]:.3g} above its bound {bound[other][worst]:.3g}"
+    )
+    assert np.median(bound[other]) < 0.05  # not a vacuous bound: 0.05 is 3 degrees of a unit dot product
+    assert err[other].max() < 0.02
+    # the original map: the frame mismatch, measured (median, max |error| of the dot products)
+    assert np.median(err_original[other]) > 10 * np.median(err[other])
+    assert err_original[other].max() > 0.3
+
+
+def test_rebake_cli_and_render_with_maps(assets, tmp_path, capsys):
+    """`tanspace rebake` writes the maps and rebake.json; `render --maps` reads them and
+    renders what an in-memory re-bake renders."""
+    mesh = assets["mirrored"]["glb"]
+    assert main(["rebake", "--mesh", str(mesh), "--mirror-x", "--out", str(tmp_path / "baked")]) == 0
+    man = json.loads((tmp_path / "baked" / "rebake.json").read_text())
+    stem = man["maps"][0]["stem"]
+    for suffix in ("f9", "robust", "axis", "coverage"):
+        assert (tmp_path / "baked" / f"{stem}.{suffix}.png").is_file()
+    assert man["mirror_x"] and man["maps"][0]["counts"]["conflicting"] == 0
+    assert "conflicting" in capsys.readouterr().err
+    common = ["render", "--mesh", str(mesh), "--variant", "pipe", "--sim", "verilator", "--size", "48x40"]
+    common += ["--out", str(tmp_path)]
+    assert main([*common, "--maps", str(tmp_path / "baked"), "--name", "read"]) == 0
+    assert main([*common, "--mirror-x", "--name", "here"]) == 0
+    a = np.asarray(Image.open(tmp_path / "read" / "mesh" / "rtl.png"))
+    b = np.asarray(Image.open(tmp_path / "here" / "mesh" / "rtl.png"))
+    np.testing.assert_equal(a, b)
+
+
+# ---- mesh renders through the RTL -------------------------------------------------------------------------
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("sim, variant", [("icarus", "pipe"), ("verilator", "robust"), ("verilator", "tbn")])
+def test_mesh_render_through_rtl(assets, tmp_path, sim, variant):
+    mesh = assets["torus"]["obj"]
+    args = ["render", "--mesh", str(mesh), "--variant", variant, "--sim", sim, "--size", "56x40", "--view", "20,50"]
+    assert main([*args, "--out", str(tmp_path), "--name", "t"]) == 0
+    d = tmp_path / "t" / "mesh"
+    stats = json.loads((d / "stats.json").read_text())
+    mask = np.asarray(Image.open(d / "mask.png")).astype(bool)
+    assert stats["mismatches"] == 0
+    assert stats["pixels"] == int(mask.sum()) > 300 and stats["vectors"] == 2 * stats["pixels"]
+    assert stats["triangles"] == 4096 and not stats["tangents_from_file"]
+    if variant == "tbn":  # fed the mesh's own frame: TBN is the reference up to its rounding
+        assert stats["max_abs_lsb"] <= 2 and not (d / "rtl_original.png").exists()
+    else:
+        assert (d / "rtl_original.png").is_file() and (d / "causes.png").is_file()
+        assert stats["rtl_normal_err"]["median_deg"] < 0.05 < stats["rtl_original_normal_err"]["median_deg"]
+        assert sum(c["pixels"] for c in stats["causes"].values()) == stats["pixels"]
+
+
+# ---- bad input ----------------------------------------------------------------------------------------------
+
+
+def _render_error(tmp_path, capsys, *args):
+    code = main(["render", "--variant", "pipe", "--out", str(tmp_path / "r"), *args])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2, err
+    assert not (tmp_path / "r").exists()
+    assert not any("building" in line for line in err), "a simulator started before the input was checked"
+    return err[-1]
+
+
+def test_mesh_without_uvs(tmp_path, capsys):
+    (tmp_path / "m.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    msg = _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.obj"))
+    assert "m.obj" in msg and "texture coordinates" in msg
+
+
+def test_mesh_without_faces(tmp_path, capsys):
+    (tmp_path / "m.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n")
+    assert "no faces" in _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.obj"))
+
+
+def test_mesh_with_nan_position(tmp_path, capsys, assets):
+    text = assets["seam"]["obj"].read_text().replace("\nv ", "\nv nan ", 1)
+    (tmp_path / "m.obj").write_text(text)
+    (tmp_path / "m.mtl").write_text(assets["seam"]["obj"].with_suffix(".mtl").read_text())
+    msg = _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.obj"))
+    assert "non-finite" in msg or "expected" in msg
+
+
+def test_not_a_mesh(tmp_path, capsys):
+    (tmp_path / "m.obj").write_bytes(bytes(range(256)) * 4)
+    assert "m.obj" in _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.obj"))
+    (tmp_path / "m.glb").write_bytes(b"PK\x03\x04" + bytes(100))
+    assert "not a binary glTF" in _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.glb"))
+    (tmp_path / "m.gltf").write_text("{not json")
+    assert "glTF" in _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.gltf"))
+    (tmp_path / "m.stl").write_text("solid x\n")
+    assert "unknown mesh format" in _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.stl"))
+    assert "no such file" in _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "none.obj"))
+
+
+def test_gltf_with_missing_buffer(tmp_path, capsys, assets):
+    src = assets["seam"]["gltf"]
+    (tmp_path / "m.gltf").write_text(src.read_text())  # its .bin stays behind
+    msg = _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.gltf"))
+    assert "m.gltf" in msg and "missing" in msg
+
+
+def test_mesh_without_a_normal_map_and_bad_arguments(tmp_path, capsys, assets):
+    (tmp_path / "m.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n")
+    assert "--normal-map" in _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.obj"))
+    mesh = str(assets["seam"]["obj"])
+    assert "--view" in _render_error(tmp_path, capsys, "--mesh", mesh, "--view", "12")
+    assert "rebake" in _render_error(tmp_path, capsys, "--mesh", mesh, "--maps", str(tmp_path))
+    assert "needs --mesh" in _render_error(tmp_path, capsys, "--mirror-x")
+    wrong = tmp_path / "baked"
+    assert main(["rebake", "--mesh", str(assets["torus"]["obj"]), "--out", str(wrong)]) == 0
+    capsys.readouterr()
+    assert "re-bake it" in _render_error(tmp_path, capsys, "--mesh", mesh, "--maps", str(wrong))
+
+
+def test_uvs_outside_the_map_wrap(tmp_path):
+    """UVs outside [0, 1] repeat the map (glTF's default sampler, what OBJ viewers do):
+    a mesh shifted by whole maps re-bakes to the same texels."""
+    mesh = load_mesh(Path(write_test_mesh("seam", tmp_path / "a")["obj"]))
+    moved = tmp_path / "b"
+    moved.mkdir()
+    text = (tmp_path / "a" / "seam.obj").read_text().splitlines()
+    out = []
+    for line in text:
+        if line.startswith("vt "):
+            u, v = (float(x) for x in line.split()[1:])
+            line = f"vt {u + 2:.17g} {v - 3:.17g}"
+        out.append(line)
+    (moved / "seam.obj").write_text("\n".join(out) + "\n")
+    for f in ("seam.mtl", "seam_normal.png"):
+        (moved / f).write_bytes((tmp_path / "a" / f).read_bytes())
+    a = _scene(tmp_path / "a" / "seam.obj", False).baked[0]
+    b = _scene(moved / "seam.obj", False).baked[0]
+    np.testing.assert_equal(b.coverage, a.coverage)
+    assert np.abs(b.f9.astype(int) - a.f9).max() <= 1
+    assert mesh.uv.min() >= 0
+
+
+def test_multimaterial_refuses_one_override_map(tmp_path, capsys, assets):
+    """Two materials, each with its map: both are used, and one --normal-map for both
+    is refused."""
+    nmap = assets["seam"]["map"]
+    text = (
+        assets["seam"]["obj"]
+        .read_text()
+        .replace("mtllib seam.mtl", "mtllib m.mtl")
+        .replace("usemtl seam_mat", "usemtl a")
+    )
+    lines = text.splitlines()
+    half = next(i for i, line in enumerate(lines) if line.startswith("f ")) + 100
+    lines.insert(half, "usemtl b")
+    (tmp_path / "m.obj").write_text("\n".join(lines) + "\n")
+    (tmp_path / "m.mtl").write_text(f"newmtl a\nmap_Bump {nmap}\nnewmtl b\nnorm -bm 0.5 {nmap}\n")
+    mesh = load_mesh(tmp_path / "m.obj")
+    assert sorted((m.name, m.scale) for m in mesh.materials) == [("a", 1.0), ("b", 0.5)]
+    assert [m.map_path for m in mesh.materials] == [nmap, nmap]
+    msg = _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.obj"), "--normal-map", str(nmap))
+    assert "2 materials" in msg
+
+
+def test_rebake_interrupted_leaves_nothing(tmp_path, assets, monkeypatch):
+    import tanspace.mesh.rebake as rb
+
+    def stop(*_a, **_k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(rb, "write_png16", stop)
+    code = main(["rebake", "--mesh", str(assets["seam"]["obj"]), "--out", str(tmp_path / "baked")])
+    assert code == 130
+    assert list(tmp_path.iterdir()) == []
+    with pytest.raises(MeshError):
+        load_mesh(tmp_path / "none.glb")
