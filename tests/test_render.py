@@ -150,10 +150,13 @@ def test_16bit_png_keeps_its_precision(tmp_path):
     np.testing.assert_allclose(flipped[..., 1], -back[..., 1])
 
 
-@pytest.mark.parametrize("h, w, kinds", [(5, 7, [0, 1, 2, 3, 4]), (37, 23, None), (9, 64, None)])
+@pytest.mark.parametrize(
+    "h, w, kinds", [(5, 7, [0, 1, 2, 3, 4]), (37, 23, None), (9, 64, None), (6, 9, [0, 1, 2, 1, 0, 2])]
+)
 def test_16bit_png_with_filters(tmp_path, h, w, kinds):
     """PNG encoders pick a filter per row: Sub, Up, Average and Paeth all decode (a
-    scalar encoder here, the vectorised decoder in maps.py)."""
+    scalar encoder here, the vectorised decoder in maps.py; rows of None, Sub and Up
+    only take its row-by-row path)."""
     import struct
     import zlib
 

@@ -142,6 +142,7 @@ def cmd_render(args: argparse.Namespace) -> int:
         raise InputError(str(exc)) from None
     if args.mesh is not None:
         req = _mesh_request(args)
+        req.blocks = variant.blocks
         scenes, stem, invalid = ("mesh",), args.mesh.stem, None
         what = f"mesh {args.mesh.name}"
     else:

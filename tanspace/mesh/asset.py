@@ -7,6 +7,7 @@ import hashlib
 import json
 import re
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -70,35 +71,46 @@ def load_asset(
             f"--normal-map {normal_map}: {path} has {len(mesh.materials)} materials ({names}), each with its own "
             "map; expected a one-material mesh (or leave --normal-map out)"
         )
-    maps: list[CodedMap | None] = []
-    sources: list[str | None] = []
-    invalid: list[int] = []
+    jobs: list[tuple[Path, bytes | None, float] | None] = []
     for mat in mesh.materials:
         where, data, scale = mat.map_path, mat.map_data, mat.scale
         if normal_map is not None:
             where, data, scale = normal_map, None, 1.0
-        if where is None:
-            maps.append(None)
-            sources.append(None)
-            invalid.append(0)
-            continue
+        jobs.append(None if where is None else (where, data, scale))
+    if all(j is None for j in jobs):
+        remedy = "give one with --normal-map" if len(mesh.materials) == 1 else "nothing to render normal-mapped"
+        raise MeshError(
+            f"{path}: none of its {len(mesh.materials)} material(s) names a normal map "
+            f"(glTF normalTexture; MTL map_Bump, bump or norm); {remedy}"
+        )
+
+    def read(job: tuple[Path, bytes | None, float]) -> tuple[CodedMap, int]:
+        where, data, scale = job
         size = len(data) if data is not None else (where.stat().st_size if where.is_file() else 0)
         if size > READ_LOG_BYTES:
             log(f"reading {where} ({size / 2**20:.1f} MB)")
-        try:
-            cmap, bad = load_normal_map_checked(where, directx, data=data, scale=scale)
-        except MapError as exc:
-            raise MeshError(f"{path}: material {mat.name}'s normal map: {exc}") from None
-        maps.append(cmap)
-        sources.append(str(where))
-        invalid.append(bad)
-    if all(m is None for m in maps):
-        raise MeshError(
-            f"{path}: none of its {len(mesh.materials)} material(s) names a normal map "
-            "(glTF normalTexture; MTL map_Bump, bump or norm); give one with --normal-map"
-        )
-    frames = mesh_frames(mesh)
-    return Asset(mesh, frames, maps, sources, invalid, _file_digest(path))
+        return load_normal_map_checked(where, directx, data=data, scale=scale)
+
+    # the maps decode (zlib lets go of the GIL) while the frames are computed
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        pending = [None if j is None else pool.submit(read, j) for j in jobs]
+        frames = mesh_frames(mesh)
+        digest = _file_digest(path)
+        maps: list[CodedMap | None] = []
+        invalid: list[int] = []
+        for mat, fut in zip(mesh.materials, pending, strict=True):
+            if fut is None:
+                maps.append(None)
+                invalid.append(0)
+                continue
+            try:
+                cmap, bad = fut.result()
+            except MapError as exc:
+                raise MeshError(f"{path}: material {mat.name}'s normal map: {exc}") from None
+            maps.append(cmap)
+            invalid.append(bad)
+    sources = [None if j is None else str(j[0]) for j in jobs]
+    return Asset(mesh, frames, maps, sources, invalid, digest)
 
 
 def rebake_asset(asset: Asset, mirror_x: bool, log: Callable[[str], None] = print) -> list[Baked | None]:
@@ -142,10 +154,11 @@ def manifest(asset: Asset, baked: list[Baked | None], mirror_x: bool) -> dict:
     }
 
 
-def read_baked(folder: Path, asset: Asset) -> tuple[list[Baked | None], bool]:
+def read_baked(folder: Path, asset: Asset, robust: bool = True) -> tuple[list[Baked | None], bool]:
     """The re-baked maps in ``folder`` (a `tanspace rebake` output) for ``asset``, and
     whether they were baked with the mirror flip; MeshError if they are for another
-    mesh or map."""
+    mesh or map. Without ``robust`` the robust map and its axis bits are not read (a
+    core without the axis select reads the f9 map only)."""
     folder = Path(folder)
     path = folder / MANIFEST
     if not path.is_file():
@@ -177,10 +190,15 @@ def read_baked(folder: Path, asset: Asset) -> tuple[list[Baked | None], bool]:
                 f"this render's map is {asset.sources[i]}: re-bake it"
             )
         stem = entry["stem"]
-        maps = {}
-        for kind in ("f9", "robust"):
+        maps = {"robust": None}
+        kinds = ("f9", "robust") if robust else ("f9",)
+        with ThreadPoolExecutor(max_workers=2) as pool:
+            futures = {
+                k: pool.submit(load_normal_map_checked, folder / f"{stem}.{k}.png", count_invalid=False) for k in kinds
+            }
+        for kind, fut in futures.items():
             try:
-                coded, _ = load_normal_map_checked(folder / f"{stem}.{kind}.png")
+                coded, _ = fut.result()
             except MapError as exc:
                 raise MeshError(f"--maps {folder}: {exc}") from None
             if coded.full_scale != 65535 or coded.shape[:2] != cmap.shape[:2]:
@@ -189,11 +207,13 @@ def read_baked(folder: Path, asset: Asset) -> tuple[list[Baked | None], bool]:
                     "re-bake it"
                 )
             maps[kind] = coded.codes
-        axis = _read_grey(folder / f"{stem}.axis.png", cmap.shape[:2]) > 127
+        axis = _read_grey(folder / f"{stem}.axis.png", cmap.shape[:2]) > 127 if robust else None
         cov_rgb = _read_rgb(folder / f"{stem}.coverage.png", cmap.shape[:2])
-        coverage = np.zeros(cmap.shape[:2], dtype=np.uint8)
-        for k, colour in enumerate(COVERAGE_COLOURS):
-            coverage[(cov_rgb == colour).all(-1)] = k
+        by_red = np.zeros(256, dtype=np.uint8)  # the coverage colours differ in red alone
+        by_red[COVERAGE_COLOURS[:, 0]] = np.arange(len(COVERAGE_COLOURS))
+        coverage = by_red[cov_rgb[..., 0]]
+        if not (COVERAGE_COLOURS[coverage] == cov_rgb).all():
+            raise MeshError(f"{folder / f'{stem}.coverage.png'}: not the coverage image `tanspace rebake` writes")
         out.append(
             Baked(
                 entry["material"],
@@ -201,7 +221,7 @@ def read_baked(folder: Path, asset: Asset) -> tuple[list[Baked | None], bool]:
                 stem,
                 maps["f9"],
                 maps["robust"],
-                axis.astype(np.uint8),
+                None if axis is None else axis.astype(np.uint8),
                 coverage,
                 None,
                 None,

@@ -75,8 +75,8 @@ class Baked:
     source: str
     stem: str
     f9: np.ndarray  # uint16 (H, W, 3)
-    robust: np.ndarray  # uint16 (H, W, 3)
-    axis: np.ndarray  # uint8 (H, W): 1 where the robust map's polar axis is z
+    robust: np.ndarray | None  # uint16 (H, W, 3); None when read for a core without the axis select
+    axis: np.ndarray | None  # uint8 (H, W): 1 where the robust map's polar axis is z; None likewise
     coverage: np.ndarray  # uint8 (H, W): 0 uncovered, 1 gutter, 2 once, 3 shared, 4 conflicting
     face: np.ndarray  # int32 (H, W): the stored pair's triangle, -1 where none
     bary: np.ndarray  # float32 (H, W, 3): its barycentrics
@@ -85,6 +85,8 @@ class Baked:
 
     def coded(self, robust: bool) -> CodedMap:
         """The map a core reads, as a :class:`CodedMap` (decoded where sampled)."""
+        if robust and self.robust is None:
+            raise ValueError(f"{self.stem}: the robust map was not read (read_baked with robust=True)")
         return CodedMap(self.robust if robust else self.f9, 65535, False)
 
 
@@ -153,6 +155,18 @@ def rasterize(mesh: Mesh, faces_sel: np.ndarray, shape: tuple[int, int]):
         bary = np.clip(np.stack([b0[inside], b1[inside], b2[inside]], axis=1), 0.0, None)
         bary /= bary.sum(1, keepdims=True)
         yield texel, faces_sel[fi[inside]], bary
+
+
+#: the robust map takes the z polar axis where the texel's normal is this close to the
+#: y pole, sqrt(1 - Ny^2) below it; elsewhere y, as the other cores have it. A switch
+#: mixes two frames where bilinear filtering straddles it, so it sits close to the
+#: pole: bench/axis_switch.py prints PSNR and seam share for several values
+AXIS_SWITCH_C = 0.2
+
+
+def polar_axis_z(n: np.ndarray) -> np.ndarray:
+    """Per unit normal: take the z polar axis (the robust cores' axis bit)?"""
+    return n[:, 0] ** 2 + n[:, 2] ** 2 < AXIS_SWITCH_C**2
 
 
 def _encode(n: np.ndarray) -> np.ndarray:
@@ -257,7 +271,7 @@ def rebake_map(
         n_obj = t * n_ts[:, 0:1] + b * n_ts[:, 1:2] + n * n_ts[:, 2:3]
         n_obj /= rows.norm(n_obj)[:, None]
         flip = (winding[face] < 0) if mirror_x else np.zeros(len(ti), dtype=bool)
-        az = np.abs(n[:, 1]) > np.abs(n[:, 2])
+        az = polar_axis_z(n)
         for out, sel in ((f9, None), (robust, az)):
             val = np.einsum("mij,mj->mi", implied_rotation(n, sel), n_obj)
             val[flip, 0] *= -1.0
@@ -303,6 +317,7 @@ def rebake_map(
     )
 
 
+#: coverage.png's colours by class (each red value its own: the reader decodes by red)
 COVERAGE_COLOURS = np.array([[0, 0, 0], [40, 60, 160], [110, 110, 110], [60, 200, 80], [230, 40, 40]], dtype=np.uint8)
 
 

@@ -41,7 +41,7 @@ class MeshScene(Prepared):
         self.asset: Asset = load_asset(req.mesh, req.normal_map, req.directx, log)
         mesh = self.asset.mesh
         if req.maps is not None:
-            self.baked, self.mirror_x = read_baked(req.maps, self.asset)
+            self.baked, self.mirror_x = read_baked(req.maps, self.asset, robust=not req.blocks or "axis" in req.blocks)
             self.baked_from = str(req.maps)
         else:
             n = sum(m is not None for m in self.asset.maps)

@@ -37,7 +37,10 @@ MAP_SIZE = 256
 class TestMesh:
     name: str
     summary: str
-    build: Callable[[], tuple[Mesh, np.ndarray]]  # (the mesh, its height field (H, W))
+    build: Callable[..., Mesh]  # keyword arguments: its resolution
+    height: Callable[[np.ndarray, np.ndarray], np.ndarray]  # its height field over (u, v)
+    view: tuple[float, float]  # the camera's azimuth, elevation (degrees) that shows it best
+    mirror_x: bool = False  # re-baked with the mirror flip (its halves mirror across x = 0)
 
 
 def _grid_faces(rows_: int, cols: int, start: int = 0) -> np.ndarray:
@@ -54,9 +57,10 @@ def _bumps(u: np.ndarray, v: np.ndarray, ku: int, kv: int) -> np.ndarray:
     return 0.5 * np.sin(2 * np.pi * ku * u) * np.cos(2 * np.pi * kv * v) + 0.25 * np.sin(2 * np.pi * (u + 2 * v))
 
 
-def _height_grid(f: Callable[[np.ndarray, np.ndarray], np.ndarray]) -> np.ndarray:
-    y, x = np.mgrid[0:MAP_SIZE, 0:MAP_SIZE].astype(np.float64)
-    u, v = (x + 0.5) / MAP_SIZE, 1.0 - (y + 0.5) / MAP_SIZE  # row 0 is the top: v near 1
+def height_grid(f: Callable[[np.ndarray, np.ndarray], np.ndarray], size: int = MAP_SIZE) -> np.ndarray:
+    """A height field sampled at the texel centres of a size x size map."""
+    y, x = np.mgrid[0:size, 0:size].astype(np.float64)
+    u, v = (x + 0.5) / size, 1.0 - (y + 0.5) / size  # row 0 is the top: v near 1
     return f(u, v)
 
 
@@ -74,7 +78,7 @@ def _mesh(name: str, pos, nrm, uv, faces) -> Mesh:
     )
 
 
-def torus(n_major: int = 64, n_minor: int = 32, big: float = 1.0, small: float = 0.4) -> tuple[Mesh, np.ndarray]:
+def torus(n_major: int = 64, n_minor: int = 32, big: float = 1.0, small: float = 0.4) -> Mesh:
     phi = np.linspace(0.0, 2 * np.pi, n_major + 1)  # u, around z
     theta = np.linspace(0.0, 2 * np.pi, n_minor + 1)  # v, around the tube
     th, ph = np.meshgrid(theta, phi, indexing="ij")  # rows: theta
@@ -83,10 +87,10 @@ def torus(n_major: int = 64, n_minor: int = 32, big: float = 1.0, small: float =
     nrm = np.stack([np.cos(th) * np.cos(ph), np.cos(th) * np.sin(ph), np.sin(th)], -1).reshape(-1, 3)
     uv = np.stack([ph / (2 * np.pi), th / (2 * np.pi)], -1).reshape(-1, 2)
     faces = _grid_faces(n_minor, n_major)[:, [0, 2, 1]]  # outward
-    return _mesh("torus", pos, nrm, uv, faces), _height_grid(lambda u, v: _bumps(u, v, 6, 3))
+    return _mesh("torus", pos, nrm, uv, faces)
 
 
-def mirrored(n_phi: int = 24, n_theta: int = 32, axes=(0.8, 1.0, 0.6)) -> tuple[Mesh, np.ndarray]:
+def mirrored(n_phi: int = 24, n_theta: int = 32, axes=(0.8, 1.0, 0.6)) -> Mesh:
     a, b, c = axes
     theta = np.linspace(0.0, np.pi, n_theta + 1)  # from +z
     phi = np.linspace(0.0, np.pi, n_phi + 1)  # from +y towards +x: the x >= 0 half
@@ -106,10 +110,10 @@ def mirrored(n_phi: int = 24, n_theta: int = 32, axes=(0.8, 1.0, 0.6)) -> tuple[
     all_nrm = np.concatenate([nrm, nrm * mirror])
     all_uv = np.concatenate([uv, uv])
     all_faces = np.concatenate([faces, faces[:, [0, 2, 1]] + n])  # mirrored: the winding reversed to stay outward
-    return _mesh("mirrored", all_pos, all_nrm, all_uv, all_faces), _height_grid(lambda u, v: _bumps(u, v, 5, 4))
+    return _mesh("mirrored", all_pos, all_nrm, all_uv, all_faces)
 
 
-def seam(n_around: int = 48, n_up: int = 8) -> tuple[Mesh, np.ndarray]:
+def seam(n_around: int = 48, n_up: int = 8) -> Mesh:
     phi = np.linspace(0.0, 2 * np.pi, n_around + 1)  # around x
     y = np.linspace(-1.0, 1.0, n_up + 1)  # along x
     yy, ph = np.meshgrid(y, phi, indexing="ij")
@@ -126,28 +130,49 @@ def seam(n_around: int = 48, n_up: int = 8) -> tuple[Mesh, np.ndarray]:
     uv = np.concatenate([uv, np.repeat(uv[tri[:1]], 3, axis=0)])
     faces = faces.copy()
     faces[k] = [base, base + 1, base + 2]
-    return _mesh("seam", pos, nrm, uv, faces), _height_grid(lambda u, v: _bumps(u, v, 8, 2))
+    return _mesh("seam", pos, nrm, uv, faces)
 
 
 TEST_MESHES: dict[str, TestMesh] = {
     t.name: t
     for t in (
-        TestMesh("torus", "torus about z: UV seams on both axes, two lines of poles", torus),
-        TestMesh("mirrored", "ellipsoid mirrored across x = 0, halves sharing their UVs", mirrored),
-        TestMesh("seam", "open cylinder about x with a UV seam and one zero-UV-area triangle", seam),
+        TestMesh(
+            "torus",
+            "torus about z: UV seams on both axes, two lines of poles",
+            torus,
+            lambda u, v: _bumps(u, v, 6, 3),
+            (20.0, 50.0),
+        ),
+        TestMesh(
+            "mirrored",
+            "ellipsoid mirrored across x = 0, halves sharing their UVs",
+            mirrored,
+            lambda u, v: _bumps(u, v, 5, 4),
+            (30.0, 20.0),
+            True,
+        ),
+        TestMesh(
+            "seam",
+            "open cylinder about x with a UV seam and one zero-UV-area triangle",
+            seam,
+            lambda u, v: _bumps(u, v, 8, 2),
+            (40.0, 30.0),
+        ),
     )
 }
 STRENGTH = 6.0  # height units per texel of the maps' slopes
 
 
-def write_test_mesh(name: str, folder: Path) -> dict[str, Path]:
-    """Write test mesh ``name`` into ``folder``: its map (<name>_normal.png, 16-bit),
-    <name>.obj (+ .mtl), <name>.gltf (+ .bin) and <name>.glb (map embedded). Returns
+def write_test_mesh(name: str, folder: Path, map_size: int = MAP_SIZE, **resolution: int) -> dict[str, Path]:
+    """Write test mesh ``name`` into ``folder``: its map (<name>_normal.png, 16-bit,
+    ``map_size`` texels square), <name>.obj (+ .mtl), <name>.gltf (+ .bin) and
+    <name>.glb (map embedded); ``resolution`` goes to its builder (e.g. n_major). Returns
     the paths by kind (``map``, ``obj``, ``gltf``, ``glb``)."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    mesh, height = TEST_MESHES[name].build()
-    nmap = normals_from_height(height, STRENGTH)
+    t = TEST_MESHES[name]
+    mesh = t.build(**resolution)
+    nmap = normals_from_height(height_grid(t.height, map_size), STRENGTH * map_size / MAP_SIZE)
     map_path = folder / f"{name}_normal.png"
     write_png16(map_path, np.rint((nmap + 1.0) * (65535 / 2)).astype(np.uint16))
     maps = {mesh.materials[0].name: map_path.name}

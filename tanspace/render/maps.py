@@ -47,6 +47,8 @@ def _unfilter(raw: bytes, w: int, h: int, bpp: int) -> np.ndarray:
     if (kinds > 4).any():
         y = int(np.flatnonzero(kinds > 4)[0])
         raise ValueError(f"row {y}: unknown PNG filter {kinds[y]}")
+    if (kinds <= 2).all():  # None, Sub and Up only (what most encoders write): a row at a time
+        return _unfilter_rows(rows, kinds, w, bpp)
     # int16 holds every intermediate (a + b - c is at most 510 in size) at half int32's traffic
     line = rows[:, 1:].reshape(h, w, bpp).astype(np.int16)
     out = np.zeros((h + 1, w + 1, bpp), dtype=np.int16)  # a row and a column of zeros before the image
@@ -61,6 +63,23 @@ def _unfilter(raw: bytes, w: int, h: int, bpp: int) -> np.ndarray:
         pred = np.select([kind == 1, kind == 2, kind == 3, kind == 4], [a, b, (a + b) >> 1, paeth], 0)
         out[ys + 1, xs + 1] = (line[ys, xs] + pred) & 0xFF
     return out[1:, 1:].reshape(h, stride).astype(np.uint8)
+
+
+def _unfilter_rows(rows: np.ndarray, kinds: np.ndarray, w: int, bpp: int) -> np.ndarray:
+    """Rows filtered with None (0), Sub (1) or Up (2) only: Sub is a running sum along
+    the row (mod 256, per byte of a pixel), Up adds the row above."""
+    h = len(rows)
+    out = rows[:, 1:].copy()
+    if not kinds.any():
+        return out
+    prev = np.zeros(w * bpp, dtype=np.uint8)
+    for y in range(h):
+        if kinds[y] == 1:
+            out[y] = (np.cumsum(out[y].reshape(w, bpp), axis=0, dtype=np.uint32) & 0xFF).reshape(-1)
+        elif kinds[y] == 2:
+            out[y] += prev  # uint8: wraps mod 256
+        prev = out[y]
+    return out
 
 
 def read_png16(path: Path, data: bytes) -> np.ndarray:
@@ -178,8 +197,8 @@ def invalid_texels(rgb: np.ndarray, full_scale: int) -> int:
     UNIT_TOLERANCE (black background texels among them), or z <= 0."""
     if rgb.ndim == 3 and len(rgb) > DECODE_ROWS:
         return sum(invalid_texels(rgb[r : r + DECODE_ROWS], full_scale) for r in range(0, len(rgb), DECODE_ROWS))
-    n = rgb.astype(np.float64) / full_scale * 2.0 - 1.0
-    bad = np.abs(np.linalg.norm(n, axis=-1) - 1.0) > UNIT_TOLERANCE
+    n = rgb.astype(np.float32) * np.float32(2.0 / full_scale) - np.float32(1.0)  # float32: a count, not a value
+    bad = np.abs(np.sqrt(np.einsum("...k,...k->...", n, n)) - 1.0) > UNIT_TOLERANCE
     return int((bad | (n[..., 2] <= 0)).sum())
 
 
@@ -206,15 +225,17 @@ def load_normal_map(path: Path, directx: bool = False) -> np.ndarray:
 
 
 def load_normal_map_checked(
-    path: Path, directx: bool = False, data: bytes | None = None, scale: float = 1.0
+    path: Path, directx: bool = False, data: bytes | None = None, scale: float = 1.0, count_invalid: bool = True
 ) -> tuple[CodedMap, int]:
     """The map, still coded (:class:`CodedMap`), and how many of its texels are not
-    valid normals (:func:`invalid_texels`); those are normalised as they are.
-    ``data``: the image's bytes when it is embedded in another file (``path`` names it)."""
+    valid normals (:func:`invalid_texels`; 0 without ``count_invalid``); those are
+    normalised as they are. ``data``: the image's bytes when it is embedded in another
+    file (``path`` names it)."""
     path = Path(path)
     im, rgb16 = _open(path, data)
+    count = invalid_texels if count_invalid else (lambda _rgb, _fs: 0)
     if rgb16 is not None:
-        return CodedMap(rgb16, 65535, directx, scale), invalid_texels(rgb16, 65535)
+        return CodedMap(rgb16, 65535, directx, scale), count(rgb16, 65535)
     mode = im.mode
     if mode in ("RGBA", "LA", "PA") or (mode == "P" and "transparency" in im.info):
         rgba = np.asarray(im.convert("RGBA"))
@@ -225,7 +246,7 @@ def load_normal_map_checked(
         raise MapError(f"{path}: mode {mode}: grey plus alpha; expected an RGB normal map (or pass it as --height)")
     if mode in ("RGB", "RGBA", "RGBX", "P", "CMYK", "YCbCr"):
         rgb = np.asarray(im if mode == "RGB" else im.convert("RGB"))
-        return CodedMap(rgb, 255, directx, scale), invalid_texels(rgb, 255)
+        return CodedMap(rgb, 255, directx, scale), count(rgb, 255)
     if mode in ("L", "I;16", "I;16B", "I;16L", "I", "F", "1"):
         raise MapError(f"{path}: mode {mode}: one channel; expected an RGB normal map (a height map goes to --height)")
     raise MapError(f"{path}: mode {mode}: expected an 8- or 16-bit RGB normal map")

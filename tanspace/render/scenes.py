@@ -176,6 +176,7 @@ class Request:
     maps: Path | None = None  # mesh scenes: a `tanspace rebake` folder
     mirror_x: bool = False
     view: object = None  # mesh scenes: tanspace.mesh.camera.View
+    blocks: tuple[str, ...] = ()  # the blocks of the only core it is for, if one (a scene then loads no more)
     log: Callable[[str], None] = print
     extra: dict = field(default_factory=dict)
 

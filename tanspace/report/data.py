@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from tanspace.model.spec import DEFAULT, Spec
@@ -73,6 +73,7 @@ class ReportData:
     speeds: list[tuple[str, float]]  # simulation path -> vectors/s
     ny_edges: list[float]  # bins of 1 - |Ny|
     ny_profiles: dict[str, list[float]]  # label -> max angle per bin (NaN: empty bin)
+    meshes: list[dict] = field(default_factory=list)  # per test mesh: tanspace.report.meshes.measure_meshes
 
     # ---- lookups ----------------------------------------------------------------------------------
     def find(self, design: str, **kw) -> Accuracy | None:
@@ -118,6 +119,7 @@ class ReportData:
             "speeds": [list(x) for x in self.speeds],
             "ny_edges": self.ny_edges,
             "ny_profiles": self.ny_profiles,
+            "meshes": self.meshes,
         }
 
     @classmethod
@@ -141,6 +143,7 @@ class ReportData:
             speeds=[(name, rate) for name, rate in d["speeds"]],
             ny_edges=d["ny_edges"],
             ny_profiles=d["ny_profiles"],
+            meshes=d.get("meshes", []),  # absent from data written before the mesh section
         )
 
     def save(self, path: Path) -> None:

@@ -28,6 +28,7 @@ from tanspace.render.scenes import SCENES, Request
 from tanspace.report.cost import measure as measure_core
 from tanspace.report.cost import synthesis
 from tanspace.report.data import Plan, ReportData
+from tanspace.report.meshes import measure_meshes, mesh_scene
 from tanspace.report.sweep import Accuracy, VectorSet, accuracy, ny_profile, vector_sets
 
 FORMS = ("quick", "default", "long")
@@ -132,6 +133,12 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
             renders[(variant, scene)] = render_scene(
                 prepared, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None
             )
+    # ---- meshes: the generated test meshes through every core's model, and one through the RTL ------
+    meshes = measure_meshes(img_dir / "meshes", p.render_size, log=log)
+    mirrored, _ = mesh_scene("mirrored", img_dir / "meshes", p.render_size)
+    for variant in ("pipe", "robust"):
+        d = img_dir / "renders" / f"{variant}_mesh"
+        renders[(variant, "mesh")] = render_scene(mirrored, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None)
     log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- simulation speed ---------------------------------------------------------------------
@@ -162,4 +169,5 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         speeds=[(name, float(rate)) for name, rate in speeds],
         ny_edges=edges.tolist(),
         ny_profiles=profiles,
+        meshes=meshes,
     )

@@ -12,6 +12,7 @@ from tanspace.registry import CORES, family_design, get_design
 from tanspace.report.conclusions import conclusions, critical_text, equal_error_text, fmt, fmt_psnr
 from tanspace.report.cost import pareto
 from tanspace.report.data import ReportData
+from tanspace.report.meshes import mesh_section
 from tanspace.synth.ecp5 import SPEED_GRADES
 
 #: the sweep table's order; families not named here follow in registry order
@@ -222,6 +223,8 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
             )
         L.append("")
         L.append(equal_error_text(pts))
+
+    L.extend(mesh_section(data.meshes, p.render_size))
 
     L.append("## Simulation speed\n")
     L.append(
