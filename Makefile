@@ -1,6 +1,6 @@
 # tanspace: formula (9) normal mapping in hardware.
 #
-#   make render     the built-in normal map through the RTL, all three scenes -> renders/
+#   make render     the built-in normal map through the RTL, all three map scenes, and a mesh -> renders/
 #   make test       lint gate, model tests and the RTL regression (both simulators)
 #
 # Every target bootstraps what it needs (scripts/bootstrap.sh: apt packages when
@@ -59,10 +59,13 @@ sim: roms
 cov: roms
 	@SIM=verilator VARIANT=$(VARIANT) SPEC=$(SPEC) $(PY) -m tanspace.sim.coverage
 
-# The built-in bricks map, all three scenes, through the paper's datapath and the robust one.
+# The built-in bricks map, all three map scenes, through the paper's datapath and the
+# robust one; then a generated mesh mirrored across x = 0, its map re-baked, through pipe.
 render: roms
 	$(PY) -m tanspace.cli render --variant fig2 --out renders
 	$(PY) -m tanspace.cli render --variant robust --out renders
+	$(PY) -m tanspace.cli meshes --out build/meshes
+	$(PY) -m tanspace.cli render --mesh build/meshes/mirrored.glb --mirror-x --variant pipe --name mirrored-pipe --out renders
 
 # Refresh the README's generated blocks and docs/ from fresh renders and a fresh report.
 docs: render report

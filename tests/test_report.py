@@ -25,6 +25,7 @@ def test_quick_report(tmp_path):
         "## The datapaths at the default formats",
         "## Accuracy over the sweep",
         "## Error against |Ny|",
+        "## Meshes: formula (9) on content with its own UV frames",
         "## Simulation speed",
         "## What the data support",
     ):
@@ -41,6 +42,9 @@ def test_quick_report(tmp_path):
     assert row["stats"]["sphere"]["p999"] == pytest.approx(p999, rel=1e-12)
     assert f"{p999:.3g}" in text
     assert data["measured"]["pipe"]["cycles_per_vector"] < 1.01
+    mirrored = next(m for m in data["meshes"] if m["name"] == "mirrored")
+    assert mirrored["counts"]["conflicting_with_flip"] == 0 < mirrored["counts"]["conflicting_without_flip"]
+    assert ("pipe", "mesh") in ReportData.load(tmp_path / DATA).renders
     # the report is a function of its data: rewritten from the saved file, it is the same text
     again = rewrite(tmp_path / "again", tmp_path / DATA)
     assert again.read_text() == text

@@ -217,6 +217,17 @@ def cmd_rebake(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_meshes(args: argparse.Namespace) -> int:
+    from tanspace.cli.vectors import writable_target
+    from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
+
+    writable_target(args.out, "--out", folder=True)
+    for name, t in TEST_MESHES.items():
+        paths = write_test_mesh(name, args.out)
+        _log(f"{name}: {t.summary} -> {', '.join(str(p) for k, p in paths.items() if k != 'map')}")
+    return 0
+
+
 def cmd_sweep(args: argparse.Namespace) -> int:
     from tanspace.cli.vectors import InputError
     from tanspace.report.build import rewrite, run
@@ -315,6 +326,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mirror-x", action="store_true", help="bake one side of an x-mirrored mesh; flip n'x on the other")
     p.add_argument("--out", type=Path, required=True, help="folder for the maps and rebake.json")
     p.set_defaults(func=cmd_rebake)
+
+    p = sub.add_parser("meshes", help="write the project's generated test meshes (OBJ, glTF) and their maps")
+    p.add_argument("--out", type=Path, default=Path("build/meshes"))
+    p.set_defaults(func=cmd_meshes)
 
     p = sub.add_parser("sweep", help="the speed-against-error sweep: writes <out>/report.md and its plots")
     p.add_argument("--out", type=Path, default=Path("renders"))

@@ -128,6 +128,8 @@ class ErrorStats:
         self.n = 0
 
     def add(self, err: np.ndarray) -> None:
+        if not np.isfinite(err).all():
+            raise ValueError("an error statistic got a non-finite value")
         if err.size:
             self.hist += np.bincount(np.searchsorted(ERR_EDGES, err, side="left"), minlength=len(ERR_EDGES))[
                 : len(ERR_EDGES)
@@ -286,10 +288,19 @@ def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
         # the object-space normal each image is shaded with, against the truth's
         n_obj = geo.t * band.n_map[:, 0:1] + geo.b * band.n_map[:, 1:2] + geo.n * band.n_map[:, 2:3]
         to_obj = np.transpose(band.core_frame, (0, 2, 1))
+        # where the core's frame is undefined (formula (9) exactly on its pole) A' is
+        # (0, 0, A_N): the map is lost and the pixel is shaded with N itself
+        lost = ~np.isfinite(to_obj).all((1, 2))
+
+        def shading_normal(nmap: np.ndarray) -> np.ndarray:
+            out = np.einsum("mij,mj->mi", to_obj, nmap)
+            out[lost] = geo.n[lost]
+            return out
+
         for name, nmap in (("rtl", band.core_map), ("rtl_original", band.n_map)):
             normal_err[name] = ErrorStats()
-            normal_err[name].add(_angle(np.einsum("mij,mj->mi", to_obj, nmap), n_obj))
-        err = _angle(np.einsum("mij,mj->mi", to_obj, band.core_map), n_obj)
+            normal_err[name].add(_angle(shading_normal(nmap), n_obj))
+        err = _angle(shading_normal(band.core_map), n_obj)
         flat_rtl = images["rtl"][geo.mask] if not geo.mask.all() else images["rtl"].reshape(-1, 3)
         flat_ref = images["tbn_float"][geo.mask] if not geo.mask.all() else images["tbn_float"].reshape(-1, 3)
         for k, name in enumerate(sc.CAUSES):

@@ -28,6 +28,7 @@ from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT
 from tanspace.render.figures import DIFF_RANGE, diff_map
 from tanspace.render.run import STAT_KEYS, stat_text
+from tanspace.render.scenes import MAP_SCENES
 from tanspace.render.shade import psnr_text
 from tanspace.report.build import DATA
 from tanspace.report.conclusions import conclusions
@@ -105,16 +106,57 @@ def renders_block(renders: Path, docs: Path, names: list[str]) -> str:
             shutil.copyfile(src, dst)
             lines.append(f"![{scene}, {n}](docs/img/{dst.name})\n")
     lines.append("Figures from each run's `stats.md` (`renders/<name>/<scene>/stats.md`), against `tbn_float.png`:\n")
-    header = "| key | " + " | ".join(f"{n} {s}" for s in ("sphere", "wall", "floor") for n in names) + " |"
+    header = "| key | " + " | ".join(f"{n} {s}" for s in MAP_SCENES for n in names) + " |"
     lines.append(header)
-    lines.append("|" + "---|" * (1 + 3 * len(names)))
-    table = {(n, s): _stats(renders, n, s) for s in ("sphere", "wall", "floor") for n in names}
+    lines.append("|" + "---|" * (1 + len(MAP_SCENES) * len(names)))
+    table = {(n, s): _stats(renders, n, s) for s in MAP_SCENES for n in names}
     for key in STAT_KEYS[1:]:  # the scene heads the columns
         cells = []
-        for s in ("sphere", "wall", "floor"):
+        for s in MAP_SCENES:
             for n in names:
                 cells.append(stat_text(key, table[(n, s)][key]))
         lines.append(f"| {key} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+#: the mesh render's figures in the README: its stats.json keys
+MESH_KEYS = (
+    "mesh",
+    "variant",
+    "sim",
+    "triangles",
+    "vertices",
+    "pixels",
+    "mismatches",
+    "mirror_x",
+    "shared_texel_frac",
+    "conflicting_texel_frac",
+    "psnr_db",
+    "rtl_original_psnr_db",
+    "tbn_fixed_psnr_db",
+    "rtl_normal_err",
+    "rtl_original_normal_err",
+)
+
+
+def mesh_block(renders: Path, docs: Path, name: str) -> str:
+    """The mesh render's compare.png and causes.png, and its figures."""
+    st = _stats(renders, name, "mesh")
+    lines = []
+    for image in ("compare", "causes"):
+        dst = docs / "img" / f"{name}-mesh-{image}.png"
+        shutil.copyfile(renders / name / "mesh" / f"{image}.png", dst)
+        lines.append(f"![mesh, {name}: {image}](docs/img/{dst.name})\n")
+    lines.append(f"Figures from `renders/{name}/mesh/stats.json` (errors in degrees: median / p99 / max):\n")
+    lines.append("| key | value |")
+    lines.append("|---|---|")
+    for key in MESH_KEYS:
+        val = st[key]
+        if isinstance(val, dict):
+            text = " / ".join(stat_text(k, v) for k, v in val.items())
+        else:
+            text = stat_text(key, val)
+        lines.append(f"| {key} | {text} |")
     return "\n".join(lines) + "\n"
 
 
@@ -172,11 +214,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--docs", type=Path, default=ROOT / "docs")
     ap.add_argument("--readme", type=Path, default=ROOT / "README.md")
     ap.add_argument("--names", nargs="+", default=["bricks-fig2", "bricks-robust"])
+    ap.add_argument("--mesh-name", default="mirrored-pipe", help="the mesh render `make render` writes")
     args = ap.parse_args(argv)
     try:
         text = args.readme.read_text()
         (args.docs / "img").mkdir(parents=True, exist_ok=True)
         text = replace_block(text, "renders", renders_block(args.renders, args.docs, args.names))
+        text = replace_block(text, "mesh", mesh_block(args.renders, args.docs, args.mesh_name))
         text = replace_block(text, "report", report_block(args.renders, args.docs))
         text = replace_block(text, "bounds", bounds_block())
         text = replace_block(text, "cycles", cycles_block())
