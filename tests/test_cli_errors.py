@@ -89,7 +89,7 @@ def test_interrupt_and_internal_error_codes(monkeypatch, capsys, raised, code, l
 def test_progress_is_plain_lines_when_stderr_is_not_a_terminal(monkeypatch):
     import io
 
-    from tanspace.cli import progress
+    from tanspace import progress
 
     clock = iter(range(0, 100, 3))
     monkeypatch.setattr(progress.time, "perf_counter", lambda: float(next(clock)))

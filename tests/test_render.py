@@ -86,6 +86,28 @@ def test_bands_in_parallel_change_nothing(tmp_path, monkeypatch):
         np.testing.assert_equal(many_images[name], img, err_msg=name)
 
 
+@pytest.mark.sim
+def test_a_render_with_one_wrong_field_fails_and_names_the_pixel(tmp_path, capsys, monkeypatch):
+    """One RTL output off by one LSB in one field (A'y of the 7th vector, a pixel's H)
+    fails the render with exit 1, naming the pixel, the vector and the field."""
+    import tanspace.render.run as run
+
+    real = run.run_batch
+
+    def one_wrong(*args, **kwargs):
+        res = real(*args, **kwargs)
+        res.outputs[7, 1] += 1
+        return res
+
+    monkeypatch.setattr(run, "run_batch", one_wrong)
+    args = ["render", "--scene", "wall", "--variant", "pipe", "--sim", "verilator", "--map-size", "16x8"]
+    code = main([*args, "--out", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert "1 of 256 RTL outputs differ" in err
+    assert "vector 7, pixel (row 0, column 3), its H, A'y" in err
+
+
 def _render_error(tmp_path, capsys, *args):
     code = main(["render", "--scene", "wall", "--out", str(tmp_path / "r"), *args])
     err = capsys.readouterr().err.strip().splitlines()

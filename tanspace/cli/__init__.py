@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from tanspace import exits
+from tanspace.inputs import InputError, writable_target
 from tanspace.model.spec import SpecError, parse_spec
 from tanspace.registry import CORES, get_design
 from tanspace.render.scenes import MAP_SCENES
@@ -24,7 +25,7 @@ def _spec_arg(text: str):
 
 
 def cmd_vectors(args: argparse.Namespace) -> int:
-    from tanspace.cli.vectors import InputError, raw_path, run_vectors
+    from tanspace.cli.vectors import raw_path, run_vectors
 
     variant = get_design(args.variant)
     try:
@@ -74,7 +75,6 @@ def pick_sim(choice: str) -> str:
 
 def _load_map(args: argparse.Namespace):
     """(the normal map of the map scenes, its name stem, invalid texels)."""
-    from tanspace.cli.vectors import InputError
     from tanspace.render.maps import MapError, default_map, load_height, load_normal_map_checked, normals_from_height
 
     try:
@@ -104,7 +104,6 @@ def _load_map(args: argparse.Namespace):
 
 def _mesh_request(args: argparse.Namespace):
     """The mesh scene's request, its arguments checked (before anything is loaded)."""
-    from tanspace.cli.vectors import InputError
     from tanspace.mesh.camera import View, parse_view
     from tanspace.render.scenes import Request
 
@@ -131,7 +130,6 @@ def _mesh_request(args: argparse.Namespace):
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from tanspace.cli.vectors import InputError, writable_target
     from tanspace.render.run import RenderFailed, render_scene
     from tanspace.render.scenes import MAP_SCENES, SCENES, Request
 
@@ -174,7 +172,6 @@ def cmd_render(args: argparse.Namespace) -> int:
 
 def _prepare(kind, req):
     """The scene made ready; a mesh's problems become one line (exit 2)."""
-    from tanspace.cli.vectors import InputError
     from tanspace.mesh.load import MeshError
 
     try:
@@ -184,7 +181,6 @@ def _prepare(kind, req):
 
 
 def cmd_rebake(args: argparse.Namespace) -> int:
-    from tanspace.cli.vectors import InputError, writable_target
     from tanspace.mesh.asset import load_asset, manifest, rebake_asset
     from tanspace.mesh.load import MeshError
     from tanspace.mesh.rebake import write_baked
@@ -218,7 +214,6 @@ def cmd_rebake(args: argparse.Namespace) -> int:
 
 
 def cmd_meshes(args: argparse.Namespace) -> int:
-    from tanspace.cli.vectors import writable_target
     from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
 
     writable_target(args.out, "--out", folder=True)
@@ -229,7 +224,6 @@ def cmd_meshes(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from tanspace.cli.vectors import InputError
     from tanspace.report.build import rewrite, run
 
     if args.from_data is not None:
@@ -245,28 +239,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
-def bounds_text(spec) -> str:
-    """The derived error bounds of the formula (9) model per |Ny| band, as a Markdown table."""
-    from tanspace.model.bounds import f9_band_bounds, rsqrt_newton_delta
-    from tanspace.model.metrics import BANDS, band_label
-
-    lines = [
-        f"Error bounds of the bit-exact formula (9) model, unit vectors ({spec.describe()})",
-        "datapath: against float formula (9) with the same quantised ROM; total: against exact A_R",
-        "| abs(Ny) | datapath x LSB | datapath y LSB | datapath deg | ROM eps | total x LSB | total deg |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for row in f9_band_bounds(spec, BANDS):
-        lines.append(
-            f"| {band_label(row['lo'], row['hi'])} | {row['datapath_x_lsb']:.3f} | {row['datapath_y_lsb']:.3f} "
-            f"| {row['datapath_deg']:.4f} | {row['rom_eps_max']:.3g} | {row['total_x_lsb']:.1f} "
-            f"| {row['total_deg']:.3g} |"
-        )
-    lines.append(f"rsqrt with one Newton step: worst relative error {rsqrt_newton_delta(spec):.3g} (exhaustive)")
-    return "\n".join(lines)
-
-
 def cmd_bounds(args: argparse.Namespace) -> int:
+    from tanspace.report.bounds import bounds_text
+
     print(bounds_text(args.spec))
     return 0
 
@@ -353,7 +328,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from tanspace.cli.vectors import InputError
     from tanspace.sim.batch import RtlCheckFailed
     from tanspace.sim.toolchain import ToolchainError
 

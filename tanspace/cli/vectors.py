@@ -9,36 +9,15 @@ dequantised from sQ1.FI. ``--raw`` also writes the int64 words to
 
 from __future__ import annotations
 
-import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
+from tanspace.inputs import InputError, writable_target
 from tanspace.model.fixed import RangeError, dequantize, quantize
 from tanspace.model.spec import Spec
 from tanspace.registry import Design
-
-
-class InputError(ValueError):
-    """Bad user input: the message is one line naming the file, row or value."""
-
-
-def writable_target(path: Path, what: str, folder: bool = False) -> None:
-    """Raise :class:`InputError` unless ``path`` can be written as a file (or, with
-    ``folder``, used as a folder): checked before any work."""
-    if path.exists() and path.is_dir() != folder:
-        raise InputError(f"{what} {path}: exists and is {'not ' if folder else ''}a folder")
-    parent = path if folder and path.exists() else path.parent
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir():
-        raise InputError(f"{what} {path}: cannot write under {parent} (not a folder)")
-    try:  # a probe, not os.access: root passes that everywhere, /proc and read-only mounts included
-        with tempfile.TemporaryFile(dir=parent):
-            pass
-    except OSError as exc:
-        raise InputError(f"{what} {path}: cannot write under {parent} ({exc.strerror})") from None
 
 
 def check_paths(in_path: Path, out_path: Path) -> None:
@@ -134,7 +113,7 @@ def run_vectors(
         out_q = variant.outputs(vectors, spec)
         stats = {"vectors": len(rows), "seconds": time.perf_counter() - t0}
     elif engine == "rtl":
-        from tanspace.cli.progress import Progress
+        from tanspace.progress import Progress
         from tanspace.sim.batch import run_batch
 
         bar = Progress(f"{len(rows):,} vectors through {variant.name} on {sim}", len(rows))

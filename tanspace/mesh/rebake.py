@@ -47,6 +47,7 @@ from tanspace.mesh.frames import Frames, point_frames
 from tanspace.mesh.load import Mesh
 from tanspace.model import rows
 from tanspace.model.f9 import implied_rotation
+from tanspace.progress import Progress
 from tanspace.render.maps import CodedMap, decode_normals, write_png16
 
 #: pairs whose Q differ by more than this rotation (degrees) need different map values
@@ -244,6 +245,8 @@ def rebake_map(
     bad_flip = np.zeros(h * w, dtype=bool)
     others = np.flatnonzero(~first)
     cos_max = np.cos(np.radians(CONFLICT_DEG))
+    covered_n = int(np.count_nonzero(covered))
+    bar = Progress(f"{stem}: re-baking {w}x{h}", others.size + covered_n)
     for s in range(0, others.size, CHUNK):
         k = others[s : s + CHUNK]
         tt, ff = texel[k], face[k]
@@ -253,6 +256,7 @@ def rebake_map(
         qf = np.where((winding[ff] < 0)[:, None, None], D[None, :, None] * q, q)
         qsf = np.where((winding[src_face[tt]] < 0)[:, None, None], D[None, :, None] * qs, qs)
         bad_flip[tt[~(_rotation_cos(qf, qsf) >= cos_max)]] = True
+        bar.advance(len(k), "conflicts")
     del texel, face, bary
     bad = bad_flip if mirror_x else bad_raw
     # the values: n' = Q n_ts (f9), and with the per-texel axis (robust), coded as they come
@@ -281,6 +285,8 @@ def rebake_map(
             val[undefined] = [0.0, 0.0, 1.0]
             out[ti] = _encode(val)
         axis[ti] = az
+        bar.advance(len(ti), "values")
+    bar.close()
     cov2 = covered.reshape(h, w)
     gutter = _fill_gutter([f9, robust], axis, cov2, GUTTER)
     f9, robust, axis2 = f9.reshape(h, w, 3), robust.reshape(h, w, 3), axis.reshape(h, w)

@@ -26,8 +26,8 @@ from tanspace.mesh.camera import Rig, View
 from tanspace.mesh.frames import point_frames
 from tanspace.mesh.rebake import Baked
 from tanspace.model.f9 import implied_rotation
+from tanspace.render.bands import CAUSES, Band, Geometry, Prepared, Request
 from tanspace.render.maps import bilinear_taps, sample_bilinear
-from tanspace.render.scenes import CAUSES, Band, Geometry, Prepared, Request, SceneKind
 
 #: a pixel is polar when sqrt(1 - (N . axis)^2) is below this (|N . axis| > 0.995)
 POLE_C = 0.1
@@ -35,7 +35,7 @@ FLAT = np.array([0.0, 0.0, 1.0])
 
 
 class MeshScene(Prepared):
-    def __init__(self, kind: SceneKind, req: Request) -> None:
+    def __init__(self, kind, req: Request) -> None:
         self.kind = kind
         log = req.log
         self.asset: Asset = load_asset(req.mesh, req.normal_map, req.directx, log)

@@ -26,13 +26,13 @@ from pathlib import Path
 
 import numpy as np
 
-from tanspace.cli.progress import Progress
 from tanspace.model import rows
 from tanspace.model.f9 import f9_float
 from tanspace.model.fixed import dequantize, quantize
 from tanspace.model.metrics import angle_deg
 from tanspace.model.spec import Spec
 from tanspace.model.tbn import tbn_fixed, tbn_float
+from tanspace.progress import Progress
 from tanspace.registry import Design, Vectors
 from tanspace.render import scenes as sc
 from tanspace.render.figures import DIFF_RANGE, diff_map, thumb_step, write_compare, write_diff
@@ -166,7 +166,7 @@ class _BandResult:
     diffs: dict[str, ImageDiff]
     vectors: int
     mismatches: int
-    first_bad: tuple[int, list[int], list[int]] | None  # (vector in the band, RTL, model)
+    first_bad: tuple[int, str, list[int], list[int]] | None  # (vector in the band, where, RTL, model)
     cycles: int
     sim_s: float
     ang_sum: float
@@ -256,13 +256,18 @@ def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
         refs["f9_float"] = f9_float(inp.a, inp.n)
     expect = variant.outputs(rtl_in, spec)
     res = run.result() if run is not None else BatchResult(expect, 0, 0.0, 0.0, 0)
-    bad = (res.outputs != expect).any(1)
+    if len(res.outputs) != len(expect):
+        raise RenderFailed(f"{job.scene.kind.name}: the RTL gave {len(res.outputs)} outputs for {len(expect)} vectors")
+    bad = (res.outputs != expect).any(1)  # a vector is wrong when any of A'x, A'y, A'z differs
     first_bad = None
+    r0, r1 = rows_
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        first_bad = (i, res.outputs[i].tolist(), expect[i].tolist())
+        y, x = np.argwhere(geo.mask)[i // 2]
+        fields = ", ".join(f for f, d in zip(("A'x", "A'y", "A'z"), res.outputs[i] != expect[i], strict=True) if d)
+        where = f"pixel (row {r0 + int(y)}, column {int(x)}), its {'LH'[i % 2]}, {fields}"
+        first_bad = (i, where, res.outputs[i].tolist(), expect[i].tolist())
     rtl = dequantize(res.outputs, spec.frac_bits)
-    r0, r1 = rows_
     shaded = {
         "rtl": (band.core_map, rtl),
         "tbn_float": (band.n_map, refs["tbn_float"]),
@@ -344,12 +349,12 @@ class _Totals:
         self.causes: dict[str, tuple[ErrorStats, ImageDiff]] = {}
         self.pixels = self.count = self.mismatches = self.cycles = self.ang_n = 0
         self.sim_s, self.ang_sum, self.ang_max = 0.0, 0.0, -np.inf
-        self.first_bad: tuple[int, list[int], list[int]] | None = None
+        self.first_bad: tuple[int, str, list[int], list[int]] | None = None
 
     def merge(self, band: _BandResult) -> None:
         if band.first_bad is not None and self.first_bad is None:
-            i, got, want = band.first_bad
-            self.first_bad = (self.count + i, got, want)
+            i, where, got, want = band.first_bad
+            self.first_bad = (self.count + i, where, got, want)
         self.mismatches += band.mismatches
         self.count += band.vectors
         self.cycles += band.cycles
@@ -496,10 +501,10 @@ def render_scene(
         f"max {stats['max_abs_lsb']} LSB, {wall:.1f} s -> {out_dir}"
     )
     if totals.mismatches:
-        i, got, want = totals.first_bad
+        i, where, got, want = totals.first_bad
         raise RenderFailed(
             f"{name}: {totals.mismatches} of {totals.count} RTL outputs differ from the model (first: vector {i}, "
-            f"RTL {got}, model {want}); stats in {out_dir / 'stats.json'}"
+            f"{where}: RTL {got}, model {want}); stats in {out_dir / 'stats.json'}"
         )
     return stats
 

@@ -203,7 +203,7 @@ def cycles_block() -> str:
 
 
 def bounds_block() -> str:
-    from tanspace.cli import bounds_text
+    from tanspace.report.bounds import bounds_text
 
     return "```\n$ tanspace bounds\n" + bounds_text(DEFAULT) + "\n```\n"
 

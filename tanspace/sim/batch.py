@@ -112,13 +112,23 @@ def _run_saying(cmd: list[str], env, cwd: Path, log, what: str) -> subprocess.Co
     return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
 
 
+@dataclass(frozen=True)
+class Netlist:
+    """A gate-level DUT: a synthesised netlist of a core (Yosys ``write_verilog``) and
+    what simulating it takes, given by the caller (tanspace.synth.gate)."""
+
+    path: Path
+    models: tuple[Path, ...]  # simulation models of its cells
+    include_dirs: tuple[Path, ...]  # folders the models include from
+
+
 def build_batch(
-    variant: Design, spec: Spec, sim: str, netlist: Path | None = None, log=None
+    variant: Design, spec: Spec, sim: str, netlist: Netlist | None = None, log=None
 ) -> tuple[list[str], float]:
     """Compile the batch testbench (if its inputs changed); return (run command, seconds).
-    With ``netlist`` (a Yosys ``write_verilog`` of ``variant`` at ``spec``), the DUT is
-    that gate-level netlist, simulated with the ECP5 cell models (tanspace.synth.gate).
-    The seconds include any wait for another process building the same folder."""
+    With ``netlist``, the DUT is that gate-level netlist of ``variant`` at ``spec``,
+    simulated with its cell models. The seconds include any wait for another process
+    building the same folder."""
     use(sim)
     bdir = build_dir(sim, variant, spec, "gate" if netlist else "batch")
     bdir.mkdir(parents=True, exist_ok=True)
@@ -136,10 +146,8 @@ def build_batch(
         sources = [HDL / f for f in variant.sources]
         includes = [f"-I{inc_dir}", f"-I{HDL}"]
     else:
-        from tanspace.synth.gate import cell_models, yosys_share
-
-        sources = [netlist, *cell_models()]
-        includes = [f"-I{yosys_share()}"]
+        sources = [netlist.path, *netlist.models]
+        includes = [f"-I{d}" for d in netlist.include_dirs]
     sources += [wrapper, BATCH_TB]
     if sim == "icarus":
         exe = bdir / "sim.vvp"
@@ -268,7 +276,7 @@ def run_batch(
     chunk: int | None = None,
     progress=None,
     jobs: int = 2,
-    netlist: Path | None = None,
+    netlist: Netlist | None = None,
     run_cmd: list[str] | None = None,
 ) -> BatchResult:
     """Push ``vectors`` (the registry's blocks, sQ1.FI) through the RTL of ``variant``;

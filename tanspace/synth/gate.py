@@ -25,7 +25,7 @@ from tanspace.model.fixed import quantize
 from tanspace.model.spec import Spec, parse_spec
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
 from tanspace.registry import CORES, Design, Vectors, get_design
-from tanspace.sim.batch import RtlCheckFailed, run_batch
+from tanspace.sim.batch import Netlist, RtlCheckFailed, run_batch
 from tanspace.synth.ecp5 import SynthError, netlist
 
 ECP5_MODELS = Path(__file__).resolve().parent / "models"
@@ -65,7 +65,7 @@ def gate_vectors(variant: Design, spec: Spec, m: int, seed: int) -> Vectors:
 def check_gate(variant: Design, spec: Spec, m: int, seed: int = 1, log=print, jobs: int = 2) -> float:
     """Synthesise with Yosys (cached), then push ``m`` vectors through the netlist;
     raises RtlCheckFailed on any difference from the model. Returns the simulation seconds."""
-    gates = netlist(variant, spec)
+    gates = Netlist(netlist(variant, spec), tuple(cell_models()), (yosys_share(),))
     vectors = gate_vectors(variant, spec, m, seed)
     res = run_batch(vectors, variant, spec, sim="verilator", netlist=gates, gap=5, backpressure=10, jobs=jobs)
     built = f", built in {res.build_seconds:.0f} s" if res.build_seconds > 1 else ""
