@@ -83,10 +83,9 @@ synth: roms
 gate: roms
 	$(PY) -m tanspace.synth.gate $(ONE_VARIANT)
 
-# Every core's stream contract proven by k-induction (SymbiYosys + Yices, pip-installed),
-# and fig2, fig2_ii2 and pipe checked to give one output stream (bounded; not with VARIANT=).
+# Every core's stream contract proven by k-induction (SymbiYosys + Yices, pip-installed).
 formal: roms
-	$(PY) -m tanspace.formal $(if $(ONE_VARIANT),$(ONE_VARIANT),--equiv)
+	$(PY) -m tanspace.formal $(ONE_VARIANT)
 
 # Plausible bugs, one at a time in a scratch copy, against the regressions that cover them.
 mutants: roms

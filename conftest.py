@@ -1,5 +1,9 @@
 """Regression-wide hooks: after a session that ran testbenches, merge their
-functional coverage across every build and simulator and fail on a bin none hit."""
+functional coverage across every build and simulator and fail on a bin none hit.
+
+The merged summary is printed last, after pytest's own short summary, so a failing
+test's message comes first; with tests already failed the empty bins are reported
+as what follows from them, not as one more failure."""
 
 from __future__ import annotations
 
@@ -8,6 +12,7 @@ import time
 import pytest
 
 _START = time.time()
+_SUMMARY = pytest.StashKey[tuple[str, list[str]]]()
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
@@ -23,15 +28,26 @@ def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
     out = BUILD / "cov" / "functional.txt"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text + "\n")
-    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
-    if reporter is not None:
-        reporter.write_line("")
-        for line in text.splitlines():
-            reporter.write_line(line)
-        reporter.write_line(f"-> {out}")
-    if empty:
-        if reporter is not None:
-            reporter.write_line(
-                f"FAILED: {len(empty)} functional coverage bins no build hit: {', '.join(empty[:8])}", red=True
-            )
+    session.config.stash[_SUMMARY] = (f"{text}\n-> {out}", empty)
+    if empty and exitstatus == pytest.ExitCode.OK:
         session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_terminal_summary(terminalreporter, exitstatus: int, config: pytest.Config) -> None:
+    if _SUMMARY not in config.stash:
+        return
+    text, empty = config.stash[_SUMMARY]
+    terminalreporter.write_line("")
+    for line in text.splitlines():
+        terminalreporter.write_line(line)
+    if not empty:
+        return
+    bins = ", ".join(empty[:8])
+    if exitstatus == pytest.ExitCode.OK:
+        terminalreporter.write_line(f"FAILED: {len(empty)} functional coverage bins no build hit: {bins}", red=True)
+    else:
+        terminalreporter.write_line(
+            f"coverage: {len(empty)} bins no build hit ({bins}), after the failures above: see their messages first",
+            yellow=True,
+        )

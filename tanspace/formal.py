@@ -15,11 +15,10 @@ Three tasks per core:
   latency   the sink always ready: every vector leaves within the registry's latency
   rate      the sink always ready, inputs always valid: one acceptance every II cycles
 
-Then the data (``--equiv``): fig2, fig2_ii2 and pipe fed one stream of two vectors the
-solver picks, at a narrow format (:data:`EQUIV_SPEC`), checked to give the same
-outputs by bounded model checking to :data:`EQUIV_DEPTH` cycles (induction does not
-close over three datapaths); a cover shows the stream gets through all three
-within that depth.
+What the cores compute is not proven here: each equals the bit-exact model in
+simulation (the regression) and at gate level (``make gate``). A bounded check that
+fig2, fig2_ii2 and pipe give one output stream was tried and removed: in ten minutes
+it reached step 22, before pipe or fig2_ii2 read any output, so it compared nothing.
 """
 
 from __future__ import annotations
@@ -81,11 +80,11 @@ def depth_for(task: str, design: Design) -> int:
     return {"contract": 4, "latency": 4, "rate": 6}[task]
 
 
-def _sby(mode: str, depth: int, script: list[str], files: list[Path], work: Path, timeout: int = 0) -> str:
+def _sby(mode: str, depth: int, script: list[str], files: list[Path], work: Path) -> str:
     """A .sby file; every path relative to ``work`` (the yowasp tools cannot open
     absolute paths under /tmp), the files copied flat into the run's src/."""
     rel = [os.path.relpath(p, work) for p in files]
-    options = ["[options]", f"mode {mode}", f"depth {depth}", *([f"timeout {timeout}"] if timeout else [])]
+    options = ["[options]", f"mode {mode}", f"depth {depth}"]
     return "\n".join([*options, "", "[engines]", "smtbmc yices", "", "[script]", *script, "", "[files]", *rel, ""])
 
 
@@ -153,14 +152,7 @@ def _run_sby(work: Path, name: str, text: str) -> tuple[str, float, str, Path]:
     m = re.search(r"DONE \((\w+), rc=", out)
     status = m.group(1) if m else "ERROR"
     detail = ""
-    reached = re.search(r"reached cover statement .* step (\d+)", out)
-    if status == "PASS" and reached:
-        detail = f"cover reached at step {reached.group(1)}"
-    elif status == "TIMEOUT":
-        # bounded checking stopped by the time limit: the steps it finished hold
-        started = [int(n) for n in re.findall(r"Checking assertions in step (\d+)", out)]
-        detail = f"no difference in steps 0..{max(started) - 1 if started else -1} (stopped at the time limit)"
-    elif status != "PASS":
+    if status != "PASS":
         keys = ("failed assertion", "Assert failed", "ERROR", "Unreached cover")
         lines = [ln.split("] ", 1)[-1] for ln in out.splitlines() if any(k in ln for k in keys)]
         detail = lines[0].strip() if lines else (out.strip().splitlines() or [""])[-1]
@@ -173,52 +165,6 @@ def run_proof(design: Design, spec: Spec, task: str, depth: int) -> Proof:
     name = task if design.latency == DESIGNS[design.name].latency else f"{task}_{design.latency}"
     status, seconds, detail, log = _run_sby(work, name, sby_text(design, spec, task, depth, work))
     return Proof(design.name, task, status, seconds, depth, log, detail)
-
-
-#: the format of the data check: narrow enough for the solver to carry three cores
-EQUIV_SPEC = Spec(width=8, guard=1, rom_addr_bits=6, rom_word_bits=10, rom_int_bits=5)
-#: the cores it compares (their inputs are the same blocks: A, N)
-EQUIV_CORES = ("fig2", "fig2_ii2", "pipe")
-EQUIV = FORMAL / "ts_equiv_f9.v"
-
-
-#: seconds the bounded data check may take before it reports the depth it reached
-EQUIV_TIMEOUT = 600
-
-
-def equiv_text(spec: Spec, mode: str, depth: int, n_vec: int, work: Path) -> str:
-    """fig2, fig2_ii2 and pipe on one input stream (formal/ts_equiv_f9.v): ``bmc``
-    checks the outputs agree up to ``depth`` cycles, ``cover`` that a whole stream
-    gets through every core within it."""
-    sources = [EQUIV, CONTRACT]
-    for name in EQUIV_CORES:
-        sources += [HDL / f for f in DESIGNS[name].sources if HDL / f not in sources]
-    files = [*sources, *_includes(spec)]
-    sets = _params(DESIGNS["pipe"], spec, "ts_equiv_f9", files)
-    sets.append(f"chparam -set N_VEC {n_vec} ts_equiv_f9")
-    script = [
-        f"read_verilog -formal -defer -sv {' '.join(p.name for p in sources)}",
-        *sets,
-        "prep -top ts_equiv_f9",
-        "flatten",
-        "opt_clean",
-    ]
-    return _sby(mode, depth, script, files, work, timeout=EQUIV_TIMEOUT if mode == "bmc" else 0)
-
-
-def run_equiv(depth: int, n_vec: int) -> list[Proof]:
-    """The bounded data check and its cover, at :data:`EQUIV_SPEC`."""
-    work = BUILD / "formal" / f"equiv_{EQUIV_SPEC.tag}"
-    out = []
-    for mode in ("cover", "bmc"):
-        status, seconds, detail, log = _run_sby(work, mode, equiv_text(EQUIV_SPEC, mode, depth, n_vec, work))
-        out.append(Proof("+".join(EQUIV_CORES), f"equal/{mode}", status, seconds, depth, log, detail))
-    return out
-
-
-#: the bounded data check's depth: a cover shows two vectors get through all three cores in it
-EQUIV_DEPTH = 32
-EQUIV_VECTORS = 2
 
 
 def _say(p: Proof) -> None:
@@ -234,7 +180,6 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--spec", default="default", choices=sorted(NAMED), help="format set (default: default)")
     ap.add_argument("--depth", type=int, default=None, help="induction depth (default: per task)")
     ap.add_argument("--latency", type=int, default=None, help="prove this latency instead of the registry's")
-    ap.add_argument("--equiv", action="store_true", help="also the bounded check that fig2, fig2_ii2, pipe agree")
     args = ap.parse_args(argv)
     try:
         _tool("yowasp-sby")
@@ -251,17 +196,8 @@ def main(argv: list[str] | None = None) -> int:
             p = run_proof(d, spec, task, args.depth or depth_for(task, d))
             _say(p)
             proofs.append(p)
-    if args.equiv:
-        for p in run_equiv(EQUIV_DEPTH, EQUIV_VECTORS):
-            _say(p)
-            proofs.append(p)
-    # a bounded check stopped by its time limit reports its depth; it is not a failure
-    bad = [p for p in proofs if p.status not in ("PASS", "TIMEOUT") or (p.status == "TIMEOUT" and "bmc" not in p.task)]
-    bounded = sum(p.status == "TIMEOUT" for p in proofs if p not in bad)
-    print(
-        f"formal: {len(proofs) - len(bad) - bounded} of {len(proofs)} passed, {bounded} bounded by the time limit, "
-        f"{len(bad)} failed" + (f"; logs: {bad[0].log}" if bad else "")
-    )
+    bad = [p for p in proofs if p.status != "PASS"]
+    print(f"formal: {len(proofs) - len(bad)} of {len(proofs)} passed" + (f"; logs: {bad[0].log}" if bad else ""))
     # 1: a property is refuted or not proven; 3: a run did not get as far as the solver's verdict
     if any(p.status == "ERROR" for p in bad):
         return 3

@@ -6,8 +6,9 @@ timing (the reason is given); it is run anyway, and must survive (else the claim
 wrong and the run fails).
 
 Checks: ``sim:<core>`` the core's cocotb regression on Icarus at the default formats
-(``make sim``), ``sim:<core>:narrow`` at the narrow ones, ``pytest:<path>`` a model
-test file, ``formal:<core>:<task>`` a stream proof (tanspace/formal.py).
+(``make sim``), ``sim:<core>:narrow`` at the narrow ones, ``pytest:<path>`` a test
+file or one test (a pytest node id), ``formal:<core>:<task>`` a stream proof
+(tanspace/formal.py).
 """
 
 from __future__ import annotations
@@ -259,6 +260,49 @@ MUTANTS: tuple[Mutant, ...] = (
         "base = 1.0 + parity",
         "base = 1.0 + 2.0 * parity",
         ("pytest:tests/test_rom.py",),
+    ),
+    # ---- the classes an independent list of bugs got through (each caught by its own test) --------
+    Mutant(
+        "ar_addr: a narrow input's address one entry off (W < 12 only)",
+        "hdl/f9_ar_addr.v",
+        "{mag_all[FI-1:0], {(R - FI) {1'b0}}}",
+        "{mag_all[FI-1:0], {(R - FI - 1) {1'b0}}, 1'b1}",
+        ("pytest:tests/test_formats.py",),
+    ),
+    Mutant(
+        "mul (ECP5 only): fig2's combinational products registered",
+        "hdl/ts_mul.v",
+        'localparam REG = (REGISTERED != 0) ? "CLK0" : "NONE";',
+        'localparam REG = "CLK0";',
+        ("pytest:tests/test_gate.py::test_netlist_matches_the_model[fig2]",),
+    ),
+    Mutant(
+        "render: a vector counted wrong only when every field differs",
+        "tanspace/render/run.py",
+        "bad = (res.outputs != expect).any(1)",
+        "bad = (res.outputs != expect).all(1)",
+        ("pytest:tests/test_render.py::test_a_render_with_one_wrong_field_fails_and_names_the_pixel",),
+    ),
+    Mutant(
+        "rsqrt: the exponent's parity ignores an odd X_FRAC",
+        "hdl/ts_rsqrt.v",
+        "wire parity_d = p[0] ^ X_FRAC[0];",
+        "wire parity_d = p[0];",
+        ("pytest:tests/test_blocks.py::test_ts_rsqrt",),
+    ),
+    Mutant(
+        "delay: the line shifts with en low",
+        "hdl/ts_delay.v",
+        "                if (en) begin\n                    line_q[0] <= din;",
+        "                begin\n                    line_q[0] <= din;",
+        ("pytest:tests/test_blocks.py::test_ts_delay_holds_while_disabled",),
+    ),
+    Mutant(
+        "fifo: a bank's read address left out of the reset (X words)",
+        "hdl/ts_fifo.v",
+        "if (rst) raddr_q <= {BANK_AW{1'b0}};\n                else if (issue)",
+        "if (issue)",
+        ("pytest:tests/test_blocks.py::test_ts_fifo_order_under_credit",),
     ),
     Mutant(
         "rom: quantiser truncates",

@@ -102,8 +102,9 @@ STALL_RATES = [(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)]
 def stream_tests(module: str, rows: Rows, finish: Finish, final: Callable[[object], None]) -> dict[str, object]:
     """The shared tests as cocotb tests of ``module`` (its ``__name__``), for its
     ``globals().update(...)`` after its own tests: the stream tests, then
-    ``test_coverage_and_float_error``, which runs ``final(dut)`` last (the coverage
-    and error report of everything the module's tests checked)."""
+    ``test_coverage_and_float_error``, which checks a sphere set of its own (so it
+    asserts the module's bound in any order) and runs ``final(dut)`` (the coverage and
+    error report of everything the module's tests checked)."""
 
     async def test_stall_patterns(dut, stalls):
         """Idle gaps, backpressure, both, at several rates; also the full-rate case."""
@@ -119,7 +120,13 @@ def stream_tests(module: str, rows: Rows, finish: Finish, final: Callable[[objec
         await idle_inputs(dut, rows, finish, idle)
 
     async def test_coverage_and_float_error(dut):
-        """Last: this build's coverage and the error of every output checked."""
+        """Its own sphere set, every output held to the module's float-error bound (its
+        ``finish`` asserts it, whatever ran before); then this build's coverage and the
+        error of every output the module's tests checked."""
+        bench = Bench(dut, "final_sphere", gap=0.1, backpressure=0.1)
+        await bench.start()
+        await run_bench(bench, rows(bench, 500), finish)
+        assert bench.board.matched == 500, f"{bench.board.matched} of 500 outputs checked"
         final(dut)
 
     for fn in (test_stall_patterns, test_reset_midstream, test_idle_inputs_ignored, test_coverage_and_float_error):

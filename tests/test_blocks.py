@@ -41,7 +41,8 @@ def run_block(tmp_path, module: str, params: dict, inputs: dict, outputs: dict, 
         lines += [f"    wire [{w - 1}:0] {name};", f"    reg [{w - 1}:0] {name}_mem[0:{n - 1}];"]
     ports = ", ".join(f".{k}({k})" for k in [*inputs, *outputs])
     plist = ", ".join(f".{k}({v})" for k, v in params.items())
-    lines.append(f"    {module} #({plist}) dut (.clk(clk), .en(1'b1), {ports});")
+    enable = "" if "en" in inputs else ".en(1'b1), "  # an input named en drives the enable
+    lines.append(f"    {module} #({plist}) dut (.clk(clk), {enable}{ports});")
     lines.append("    integer t;")
     lines.append("    initial begin")
     for name in inputs:
@@ -207,9 +208,43 @@ def test_ts_delay(tmp_path, depth):
 
 
 @pytest.mark.sim
+@pytest.mark.parametrize("depth", [1, 4])
+def test_ts_delay_holds_while_disabled(tmp_path, depth):
+    """With en low the line holds: the output after an edge is the input of the
+    DEPTH-th latest enabled edge (the cores drive en high; the block takes it)."""
+    rng = np.random.default_rng(depth + 10)
+    x = rng.integers(0, 1 << 12, size=300, dtype=np.int64)
+    en = (rng.random(300) < 0.6).astype(np.int64)
+    en[:depth] = 1
+    got = run_block(
+        tmp_path,
+        "ts_delay",
+        {"DATA_W": 12, "DEPTH": depth},
+        {"din": (12, x), "en": (1, en)},
+        {"dout": 12},
+        ["ts_delay.v"],
+    )
+    taken = np.flatnonzero(en)  # the edges that load
+    expect = []
+    for t in range(len(x)):
+        loaded = taken[taken <= t]
+        expect.append(int(x[loaded[-depth]]) if len(loaded) >= depth else -1)
+    known = np.array(expect) >= 0
+    assert [int(v) for v in got["dout"][known]] == [v for v in np.array(expect)[known]]
+
+
+@pytest.mark.sim
 @pytest.mark.parametrize(
     "newton,x_w,x_frac,table",
-    [(1, 36, 32, "rsqrt"), (0, 33, 28, "rsqrt_robust"), (0, 34, 28, "rsqrt_robust"), (1, 28, 24, "narrow")],
+    [
+        (1, 36, 32, "rsqrt"),
+        (0, 33, 28, "rsqrt_robust"),
+        (0, 34, 28, "rsqrt_robust"),
+        (1, 28, 24, "narrow"),
+        # odd fraction widths: the exponent's parity starts the other way
+        (1, 36, 31, "rsqrt"),
+        (0, 33, 27, "rsqrt_robust"),
+    ],
 )
 def test_ts_rsqrt(tmp_path, newton, x_w, x_frac, table):
     from tanspace.model.rom import robust_rsqrt_rom, rsqrt_rom, write_roms
@@ -300,8 +335,9 @@ module tb;
         if (send) next_q <= next_q + 1;
         used <= used + send - (out_valid && out_ready);
         if (used > max_used) max_used <= used;
+        if (!rst && (out_valid === 1'bx || out_valid === 1'bz)) bad <= bad + 1;  // out of reset, never X
         if (out_valid && out_ready) begin
-            if (out_data != got) bad <= bad + 1;
+            if (out_data !== got) bad <= bad + 1;  // !==: an X or Z word is a mismatch
             got <= got + 1;
         end
         out_ready <= ($unsigned($random(seed)) % 100) < {ready_pct};

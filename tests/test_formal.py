@@ -1,15 +1,15 @@
 """The quick form of ``make formal``: the stream contract of the four cheaper cores and
 the rate of the two time-shared ones proven (k-induction, tanspace/formal.py), and a
 proof that must fail does (a latency one cycle shorter than fig2's). ``make formal``
-proves every task of every core and runs the bounded data check; LONG=1 runs all of
-that here too (about two minutes more on two cores)."""
+proves every task of every core; LONG=1 runs all of that here too (about two minutes
+more on two cores)."""
 
 import os
 from dataclasses import replace
 
 import pytest
 
-from tanspace.formal import TASKS, depth_for, run_equiv, run_proof
+from tanspace.formal import TASKS, depth_for, run_proof
 from tanspace.model.spec import DEFAULT
 from tanspace.registry import CORES, DESIGNS
 
@@ -39,9 +39,3 @@ def test_fig2_latency_proven_and_tight():
     short = replace(d, latency=d.latency - 1)
     p = run_proof(short, DEFAULT, "latency", depth_for("latency", short))
     assert p.status == "FAIL", f"a latency of {short.latency} was not refuted: {p.status} {p.detail}"
-
-
-@pytest.mark.skipif(not LONG, reason="the bounded data check takes minutes: make formal, or LONG=1")
-def test_cores_agree_on_one_stream():
-    for p in run_equiv(32, 2):
-        assert p.status == "PASS", f"{p.task}: {p.status}: {p.detail} (log {p.log})"

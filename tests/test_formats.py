@@ -4,10 +4,11 @@ the core, the values and the legal range; the legal default runs."""
 
 import subprocess
 
+import numpy as np
 import pytest
 
 from tanspace.model.spec import Spec
-from tanspace.registry import get_design
+from tanspace.registry import CORES, get_design
 from tanspace.sim.build import HDL, generated, hdl_params
 
 
@@ -40,7 +41,25 @@ def test_illegal_formats_stop_with_one_line(tmp_path, name, spec, override, mess
     assert "FATAL" in (res.stdout + res.stderr).upper()
 
 
-@pytest.mark.parametrize("name", ["fig2", "fig2_ii2", "pipe", "tbn", "robust"])
+@pytest.mark.parametrize("name", CORES)
 def test_default_formats_elaborate_quietly(tmp_path, name):
     res = elaborate(tmp_path, name, Spec())
     assert "fatal" not in (res.stdout + res.stderr).lower(), res.stdout + res.stderr
+
+
+#: below 12 bits an input's fraction (W - 2) is shorter than the A_R ROM's address (10
+#: bits): the address path's other generate branch, which no other regression builds
+W10 = Spec(width=10)
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("name", CORES)
+def test_every_core_at_w10_is_the_model(name):
+    """Every core at W = 10 on the batch path (Verilator), against its model."""
+    from tanspace.sim.batch import run_batch
+    from tanspace.synth.gate import gate_vectors
+
+    design = get_design(name)
+    vectors = gate_vectors(design, W10, 3000, seed=3)
+    res = run_batch(vectors, design, W10, sim="verilator", gap=5, backpressure=10, check=False)
+    np.testing.assert_equal(res.outputs, design.outputs(vectors, W10))

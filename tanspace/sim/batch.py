@@ -254,13 +254,26 @@ def _run_chunk(
     finally:
         stim.unlink(missing_ok=True)
         out.unlink(missing_ok=True)
-    if n_out != n or extra or len(got) != n_out:
-        lost = f"{n - n_out} missing from row {start + n_out}" if n_out < n else "duplicates"
+    if n_in != n or n_out != n or extra or len(got) != n_out:
+        what = _what_went_wrong(n, n_in, n_out, extra, len(got), start)
         raise RtlCheckFailed(
             f"{variant.name} on {sim}: {n} vectors in (rows {start}..{start + n - 1}), "
-            f"{n_in} accepted, {n_out} outputs, {extra} extra: {lost}"
+            f"{n_in} accepted, {n_out} outputs, {extra} extra: {what}"
         )
     return _Run(start, got, n_cyc, seconds, f_out - f_in)
+
+
+def _what_went_wrong(n: int, n_in: int, n_out: int, extra: int, read: int, start: int) -> str:
+    """The batch run's counts in words: what was lost, or what was more than it should be."""
+    if n_in > n:
+        return f"the core accepted {n_in - n} vector(s) more than were sent (a handshake taken twice)"
+    if n_in < n:
+        return f"the core took {n_in} of the {n} vectors before the run timed out (stuck at row {start + n_in})"
+    if n_out < n:
+        return f"{n - n_out} output(s) missing from row {start + n_out}"
+    if extra:
+        return f"{extra} output(s) beyond the {n} accepted: no input explains them (phantoms or repeats)"
+    return f"the output file holds {read} of the {n_out} outputs the testbench counted"
 
 
 def run_batch(

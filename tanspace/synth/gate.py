@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -62,18 +63,46 @@ def gate_vectors(variant: Design, spec: Spec, m: int, seed: int) -> Vectors:
     return vectors
 
 
-def check_gate(variant: Design, spec: Spec, m: int, seed: int = 1, log=print, jobs: int = 2) -> float:
-    """Synthesise with Yosys (cached), then push ``m`` vectors through the netlist;
-    raises RtlCheckFailed on any difference from the model. Returns the simulation seconds."""
+@dataclass(frozen=True)
+class GateResult:
+    """What a gate-level run compared: vectors sent, outputs read, and how many of
+    them differ from the bit-exact model (in any field)."""
+
+    vectors: int
+    outputs: int
+    mismatches: int
+    sim_seconds: float
+
+    @property
+    def bit_exact(self) -> bool:
+        return self.outputs == self.vectors and self.mismatches == 0
+
+
+def check_gate(variant: Design, spec: Spec, m: int, seed: int = 1, log=print, jobs: int = 2) -> GateResult:
+    """Synthesise with Yosys (cached), then push ``m`` vectors through the netlist and
+    compare every output with the model; raises RtlCheckFailed, naming the first
+    difference, unless every output came out and equals it."""
     gates = Netlist(netlist(variant, spec), tuple(cell_models()), (yosys_share(),))
     vectors = gate_vectors(variant, spec, m, seed)
-    res = run_batch(vectors, variant, spec, sim="verilator", netlist=gates, gap=5, backpressure=10, jobs=jobs)
+    res = run_batch(
+        vectors, variant, spec, sim="verilator", netlist=gates, gap=5, backpressure=10, jobs=jobs, check=False
+    )
+    expect = variant.outputs(vectors, spec)
+    n = min(len(res.outputs), m)
+    bad = np.flatnonzero((res.outputs[:n] != expect[:n]).any(1))
+    result = GateResult(m, len(res.outputs), int(bad.size), res.sim_seconds)
+    if not result.bit_exact:
+        first = f"first at row {int(bad[0])}: netlist {res.outputs[bad[0]].tolist()}, model {expect[bad[0]].tolist()}"
+        raise RtlCheckFailed(
+            f"gate {variant.name} ({spec.tag}): {result.outputs} outputs for {m} vectors, "
+            f"{result.mismatches} differ from the model" + (f"; {first}" if bad.size else "")
+        )
     built = f", built in {res.build_seconds:.0f} s" if res.build_seconds > 1 else ""
     log(
         f"gate {variant.name} ({spec.tag}): {m} vectors through the netlist, bit-exact with the model, "
         f"{res.sim_seconds:.1f} s simulated{built}"
     )
-    return res.sim_seconds
+    return result
 
 
 def main(argv: list[str] | None = None) -> int:
