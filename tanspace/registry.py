@@ -146,39 +146,87 @@ class Design:
         """The bit-exact model's A' for ``vectors``: int64 (M, 3) sQ1.FI."""
         return self.model(vectors, spec)
 
-    def vectors_from_rows(self, rows_q: np.ndarray, spec: Spec, axis: np.ndarray | None = None) -> Vectors:
-        """Blocks from quantised rows ``Ax Ay Az Nx Ny Nz`` (or, for a core that takes T
-        and B, ``A T B N`` in 12 columns; 6 columns then mean T and B are the frame
-        formula (9) implies, which needs Nx, Nz not both 0). ``axis`` (M,) 0/1 for a
-        core with the axis block (default 0)."""
-        rows_q = np.asarray(rows_q, dtype=np.int64)
-        m = len(rows_q)
+    def blocks_of(
+        self,
+        spec: Spec,
+        A: np.ndarray,
+        N: np.ndarray,
+        T: np.ndarray | None = None,
+        B: np.ndarray | None = None,
+        axis: np.ndarray | None = None,
+    ) -> Vectors:
+        """This core's input blocks from float arrays (M, 3) of A, N (and T, B), or from
+        int64 codes (sQ1.FI) as they are: floats are quantised here (RangeError naming
+        the block and the row). T and B go to a core that takes them; without them it
+        gets the frame formula (9) implies (which needs Nx, Nz not both 0). ``axis``
+        (M,) of 0/1 goes to a core with the axis block (default 0, the y axis)."""
+        given = {"A": A, "N": N, "T": T, "B": B}
+        codes = {k: _codes(v, spec, k) for k, v in given.items() if v is not None}
+        m = len(codes["A"])
         out: Vectors = {}
-        if "T" in self.blocks:
-            if rows_q.shape[1] == 12:
-                for k, name in enumerate(("A", "T", "B", "N")):
-                    out[name] = rows_q[:, 3 * k : 3 * k + 3]
+        if "T" in self.blocks and ("T" not in codes or "B" not in codes):
+            t, b = implied_frame(dequantize(codes["N"], spec.frac_bits))
+            if not (np.isfinite(t).all() and np.isfinite(b).all()):
+                row = int(np.argwhere(~np.isfinite(t).all(1) | ~np.isfinite(b).all(1))[0, 0])
+                raise ValueError(
+                    f"row {row}: N has Nx = Nz = 0, so the implied frame is undefined; give T and B "
+                    f"explicitly (12 columns) for {self.name}"
+                )
+            codes["T"], codes["B"] = quantize(t, spec, "implied T"), quantize(b, spec, "implied B")
+        for name in self.blocks:
+            if name == "axis":
+                bits = np.zeros(m, dtype=np.int64) if axis is None else np.asarray(axis).reshape(m)
+                bad = ~np.isin(bits, (0, 1))
+                if bad.any():
+                    row = int(np.flatnonzero(bad)[0])
+                    raise ValueError(f"row {row}: axis bit {bits[row]!r}: expected 0 or 1")
+                out["axis"] = bits.astype(np.int64)
             else:
-                out["A"], out["N"] = rows_q[:, :3], rows_q[:, 3:6]
-                t, b = implied_frame(dequantize(out["N"], spec.frac_bits))
-                if not (np.isfinite(t).all() and np.isfinite(b).all()):
-                    row = int(np.argwhere(~np.isfinite(t).all(1) | ~np.isfinite(b).all(1))[0, 0])
-                    raise ValueError(
-                        f"row {row}: N has Nx = Nz = 0, so the implied frame is undefined; give T and B "
-                        f"explicitly (12 columns) for {self.name}"
-                    )
-                out["T"], out["B"] = quantize(t, spec, "implied T"), quantize(b, spec, "implied B")
-        else:
-            out["A"], out["N"] = rows_q[:, :3], rows_q[:, 3:6]
-        if "axis" in self.blocks:
-            out["axis"] = np.zeros(m, dtype=np.int64) if axis is None else np.asarray(axis, dtype=np.int64).reshape(m)
+                out[name] = codes[name]
         return out
 
+    def vectors_from_rows(self, rows: np.ndarray, spec: Spec, what: str = "rows") -> Vectors:
+        """Blocks from rows (floats, or int64 sQ1.FI codes): ``Ax Ay Az Nx Ny Nz``, or for
+        a core that takes T and B ``A T B N`` in 12 columns (6 columns: the implied
+        frame), then the axis bit for a core with the axis block (optional: 0); the
+        layouts :meth:`row_widths` lists. Errors name ``what``, the row and the column."""
+        rows = np.asarray(rows)
+        if rows.ndim != 2 or rows.shape[1] not in self.row_widths():
+            want = " or ".join(str(w) for w in self.row_widths())
+            raise ValueError(f"{what}: shape {rows.shape}: expected {want} columns for {self.name}")
+        has_axis = "axis" in self.blocks and rows.shape[1] % 6 == 1
+        n_comp = rows.shape[1] - has_axis
+        comps = _codes(rows[:, :n_comp], spec, what)  # one quantisation: the messages give the file's columns
+        axis = None
+        if has_axis:
+            axis = rows[:, n_comp]
+            bad = ~np.isin(axis, (0, 1))
+            if bad.any():
+                row = int(np.flatnonzero(bad)[0])
+                raise ValueError(
+                    f"{what} row {row}, column {n_comp}: {axis[row].item()!r} is not an axis bit; expected 0 or 1"
+                )
+        if n_comp == 12:
+            names = ("A", "T", "B", "N")
+        else:
+            names = ("A", "N")
+        cols = {name: comps[:, 3 * k : 3 * k + 3] for k, name in enumerate(names)}
+        return self.blocks_of(spec, axis=axis, **cols)
+
     def row_widths(self) -> tuple[int, ...]:
-        """Columns a vector file may have for this core (tanspace vectors)."""
-        if "T" in self.blocks:
-            return (6, 12)
-        return (6, 7) if "axis" in self.blocks else (6,)
+        """Columns a row of this core's vectors may have (tanspace vectors, the bench):
+        A and N; with T and B; with the axis bit last."""
+        widths = (6, 12) if "T" in self.blocks else (6,)
+        return tuple(w + k for w in widths for k in ((0, 1) if "axis" in self.blocks else (0,)))
+
+
+def _codes(values: np.ndarray, spec: Spec, name: str) -> np.ndarray:
+    """int64 sQ1.FI codes of a block: floats quantised (RangeError naming the block and
+    row), integer arrays taken as codes."""
+    arr = np.asarray(values)
+    if arr.dtype.kind in "iu":
+        return arr.astype(np.int64, copy=False)
+    return quantize(arr, spec, name)
 
 
 # ---- the models, per design ---------------------------------------------------------------------------
@@ -303,6 +351,11 @@ DESIGNS: dict[str, Design] = {
 
 #: the cores users run (synthesis-only entries aside)
 CORES = [d.name for d in DESIGNS.values() if not d.synth_only]
+
+
+def cores_tested_by(testbench: str) -> list[str]:
+    """The cores whose cocotb testbench is the module ``testbench`` (e.g. ``tb.test_f9``)."""
+    return [d.name for d in DESIGNS.values() if d.testbench == testbench and not d.synth_only]
 
 
 def limit_defines() -> str:

@@ -77,9 +77,7 @@ class Bench:
         """Queue rows (``Ax Ay Az Nx Ny Nz``, with T, B for tbn, with the axis bit
         as a seventh column for the robust variants) with their model outputs."""
         rows_q = np.asarray(rows_q, dtype=np.int64)
-        comps = VARIANT.components
-        axis = rows_q[:, comps] if VARIANT.flag_bits else None
-        vectors = VARIANT.vectors_from_rows(rows_q[:, :comps], SPEC, axis=axis)
+        vectors = VARIANT.vectors_from_rows(rows_q, SPEC)
         expect = output_words(VARIANT.outputs(vectors, SPEC), SPEC)
         start = sum(len(r) for r in self.rows)
         self.rows.append(rows_q)

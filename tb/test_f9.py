@@ -16,6 +16,8 @@ from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import BANDS, angle_deg, band_index, band_label, format_bands, summarize_bands
 from tanspace.model.reference import exact_transform
 from tanspace.model.rom import ar_address
+from tanspace.model.spec import NAMED
+from tanspace.registry import cores_tested_by
 from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
 from tb.coverage import Coverage
 from tb.f9_stimulus import directed, random_set, rom_sweep
@@ -146,8 +148,8 @@ globals().update(stream_tests(__name__, sphere_rows, finish, final=report_float_
 
 
 @pytest.mark.sim
-@pytest.mark.parametrize("spec_name", ["default", "narrow"])
-@pytest.mark.parametrize("variant", ["fig2", "fig2_ii2", "pipe"])
+@pytest.mark.parametrize("spec_name", list(NAMED))
+@pytest.mark.parametrize("variant", cores_tested_by(__name__))
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
 def test_f9_rtl(sim, variant, spec_name):
     run_regression(sim, variant, spec_name)

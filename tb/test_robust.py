@@ -14,6 +14,8 @@ from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
 from tanspace.model.reference import TARGET_DEG, exact_transform
 from tanspace.model.robust import robust_fixed
+from tanspace.model.spec import NAMED
+from tanspace.registry import cores_tested_by
 from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
 from tb.coverage import Coverage
 from tb.robust_stimulus import directed, local, random_set, rsqrt_sweep
@@ -113,8 +115,8 @@ globals().update(
 
 
 @pytest.mark.sim
-@pytest.mark.parametrize("spec_name", ["default", "narrow"])
-@pytest.mark.parametrize("variant", ["robust", "robust_u"])
+@pytest.mark.parametrize("spec_name", list(NAMED))
+@pytest.mark.parametrize("variant", cores_tested_by(__name__))
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
 def test_robust_rtl(sim, variant, spec_name):
     run_regression(sim, variant, spec_name)

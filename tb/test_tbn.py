@@ -12,7 +12,9 @@ import pytest
 from tanspace.model.bounds import rsqrt_newton_delta, tbn_bound_lsb
 from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
+from tanspace.model.spec import NAMED
 from tanspace.model.tbn import tbn_fixed, tbn_float
+from tanspace.registry import cores_tested_by
 from tb.bench import N_RANDOM, SPEC, Bench
 from tb.coverage import Coverage
 from tb.runner import run_regression
@@ -98,7 +100,8 @@ globals().update(stream_tests(__name__, frame_rows, finish, final=report_error))
 
 
 @pytest.mark.sim
-@pytest.mark.parametrize("spec_name", ["default", "narrow"])
+@pytest.mark.parametrize("spec_name", list(NAMED))
+@pytest.mark.parametrize("variant", cores_tested_by(__name__))
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
-def test_tbn_rtl(sim, spec_name):
-    run_regression(sim, "tbn", spec_name)
+def test_tbn_rtl(sim, variant, spec_name):
+    run_regression(sim, variant, spec_name)

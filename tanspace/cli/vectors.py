@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from tanspace.inputs import InputError, writable_target
-from tanspace.model.fixed import RangeError, dequantize, quantize
+from tanspace.model.fixed import RangeError, dequantize
 from tanspace.model.spec import Spec
 from tanspace.registry import Design
 
@@ -73,13 +73,6 @@ def _check_header(path: Path) -> None:
         raise InputError(f"{path}: header says shape {shape} ({need:,} bytes of data) but the file holds {have:,}")
 
 
-def quantize_rows(rows: np.ndarray, spec: Spec, path: Path | str) -> np.ndarray:
-    try:
-        return quantize(rows, spec, what=str(path))
-    except RangeError as exc:
-        raise InputError(str(exc)) from None
-
-
 def run_vectors(
     in_path: Path,
     out_path: Path,
@@ -93,21 +86,12 @@ def run_vectors(
     """Run IN through ``engine`` (``model`` or ``rtl``), write OUT; return timings."""
     check_paths(in_path, out_path)
     rows = load_rows(in_path, variant)
-    axis = None
-    if variant.flag_bits and rows.shape[1] == 7:
-        axis = rows[:, 6]
-        bad = ~np.isin(axis, (0.0, 1.0))
-        if bad.any():
-            row = int(np.flatnonzero(bad)[0])
-            raise InputError(f"{in_path} row {row}, column 6: {float(axis[row])!r} is not an axis bit; expected 0 or 1")
-        rows = rows[:, :6]
-    rows_q = quantize_rows(rows, spec, in_path)
     try:
-        vectors = variant.vectors_from_rows(rows_q, spec, axis=axis)
+        vectors = variant.vectors_from_rows(rows, spec, what=str(in_path))
     except RangeError as exc:
-        raise InputError(f"{in_path}: {exc}") from None
+        raise InputError(str(exc)) from None
     except ValueError as exc:
-        raise InputError(f"{in_path}: {exc}") from None
+        raise InputError(str(exc) if str(exc).startswith(str(in_path)) else f"{in_path}: {exc}") from None
     t0 = time.perf_counter()
     if engine == "model":
         out_q = variant.outputs(vectors, spec)

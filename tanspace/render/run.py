@@ -90,10 +90,10 @@ def quantized(inp: Inputs, spec: Spec, names: tuple[str, ...] = ("A", "T", "B", 
 
 
 def rtl_vectors(inp: Inputs, variant: Design, spec: Spec, q: Vectors | None = None) -> Vectors:
-    """The blocks ``variant`` takes, quantised (from ``q``, the :func:`quantized`
-    blocks, when given); an axis block gets the scene's polar axis."""
-    q = q if q is not None else quantized(inp, spec, tuple(b for b in variant.blocks if b != "axis"))
-    return {name: inp.extra["axis"] if name == "axis" else q[name] for name in variant.blocks}
+    """The blocks ``variant`` takes (from ``q``, the :func:`quantized` blocks, when
+    given, else quantised here); an axis block gets the scene's polar axis."""
+    q = q if q is not None else quantized(inp, spec)
+    return variant.blocks_of(spec, A=q["A"], N=q["N"], T=q["T"], B=q["B"], axis=inp.extra["axis"])
 
 
 def split_lh(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from tanspace.model.fixed import quantize
 from tanspace.model.spec import Spec
 from tanspace.registry import Design
 from tanspace.report.data import Measured
@@ -16,9 +15,8 @@ from tanspace.synth.ecp5 import SynthResult, synthesize_all
 
 def measure(variant: Design, spec: Spec, vs: VectorSet, sim: str = "verilator") -> Measured:
     """Full-rate batch run: every output checked against the model (raises otherwise)."""
-    have = {"A": vs.a, "T": vs.t, "B": vs.b, "N": vs.n}
     m = len(vs.a)
-    vectors = {b: np.zeros(m, dtype=np.int64) if b == "axis" else quantize(have[b], spec, b) for b in variant.blocks}
+    vectors = variant.blocks_of(spec, A=vs.a, N=vs.n, T=vs.t, B=vs.b)
     res = run_batch(vectors, variant, spec, sim=sim, jobs=1, chunk=1 << 20)
     return Measured(variant.name, m, res.cycles / m, res.latency, sim)
 

@@ -109,9 +109,8 @@ def design_output(design: str, vs: VectorSet, spec: Spec) -> np.ndarray:
     if design not in DESIGNS:
         raise ValueError(f"design {design!r}: expected one of {DESIGNS}")
     core = family_design(design)
-    have = {"A": a_q, "N": n_q, "T": quantize(vs.t, spec, "T"), "B": quantize(vs.b, spec, "B")}
-    # the sets hold lat-long normals: the y axis is their pole (axis bit 0)
-    vectors = {b: np.zeros(len(a_q), dtype=np.int64) if b == "axis" else have[b] for b in core.blocks}
+    # the sets hold lat-long normals: the y axis is their pole (axis bit 0, the default)
+    vectors = core.blocks_of(spec, A=a_q, N=n_q, T=vs.t, B=vs.b)
     return dequantize(core.outputs(vectors, spec), spec.frac_bits)
 
 

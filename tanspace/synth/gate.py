@@ -22,7 +22,6 @@ from pathlib import Path
 import numpy as np
 
 from tanspace.exits import guarded
-from tanspace.model.fixed import quantize
 from tanspace.model.spec import Spec, parse_spec
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
 from tanspace.registry import CORES, Design, Vectors, get_design
@@ -51,16 +50,10 @@ def gate_vectors(variant: Design, spec: Spec, m: int, seed: int) -> Vectors:
     k = m // 5
     a = unit_sphere(m, rng)
     n = np.concatenate([pole_crowded(k, rng), unit_sphere(m - k, rng)])
-    rows = np.concatenate([quantize(a, spec), quantize(n, spec)], axis=1)
-    vectors: Vectors = {"A": rows[:, :3], "N": rows[:, 3:]}
-    if "T" in variant.blocks:
-        # T, B of a generic frame around N (not the implied one: that is undefined at the pole)
-        t = np.cross(n, unit_sphere(m, rng))
-        t /= np.linalg.norm(t, axis=1, keepdims=True)
-        vectors["T"], vectors["B"] = quantize(t, spec), quantize(np.cross(n, t), spec)
-    if "axis" in variant.blocks:
-        vectors["axis"] = (np.arange(m) % 10 == 0).astype(np.int64)
-    return vectors
+    # T, B of a generic frame around N (not the implied one: that is undefined at the pole)
+    t = np.cross(n, unit_sphere(m, rng))
+    t /= np.linalg.norm(t, axis=1, keepdims=True)
+    return variant.blocks_of(spec, A=a, N=n, T=t, B=np.cross(n, t), axis=(np.arange(m) % 10 == 0).astype(np.int64))
 
 
 @dataclass(frozen=True)
