@@ -75,9 +75,11 @@ bench: roms
 	$(PY) bench/model_speed.py
 	$(PY) bench/sim_speed.py
 
-# ECP5 figures at speed grades 6 (the target) and 8, cached under build/synth/.
+# ECP5 figures at speed grades 6 (the target) and 8 over three placement seeds, then every
+# core in generic CMOS gates; cached under build/synth/.
 synth: roms
 	$(PY) -m tanspace.synth.ecp5 $(ONE_VARIANT)
+	$(PY) -m tanspace.synth.cmos $(ONE_VARIANT)
 
 # Every core's synthesised netlist simulated against the bit-exact model (100,000 vectors each).
 gate: roms

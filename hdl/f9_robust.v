@@ -15,6 +15,9 @@
 //   1/c = y_c 2^j (rsqrt table); d_x and Y' scaled by 2^j, then rounded (ts_narrow_var)
 //   A'x = d_x / c,  A'y = Y' / c,  A'z = A_N        (NORMALIZE_N = 0: 11 multiplications)
 //   A'y, A'z divided by |N| (a second rsqrt, of |N|^2)  (NORMALIZE_N = 1: 14 multiplications)
+//   FINE = 1 (unit normals, TBN's accuracy: 15 multiplications): 1/c linearly interpolated
+//   (ts_rsqrt LINEAR, one more); d_x, Y' normalised to sQ1.W; e = |N|^2 - 1 (Ny^2, one more),
+//   A'y = Y' (1/c)(1 - e/2), A'z = A_N (1 - e/2) (two more): |N| divided out to first order
 // At the exact pole (c^2 = 0) the frame of the limit from the +z side:
 // A' = (Ax, -Ny Az, A_N), the same mux feeding d_x and P.
 //
@@ -33,14 +36,19 @@
 //   d_x, Y' rounded by 2^j_c                               | L_K + V; max(L_YP, L_K) + V
 //   y_n 2^j_n = 1/|N|; k_n              (NORMALIZE_N)     | L_S2 + RS; + 1
 //   A'x = d_x y_c, A'y = Y' (y_c y_n or y_c), A'z = A_N y_n | each product, then rounded
+//   FINE: e (|N|^2 - 1, rounded, saturated in two steps)   | L_E = L_S2 + A + 2N
+//   FINE: y_c (1 - e/2); A_N - A_N e/2                     | L_YCN; L_ZF (each M + N + A)
 //   the result                                             | L_RES (the latest of the three)
 module f9_robust #(
     // W: bits per input/output component, sQ1.(W-2)
     parameter integer W = `TS_W,
     // G: guard fraction bits (the normalised intermediates are sQ2.(W-2+G-1))
     parameter integer G = `TS_G,
-    // the rsqrt table: address bits, image (ts_core.vh)
-    `TS_RSQRT_PARAMS(`TS_ROBUST_RSQRT_ADDR_BITS, `TS_ROBUST_RSQRT_FILE),
+    // 1: TBN's accuracy for unit normals (the linear rsqrt table, |N| to first order);
+    // needs NORMALIZE_N = 0 and NEWTON = 0
+    parameter integer FINE = 0,
+    // the rsqrt table: address bits, image (ts_core.vh); with FINE its words hold slopes too
+    `TS_RSQRT_PARAMS(`TS_ROBUST_RSQRT_ADDR_BITS, `TS_ROBUST_RSQRT_FILE, W + 2 + ((FINE != 0) ? W + 6 - RSQRT_ADDR_BITS : 0)),
     // 1: divide A'y, A'z by |N| (a second rsqrt): correct for non-unit normals
     parameter integer NORMALIZE_N = 1,
     // 1: refine each rsqrt with a Newton step (not needed for the 0.02 degree target)
@@ -74,7 +82,17 @@ module f9_robust #(
     localparam integer N = `TS_NARROW_LAT;
     localparam integer A = `TS_ADD_LAT;
     localparam integer V = `TS_NARROW_VAR_LAT;
-    localparam integer RS = (NEWTON != 0) ? `TS_RSQRT_LAT_NEWTON : `TS_RSQRT_LAT_TABLE;
+    localparam integer RS = (FINE != 0) ? `TS_RSQRT_LAT_LINEAR : (NEWTON != 0) ? `TS_RSQRT_LAT_NEWTON : `TS_RSQRT_LAT_TABLE;
+    // the normalised d_x, Y': sQ2.FK in WM bits, or with FINE sQ1.W in W + 2 bits
+    localparam integer DN_W = (FINE != 0) ? W + 2 : WM;
+    localparam integer DN_F = (FINE != 0) ? W : FK;
+    // FINE: e = |N|^2 - 1 in EW bits with FE fraction bits (+-2**-6); A_N rounded to sQ1.FA for
+    // its correction; the correction A_N e / 2 in CZ_W bits, 2 FI + 1 fraction bits (model/robust.py)
+    localparam integer FE = (W + 7 < 2 * FI) ? W + 7 : 2 * FI;
+    localparam integer EW = FE - 5;
+    localparam integer FA = W;
+    localparam integer AW = W + 2;
+    localparam integer CZ_W = 2 * FI - 2;
     localparam integer A_YP = 3;  // stages of the 50-bit subtraction
     localparam integer L_S1 = M + A;
     localparam integer L_S2 = M + 2 * A;
@@ -89,11 +107,17 @@ module f9_robust #(
     localparam integer L_RN = L_S2 + RS;  // y_n, j_n
     localparam integer L_X = L_DXN + M + N;
     localparam integer L_YY = ((L_RN > L_RC + 1) ? L_RN : L_RC + 1) + M + N;  // y_c y_n rounded
-    localparam integer L_YIN = (NORMALIZE_N != 0) ? ((L_YPN > L_YY) ? L_YPN : L_YY) : L_YPN;
+    localparam integer L_E = L_S2 + A + 2 * N;  // FINE: e
+    localparam integer L_CE = (L_RC + 1 > L_E) ? L_RC + 1 : L_E;
+    localparam integer L_YCN = L_CE + M + N + A;  // FINE: y_c (1 - e/2)
+    localparam integer L_AE = (L_S2 + N > L_E) ? L_S2 + N : L_E;
+    localparam integer L_ZF = L_AE + M + N + A;  // FINE: A_N (1 - e/2)
+    localparam integer L_YIN = (FINE != 0) ? ((L_YPN > L_YCN) ? L_YPN : L_YCN)
+                             : (NORMALIZE_N != 0) ? ((L_YPN > L_YY) ? L_YPN : L_YY) : L_YPN;
     localparam integer L_Y = L_YIN + M + ((NORMALIZE_N != 0) ? V : N);
     localparam integer L_AN = L_S2 + N;  // A_N rounded (to sQ1.FM, or to the output when NORMALIZE_N = 0)
     localparam integer L_ZIN = (L_AN > L_RN + 1) ? L_AN : L_RN + 1;
-    localparam integer L_Z = (NORMALIZE_N != 0) ? L_ZIN + M + V : L_AN;
+    localparam integer L_Z = (FINE != 0) ? L_ZF + N : (NORMALIZE_N != 0) ? L_ZIN + M + V : L_AN;
     localparam integer L_XY = (L_X > L_Y) ? L_X : L_Y;
     localparam integer L_RES = (L_XY > L_Z) ? L_XY : L_Z;
 
@@ -103,6 +127,10 @@ module f9_robust #(
     generate
         if (J_MAX - RANGE > J_C_MIN) begin : g_bad_range
             initial $fatal(1, "f9_robust: the shift range misses j = %0d", J_C_MIN);
+        end
+        if ((FINE != 0 && FINE != 1) || (FINE != 0 && (NORMALIZE_N != 0 || NEWTON != 0))) begin : g_bad_fine
+            initial $fatal(1, "f9_robust: FINE=%0d NORMALIZE_N=%0d NEWTON=%0d: FINE is 0 or 1, and 1 takes neither",
+                           FINE, NORMALIZE_N, NEWTON);
         end
     endgenerate
 
@@ -190,8 +218,8 @@ module f9_robust #(
     wire [WR-1:0] y_c;
     wire signed [7:0] j_c;
     ts_rsqrt #(
-        .W(W), .X_W(PW + 1), .X_FRAC(2 * FI), .ADDR_BITS(RSQRT_ADDR_BITS), .NEWTON(NEWTON), .RSQRT_FILE(RSQRT_FILE),
-        .INIT(RSQRT_INIT)
+        .W(W), .X_W(PW + 1), .X_FRAC(2 * FI), .ADDR_BITS(RSQRT_ADDR_BITS), .NEWTON(NEWTON), .LINEAR(FINE),
+        .RSQRT_FILE(RSQRT_FILE), .INIT(RSQRT_INIT)
     ) u_rsqrt_c (
         .clk(clk),
         .en (en),
@@ -214,29 +242,30 @@ module f9_robust #(
     reg [K_W-1:0] kc_q;
     always @(posedge clk) kc_q <= kc_full[K_W-1:0];
 
-    // ---- d_x and Y' by 2^j_c, rounded to sQ2.FK: shifts 2 FI - FK - j_c and 3 FI - FK - j_c ---------------
+    // ---- d_x and Y' by 2^j_c, rounded to sQ2.FK (FINE: sQ1.W): shifts 2 FI - DN_F - j_c, 3 FI - DN_F - j_c ---
     wire signed [PW:0] dx_k;
     ts_delay #(.DATA_W(PW + 1), .DEPTH(L_K - L_MUX)) u_dx_k (.clk(clk), .en(en), .din(dx_f_q), .dout(dx_k));
-    wire signed [WM-1:0] dxn, ypn;
-    ts_narrow_var #(.IN_W(PW + 1), .SH_MIN(2 * FI - FK - J_MAX), .RANGE(RANGE), .OUT_W(WM), .K_W(K_W)) u_rnd_dx (
+    wire signed [DN_W-1:0] dxn, ypn;
+    ts_narrow_var #(.IN_W(PW + 1), .SH_MIN(2 * FI - DN_F - J_MAX), .RANGE(RANGE), .OUT_W(DN_W), .K_W(K_W)) u_rnd_dx (
         .clk(clk), .en(en), .din(dx_k), .k(kc_q), .dout(dxn)
     );
     wire signed [YP_W-1:0] yp_k;
     wire [K_W-1:0] kc_yp;
     ts_delay #(.DATA_W(YP_W), .DEPTH(L_YP_IN - L_YP)) u_yp_k (.clk(clk), .en(en), .din(yp), .dout(yp_k));
     ts_delay #(.DATA_W(K_W), .DEPTH(L_YP_IN - L_K)) u_kc_yp (.clk(clk), .en(en), .din(kc_q), .dout(kc_yp));
-    ts_narrow_var #(.IN_W(YP_W), .SH_MIN(3 * FI - FK - J_MAX), .RANGE(RANGE), .OUT_W(WM), .K_W(K_W)) u_rnd_yp (
+    ts_narrow_var #(.IN_W(YP_W), .SH_MIN(3 * FI - DN_F - J_MAX), .RANGE(RANGE), .OUT_W(DN_W), .K_W(K_W)) u_rnd_yp (
         .clk(clk), .en(en), .din(yp_k), .k(kc_yp), .dout(ypn)
     );
 
     // ---- A'x = d_x y_c, rounded (level L_X) -----------------------------------------------------------------
-    localparam integer SX = FK + FR - FI;
+    localparam integer SX = DN_F + FR - FI;
+    localparam integer PD_W = DN_W + WR;  // d_x or Y' times a uQ1.FR factor, signed
     wire [WR-1:0] yc_x;
     ts_delay #(.DATA_W(WR), .DEPTH(L_DXN - L_RC - 1)) u_yc_x (.clk(clk), .en(en), .din(yc_q), .dout(yc_x));
-    wire signed [PO_W-1:0] px;
-    ts_mul #(.A_W(WM), .B_W(WR), .B_SIGNED(0)) u_px (.clk(clk), .en(en), .a(dxn), .b(yc_x), .p(px));
+    wire signed [PD_W-1:0] px;
+    ts_mul #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0)) u_px (.clk(clk), .en(en), .a(dxn), .b(yc_x), .p(px));
     wire signed [W-1:0] ox;
-    ts_narrow #(.IN_W(PO_W), .SHIFT(SX), .OUT_W(W)) u_rnd_ox (.clk(clk), .en(en), .din(px), .dout(ox));
+    ts_narrow #(.IN_W(PD_W), .SHIFT(SX), .OUT_W(W)) u_rnd_ox (.clk(clk), .en(en), .din(px), .dout(ox));
 
     wire signed [W-1:0] oy, oz;
     generate
@@ -306,13 +335,76 @@ module f9_robust #(
             ts_narrow_var #(.IN_W(PO_W), .SH_MIN(FM + FR - FI - J_MAX), .RANGE(RANGE), .OUT_W(W), .K_W(K_W)) u_rnd_oz (
                 .clk(clk), .en(en), .din(pz), .k(kn_z), .dout(oz)
             );
+        end else if (FINE != 0) begin : g_fine
+            // ---- e = |N|^2 - 1 = c^2 + Ny^2 - 1, exact, then rounded to EW bits (level L_E) --------------------
+            wire signed [PW-1:0] qy, qy_d;
+            ts_mul #(.A_W(W), .B_W(W)) u_qy (.clk(clk), .en(en), .a(ny), .b(ny), .p(qy));
+            ts_delay #(.DATA_W(PW), .DEPTH(A)) u_qy_d (.clk(clk), .en(en), .din(qy), .dout(qy_d));
+            wire [SUM_W-1:0] s2;
+            ts_add #(.W(SUM_W)) u_s2 (.clk(clk), .en(en), .a({1'b0, c2}), .b({2'b0, qy_d}), .s(s2));
+            localparam [SUM_W-1:0] ONE = {{(SUM_W - 2 * FI - 1) {1'b0}}, 1'b1, {(2 * FI) {1'b0}}};  // 1.0, 2 FI fraction bits
+            wire signed [SUM_W-1:0] eps;
+            ts_add #(.W(SUM_W), .SUB(1)) u_eps (.clk(clk), .en(en), .a(s2), .b(ONE), .s(eps));
+            // rounded, then saturated in two steps (each range check a few bits: it is not on the
+            // latency's path, and one check over all the bits the sum has was the core's slowest path)
+            localparam integer EM_W = (EW + SUM_W - (2 * FI - FE)) / 2;
+            wire signed [EM_W-1:0] e_m;
+            wire signed [EW-1:0] e;
+            ts_narrow #(.IN_W(SUM_W), .SHIFT(2 * FI - FE), .OUT_W(EM_W)) u_rnd_e (.clk(clk), .en(en), .din(eps), .dout(e_m));
+            ts_narrow #(.IN_W(EM_W), .SHIFT(0), .OUT_W(EW)) u_sat_e (.clk(clk), .en(en), .din(e_m), .dout(e));
+
+            // ---- y_cn = y_c (1 - e/2) = y_c - rnd(y_c e / 2**(FE + 1)), uQ1.FR (level L_YCN) ----------------------
+            wire [WR-1:0] yc_ce;
+            wire signed [EW-1:0] e_ce;
+            ts_delay #(.DATA_W(WR), .DEPTH(L_CE - L_RC - 1)) u_yc_ce (.clk(clk), .en(en), .din(yc_q), .dout(yc_ce));
+            ts_delay #(.DATA_W(EW), .DEPTH(L_CE - L_E)) u_e_ce (.clk(clk), .en(en), .din(e), .dout(e_ce));
+            wire signed [WR+EW-1:0] yce;
+            ts_mul #(.A_W(WR), .A_SIGNED(0), .B_W(EW), .B_SIGNED(1)) u_yce (.clk(clk), .en(en), .a(yc_ce), .b(e_ce), .p(yce));
+            wire signed [WR:0] corr_y;
+            ts_narrow #(.IN_W(WR + EW), .SHIFT(FE + 1), .OUT_W(WR + 1)) u_rnd_yce (.clk(clk), .en(en), .din(yce), .dout(corr_y));
+            wire [WR-1:0] yc_s;
+            ts_delay #(.DATA_W(WR), .DEPTH(M + N)) u_yc_s (.clk(clk), .en(en), .din(yc_ce), .dout(yc_s));
+            // Waiver: y_c (1 - e/2) stays below 2: the top bit of the difference is always 0
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire signed [WR:0] ycn_full;
+            /* verilator lint_on UNUSEDSIGNAL */
+            ts_add #(.W(WR + 1), .SUB(1)) u_ycn (.clk(clk), .en(en), .a({1'b0, yc_s}), .b(corr_y), .s(ycn_full));
+
+            // ---- A'y = Y' y_cn, rounded (level L_Y) -----------------------------------------------------------
+            wire signed [DN_W-1:0] ypn_y;
+            wire [WR-1:0] ycn_y;
+            ts_delay #(.DATA_W(DN_W), .DEPTH(L_YIN - L_YPN)) u_ypn_y (.clk(clk), .en(en), .din(ypn), .dout(ypn_y));
+            ts_delay #(.DATA_W(WR), .DEPTH(L_YIN - L_YCN)) u_ycn_y (.clk(clk), .en(en), .din(ycn_full[WR-1:0]), .dout(ycn_y));
+            wire signed [PD_W-1:0] py;
+            ts_mul #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0)) u_py (.clk(clk), .en(en), .a(ypn_y), .b(ycn_y), .p(py));
+            ts_narrow #(.IN_W(PD_W), .SHIFT(SX), .OUT_W(W)) u_rnd_oy (.clk(clk), .en(en), .din(py), .dout(oy));
+
+            // ---- A'z = A_N - rnd(A_N,r e / 2), 2 FI + 1 fraction bits, then rounded (level L_Z) ---------------------
+            wire signed [AW-1:0] an_r, an_ae;
+            wire signed [EW-1:0] e_ae;
+            ts_narrow #(.IN_W(SUM_W), .SHIFT(2 * FI - FA), .OUT_W(AW)) u_rnd_anr (.clk(clk), .en(en), .din(an), .dout(an_r));
+            ts_delay #(.DATA_W(AW), .DEPTH(L_AE - L_S2 - N)) u_an_ae (.clk(clk), .en(en), .din(an_r), .dout(an_ae));
+            ts_delay #(.DATA_W(EW), .DEPTH(L_AE - L_E)) u_e_ae (.clk(clk), .en(en), .din(e), .dout(e_ae));
+            wire signed [AW+EW-1:0] ae;
+            ts_mul #(.A_W(AW), .B_W(EW)) u_ae (.clk(clk), .en(en), .a(an_ae), .b(e_ae), .p(ae));
+            wire signed [CZ_W-1:0] corr_z;
+            ts_narrow #(.IN_W(AW + EW), .SHIFT(FA + FE - 2 * FI), .OUT_W(CZ_W)) u_rnd_ae (
+                .clk(clk), .en(en), .din(ae), .dout(corr_z)
+            );
+            wire signed [SUM_W-1:0] an_z;
+            ts_delay #(.DATA_W(SUM_W), .DEPTH(L_AE + M + N - L_S2)) u_an_z (.clk(clk), .en(en), .din(an), .dout(an_z));
+            wire signed [SUM_W:0] z_full;
+            ts_add #(.W(SUM_W + 1), .SUB(1)) u_zf (
+                .clk(clk), .en(en), .a({an_z, 1'b0}), .b({{(SUM_W + 1 - CZ_W) {corr_z[CZ_W-1]}}, corr_z}), .s(z_full)
+            );
+            ts_narrow #(.IN_W(SUM_W + 1), .SHIFT(FI + 1), .OUT_W(W)) u_rnd_oz (.clk(clk), .en(en), .din(z_full), .dout(oz));
         end else begin : g_unit_n
             // ---- A'y = Y' y_c, A'z = A_N rounded -----------------------------------------------------------
             wire [WR-1:0] yc_y;
             ts_delay #(.DATA_W(WR), .DEPTH(L_YIN - L_RC - 1)) u_yc_y (.clk(clk), .en(en), .din(yc_q), .dout(yc_y));
-            wire signed [PO_W-1:0] py;
-            ts_mul #(.A_W(WM), .B_W(WR), .B_SIGNED(0)) u_py (.clk(clk), .en(en), .a(ypn), .b(yc_y), .p(py));
-            ts_narrow #(.IN_W(PO_W), .SHIFT(SX), .OUT_W(W)) u_rnd_oy (.clk(clk), .en(en), .din(py), .dout(oy));
+            wire signed [PD_W-1:0] py;
+            ts_mul #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0)) u_py (.clk(clk), .en(en), .a(ypn), .b(yc_y), .p(py));
+            ts_narrow #(.IN_W(PD_W), .SHIFT(SX), .OUT_W(W)) u_rnd_oy (.clk(clk), .en(en), .din(py), .dout(oy));
             ts_narrow #(.IN_W(SUM_W), .SHIFT(FI), .OUT_W(W)) u_rnd_oz (.clk(clk), .en(en), .din(an), .dout(oz));
         end
     endgenerate

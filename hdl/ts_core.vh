@@ -22,11 +22,12 @@
 
 // An rsqrt table's parameters (the TBN and robust cores): address bits (1 parity bit
 // + mantissa bits), the image file make generates from model/spec.py, and the same
-// image as one vector of (W + 2)-bit words, for ECP5 synthesis only (ts_rom.v).
-`define TS_RSQRT_PARAMS(ADDR_BITS_DEFAULT, FILE_DEFAULT) \
+// image as one vector of WORD_BITS_-bit words, for ECP5 synthesis only (ts_rom.v):
+// W + 2 for a table of values, more with slopes beside them (ts_rsqrt.v, LINEAR).
+`define TS_RSQRT_PARAMS(ADDR_BITS_DEFAULT, FILE_DEFAULT, WORD_BITS_) \
     parameter integer RSQRT_ADDR_BITS = ADDR_BITS_DEFAULT, \
     parameter RSQRT_FILE = FILE_DEFAULT, \
-    parameter [(1 << RSQRT_ADDR_BITS) * (W + 2) - 1:0] RSQRT_INIT = 0
+    parameter [(1 << RSQRT_ADDR_BITS) * (WORD_BITS_) - 1:0] RSQRT_INIT = 0
 
 // A core's stream ports: valid/ready in and out, in_data IN_W_ bits (the registry's
 // block layout: component 0 in the lowest bits; {Nz, Ny, Nx, Az, Ay, Ax} for the

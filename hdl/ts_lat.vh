@@ -23,4 +23,6 @@
 // y0^2, M y0^2, 3 - t and y0 (3 - t), each product and rounding registered
 `define TS_RSQRT_LAT_TABLE (`TS_NORM_LAT + 1 + `TS_ROM_LAT)
 `define TS_RSQRT_LAT_NEWTON (`TS_RSQRT_LAT_TABLE + `TS_MUL_LAT + 3 * `TS_NARROW_LAT + 2 * `TS_MULW_LAT + `TS_ADD_LAT + 1)
+// ts_rsqrt, linear interpolation: the table, then slope * d, its rounding and the subtraction
+`define TS_RSQRT_LAT_LINEAR (`TS_RSQRT_LAT_TABLE + `TS_MUL_LAT + `TS_NARROW_LAT + `TS_ADD_LAT)
 `endif

@@ -86,7 +86,10 @@ module ts_rom #(
     endfunction
     /* verilator lint_on UNUSEDSIGNAL */
     wire [13:0] pin_addr = {{(14 - ADDR_LSB - ADDR_BITS) {1'b0}}, addr, {ADDR_LSB{1'b0}}};
+    // Waiver: a word that is not a whole number of blocks leaves the last block's top bits unread.
+    /* verilator lint_off UNUSEDSIGNAL */
     wire [BLOCKS*MODE_W-1:0] wide_q;
+    /* verilator lint_on UNUSEDSIGNAL */
     genvar gb;
     for (gb = 0; gb < BLOCKS; gb = gb + 1) begin : g_block
         // Waiver: a 9-bit port drives only DOA[8:0].

@@ -30,6 +30,18 @@ with no negation anywhere.
 
 Formats (W = 16): products exact (2 FI fraction bits), d_x and Y' normalised to
 sQ2.(FI+G-1), rsqrt words uQ1.(W+1), outputs sQ1.FI; round half up, saturate.
+
+``fine`` (the ``precise`` core): TBN's accuracy for unit normals, three changes to
+the unit-normal form (:func:`fine_formats` gives the widths):
+
+* 1/c from the linearly interpolated table (model/rsqrt.py, :func:`rsqrt_linear`):
+  its error is some 1e-7, against the piecewise-constant table's 1.8e-4;
+* |N| divided out to first order: with e = |N|^2 - 1 (exact, rounded to EW bits,
+  FE fraction bits, saturating: a unit normal quantised to W bits has |e| about
+  2**-(W-2)), A'y is Y' (1/c)(1 - e/2) and A'z = A_N (1 - e/2): three
+  multiplications (Ny^2, (1/c) e, A_N e) instead of a second rsqrt;
+* d_x and Y' normalised to sQ1.W (W + 2 bits, one fraction bit more than the robust
+  cores' sQ2.(FI+G-1)), so each output is rounded about once.
 """
 
 from __future__ import annotations
@@ -37,8 +49,8 @@ from __future__ import annotations
 import numpy as np
 
 from .fixed import narrow, round_shift
-from .rom import robust_rsqrt_rom
-from .rsqrt import rsqrt_fixed
+from .rom import robust_rsqrt_rom, rsqrt_lin_rom
+from .rsqrt import rsqrt_fixed, rsqrt_linear
 from .spec import Spec
 
 
@@ -61,6 +73,15 @@ def norm_frac(spec: Spec) -> int:
     return spec.mid_frac - 1
 
 
+def fine_formats(spec: Spec) -> dict[str, int]:
+    """The fine core's widths (fraction bits F*, widths *W): d_x and Y' normalised to
+    sQ1.FD in W + 2 bits; e in EW bits with FE fraction bits (range +-2**-6); A_N
+    rounded to sQ1.FA in W + 2 bits for its correction."""
+    fi = spec.frac_bits
+    fe = min(spec.width + 7, 2 * fi)
+    return {"FD": spec.width, "DW": spec.width + 2, "FE": fe, "EW": fe - 5, "FA": spec.width, "AW": spec.width + 2}
+
+
 def robust_fixed(
     a_q: np.ndarray,
     n_q: np.ndarray,
@@ -70,9 +91,13 @@ def robust_fixed(
     normalize_n: bool = True,
     table: np.ndarray | None = None,
     detail: bool = False,
+    fine: bool = False,
 ):
-    """A' int64 (M, 3) sQ1.FI; ``axis_z`` bool (M,) selects the z polar axis."""
-    if table is None:
+    """A' int64 (M, 3) sQ1.FI; ``axis_z`` bool (M,) selects the z polar axis;
+    ``fine``: the precise core (module docstring; unit normals, no ``normalize_n``)."""
+    if fine and (normalize_n or newton):
+        raise ValueError("the fine form is for unit normals with the linear table: no normalize_n, no newton")
+    if table is None and not fine:
         table = robust_rsqrt_rom(spec)
     a_q = np.asarray(a_q, dtype=np.int64)
     n_q = np.asarray(n_q, dtype=np.int64)
@@ -94,9 +119,37 @@ def robust_fixed(
     yp = ay * c2 - ny * py  # 3 FI fraction bits, exact
     yp = np.where(axis_z, -yp, yp)  # the reflection's sign, undone (operands swapped)
 
-    y_c, j_c, det = rsqrt_fixed(c2, 2 * fi, spec, table, newton)
+    if fine:
+        y_c, j_c, det = rsqrt_linear(c2, 2 * fi, spec, *rsqrt_lin_rom(spec))
+    else:
+        y_c, j_c, det = rsqrt_fixed(c2, 2 * fi, spec, table, newton)
     y_c = np.where(pole, 1 << fr, y_c)
     j_c = np.where(pole, 0, j_c)
+    if fine:
+        f = fine_formats(spec)
+        fd = f["FD"]
+        dxn = narrow(dx, 2 * fi - fd - j_c, f["DW"])
+        ypn = narrow(yp, 3 * fi - fd - j_c, f["DW"])
+        e = narrow(c2 + ny * ny - (1 << (2 * fi)), 2 * fi - f["FE"], f["EW"])  # |N|^2 - 1
+        y_cn = y_c - round_shift(y_c * e, f["FE"] + 1)  # (1/c)(1 - e/2), uQ1.FR
+        an_r = narrow(an, 2 * fi - f["FA"], f["AW"])
+        z_full = (an << 1) - round_shift(an_r * e, f["FA"] + f["FE"] - 2 * fi)  # A_N (1 - e/2), 2 FI + 1 bits
+        out = np.stack(
+            [narrow(dxn * y_c, fd + fr - fi, w), narrow(ypn * y_cn, fd + fr - fi, w), narrow(z_full, fi + 1, w)],
+            axis=1,
+        )
+        if detail:
+            return out, {
+                "c2": c2,
+                "pole": pole,
+                "j_c": j_c,
+                "y_c": y_c,
+                "dxn": dxn,
+                "ypn": ypn,
+                "e": e,
+                "idx": det["idx"],
+            }
+        return out
 
     dxn = narrow(dx, 2 * fi - fk - j_c, wm)
     ypn = narrow(yp, 3 * fi - fk - j_c, wm)

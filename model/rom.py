@@ -139,6 +139,31 @@ def rsqrt_rom(spec: Spec, bits: int | None = None) -> np.ndarray:
     return quantize_unsigned(rsqrt_values(spec, bits), spec.rsqrt_frac, spec.rsqrt_word_bits)
 
 
+def rsqrt_lin_rom(spec: Spec) -> tuple[np.ndarray, np.ndarray]:
+    """The linear rsqrt table (``rsqrt_addr_bits``): per entry f(m_k) = 1/sqrt(m_k) at
+    its interval's left end (uQ1.(W+1)), and the slope f(m_k) - f(m_k+1) in FR + 4
+    fraction bits, both from values rounded half up (int64 arrays)."""
+    half = spec.rsqrt_depth // 2
+    k = np.arange(half + 1, dtype=np.float64)
+    fr, extra = spec.rsqrt_frac, spec.RSQRT_LIN_SLOPE_EXTRA
+    y0, slope = [], []
+    for parity in (0, 1):
+        f = 1.0 / np.sqrt((1.0 + parity) * (1.0 + k / half))
+        ends = np.floor(f * (1 << (fr + extra)) + 0.5).astype(np.int64)
+        y0.append(quantize_unsigned(f[:-1], fr, spec.rsqrt_word_bits))
+        slope.append(ends[:-1] - ends[1:])
+    y0_all, slope_all = np.concatenate(y0), np.concatenate(slope)
+    if slope_all.max() >= 1 << spec.rsqrt_lin_slope_bits:
+        raise ValueError(f"a slope needs more than {spec.rsqrt_lin_slope_bits} bits")  # the spec's bound is wrong
+    return y0_all, slope_all
+
+
+def rsqrt_lin_words(spec: Spec) -> np.ndarray:
+    """The linear table's words as the ROM holds them: {slope, f(m_k)}."""
+    y0, slope = rsqrt_lin_rom(spec)
+    return (slope << spec.rsqrt_word_bits) | y0
+
+
 def robust_rsqrt_rom(spec: Spec) -> np.ndarray:
     """The robust formula (9)'s rsqrt table (``robust_rsqrt_addr_bits``)."""
     return rsqrt_rom(spec, spec.robust_rsqrt_addr_bits)
@@ -176,6 +201,7 @@ def rom_paths(spec: Spec, out_dir: Path) -> dict[str, Path]:
         "ar": out_dir / ar_name,
         "rsqrt": out_dir / rs(spec.rsqrt_addr_bits),
         "rsqrt_robust": out_dir / rs(spec.robust_rsqrt_addr_bits),
+        "rsqrt_lin": out_dir / f"rsqrt_lin_w{spec.width}_s{spec.rsqrt_addr_bits}.hex",
     }
 
 
@@ -183,7 +209,7 @@ def write_roms(spec: Spec, out_dir: Path) -> dict[str, Path]:
     """Write the images for ``spec`` (only when their content changed); return their paths."""
     out_dir.mkdir(parents=True, exist_ok=True)
     paths = rom_paths(spec, out_dir)
-    ar_path, rs_path, rb_path = paths["ar"], paths["rsqrt"], paths["rsqrt_robust"]
+    ar_path, rs_path, rb_path, rl_path = paths["ar"], paths["rsqrt"], paths["rsqrt_robust"], paths["rsqrt_lin"]
     images = {
         ar_path: hex_image(
             ar_rom(spec),
@@ -201,6 +227,13 @@ def write_roms(spec: Spec, out_dir: Path) -> dict[str, Path]:
             robust_rsqrt_rom(spec),
             spec.rsqrt_word_bits,
             f"1/sqrt(m), {1 << spec.robust_rsqrt_addr_bits} x uQ1.{spec.rsqrt_frac}, {spec.rsqrt_sample}; "
+            "generated from model/spec.py, do not edit",
+        ),
+        rl_path: hex_image(
+            rsqrt_lin_words(spec),
+            spec.rsqrt_lin_word_bits,
+            f"1/sqrt(m) linear, {spec.rsqrt_depth} x {{slope uQ0.{spec.rsqrt_frac + spec.RSQRT_LIN_SLOPE_EXTRA} "
+            f"({spec.rsqrt_lin_slope_bits} bits), f(left end) uQ1.{spec.rsqrt_frac}}}; "
             "generated from model/spec.py, do not edit",
         ),
     }

@@ -10,6 +10,12 @@ For an unsigned integer ``X`` with ``frac`` fraction bits (value x > 0)::
     y0 = TABLE[parity * 2**(S-1) + next S-1 bits of X after the leading one]   uQ1.(W+1)
     1/sqrt(x) ~= y * 2**j
 
+Linear interpolation (:func:`rsqrt_linear`): each entry holds f(m_k) at its interval's
+left end and the slope s_k = f(m_k) - f(m_k+1) (FR + 4 fraction bits); with d the D
+mantissa bits after the index (:attr:`Spec.rsqrt_lin_delta_bits`)::
+
+    y = f(m_k) - rnd(s_k d / 2**(D + 4))                uQ1.(W+1)
+
 Newton step (when enabled), all roundings half up::
 
     M   = rnd(x * 4**j, to FN = W + 2 fraction bits)    uQ2.FN (4.0 possible: 3 int bits)
@@ -57,6 +63,32 @@ def rsqrt_fixed(
     y = newton_step(y0, m, spec)
     detail.update(m=m)
     return y, j, detail
+
+
+def _mantissa_bits(x: np.ndarray, p: np.ndarray, start: int, bits: int) -> np.ndarray:
+    """The ``bits`` bits of ``x`` that follow its leading one (at ``p``) after ``start``
+    bits, zeros beyond its end."""
+    below = p - start - bits
+    k = np.where(below >= 0, x >> np.maximum(below, 0), x << np.maximum(-below, 0))
+    return k & ((1 << bits) - 1)
+
+
+def rsqrt_linear(
+    x: np.ndarray, frac: int, spec: Spec, y0: np.ndarray, slope: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """(y, j, detail) as :func:`rsqrt_fixed`, from the linear table (``y0`` the left
+    ends, ``slope`` the slopes, :func:`tanspace.model.rom.rsqrt_lin_rom`)."""
+    x = np.asarray(x, dtype=np.int64)
+    half_bits = len(y0).bit_length() - 2
+    p = leading_one(x)
+    e = p - frac
+    parity = e & 1
+    j = (parity - e) >> 1
+    idx = (parity << half_bits) | _mantissa_bits(x, p, 0, half_bits)
+    dbits = spec.rsqrt_lin_delta_bits
+    d = _mantissa_bits(x, p, half_bits, dbits)
+    corr = round_shift(slope[idx] * d, dbits + spec.RSQRT_LIN_SLOPE_EXTRA)
+    return y0[idx] - corr, j, {"idx": idx, "j": j, "d": d}
 
 
 def newton_step(y0: np.ndarray, m: np.ndarray, spec: Spec) -> np.ndarray:

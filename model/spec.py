@@ -146,6 +146,28 @@ class Spec:
     def rsqrt_frac(self) -> int:
         return self.rsqrt_word_bits - 1
 
+    # ---- the linearly interpolated rsqrt table (the fine robust core) -------------------
+    #: extra fraction bits of the interpolation slopes, below the table word's
+    RSQRT_LIN_SLOPE_EXTRA = 4
+
+    @property
+    def rsqrt_lin_slope_bits(self) -> int:
+        """Unsigned width of a slope, f(m_k) - f(m_k+1) in FR + 4 fraction bits: below
+        2**-S (f = 1/sqrt is convex with f'(1) = -1/2, an interval 2**-(S-1) wide), so
+        below 2**(FR + 4 - S) (one bit more: the rounded ends may reach it)."""
+        return self.rsqrt_frac + self.RSQRT_LIN_SLOPE_EXTRA - self.rsqrt_addr_bits + 1
+
+    @property
+    def rsqrt_lin_delta_bits(self) -> int:
+        """D: the mantissa bits after the table index that the slope multiplies
+        (dropping the rest costs at most 2**-4 of the word's LSB)."""
+        return self.rsqrt_frac - self.rsqrt_addr_bits + 4
+
+    @property
+    def rsqrt_lin_word_bits(self) -> int:
+        """A linear-table word: {slope, f(m_k)}."""
+        return self.rsqrt_lin_slope_bits + self.rsqrt_word_bits
+
     @property
     def newton_frac(self) -> int:
         """FN: fraction bits of the Newton-step operands (m, y0^2, m*y0^2): W + 2."""

@@ -261,6 +261,20 @@ MUTANTS: tuple[Mutant, ...] = (
         "base = 1.0 + 2.0 * parity",
         ("pytest:tests/test_rom.py",),
     ),
+    Mutant(
+        "precise: the first-order 1/|N| adds e/2 instead of taking it off",
+        "hdl/f9_robust.v",
+        "ts_add #(.W(WR + 1), .SUB(1)) u_ycn",
+        "ts_add #(.W(WR + 1), .SUB(0)) u_ycn",
+        ("sim:precise",),
+    ),
+    Mutant(
+        "rsqrt (linear): the slope's product scaled one bit short",
+        "hdl/ts_rsqrt.v",
+        ".IN_W(SL_W + D + 1), .SHIFT(D + 4)",
+        ".IN_W(SL_W + D + 1), .SHIFT(D + 3)",
+        ("pytest:tests/test_blocks.py::test_ts_rsqrt",),
+    ),
     # ---- the classes an independent list of bugs got through (each caught by its own test) --------
     Mutant(
         "ar_addr: a narrow input's address one entry off (W < 12 only)",

@@ -88,6 +88,7 @@ class Design:
             "ar": f"A_R {spec.rom_depth}",
             "rsqrt": f"rsqrt {spec.rsqrt_depth} + Newton",
             "rsqrt_robust": f"rsqrt {1 << spec.robust_rsqrt_addr_bits}",
+            "rsqrt_lin": f"rsqrt {spec.rsqrt_depth}, linear",
         }
         return " + ".join(names[t] for t in self.tables)
 
@@ -135,7 +136,9 @@ class Design:
 
     def table_words(self, table: str, spec: Spec) -> int:
         """Bits of one word of ``table``."""
-        return spec.rom_word_bits if table == "ar" else spec.rsqrt_word_bits
+        if table == "ar":
+            return spec.rom_word_bits
+        return spec.rsqrt_lin_word_bits if table == "rsqrt_lin" else spec.rsqrt_word_bits
 
     def table_param(self, table: str) -> str:
         """The top's parameter that takes ``table``'s image as one vector (ECP5 synthesis)."""
@@ -240,10 +243,10 @@ def _tbn(v: Vectors, spec: Spec) -> np.ndarray:
     return tbn_fixed(v["A"], v["T"], v["B"], v["N"], spec)
 
 
-def _robust(normalize_n: bool, axis_select: bool = True) -> Callable[[Vectors, Spec], np.ndarray]:
+def _robust(normalize_n: bool, axis_select: bool = True, fine: bool = False) -> Callable[[Vectors, Spec], np.ndarray]:
     def model(v: Vectors, spec: Spec) -> np.ndarray:
         axis = v["axis"].astype(bool) if axis_select else None  # without the select the bit is wired off
-        return robust_fixed(v["A"], v["N"], spec, axis_z=axis, normalize_n=normalize_n)
+        return robust_fixed(v["A"], v["N"], spec, axis_z=axis, normalize_n=normalize_n, fine=fine)
 
     return model
 
@@ -269,27 +272,36 @@ _F9 = dict(
 
 
 def _robust_core(
-    name: str, summary: str, normalize_n: bool, multipliers: int, latency: int, axis_select: bool = True
+    name: str,
+    summary: str,
+    normalize_n: bool,
+    multipliers: int,
+    latency: int,
+    axis_select: bool = True,
+    fine: bool = False,
 ) -> Design:
     """One f9_robust configuration (1 vector per cycle); without the axis select it is
-    built for the synthesis comparison only."""
+    built for the synthesis comparison only; ``fine``: TBN's accuracy for unit normals
+    (the linear rsqrt table, |N| divided out to first order)."""
     return Design(
         name,
         "f9_robust",
         f"{summary}, 1 vector/cycle",
         _sources("f9_robust", *_RSQRT, "f9_axis_swap.v"),
         blocks=("A", "N", "axis"),
-        tables=("rsqrt_robust",),
-        model=_robust(normalize_n, axis_select),
+        tables=("rsqrt_lin",) if fine else ("rsqrt_robust",),
+        model=_robust(normalize_n, axis_select, fine),
         cycles_per_vector=1,
         latency=latency,
         multipliers=multipliers,
         testbench="tb.test_robust",
         limits=Limits(width=(8, 20), guard=(1, None)),
-        params=(("NORMALIZE_N", int(normalize_n)),) + (() if axis_select else (("AXIS_SELECT", 0),)),
+        params=(("NORMALIZE_N", int(normalize_n)),)
+        + (() if axis_select else (("AXIS_SELECT", 0),))
+        + ((("FINE", 1),) if fine else ()),
         synth_only=not axis_select,
-        family="robust" if normalize_n else "robust_u",
-        sweep=("robust_rsqrt_addr_bits",),
+        family=name,
+        sweep=("rsqrt_addr_bits",) if fine else ("robust_rsqrt_addr_bits",),
     )
 
 
@@ -343,6 +355,15 @@ DESIGNS: dict[str, Design] = {
         ),
         _robust_core("robust", "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select", True, 14, 34),
         _robust_core("robust_u", "robust for unit normals (no |N| division), axis select", False, 11, 29),
+        _robust_core(
+            "precise",
+            "formula (9) at TBN's accuracy for unit normals: 1/c linearly interpolated, |N| divided out to first "
+            "order, axis select",
+            False,
+            15,
+            32,
+            fine=True,
+        ),
         _robust_core(
             "robust_noaxis", "robust without the polar-axis select (synthesis comparison only)", True, 14, 34, False
         ),

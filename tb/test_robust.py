@@ -23,10 +23,12 @@ from tb.runner import run_regression
 from tb.shared_tests import log_final, run_directed, run_stimulus, stream_tests
 
 NORMALIZE = bool(dict(VARIANT.params).get("NORMALIZE_N", 1))
+FINE = bool(dict(VARIANT.params).get("FINE", 0))  # the precise core: the linear rsqrt table
+TABLE_BITS = SPEC.rsqrt_addr_bits if FINE else SPEC.robust_rsqrt_addr_bits
 COVERAGE = Coverage(
     "robust",
     {
-        "rsqrt entry (c^2)": [str(i) for i in range(1 << SPEC.robust_rsqrt_addr_bits)],
+        "rsqrt entry (c^2)": [str(i) for i in range(1 << TABLE_BITS)],
         "exponent j of 1/c": ["0", "1", "2..FI-1", "FI (c ~ 1 LSB)"],
         "exact pole (fallback frame)": ["axis y", "axis z"],
         "axis select": ["y", "z"],
@@ -46,11 +48,15 @@ def exact_local(rows: np.ndarray) -> np.ndarray:
 def finish(bench: Bench) -> None:
     rows, outs = bench.passed()
     axis = rows[:, 6].astype(bool)
-    model, det = robust_fixed(rows[:, :3], rows[:, 3:6], SPEC, axis_z=axis, normalize_n=NORMALIZE, detail=True)
+    model, det = robust_fixed(
+        rows[:, :3], rows[:, 3:6], SPEC, axis_z=axis, normalize_n=NORMALIZE, fine=FINE, detail=True
+    )
     np.testing.assert_equal(outs, model)
     accepted = bench.all_rows()[np.array(bench.accepted, dtype=np.int64)]
     acc_ax = accepted[:, 6].astype(bool)
-    _, d = robust_fixed(accepted[:, :3], accepted[:, 3:6], SPEC, axis_z=acc_ax, normalize_n=NORMALIZE, detail=True)
+    _, d = robust_fixed(
+        accepted[:, :3], accepted[:, 3:6], SPEC, axis_z=acc_ax, normalize_n=NORMALIZE, fine=FINE, detail=True
+    )
     live = ~d["pole"]
     for i in np.unique(d["idx"][live]):
         COVERAGE.add("rsqrt entry (c^2)", str(int(i)))

@@ -244,18 +244,22 @@ def test_ts_delay_holds_while_disabled(tmp_path, depth):
         # odd fraction widths: the exponent's parity starts the other way
         (1, 36, 31, "rsqrt"),
         (0, 33, 27, "rsqrt_robust"),
+        # linear interpolation (the precise core's 1/c), an even and an odd fraction width
+        (0, 33, 28, "linear"),
+        (0, 33, 27, "linear"),
     ],
 )
 def test_ts_rsqrt(tmp_path, newton, x_w, x_frac, table):
-    from tanspace.model.rom import robust_rsqrt_rom, rsqrt_rom, write_roms
-    from tanspace.model.rsqrt import rsqrt_fixed
+    from tanspace.model.rom import robust_rsqrt_rom, rsqrt_lin_rom, rsqrt_rom, write_roms
+    from tanspace.model.rsqrt import rsqrt_fixed, rsqrt_linear
     from tanspace.model.spec import DEFAULT, NARROW
 
     spec = NARROW if table == "narrow" else DEFAULT
-    key = "rsqrt_robust" if table == "rsqrt_robust" else "rsqrt"
+    key = {"rsqrt_robust": "rsqrt_robust", "linear": "rsqrt_lin"}.get(table, "rsqrt")
     image = write_roms(spec, tmp_path / "rom")[key]
     words = robust_rsqrt_rom(spec) if key == "rsqrt_robust" else rsqrt_rom(spec)
     bits = len(words).bit_length() - 1
+    linear = int(table == "linear")
     rng = np.random.default_rng(x_w + newton)
     x = np.concatenate(
         [
@@ -271,12 +275,17 @@ def test_ts_rsqrt(tmp_path, newton, x_w, x_frac, table):
         "X_FRAC": x_frac,
         "ADDR_BITS": bits,
         "NEWTON": newton,
+        "LINEAR": linear,
         "RSQRT_FILE": f'"{image}"',
     }
     files = ["ts_rsqrt.v", "ts_norm.v", "ts_rom.v", "ts_narrow.v", "ts_mul.v", "ts_mulw.v", "ts_add.v", "ts_delay.v"]
     got = run_block(tmp_path, "ts_rsqrt", params, {"x": (x_w, x)}, {"y": spec.rsqrt_word_bits, "j": 8}, files)
-    y, j, _ = rsqrt_fixed(x, x_frac, spec, words, bool(newton))
-    lat = latency("TS_RSQRT_LAT_NEWTON" if newton else "TS_RSQRT_LAT_TABLE")
+    if linear:
+        y, j, _ = rsqrt_linear(x, x_frac, spec, *rsqrt_lin_rom(spec))
+        lat = latency("TS_RSQRT_LAT_LINEAR")
+    else:
+        y, j, _ = rsqrt_fixed(x, x_frac, spec, words, bool(newton))
+        lat = latency("TS_RSQRT_LAT_NEWTON" if newton else "TS_RSQRT_LAT_TABLE")
     check_delayed(got["y"], y, lat)
     check_delayed(got["j"], to_unsigned(j, 8), lat)
 

@@ -109,3 +109,28 @@ def test_axis_select_is_the_signed_swizzle_exactly():
         via_select = robust_fixed(a_q, n_q, sp, axis_z=np.ones(20000, bool), normalize_n=normalize)
         direct = robust_fixed(sw(a_q), sw(n_q), sp, normalize_n=normalize)
         np.testing.assert_equal(via_select, direct)
+
+
+@pytest.mark.parametrize("name", ["sphere", "pole"])
+def test_precise_is_as_accurate_as_tbn(name):
+    """The precise core (fine form) against TBN on the same 1e6 inputs each set (TBN
+    given the exact frame of N, quantised): its max error against the exact transform
+    of its inputs is at most TBN's, with and without the axis select, at W = 16."""
+    from tanspace.model.f9 import implied_frame
+    from tanspace.model.tbn import tbn_fixed, tbn_float
+
+    sp = DEFAULT
+    a, n = pairs(name, 1_000_000, seed=43)
+    keep = np.hypot(n[:, 0], n[:, 2]) > 0
+    a, n = a[keep], n[keep]
+    a_q, n_q = quantize(a, sp), quantize(n, sp)
+    t, b = implied_frame(n / np.linalg.norm(n, axis=1, keepdims=True))
+    t_q, b_q = quantize(t, sp), quantize(b, sp)
+    d = lambda x: dequantize(x, sp.frac_bits)  # noqa: E731
+    tbn = angle_deg(d(tbn_fixed(a_q, t_q, b_q, n_q, sp)), tbn_float(d(a_q), d(t_q), d(b_q), d(n_q)))
+    for axis in (np.zeros(len(a), bool), np.ones(len(a), bool)):
+        out = d(robust_fixed(a_q, n_q, sp, axis_z=axis, normalize_n=False, fine=True))
+        ref = exact(signed_swizzle(d(a_q), axis), signed_swizzle(d(n_q), axis))
+        ok = np.isfinite(ref).all(1)
+        precise = angle_deg(out[ok], ref[ok])
+        assert precise.max() <= tbn.max(), (precise.max(), tbn.max())

@@ -13,6 +13,8 @@ from tanspace.model.rom import (
     ar_rom_rel_error,
     ar_values,
     robust_rsqrt_rom,
+    rsqrt_lin_rom,
+    rsqrt_lin_words,
     rsqrt_rom,
     rsqrt_rom_rel_error,
     write_roms,
@@ -131,6 +133,44 @@ def test_rsqrt_entries_equal_the_formula_in_decimal(spec, table, sample):
             expect.append(_decimal_word(v, s.rsqrt_frac, s.rsqrt_word_bits))
     words = robust_rsqrt_rom(s) if table == "rsqrt_robust" else rsqrt_rom(s)
     np.testing.assert_equal(words, expect)
+
+
+def test_linear_rsqrt_entries_equal_the_formula_in_decimal(spec):
+    """Every entry of the linear table: f(m_k) = 1/sqrt(m_k) at the interval's left end,
+    round half up to uQ1.(W+1), and the slope, the difference of f at both ends each
+    rounded half up to FR + 4 fraction bits, in 60-digit decimal; the slopes fit the
+    spec's width, and the packed words hold both."""
+    getcontext().prec = 60
+    half = spec.rsqrt_depth // 2
+    fr, extra = spec.rsqrt_frac, spec.RSQRT_LIN_SLOPE_EXTRA
+    y0_expect, slope_expect = [], []
+    for parity in (0, 1):
+        for k in range(half):
+            lo = (1 + parity) * (1 + Decimal(k) / half)
+            hi = (1 + parity) * (1 + Decimal(k + 1) / half)
+            y0_expect.append(_decimal_word(1 / lo.sqrt(), fr, spec.rsqrt_word_bits))
+            ends = [_decimal_word(1 / m.sqrt(), fr + extra, 64) for m in (lo, hi)]
+            slope_expect.append(ends[0] - ends[1])
+    y0, slope = rsqrt_lin_rom(spec)
+    np.testing.assert_equal(y0, y0_expect)
+    np.testing.assert_equal(slope, slope_expect)
+    assert slope.max() < 1 << spec.rsqrt_lin_slope_bits
+    words = rsqrt_lin_words(spec)
+    np.testing.assert_equal(words & ((1 << spec.rsqrt_word_bits) - 1), y0)
+    np.testing.assert_equal(words >> spec.rsqrt_word_bits, slope)
+
+
+def test_linear_rsqrt_is_accurate(spec):
+    """The linear table's result against 1/sqrt, over every mantissa code at 16 bits
+    of it: within 1.5 of its LSB (the interpolation error is some 1e-7 relative)."""
+    from tanspace.model.rsqrt import rsqrt_linear
+
+    frac = 16
+    x = np.arange(1 << frac, 4 << frac, dtype=np.int64)  # m in [1, 4)
+    y, j, _ = rsqrt_linear(x, frac, spec, *rsqrt_lin_rom(spec))
+    got = y * 2.0 ** (j - spec.rsqrt_frac)
+    exact = 1.0 / np.sqrt(x * 2.0**-frac)
+    assert np.abs(got - exact).max() * (1 << spec.rsqrt_frac) <= 1.5
 
 
 def test_rsqrt_table(spec):

@@ -76,6 +76,73 @@ def equal_error_text(pts: list[dict]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _worst_q(data: ReportData, family: str) -> float | None:
+    """A family's max error against the exact transform of its inputs, sphere and pole
+    sets, at the default formats."""
+    acc = data.default_of(family)
+    if acc is None:
+        return None
+    return max(acc.stats_q["sphere"]["max"], acc.stats_q["pole"]["max"])
+
+
+def accuracy_matched_text(data: ReportData) -> list[str]:
+    """The formula (9) cores as accurate as TBN (same inputs, sphere and pole sets, W = 16)
+    against it: multiplications, DSP blocks, transistors, Fmax, input words, error."""
+    from tanspace.registry import get_design
+
+    base = "tbn"
+    t_err = _worst_q(data, base)
+    if t_err is None:
+        return []
+    out = []
+    matched = [
+        n
+        for n in data.measured
+        if n != base
+        and "T" not in get_design(n).blocks
+        and (e := _worst_q(data, get_design(n).family)) is not None
+        and e <= t_err
+    ]
+    if not matched:
+        return [f"- No formula (9) core is as accurate as TBN ({fmt(t_err, 3)} degrees, same inputs)."]
+    tb, tg, td = data.synth_at(base), data.gates.get(base), get_design(base)
+    for name in matched:
+        d = get_design(name)
+        s, g = data.synth_at(name), data.gates.get(name)
+        parts = [
+            f"{d.multipliers} multiplications against {td.multipliers}",
+            f"{d.components} input words against {td.components}",
+            f"{fmt(_worst_q(data, d.family), 3)} degrees max error against {fmt(t_err, 3)} (same inputs, W = 16)",
+        ]
+        if s and tb:
+            parts.append(f"{s.mult18} MULT18X18D against {tb.mult18}")
+            parts.append(
+                f"{s.fmax:.1f} MHz at speed grade {s.target_grade} against {tb.fmax:.1f} (the minimum over seeds)"
+            )
+        if g and tg:
+            parts.append(
+                f"{g.transistors:,} transistors against {tg.transistors:,} ({g.transistors / tg.transistors:.2f}x)"
+            )
+            if s and tb:
+                ratio = (g.transistors / s.mvectors_per_s) / (tg.transistors / tb.mvectors_per_s)
+                parts.append(f"{ratio:.2f}x the transistors per Mvector/s")
+        out.append(f"- At TBN's accuracy, {name}: " + "; ".join(parts) + ".")
+    return out
+
+
+def gates_text(data: ReportData) -> list[str]:
+    """The paper's count against gates: each formula (9) core's transistors over TBN's."""
+    tg = data.gates.get("tbn")
+    if not tg:
+        return []
+    rows = [f"{n} {g.transistors / tg.transistors:.2f}x" for n, g in data.gates.items() if n != "tbn"]
+    return [
+        "- In gates (generic CMOS, tables and FIFO as memories): against TBN's "
+        f"{tg.transistors:,} transistors, " + ", ".join(rows) + ". The paper's count of multiplications (8 "
+        f"against 15 plus a square root and a division) gives {8 / 15:.2f}x."
+    ]
+
+
 def conclusions(data: ReportData) -> str:
     """The "what the data support" section: each claim computed from the data, stated only when it holds."""
     renders = data.renders
@@ -154,6 +221,8 @@ def conclusions(data: ReportData) -> str:
             f"{15 / 8:.2f}x; the multiplier blocks give {tb.mult18 / pp.mult18:.2f}x for pipe and "
             f"{tb.mult18 / rb.mult18:.2f}x for robust."
         )
+    out.extend(accuracy_matched_text(data))
+    out.extend(gates_text(data))
     if data.synth_at("fig2"):
         f2, ii2 = data.synth_at("fig2"), data.synth_at("fig2_ii2")
         text = (

@@ -18,6 +18,7 @@ from pathlib import Path
 
 from tanspace.model.spec import DEFAULT, Spec
 from tanspace.report.sweep import Accuracy
+from tanspace.synth.cmos import GateCount
 from tanspace.synth.ecp5 import SynthResult
 
 SCHEMA = 1  # bump when the layout changes: docs refuse a data file of another schema
@@ -74,6 +75,7 @@ class ReportData:
     ny_edges: list[float]  # bins of 1 - |Ny|
     ny_profiles: dict[str, list[float]]  # label -> max angle per bin (NaN: empty bin)
     meshes: list[dict] = field(default_factory=list)  # per test mesh: tanspace.report.meshes.measure_meshes
+    gates: dict[str, GateCount] = field(default_factory=dict)  # core -> generic CMOS gates at the default formats
 
     # ---- lookups ----------------------------------------------------------------------------------
     def find(self, design: str, **kw) -> Accuracy | None:
@@ -120,6 +122,7 @@ class ReportData:
             "ny_edges": self.ny_edges,
             "ny_profiles": self.ny_profiles,
             "meshes": self.meshes,
+            "gates": {k: g.to_json() for k, g in self.gates.items()},
         }
 
     @classmethod
@@ -144,6 +147,7 @@ class ReportData:
             ny_edges=d["ny_edges"],
             ny_profiles=d["ny_profiles"],
             meshes=d.get("meshes", []),  # absent from data written before the mesh section
+            gates={k: GateCount.from_json(g) for k, g in d.get("gates", {}).items()},
         )
 
     def save(self, path: Path) -> None:

@@ -66,7 +66,13 @@ def plan(form: str) -> Plan:
 def sweep_specs(p: Plan) -> dict[str, list[Spec]]:
     """The formats each accuracy family is measured at (the widths, times the values
     of the Spec fields its registry entry sweeps), and the float ``ny_limit`` at each width."""
-    values = {"rom_addr_bits": p.rom_bits, "rom_sample": p.samples, "robust_rsqrt_addr_bits": p.robust_bits}
+    # the rsqrt tables' sizes share one range of the plan (robust_bits)
+    values = {
+        "rom_addr_bits": p.rom_bits,
+        "rom_sample": p.samples,
+        "robust_rsqrt_addr_bits": p.robust_bits,
+        "rsqrt_addr_bits": p.robust_bits,
+    }
     out: dict[str, list[Spec]] = {}
     for family in families():
         axes = family_design(family).sweep
@@ -114,6 +120,7 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
     measured = {n: measure_core(get_design(n), DEFAULT, sets["sphere"], sim=p.sim) for n in CORES}
     log(f"RTL: {', '.join(f'{n} {m.cycles_per_vector:.2f} cycles/vector' for n, m in measured.items())}")
     synth = {}
+    gates = {}
     swap_cells: dict[str, int] = {}
     if p.synth:
         from tanspace.synth.ecp5 import synthesize_module
@@ -123,6 +130,10 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         others = [Spec(width=w) for w in p.synth_widths if w != DEFAULT.width]
         synth.update(synthesis(["pipe", "tbn", "robust"], others, log=log))
         log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
+        from tanspace.synth.cmos import gate_count
+
+        gates = {n: gate_count(get_design(n), DEFAULT) for n in CORES}
+        log(f"gate counts: {len(gates)} cores ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- renders through the RTL: fig2 beside robust -------------------------------------------
     renders = {}
@@ -170,4 +181,5 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         ny_edges=edges.tolist(),
         ny_profiles=profiles,
         meshes=meshes,
+        gates=gates,
     )

@@ -13,7 +13,7 @@ from tanspace.report.conclusions import conclusions, critical_text, equal_error_
 from tanspace.report.cost import pareto
 from tanspace.report.data import ReportData
 from tanspace.report.meshes import mesh_section
-from tanspace.synth.ecp5 import SPEED_GRADES
+from tanspace.synth.ecp5 import SEEDS, SPEED_GRADES
 
 #: the sweep table's order; families not named here follow in registry order
 SWEEP_FIRST = ("f9", "ny_limit", "robust_u", "robust", "tbn")
@@ -31,13 +31,15 @@ SET_LABEL = {
     "n8": "8-bit normals",
     "nonunit": "|N| in [0.9, 1.1]",
 }
+#: the families whose label is more than their first core's summary (registry)
 DESIGN_LABEL = {
     "f9": "formula (9), uniform A_R ROM (fig2, fig2_ii2, pipe)",
     "ny_limit": "formula (9) with the exact A_R(Ny), float (the limit of any Ny-indexed ROM)",
-    "robust_u": "robust_u: A_R = 1/sqrt(Nx^2+Nz^2), unit normals",
-    "robust": "robust: robust_u plus |N| divided out",
-    "tbn": "TBN + renormalisation (rsqrt table + Newton)",
 }
+
+
+def design_label(family: str) -> str:
+    return DESIGN_LABEL.get(family) or f"{family}: {family_design(family).summary}"
 
 
 def cost_points(data: ReportData) -> list[dict]:
@@ -75,6 +77,28 @@ def cost_points(data: ReportData) -> list[dict]:
     return pts
 
 
+def gates_table(data: ReportData) -> str:
+    """Every core in generic CMOS gates (tanspace/synth/cmos.py), beside its grade-6 clock."""
+    g0 = SPEED_GRADES[0]
+    L = [
+        "In generic CMOS gates (Yosys: flattened, Booth multipliers, ABC to NAND/NOR/NOT, `stat -tech cmos`: "
+        "4 transistors a NAND or NOR, 2 a NOT, 16 a flip-flop; the tables and the output FIFO kept as memories, "
+        f"their bits beside the count, not in it), with the throughput at the grade-{g0} clock (min over seeds):\n",
+        "| datapath | NAND + NOR + NOT | flip-flops | transistors | ROM bits | FIFO RAM bits | Mvectors/s "
+        "| transistors per Mvector/s |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for name, g in data.gates.items():
+        s = data.synth_at(name)
+        mvps = s.mvectors_per_s if s else float("nan")
+        per = f"{g.transistors / mvps:,.0f}" if s else "-"
+        L.append(
+            f"| {name} | {g.gates:,} | {g.ff:,} | {g.transistors:,} | {g.rom_bits:,} | {g.ram_bits:,} "
+            f"| {fmt(mvps, 4)} | {per} |"
+        )
+    return "\n".join(L) + "\n"
+
+
 def default_section(data: ReportData) -> str:
     """The body of "The datapaths at the default formats": the table, the critical paths."""
     measured, synth = data.measured, data.synth
@@ -82,7 +106,8 @@ def default_section(data: ReportData) -> str:
     g0, g8 = SPEED_GRADES[0], SPEED_GRADES[-1]
     L.append(
         "| datapath | multipliers | input words/vector | cycles/vector (sim) | latency (sim) | RTL outputs checked "
-        f"| LUT4 | CCU2C | MULT18X18D | FF | DP16KD | Fmax MHz (grade {g0}) | Fmax MHz (grade {g8}) | Mvectors/s "
+        f"| LUT4 | CCU2C | MULT18X18D | FF | DP16KD | Fmax MHz (grade {g0}, min over seeds) "
+        f"| Fmax MHz (grade {g8}, min) | Mvectors/s "
         "| Mvectors/s per MULT18X18D | max deg, abs(Ny) < 0.9 | p99.9 deg (sphere) "
         "| max deg, pole set, same inputs | max deg (8-bit N) | render PSNR dB | render max LSB |"
     )
@@ -104,15 +129,30 @@ def default_section(data: ReportData) -> str:
             f"| {fmt(acc.stats_q['pole']['max'])} | {fmt(acc.stats['n8']['max'])} "
             f"| {fmt_psnr(acc.render['psnr_db'])} | {acc.render['max_abs_lsb']} |"
         )
+    if synth and any(data.synth_at(n) and data.synth_at(n).fmax_seeds for n in measured):
+        L.append("")
+        L.append("Fmax over the placement seeds, MHz (min / median / max):\n")
+        L.append(f"| datapath | grade {g0} | grade {g8} |")
+        L.append("|---|---|---|")
+        for name in measured:
+            s = data.synth_at(name)
+            if s is not None:
+                cells = [" / ".join(f"{x:.1f}" for x in s.spread(g)) for g in (g0, g8)]
+                L.append(f"| {name} | {cells[0]} | {cells[1]} |")
+    if data.gates:
+        L.append("")
+        L.append(gates_table(data))
     if not synth:
         L.append("\n(Synthesis is skipped in the quick form; `make report` runs it.)")
     L.append(
         "\nCycles per vector and latency (acceptance to output handshake) come from a full-rate run on the batch "
         "path; multipliers are counted in the RTL (tbn: 9 + 3 squares + 3 Newton + 3 scale; robust: 11 + Ny^2 + "
-        "2 for 1/|N|). Input words per vector are the components a renderer reads per transform (formula (9): A "
-        "and N; TBN: A, T, B and N): the memory bandwidth it pays. Synthesis: ECP5 LFE5U-85F, Yosys synth_ecp5 "
-        f"and nextpnr-ecp5 out of context, seed 1; speed grade {g0} is the target (nextpnr's default, the part on "
-        f"the common open boards), grade {g8} the fastest. Mvectors/s = Fmax at grade {g0} / cycles per vector.\n"
+        "2 for 1/|N|; precise: robust_u's 11 + Ny^2 + the interpolation + 2 for the first-order 1/|N|). Input "
+        "words per vector are the components a renderer reads per transform (formula (9): A and N; TBN: A, T, B "
+        "and N): the memory bandwidth it pays. Synthesis: ECP5 LFE5U-85F, Yosys synth_ecp5 and nextpnr-ecp5 out "
+        f"of context, {len(SEEDS)} placement seeds, the Fmax the minimum over them; speed grade {g0} is the target "
+        f"(nextpnr's default, the part on the common open boards), grade {g8} the fastest. Mvectors/s = Fmax at "
+        f"grade {g0} / cycles per vector.\n"
     )
     if synth:
         L.append(f"Critical paths at speed grade {g0} (nextpnr's names of its first and last cells):\n")
@@ -283,7 +323,7 @@ def robust_section(data: ReportData) -> list[str]:
         mults = get_design(variant or "pipe").multipliers
         syn = f"{s.lut4} | {s.ccu2c} | {s.mult18} | {s.dp16kd} | {s.fmax:.1f}" if s else "- | - | - | - | -"
         L.append(
-            f"| {DESIGN_LABEL[design]} | {mults} | {tables} | {fmt(a.stats_q['sphere']['max'])} "
+            f"| {design_label(design)} | {mults} | {tables} | {fmt(a.stats_q['sphere']['max'])} "
             f"| {fmt(a.stats_q['pole']['max'])} | {fmt(a.stats_q['nonunit']['max'])} "
             f"| {a.stats_q['pole']['nan']:,} | {fmt(a.stats['pole']['max'])} | {syn} |"
         )
