@@ -1,7 +1,9 @@
-"""Functional coverage, one API for every bench: named groups of named bins with hit
-counts, sampled from the vectors a DUT accepted and the stall patterns its loop
-produced. After every test the bench writes its bins to ``funcov.json`` in its build
-folder; the regression merges those files across builds and simulators
+"""Functional coverage, one API for every bench, on cocotb-coverage: named groups of
+named bins (each group a ``CoverPoint``), sampled from the vectors a DUT accepted and
+the stall patterns its loop produced. After every test the bench exports its
+coverage database to ``funcov.xml`` in its build folder, with ``funcov.json`` beside
+it (the family, the build, the groups' labels); the regression merges the XML files
+of one family across builds and simulators with cocotb-coverage's ``merge_coverage``
 (tanspace.sim.coverage.merge_functional, run at the end of every pytest session by
 conftest.py) and fails on a bin no build hit. ``make cov`` prints them beside
 Verilator's line and toggle coverage."""
@@ -10,28 +12,49 @@ from __future__ import annotations
 
 import json
 import os
+import re
 from collections.abc import Iterable
 from pathlib import Path
 
-from tanspace.sim.coverage import FUNCOV, report
+from cocotb_coverage.coverage import CoverPoint, coverage_db, coverage_section
+
+from tanspace.sim.build import FUNCOV, FUNCOV_XML
+from tanspace.sim.coverage import report
 
 STALLS = ("idle gap", "backpressure", "gap and backpressure")
 
 
+def ident(label: str) -> str:
+    """A label as an XML element name (cocotb-coverage names its hierarchy by them)."""
+    return re.sub(r"\W+", "_", label).strip("_") or "group"
+
+
 class Coverage:
-    """Groups of bins; every bench has the stall-pattern group."""
+    """Groups of bins, each a cocotb-coverage CoverPoint ``<family>.<group>``; every
+    bench has the stall-pattern group."""
 
     def __init__(self, family: str, groups: dict[str, Iterable[str]]) -> None:
         self.family = family
-        self.groups: dict[str, dict[str, int]] = {g: dict.fromkeys(bins, 0) for g, bins in groups.items()}
-        self.groups["stall pattern"] = dict.fromkeys(STALLS, 0)
+        self.bins = {g: list(bins) for g, bins in groups.items()}
+        self.bins["stall pattern"] = list(STALLS)
+        self.names = {g: f"{ident(family)}.{ident(g)}" for g in self.bins}
+        self._sample = {}
+        for group, bins in self.bins.items():
+            point = CoverPoint(self.names[group], xf=lambda key: key, bins=bins)
+            self._sample[group] = coverage_section(point)(lambda key: None)
+
+    @property
+    def groups(self) -> dict[str, dict[str, int]]:
+        """Each group's bins and their hits, as the database holds them."""
+        return {g: dict(coverage_db[self.names[g]].detailed_coverage) for g in self.bins}
 
     def add(self, group: str, key: str, count: int = 1) -> None:
         """Count ``count`` samples in ``group``'s bin ``key`` (which must be declared)."""
-        bins = self.groups[group]
-        if key not in bins:
+        if key not in self.bins[group]:
             raise KeyError(f"coverage group {group!r} has no bin {key!r}")
-        bins[key] += int(count)
+        sample = self._sample[group]
+        for _ in range(int(count)):
+            sample(key)
 
     def add_counts(self, group: str, counts: dict[str, int]) -> None:
         for key, count in counts.items():
@@ -47,14 +70,21 @@ class Coverage:
         return report(self.groups)
 
     def save(self) -> Path | None:
-        """Write the bins to ``funcov.json`` in the build folder (``TS_BUILD``)."""
+        """Export the database to ``funcov.xml`` in the build folder (``TS_BUILD``), and
+        ``funcov.json`` beside it: the family, the build and the groups' labels."""
         folder = os.environ.get("TS_BUILD")
         if not folder:
             return None
-        path = Path(folder) / FUNCOV
+        xml = Path(folder) / FUNCOV_XML
+        tmp = xml.with_name(f".{xml.name}.tmp")
+        coverage_db.export_to_xml(filename=str(tmp))
+        tmp.replace(xml)
         meta = {k: os.environ.get(f"TS_{k.upper()}", "") for k in ("variant", "sim", "spec")}
         complete = os.environ.get("TS_COMPLETE", "1") == "1"
-        text = json.dumps({"family": self.family, **meta, "complete": complete, "groups": self.groups}, indent=1)
+        text = json.dumps(
+            {"family": self.family, **meta, "complete": complete, "groups": self.names, "bins": self.bins}, indent=1
+        )
+        path = Path(folder) / FUNCOV
         tmp = path.with_suffix(".tmp")
         tmp.write_text(text)
         tmp.replace(path)

@@ -26,7 +26,7 @@ NORMALIZE = bool(dict(VARIANT.params).get("NORMALIZE_N", 1))
 FINE = bool(dict(VARIANT.params).get("FINE", 0))  # the precise core: the linear rsqrt table
 TABLE_BITS = SPEC.rsqrt_addr_bits if FINE else SPEC.robust_rsqrt_addr_bits
 COVERAGE = Coverage(
-    "robust",
+    "precise" if FINE else "robust",  # a family's builds share one structure of bins: precise's table is other
     {
         "rsqrt entry (c^2)": [str(i) for i in range(1 << TABLE_BITS)],
         "exponent j of 1/c": ["0", "1", "2..FI-1", "FI (c ~ 1 LSB)"],

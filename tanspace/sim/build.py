@@ -33,6 +33,7 @@ def rom_files(variant: Design, spec: Spec) -> list[Path]:
 
 # each bench's functional coverage, written in its build folder (tb.coverage)
 FUNCOV = "funcov.json"
+FUNCOV_XML = "funcov.xml"  # the bench's cocotb-coverage database, beside FUNCOV
 
 
 def hdl_params(variant: Design, spec: Spec) -> dict[str, object]:
@@ -116,6 +117,7 @@ def run_testbench(
     bdir.mkdir(parents=True, exist_ok=True)
     # the bench rewrites its functional coverage; an old file must not stand for this run
     (bdir / FUNCOV).unlink(missing_ok=True)
+    (bdir / FUNCOV_XML).unlink(missing_ok=True)
     env = {
         "TS_SPEC": ",".join(f"{k}={v}" for k, v in spec.as_dict().items()),
         "TS_VARIANT": variant.name,
