@@ -15,6 +15,10 @@ SIM     ?= icarus
 VARIANT ?= fig2
 SPEC    ?= default
 SEED    ?=
+SPLITS  ?=
+GROUP   ?=
+# more pytest options for make test (e.g. --store-durations --durations-path tests/durations.json)
+PYTEST_ARGS ?=
 WAVES   ?= 0
 LONG    ?= 0
 JOBS    ?= 2
@@ -42,8 +46,11 @@ roms: bootstrap
 lint: roms
 	@$(PY) -m tanspace.sim.lint
 
+# make test SPLITS=n GROUP=i: the i-th of n shards (pytest-split, by the durations in
+# tests/durations.json); each shard's coverage is merged by python -m tanspace.sim.coverage --merge
+SPLIT_ARGS = $(if $(SPLITS),--splits $(SPLITS) --group $(GROUP) --durations-path tests/durations.json,)
 test: lint
-	$(PY) -m pytest -n $(JOBS) tests tb
+	$(if $(SPLITS),TS_SHARD=$(GROUP)/$(SPLITS) ,)$(PY) -m pytest -n $(JOBS) $(SPLIT_ARGS) $(PYTEST_ARGS) tests tb
 
 test-models: roms
 	$(PY) -m pytest tests

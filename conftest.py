@@ -3,16 +3,21 @@ functional coverage across every build and simulator and fail on a bin none hit.
 
 The merged summary is printed last, after pytest's own short summary, so a failing
 test's message comes first; with tests already failed the empty bins are reported
-as what follows from them, not as one more failure."""
+as what follows from them, not as one more failure. A shard of a split regression
+(``make test SPLITS=n GROUP=i``, TS_SHARD set) reports its builds' coverage and
+leaves the gate to the merge of every shard's (``python -m tanspace.sim.coverage
+--merge``)."""
 
 from __future__ import annotations
 
+import os
 import time
 
 import pytest
 
 _START = time.time()
 _SUMMARY = pytest.StashKey[tuple[str, list[str]]]()
+_SHARD = pytest.StashKey[str]()
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
@@ -28,8 +33,11 @@ def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
     out = BUILD / "cov" / "functional.txt"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text + "\n")
-    session.config.stash[_SUMMARY] = (f"{text}\n-> {out}", empty)
-    if empty and exitstatus == pytest.ExitCode.OK:
+    shard = os.environ.get("TS_SHARD")
+    session.config.stash[_SUMMARY] = (f"{text}\n-> {out}", [] if shard else empty)
+    if shard:
+        session.config.stash[_SHARD] = shard
+    elif empty and exitstatus == pytest.ExitCode.OK:
         session.exitstatus = pytest.ExitCode.TESTS_FAILED
 
 
@@ -41,6 +49,12 @@ def pytest_terminal_summary(terminalreporter, exitstatus: int, config: pytest.Co
     terminalreporter.write_line("")
     for line in text.splitlines():
         terminalreporter.write_line(line)
+    if _SHARD in config.stash:
+        terminalreporter.write_line(
+            f"coverage: shard {config.stash[_SHARD]}: not gated here; merge every shard's build/sim with "
+            "python -m tanspace.sim.coverage --merge DIR ..."
+        )
+        return
     if not empty:
         return
     bins = ", ".join(empty[:8])

@@ -20,29 +20,15 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 from tanspace.exits import guarded
 from tanspace.mesh.testmeshes import write_test_mesh
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from render_memory import map_png
-
-
-def child(cmd: list[str]) -> tuple[float, float]:
-    """(wall seconds, peak RSS MB) of a command run to completion; exits on failure."""
-    t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    _, status, usage = os.wait4(proc.pid, 0)
-    wall = time.perf_counter() - t0
-    err = proc.stderr.read().decode(errors="replace") if proc.stderr else ""
-    if os.waitstatus_to_exitcode(status) != 0:
-        raise SystemExit(f"{' '.join(cmd[2:5])} failed:\n{err[-2000:]}")
-    return wall, usage.ru_maxrss / 1024
+from render_memory import child, map_png
 
 
 def main() -> int:
@@ -71,10 +57,10 @@ def main() -> int:
             ],
         }  # fmt: skip
         # warm the batch build once, outside the timings
-        child([*steps[f"wall {size} (pipe, verilator)"][:-1], "warm"])
+        child([*steps[f"wall {size} (pipe, verilator)"][:-1], "warm"], "the warm-up render")
         results = {}
         for label, cmd in steps.items():
-            runs = [child(cmd) for _ in range(args.repeat)]
+            runs = [child(cmd, label) for _ in range(args.repeat)]
             results[label] = min(runs)
         pixels = {
             name: json.loads((work / name / scene / "stats.json").read_text())["pixels"]

@@ -35,23 +35,30 @@ def map_png(path: Path, n: int) -> None:
     Image.fromarray(np.tile(tile, (reps, reps, 1))[:n, :n]).save(path, compress_level=1)
 
 
-def run(n: int, work: Path, sim: str) -> dict[str, float]:
-    png = work / f"map{n}.png"
-    map_png(png, n)
-    cmd = [sys.executable, "-m", "tanspace.cli", "render", "--normal-map", str(png), "--scene", "wall"]
-    cmd += ["--variant", "pipe", "--sim", sim, "--out", str(work), "--name", f"r{n}"]
+def child(cmd: list[str], what: str) -> tuple[float, float]:
+    """(wall seconds, peak RSS MB, from wait4) of a command run to completion; exits,
+    naming ``what``, if it fails."""
     t0 = time.perf_counter()
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     _, status, usage = os.wait4(proc.pid, 0)
     wall = time.perf_counter() - t0
     err = proc.stderr.read().decode(errors="replace") if proc.stderr else ""
     if os.waitstatus_to_exitcode(status) != 0:
-        raise SystemExit(f"render of {n} x {n} failed:\n{err[-2000:]}")
+        raise SystemExit(f"{what} failed:\n{err[-2000:]}")
+    return wall, usage.ru_maxrss / 1024  # Linux: KiB
+
+
+def run(n: int, work: Path, sim: str) -> dict[str, float]:
+    png = work / f"map{n}.png"
+    map_png(png, n)
+    cmd = [sys.executable, "-m", "tanspace.cli", "render", "--normal-map", str(png), "--scene", "wall"]
+    cmd += ["--variant", "pipe", "--sim", sim, "--out", str(work), "--name", f"r{n}"]
+    wall, rss = child(cmd, f"render of {n} x {n}")
     stats = json.loads((work / f"r{n}" / "wall" / "stats.json").read_text())
     return {
         "n": n,
         "pixels": stats["pixels"],
-        "peak_rss_mb": usage.ru_maxrss / 1024,  # Linux: KiB
+        "peak_rss_mb": rss,
         "wall_s": wall,
         "render_pixels_per_s": stats["pixels_per_s"],
         "mismatches": stats["mismatches"],

@@ -30,9 +30,36 @@ from tanspace.sim.build import BUILD, FUNCOV, FUNCOV_XML, TestbenchFailed, build
 from tanspace.sim.toolchain import ToolchainError
 
 
-def functional_files(since: float) -> list[Path]:
-    """The benches' coverage files written at or after ``since`` (a time.time())."""
-    return sorted(p for p in (BUILD / "sim").glob(f"*/{FUNCOV}") if p.stat().st_mtime >= since)
+def functional_files(since: float, root: Path | None = None) -> list[Path]:
+    """The benches' coverage files (``funcov.json``) under ``root``'s build folders
+    (default: this checkout's ``build/sim``) written at or after ``since`` (a time.time())."""
+    root = BUILD / "sim" if root is None else root
+    return sorted(p for p in root.glob(f"*/{FUNCOV}") if p.stat().st_mtime >= since)
+
+
+def merge_main(argv: list[str] | None = None) -> int:
+    """``python -m tanspace.sim.coverage --merge DIR ...``: the functional coverage of
+    several shards of the regression (each DIR a shard's ``build/sim``, or one folder
+    they all wrote into), merged into one summary; exit 1 on a bin no build hit."""
+    ap = argparse.ArgumentParser(prog="tanspace.sim.coverage --merge", description=merge_main.__doc__.splitlines()[0])
+    ap.add_argument("--merge", nargs="+", type=Path, required=True, metavar="DIR")
+    ap.add_argument("--since", type=float, default=0.0, help="only files written at or after this time.time()")
+    args = ap.parse_args(argv)
+    files = [f for d in args.merge for f in functional_files(args.since, d)]
+    missing = [d for d in args.merge if not d.is_dir()]
+    if missing or not files:
+        print(f"coverage: error: no {FUNCOV} under {', '.join(map(str, missing or args.merge))}", file=sys.stderr)
+        return 2
+    text, empty = merge_functional(files)
+    out = BUILD / "cov" / "functional.txt"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text + "\n")
+    print(text)
+    print(f"-> {out} ({len(files)} builds)")
+    if empty:
+        print(f"coverage: FAILED: {len(empty)} functional coverage bins no build hit: {', '.join(empty[:8])}")
+        return 1
+    return 0
 
 
 def report(groups: dict[str, dict[str, int]]) -> str:
@@ -204,4 +231,6 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
+    if "--merge" in sys.argv[1:]:
+        raise SystemExit(guarded("coverage merge", merge_main))
     raise SystemExit(guarded("make cov", main))

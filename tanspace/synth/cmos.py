@@ -27,8 +27,8 @@ from pathlib import Path
 from tanspace.exits import guarded
 from tanspace.model.spec import Spec, parse_spec
 from tanspace.registry import CORES, Design, get_design
-from tanspace.sim.build import HDL, generated, hdl_params
-from tanspace.synth.ecp5 import SynthError, _rel, _run, _tool, work_dir
+from tanspace.sim.build import HDL, generated
+from tanspace.synth.ecp5 import SynthError, _run, _tool, read_lines, work_dir
 
 SCHEMA = 1
 GATES = "cmos2"  # NAND, NOR (and NOT): the gates stat -tech cmos prices
@@ -66,18 +66,10 @@ class GateCount:
         return cls(**d)
 
 
-def cmos_script(variant: Design, spec: Spec, work) -> str:
-    _, inc = generated(spec)
-    files = " ".join(_rel(HDL / f, work) for f in variant.sources)
-    sets = []
-    for k, v in hdl_params(variant, spec).items():
-        if k.endswith("_FILE"):
-            v = '"' + _rel(Path(str(v).strip('"')), work) + '"'
-        sets.append(f"chparam -set {k} {v} {variant.top}")
+def cmos_script(variant: Design, spec: Spec, work: Path) -> str:
     return "\n".join(
         [
-            f"read_verilog -defer -I{_rel(inc, work)} -I{_rel(HDL, work)} {files}",
-            *sets,
+            *read_lines(variant, spec, work, ecp5=False),
             f"hierarchy -top {variant.top}",
             "proc",
             "flatten",

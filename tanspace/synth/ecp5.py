@@ -167,21 +167,29 @@ def init_params(variant: Design, spec: Spec) -> dict[str, str]:
     return out
 
 
-def yosys_script(variant: Design, spec: Spec, work: Path, top: str | None = None) -> str:
-    """The Yosys script of ``variant`` at ``spec``, paths relative to ``work``."""
+def read_lines(variant: Design, spec: Spec, work: Path, ecp5: bool, top: str | None = None) -> list[str]:
+    """The Yosys lines that read ``variant``'s sources at ``spec`` (paths relative to
+    ``work``) and set its parameters: with ``ecp5`` the synthesis path (TS_ECP5, the
+    tables' contents as parameters), else the simulators' (the tables by file)."""
     _, inc = generated(spec)
     top = top or variant.top
     files = " ".join(_rel(HDL / f, work) for f in variant.sources)
-    params = {**hdl_params(variant, spec), **init_params(variant, spec)}
+    params = {**hdl_params(variant, spec), **(init_params(variant, spec) if ecp5 else {})}
     sets = []
     for k, v in params.items():
         if k.endswith("_FILE"):
             v = '"' + _rel(Path(str(v).strip('"')), work) + '"'
         sets.append(f"chparam -set {k} {v} {top}")
+    define = "-DTS_ECP5 " if ecp5 else ""
+    return [f"read_verilog -defer {define}-I{_rel(inc, work)} -I{_rel(HDL, work)} {files}", *sets]
+
+
+def yosys_script(variant: Design, spec: Spec, work: Path, top: str | None = None) -> str:
+    """The Yosys script of ``variant`` at ``spec``, paths relative to ``work``."""
+    top = top or variant.top
     return "\n".join(
         [
-            f"read_verilog -defer -DTS_ECP5 -I{_rel(inc, work)} -I{_rel(HDL, work)} {files}",
-            *sets,
+            *read_lines(variant, spec, work, ecp5=True, top=top),
             f"synth_ecp5 -top {top} -json netlist.json",
             "tee -q -o stat.json stat -json",
             # the gate-level netlist (tanspace.synth.gate simulates it with Yosys's ECP5 cell models)
