@@ -12,7 +12,8 @@ SHELL := /bin/bash
 VENV    ?= .venv
 PY      := $(VENV)/bin/python
 SIM     ?= icarus
-VARIANT ?= fig2
+# a core of tanspace/registry.py (make sim, make cov; default: Fig. 2 as drawn)
+VARIANT ?=
 SPEC    ?= default
 SEED    ?=
 SPLITS  ?=
@@ -58,7 +59,7 @@ test-models: roms
 test-rtl: roms
 	$(PY) -m pytest -n $(JOBS) tb
 
-# make sim SIM=icarus|verilator VARIANT=fig2|fig2_ii2|pipe [SPEC=narrow] [SEED=n] [WAVES=1]
+# make sim SIM=icarus|verilator VARIANT=<core> [SPEC=narrow] [SEED=n] [WAVES=1]
 sim: roms
 	@SIM=$(SIM) VARIANT=$(VARIANT) SPEC=$(SPEC) SEED=$(SEED) WAVES=$(WAVES) $(PY) -m tanspace.sim.build
 
@@ -66,13 +67,9 @@ sim: roms
 cov: roms
 	@SIM=verilator VARIANT=$(VARIANT) SPEC=$(SPEC) $(PY) -m tanspace.sim.coverage
 
-# The built-in bricks map, all three map scenes, through the paper's datapath and the
-# robust one; then a generated mesh mirrored across x = 0, its map re-baked, through pipe.
+# Fig. 2 as drawn and the robust core on the built-in map, a re-baked mirrored mesh (tanspace/render/quickstart.py)
 render: roms
-	$(PY) -m tanspace.cli render --variant fig2 --out renders
-	$(PY) -m tanspace.cli render --variant robust --out renders
-	$(PY) -m tanspace.cli meshes --out build/meshes
-	$(PY) -m tanspace.cli render --mesh build/meshes/mirrored.glb --mirror-x --variant pipe --name mirrored-pipe --out renders
+	$(PY) -m tanspace.cli quickstart --out renders
 
 # Refresh the README's generated blocks and docs/ from fresh renders and a fresh report.
 docs: render report

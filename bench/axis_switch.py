@@ -19,7 +19,7 @@ import tanspace.mesh.rebake as rebake
 from tanspace.exits import guarded
 from tanspace.mesh.testmeshes import TEST_MESHES
 from tanspace.model.spec import DEFAULT
-from tanspace.registry import get_design
+from tanspace.registry import role
 from tanspace.render.run import model_render
 
 
@@ -30,7 +30,7 @@ def main() -> int:
     args = ap.parse_args()
     from tanspace.report.meshes import mesh_scene
 
-    robust = get_design("robust")
+    robust = role("pole_safe")
     print("| AXIS_SWITCH_C | " + " | ".join(f"{n}: PSNR dB, seam pixels" for n in TEST_MESHES) + " |")
     print("|---|" + "---|" * len(TEST_MESHES))
     with tempfile.TemporaryDirectory(prefix="tanspace-bench-") as tmp:

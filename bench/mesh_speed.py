@@ -26,6 +26,7 @@ from pathlib import Path
 
 from tanspace.exits import guarded
 from tanspace.mesh.testmeshes import write_test_mesh
+from tanspace.registry import role
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from render_memory import child, map_png
@@ -42,7 +43,7 @@ def main() -> int:
         paths = write_test_mesh("torus", work / "mesh", map_size=2048, n_major=128, n_minor=40)
         map_png(work / "wall.png", args.size)
         size = f"{args.size}x{args.size}"
-        through_pipe = ["--variant", "pipe", "--sim", "verilator", "--out", str(work)]
+        through_pipe = ["--variant", role("formula9").name, "--sim", "verilator", "--out", str(work)]
         steps = {
             "rebake 2048 x 2048, 10,240 triangles": [
                 *cli, "rebake", "--mesh", str(paths["obj"]), "--out", str(work / "baked")

@@ -25,6 +25,7 @@ import numpy as np
 from PIL import Image
 
 from tanspace.exits import guarded
+from tanspace.registry import role
 from tanspace.render.maps import default_map
 
 
@@ -52,7 +53,7 @@ def run(n: int, work: Path, sim: str) -> dict[str, float]:
     png = work / f"map{n}.png"
     map_png(png, n)
     cmd = [sys.executable, "-m", "tanspace.cli", "render", "--normal-map", str(png), "--scene", "wall"]
-    cmd += ["--variant", "pipe", "--sim", sim, "--out", str(work), "--name", f"r{n}"]
+    cmd += ["--variant", role("formula9").name, "--sim", sim, "--out", str(work), "--name", f"r{n}"]
     wall, rss = child(cmd, f"render of {n} x {n}")
     stats = json.loads((work / f"r{n}" / "wall" / "stats.json").read_text())
     return {

@@ -161,7 +161,7 @@ MUTANTS: tuple[Mutant, ...] = (
         ("sim:pipe",),
         equivalent="pop is v_q[0] & out_ready, so ~v_q[0] | pop equals ~v_q[0] | out_ready",
     ),
-    # ---- the cores ---------------------------------------------------------------------------
+    # ---- the cores (each mutant edits one core's file, so its label and runs name that core) ---------
     Mutant(
         "pipe: A_R one stage late",
         "hdl/f9_pipe.v",

@@ -72,6 +72,8 @@ class Design:
     # the sink ready: proven as a bound by `make formal`, measured by the report
     latency: int
     multipliers: int  # multiplications per vector, counted in the RTL
+    # where those multiplications are, in words (the report's cost table)
+    multiplier_terms: str
     testbench: str  # the cocotb test module (tb.<name>)
     limits: Limits = Limits()
     params: tuple[tuple[str, int], ...] = ()  # fixed RTL parameters of this design
@@ -90,7 +92,9 @@ class Design:
             "rsqrt_robust": f"rsqrt {1 << spec.robust_rsqrt_addr_bits}",
             "rsqrt_lin": f"rsqrt {spec.rsqrt_depth}, linear",
         }
-        return " + ".join(names[t] for t in self.tables)
+        text = " + ".join(names[t] for t in self.tables)
+        # |N| divided out exactly: the 1/c table is read a second time, for 1/|N|
+        return f"{text} x 2" if dict(self.params).get("NORMALIZE_N") else text
 
     # ---- the stream ------------------------------------------------------------------------------
     @property
@@ -276,6 +280,7 @@ def _robust_core(
     summary: str,
     normalize_n: bool,
     multipliers: int,
+    multiplier_terms: str,
     latency: int,
     axis_select: bool = True,
     fine: bool = False,
@@ -294,6 +299,7 @@ def _robust_core(
         cycles_per_vector=1,
         latency=latency,
         multipliers=multipliers,
+        multiplier_terms=multiplier_terms,
         testbench="tb.test_robust",
         limits=Limits(width=(8, 20), guard=(1, None)),
         params=(("NORMALIZE_N", int(normalize_n)),)
@@ -316,6 +322,7 @@ DESIGNS: dict[str, Design] = {
             cycles_per_vector=4,
             latency=8,
             multipliers=5,
+            multiplier_terms="formula (9)'s 8 on 5 multipliers, MUL5 taking four of them",
             **_F9,
         ),
         Design(
@@ -326,6 +333,7 @@ DESIGNS: dict[str, Design] = {
             cycles_per_vector=2,
             latency=24,
             multipliers=5,
+            multiplier_terms="formula (9)'s 8 on 5 multipliers, two cycles a vector",
             limits=Limits(rom_word_bits_max=18),
             **_F9,
         ),
@@ -337,6 +345,7 @@ DESIGNS: dict[str, Design] = {
             cycles_per_vector=1,
             latency=20,
             multipliers=8,
+            multiplier_terms="formula (9)'s 8",
             **_F9,
         ),
         Design(
@@ -350,28 +359,70 @@ DESIGNS: dict[str, Design] = {
             cycles_per_vector=1,
             latency=55,
             multipliers=18,
+            multiplier_terms="9 + 3 squares + 3 Newton + 3 scale",
             testbench="tb.test_tbn",
             family="tbn",
         ),
-        _robust_core("robust", "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select", True, 14, 34),
-        _robust_core("robust_u", "robust for unit normals (no |N| division), axis select", False, 11, 29),
+        _robust_core(
+            "robust",
+            "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select",
+            True,
+            14,
+            "robust_u's 11 + Ny^2 + 2 for 1/|N|",
+            34,
+        ),
+        _robust_core(
+            "robust_u",
+            "robust for unit normals (no |N| division), axis select",
+            False,
+            11,
+            "5 of A and N + Nx^2, Nz^2 + 2 for Y' + 2 to divide by c",
+            29,
+        ),
         _robust_core(
             "precise",
             "formula (9) at TBN's accuracy for unit normals: 1/c linearly interpolated, |N| divided out to first "
             "order, axis select",
             False,
             15,
+            "robust_u's 11 + Ny^2 + the interpolation + 2 for the first-order 1/|N|",
             32,
             fine=True,
         ),
         _robust_core(
-            "robust_noaxis", "robust without the polar-axis select (synthesis comparison only)", True, 14, 34, False
+            "robust_noaxis",
+            "robust without the polar-axis select (synthesis comparison only)",
+            True,
+            14,
+            "robust's 14",
+            34,
+            False,
         ),
     )
 }
 
 #: the cores users run (synthesis-only entries aside)
 CORES = [d.name for d in DESIGNS.values() if not d.synth_only]
+
+#: What the report compares, and which core stands for each part: the report, the
+#: renders it makes and the CLI's defaults name roles, never cores, so a core takes
+#: over a role (a faster TBN, a better formula (9)) by one edit here.
+ROLES: dict[str, tuple[str, str]] = {
+    "baseline": ("tbn", "TBN with renormalisation: every claim is measured against it"),
+    "as_drawn": ("fig2", "Fig. 2 as the paper draws it (the CLI's default render)"),
+    "as_drawn_modulo": ("fig2_ii2", "Fig. 2's multipliers on a modulo schedule"),
+    "formula9": ("pipe", "formula (9) with the uniform A_R ROM at one vector a cycle"),
+    "pole_safe": ("robust", "formula (9) robust at the poles and for non-unit normals"),
+    "pole_safe_unit": ("robust_u", "the robust formula (9) for unit normals"),
+    "no_axis": ("robust_noaxis", "robust without its polar-axis select: what the select costs"),
+}
+
+
+def role(name: str) -> Design:
+    """The core that plays ``name`` in :data:`ROLES`."""
+    if name not in ROLES:
+        raise ValueError(f"role {name!r}: expected one of {', '.join(ROLES)}")
+    return get_design(ROLES[name][0], include_synth_only=True)
 
 
 def cores_tested_by(testbench: str) -> list[str]:
@@ -403,6 +454,17 @@ def limit_defines() -> str:
 def families() -> list[str]:
     """The accuracy families, in registry order."""
     return list(dict.fromkeys(d.family for d in DESIGNS.values() if not d.synth_only))
+
+
+#: the accuracy families whose cores' summaries do not describe the family
+_FAMILY_SUMMARY = {"f9": "formula (9) with the uniform A_R ROM"}
+
+
+def family_summary(family: str) -> str:
+    """An accuracy family in words, with its cores when it has several."""
+    cores = [d.name for d in DESIGNS.values() if d.family == family and not d.synth_only]
+    text = _FAMILY_SUMMARY.get(family) or family_design(family).summary
+    return f"{family}: {text}" + (f" ({', '.join(cores)})" if len(cores) > 1 else "")
 
 
 def family_design(family: str) -> Design:

@@ -9,7 +9,7 @@ from pathlib import Path
 from tanspace import exits
 from tanspace.inputs import InputError, writable_target
 from tanspace.model.spec import SpecError, parse_spec
-from tanspace.registry import CORES, get_design
+from tanspace.registry import CORES, get_design, role
 from tanspace.render.scenes import MAP_SCENES
 
 
@@ -24,14 +24,20 @@ def _spec_arg(text: str):
         raise argparse.ArgumentTypeError(str(exc)) from None
 
 
-def cmd_vectors(args: argparse.Namespace) -> int:
-    from tanspace.cli.vectors import raw_path, run_vectors
-
+def _core(args: argparse.Namespace):
+    """The core ``--variant`` names, checked to take ``--spec`` (exit 2 otherwise)."""
     variant = get_design(args.variant)
     try:
         variant.check(args.spec)
     except SpecError as exc:
         raise InputError(str(exc)) from None
+    return variant
+
+
+def cmd_vectors(args: argparse.Namespace) -> int:
+    from tanspace.cli.vectors import raw_path, run_vectors
+
+    variant = _core(args)
     stats = run_vectors(args.input, args.output, variant, args.spec, args.engine, raw=args.raw, sim=args.sim, log=_log)
     rate = stats["vectors"] / stats["seconds"] if stats["seconds"] > 0 else float("inf")
     _log(
@@ -133,11 +139,7 @@ def cmd_render(args: argparse.Namespace) -> int:
     from tanspace.render.run import RenderFailed, render_scene
     from tanspace.render.scenes import MAP_SCENES, SCENES, Request
 
-    variant = get_design(args.variant)
-    try:
-        variant.check(args.spec)
-    except SpecError as exc:
-        raise InputError(str(exc)) from None
+    variant = _core(args)
     if args.mesh is not None:
         req = _mesh_request(args)
         req.blocks = variant.blocks
@@ -223,6 +225,20 @@ def cmd_meshes(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_quickstart(args: argparse.Namespace) -> int:
+    """`make render`: the quick start's renders (tanspace.render.quickstart), one after another."""
+    from tanspace.mesh.testmeshes import SHOWCASE, write_test_mesh
+    from tanspace.render.quickstart import map_renders, mesh_render
+
+    writable_target(args.out, "--out", folder=True)
+    parser = build_parser()
+    for r in map_renders():
+        cmd_render(parser.parse_args(["render", *r.args, "--out", str(args.out), "--name", r.name]))
+    write_test_mesh(SHOWCASE, args.meshes)
+    r = mesh_render(args.meshes)
+    return cmd_render(parser.parse_args(["render", *r.args, "--out", str(args.out), "--name", r.name]))
+
+
 def cmd_sweep(args: argparse.Namespace) -> int:
     from tanspace.report.build import rewrite, run
 
@@ -264,7 +280,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("input", type=Path, help="IN.npy, float64 (M, 6): Ax Ay Az Nx Ny Nz")
     p.add_argument("output", type=Path, help="OUT.npy, float64 (M, 3): A'")
     p.add_argument("--engine", choices=("model", "rtl"), default="model")
-    p.add_argument("--variant", choices=CORES, default="fig2")
+    p.add_argument("--variant", choices=CORES, default=role("as_drawn").name)
     p.add_argument("--sim", choices=("icarus", "verilator"), default="verilator")
     p.add_argument("--spec", type=_spec_arg, default=parse_spec("default"), help="format set")
     p.add_argument("--raw", action="store_true", help="also write the integer outputs (OUT.raw.npy)")
@@ -285,7 +301,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--strict-map", action="store_true", help="refuse a map with texels that are not unit normals (exit 2)"
     )
     p.add_argument("--scene", choices=(*MAP_SCENES, "all"), default="all", help="the map scenes (not with --mesh)")
-    p.add_argument("--variant", choices=CORES, default="pipe")
+    p.add_argument("--variant", choices=CORES, default=role("formula9").name)
     p.add_argument("--sim", choices=("auto", "icarus", "verilator"), default="auto")
     p.add_argument("--size", type=_size, default=(384, 384), help="render size WxH of the sphere and of a mesh")
     p.add_argument("--map-size", type=_size, default=(256, 256), help="size of the built-in default map")
@@ -305,6 +321,11 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("meshes", help="write the project's generated test meshes (OBJ, glTF) and their maps")
     p.add_argument("--out", type=Path, default=Path("build/meshes"))
     p.set_defaults(func=cmd_meshes)
+
+    p = sub.add_parser("quickstart", help="`make render`: the built-in map through two cores, and a re-baked mesh")
+    p.add_argument("--out", type=Path, default=Path("renders"))
+    p.add_argument("--meshes", type=Path, default=Path("build/meshes"), help="where the generated mesh is written")
+    p.set_defaults(func=cmd_quickstart)
 
     p = sub.add_parser("sweep", help="the speed-against-error sweep: writes <out>/report.md and its plots")
     p.add_argument("--out", type=Path, default=Path("renders"))

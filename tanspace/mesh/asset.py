@@ -190,6 +190,8 @@ def read_baked(folder: Path, asset: Asset, robust: bool = True) -> tuple[list[Ba
                 f"this render's map is {asset.sources[i]}: re-bake it"
             )
         stem = entry["stem"]
+        # the two maps' names ("f9": polar axis y; "robust": an axis per texel) are file names
+        # of the re-bake's output; which one a core reads follows from its axis block, not its name
         maps = {"robust": None}
         kinds = ("f9", "robust") if robust else ("f9",)
         with ThreadPoolExecutor(max_workers=2) as pool:

@@ -161,6 +161,9 @@ TEST_MESHES: dict[str, TestMesh] = {
     )
 }
 STRENGTH = 6.0  # height units per texel of the maps' slopes
+#: the test mesh `make render` and the report draw through the RTL: its mirrored halves
+#: are the re-bake's hard case (every texel shared), which the mirror flip resolves
+SHOWCASE = "mirrored"
 
 
 def write_test_mesh(name: str, folder: Path, map_size: int = MAP_SIZE, **resolution: int) -> dict[str, Path]:

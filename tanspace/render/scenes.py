@@ -151,6 +151,9 @@ class SceneKind:
     framing: str = "size"  # "size": --size pixels; "map": one texel per pixel
     surface: Callable[..., Geometry] | None = None  # map scenes: (width, height, rows) -> Geometry
     prepare: Callable[[SceneKind, Request], Prepared] | None = None
+    # what the report renders it for through the RTL: "exact" (a frame formula (9) gets
+    # right), "pole" (formula (9)'s singular frame); "": not in the report
+    report_role: str = ""
 
     def ready(self, req: Request) -> Prepared:
         return (self.prepare or _MapScene)(self, req)
@@ -171,6 +174,7 @@ SCENES: dict[str, SceneKind] = {
             "map",
             True,
             surface=lambda w, h, r: sphere(w, h, rows=r),
+            report_role="exact",
         ),
         SceneKind("wall", "the map on a wall, a texel a pixel: formula (9)'s frame exactly", "map", True, "map", wall),
         SceneKind(
@@ -180,6 +184,7 @@ SCENES: dict[str, SceneKind] = {
             True,
             "map",
             floor,
+            report_role="pole",
         ),
         SceneKind(
             "mesh",
@@ -192,6 +197,18 @@ SCENES: dict[str, SceneKind] = {
 }
 #: the scenes a normal map alone renders (`--scene all`)
 MAP_SCENES = tuple(name for name, k in SCENES.items() if k.needs == "map")
+#: the scene a mesh file renders in (`--mesh`)
+MESH_SCENE = next(name for name, k in SCENES.items() if k.needs == "mesh")
+#: the scenes the report renders through the RTL, in registry order
+REPORT_SCENES = tuple(name for name, k in SCENES.items() if k.report_role)
+
+
+def scene_for(report_role: str) -> str:
+    """The scene the report renders for ``report_role`` ("exact" or "pole")."""
+    for name, k in SCENES.items():
+        if k.report_role == report_role:
+            return name
+    raise ValueError(f"report role {report_role!r}: no scene has it")
 
 
 def get_scene(name: str) -> SceneKind:

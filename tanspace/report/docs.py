@@ -27,8 +27,9 @@ from PIL import Image
 from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT
 from tanspace.render.figures import DIFF_RANGE, diff_map
+from tanspace.render.quickstart import map_renders, mesh_render
 from tanspace.render.run import STAT_KEYS, stat_text
-from tanspace.render.scenes import MAP_SCENES
+from tanspace.render.scenes import MAP_SCENES, MESH_SCENE, REPORT_SCENES
 from tanspace.render.shade import psnr_text
 from tanspace.report.build import DATA
 from tanspace.report.conclusions import conclusions
@@ -96,10 +97,10 @@ def side_by_side(renders: Path, scene: str, names: list[str], out: Path) -> None
 
 def renders_block(renders: Path, docs: Path, names: list[str]) -> str:
     lines = []
-    for scene in ("sphere", "floor"):
-        fig = docs / "img" / f"{scene}-fig2-vs-robust.png"
+    for scene in REPORT_SCENES:
+        fig = docs / "img" / f"{scene}-{'-vs-'.join(names)}.png"
         side_by_side(renders, scene, names, fig)
-        lines.append(f"![{scene}: fig2 beside robust](docs/img/{fig.name})\n")
+        lines.append(f"![{scene}: {' beside '.join(names)}](docs/img/{fig.name})\n")
         for n in names:
             src = renders / n / scene / "compare.png"
             dst = docs / "img" / f"{n}-{scene}-compare.png"
@@ -141,13 +142,13 @@ MESH_KEYS = (
 
 def mesh_block(renders: Path, docs: Path, name: str) -> str:
     """The mesh render's compare.png and causes.png, and its figures."""
-    st = _stats(renders, name, "mesh")
+    st = _stats(renders, name, MESH_SCENE)
     lines = []
     for image in ("compare", "causes"):
-        dst = docs / "img" / f"{name}-mesh-{image}.png"
-        shutil.copyfile(renders / name / "mesh" / f"{image}.png", dst)
+        dst = docs / "img" / f"{name}-{MESH_SCENE}-{image}.png"
+        shutil.copyfile(renders / name / MESH_SCENE / f"{image}.png", dst)
         lines.append(f"![mesh, {name}: {image}](docs/img/{dst.name})\n")
-    lines.append(f"Figures from `renders/{name}/mesh/stats.json` (errors in degrees: median / p99 / max):\n")
+    lines.append(f"Figures from `renders/{name}/{MESH_SCENE}/stats.json` (errors in degrees: median / p99 / max):\n")
     lines.append("| key | value |")
     lines.append("|---|---|")
     for key in MESH_KEYS:
@@ -213,8 +214,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--renders", type=Path, default=ROOT / "renders")
     ap.add_argument("--docs", type=Path, default=ROOT / "docs")
     ap.add_argument("--readme", type=Path, default=ROOT / "README.md")
-    ap.add_argument("--names", nargs="+", default=["bricks-fig2", "bricks-robust"])
-    ap.add_argument("--mesh-name", default="mirrored-pipe", help="the mesh render `make render` writes")
+    ap.add_argument("--names", nargs="+", default=[r.name for r in map_renders()], help="the map renders to show")
+    ap.add_argument("--mesh-name", default=mesh_render(Path()).name, help="the mesh render `make render` writes")
     args = ap.parse_args(argv)
     try:
         text = args.readme.read_text()

@@ -18,32 +18,46 @@ from pathlib import Path
 
 import numpy as np
 
+from tanspace.mesh.testmeshes import SHOWCASE
 from tanspace.model.fixed import quantize
 from tanspace.model.metrics import angle_deg
 from tanspace.model.spec import DEFAULT, Spec
-from tanspace.registry import CORES, families, family_design, get_design
+from tanspace.registry import CORES, DESIGNS, families, family_design, get_design, role
 from tanspace.render.maps import default_map
 from tanspace.render.run import model_render, render_scene
-from tanspace.render.scenes import SCENES, Request
+from tanspace.render.scenes import MESH_SCENE, REPORT_SCENES, SCENES, Request, scene_for
 from tanspace.report.cost import measure as measure_core
 from tanspace.report.cost import synthesis
 from tanspace.report.data import Plan, ReportData
 from tanspace.report.meshes import measure_meshes, mesh_scene
-from tanspace.report.sweep import Accuracy, VectorSet, accuracy, ny_profile, vector_sets
+from tanspace.report.sweep import NY_LIMIT, POLE, UNIFORM, Accuracy, VectorSet, accuracy, ny_profile, vector_sets
 
 FORMS = ("quick", "default", "long")
 #: the |Ny| limits of the conclusions' "share of the sphere" figures
 SHARE_THRESHOLDS = (0.9, 0.99)
-#: the curves of the error-against-|Ny| plot: (label, design, spec)
-PROFILES = (
-    ("f9, 1024 left (the paper)", "f9", Spec(rom_sample="left")),
-    ("f9, 1024 mid", "f9", Spec()),
-    ("f9, 1024 minimax", "f9", Spec(rom_sample="minimax")),
-    ("f9, exact A_R(Ny) in float", "ny_limit", Spec()),
-    ("robust_u", "robust_u", Spec()),
-    ("robust", "robust", Spec()),
-    ("tbn", "tbn", Spec()),
-)
+
+
+def profiles() -> tuple[tuple[str, str, Spec], ...]:
+    """The curves of the error-against-|Ny| plot: (label, accuracy family, spec): formula
+    (9)'s ROM at each sample point, its float limit, the robust cores and the baseline."""
+    f9 = role("formula9").family
+    return (
+        (f"{f9}, 1024 left (the paper)", f9, Spec(rom_sample="left")),
+        (f"{f9}, 1024 mid", f9, Spec()),
+        (f"{f9}, 1024 minimax", f9, Spec(rom_sample="minimax")),
+        (f"{f9}, exact A_R(Ny) in float", NY_LIMIT, Spec()),
+        *((d.family, d.family, Spec()) for d in (role("pole_safe_unit"), role("pole_safe"), role("baseline"))),
+    )
+
+
+def report_render_cores() -> tuple[str, str]:
+    """The cores the report renders the map scenes through: Fig. 2 as drawn, and robust."""
+    return role("as_drawn").name, role("pole_safe").name
+
+
+def mesh_render_cores() -> tuple[str, str]:
+    """The cores the report renders the showcase mesh through: formula (9), and robust."""
+    return role("formula9").name, role("pole_safe").name
 
 
 def plan(form: str) -> Plan:
@@ -81,7 +95,7 @@ def sweep_specs(p: Plan) -> dict[str, list[Spec]]:
             for w in p.widths
             for combo in itertools.product(*(values[a] for a in axes))
         ]
-    out["ny_limit"] = [Spec(width=w) for w in p.widths]
+    out[NY_LIMIT] = [Spec(width=w) for w in p.widths]
     return out
 
 
@@ -103,7 +117,7 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
     img_dir.mkdir(parents=True, exist_ok=True)
     sets = vector_sets(form == "quick")
     nmap = default_map(*p.map_size)
-    sphere = SCENES["sphere"].ready(Request(nmap=nmap, size=p.render_size))
+    sphere = SCENES[scene_for("exact")].ready(Request(nmap=nmap, size=p.render_size))
 
     # ---- accuracy sweep -------------------------------------------------------------------
     rows: dict[str, list[Accuracy]] = {}
@@ -111,13 +125,13 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         rows[design] = []
         for spec in design_specs:
             acc = accuracy(design, spec, sets)
-            if design != "ny_limit":
+            if design != NY_LIMIT:
                 acc.render = model_render(sphere, family_design(design), spec)
             rows[design].append(acc)
     log(f"sweep: {sum(len(v) for v in rows.values())} designs measured ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- cost at the default formats: simulation, then synthesis -------------------------------
-    measured = {n: measure_core(get_design(n), DEFAULT, sets["sphere"], sim=p.sim) for n in CORES}
+    measured = {n: measure_core(get_design(n), DEFAULT, sets[UNIFORM], sim=p.sim) for n in CORES}
     log(f"RTL: {', '.join(f'{n} {m.cycles_per_vector:.2f} cycles/vector' for n, m in measured.items())}")
     synth = {}
     gates = {}
@@ -126,19 +140,20 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         from tanspace.synth.ecp5 import synthesize_module
 
         swap_cells = synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": DEFAULT.width})
-        synth = synthesis([*CORES, "robust_noaxis"], [DEFAULT], log=log)
+        synth = synthesis(list(DESIGNS), [DEFAULT], log=log)
         others = [Spec(width=w) for w in p.synth_widths if w != DEFAULT.width]
-        synth.update(synthesis(["pipe", "tbn", "robust"], others, log=log))
+        at_widths = [role(r).name for r in ("formula9", "baseline", "pole_safe")]
+        synth.update(synthesis(at_widths, others, log=log))
         log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
         from tanspace.synth.cmos import gate_count
 
         gates = {n: gate_count(get_design(n), DEFAULT) for n in CORES}
         log(f"gate counts: {len(gates)} cores ({time.perf_counter() - t_start:.0f} s)")
 
-    # ---- renders through the RTL: fig2 beside robust -------------------------------------------
+    # ---- renders through the RTL: Fig. 2 as drawn beside robust ------------------------------------
     renders = {}
-    for variant in ("fig2", "robust"):
-        for scene in ("sphere", "floor"):
+    for variant in report_render_cores():
+        for scene in REPORT_SCENES:
             d = img_dir / "renders" / f"{variant}_{scene}"
             prepared = SCENES[scene].ready(Request(nmap=nmap, size=p.render_size))
             renders[(variant, scene)] = render_scene(
@@ -146,22 +161,24 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
             )
     # ---- meshes: the generated test meshes through every core's model, and one through the RTL ------
     meshes = measure_meshes(img_dir / "meshes", p.render_size, log=log)
-    mirrored, _ = mesh_scene("mirrored", img_dir / "meshes", p.render_size)
-    for variant in ("pipe", "robust"):
-        d = img_dir / "renders" / f"{variant}_mesh"
-        renders[(variant, "mesh")] = render_scene(mirrored, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None)
+    mirrored, _ = mesh_scene(SHOWCASE, img_dir / "meshes", p.render_size)
+    for variant in mesh_render_cores():
+        d = img_dir / "renders" / f"{variant}_{MESH_SCENE}"
+        renders[(variant, MESH_SCENE)] = render_scene(
+            mirrored, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None
+        )
     log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- simulation speed ---------------------------------------------------------------------
     from tanspace.sim.speed import all_rates
 
     k = p.sim_speed_vectors
-    a_q, n_q = quantize(sets["sphere"].a[:k], DEFAULT), quantize(sets["sphere"].n[:k], DEFAULT)
-    speeds = all_rates(get_design("pipe"), DEFAULT, np.concatenate([a_q, n_q], axis=1))
+    a_q, n_q = quantize(sets[UNIFORM].a[:k], DEFAULT), quantize(sets[UNIFORM].n[:k], DEFAULT)
+    speeds = all_rates(role("formula9"), DEFAULT, np.concatenate([a_q, n_q], axis=1))
 
     # ---- |Ny| profile (against the quantised inputs' exact transform) -----------------------------
     edges = np.logspace(-6, 0, 25)
-    profiles = {label: ny_profile(design, spec, sets, edges).tolist() for label, design, spec in PROFILES}
+    curves = {label: ny_profile(design, spec, sets, edges).tolist() for label, design, spec in profiles()}
 
     return ReportData(
         form=form,
@@ -170,8 +187,8 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         cpus=os.cpu_count() or 1,
         plan=p,
         sets={name: len(vs.a) for name, vs in sets.items()},
-        sphere_share_below={t: float(np.mean(np.abs(sets["sphere"].ny) < t)) for t in SHARE_THRESHOLDS},
-        quantisation_only_deg=quantisation_only(sets["pole"]),
+        sphere_share_below={t: float(np.mean(np.abs(sets[UNIFORM].ny) < t)) for t in SHARE_THRESHOLDS},
+        quantisation_only_deg=quantisation_only(sets[POLE]),
         accuracy=rows,
         measured=measured,
         synth=synth,
@@ -179,7 +196,7 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         renders=renders,
         speeds=[(name, float(rate)) for name, rate in speeds],
         ny_edges=edges.tolist(),
-        ny_profiles=profiles,
+        ny_profiles=curves,
         meshes=meshes,
         gates=gates,
     )

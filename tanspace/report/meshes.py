@@ -15,9 +15,9 @@ from pathlib import Path
 from tanspace.mesh.camera import View
 from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
 from tanspace.model.spec import DEFAULT
-from tanspace.registry import CORES, get_design
+from tanspace.registry import CORES, get_design, role
 from tanspace.render.run import model_render
-from tanspace.render.scenes import CAUSES, SCENES, Request
+from tanspace.render.scenes import CAUSES, MESH_SCENE, SCENES, Request
 
 #: float32 attributes a renderer stores per vertex: position, normal, UV, and TBN's tangent (xyz + handedness)
 VERTEX_BYTES = {"position": 12, "normal": 12, "uv": 8, "tangent": 16}
@@ -28,7 +28,7 @@ def mesh_scene(name: str, folder: Path, size: tuple[int, int], log: Callable[[st
     t = TEST_MESHES[name]
     paths = write_test_mesh(name, folder)
     req = Request(size=size, mesh=paths["obj"], mirror_x=t.mirror_x, view=View("perspective", *t.view), log=log)
-    return SCENES["mesh"].ready(req), paths
+    return SCENES[MESH_SCENE].ready(req), paths
 
 
 def measure_meshes(folder: Path, size: tuple[int, int], log: Callable[[str], None] = print) -> list[dict]:
@@ -59,6 +59,11 @@ def measure_meshes(folder: Path, size: tuple[int, int], log: Callable[[str], Non
         )
         log(f"meshes: {name} through {len(cores)} cores")
     return out
+
+
+def _cause_cores() -> tuple[str, str]:
+    """The cores whose errors the section splits by cause: formula (9), and robust."""
+    return role("formula9").name, role("pole_safe").name
 
 
 def _deg(x) -> str:
@@ -119,12 +124,12 @@ def mesh_section(meshes: list[dict], size: tuple[int, int]) -> list[str]:
         "Where the re-baked error comes from, per pixel (its cause, in this order: a texel the mesh's triangles "
         "need different values in; an island's edge, where bilinear filtering reads the gutter; within 0.1 of "
         "the core's polar axis, sqrt(1 - (N . axis)^2) < 0.1; the four texels' polar axes differ (robust "
-        "cores); other), for pipe and robust:\n"
+        "cores); other), for " + " and ".join(_cause_cores()) + ":\n"
     )
     L.append("| mesh | core | cause | pixels | median deg | p99 deg | max deg | max LSB |")
     L.append("|" + "---|" * 8)
     for m in meshes:
-        for core in ("pipe", "robust"):
+        for core in _cause_cores():
             causes = m["cores"].get(core, {}).get("causes", {})
             for cause in CAUSES:
                 c = causes.get(cause)

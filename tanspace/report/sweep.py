@@ -1,8 +1,8 @@
 """Accuracy of every design over the format sweep, on fixed vector sets.
 
-A *design* is a bit-exact model family: ``f9`` (the fig2, fig2_ii2 and pipe
-datapaths compute one function), ``tbn``, ``robust`` and ``robust_u``; and one
-float reference design, ``ny_limit``: formula (9) with the *exact* A_R(Ny) in
+A *design* here is an accuracy family of the registry (the cores of one family
+compute one function: tanspace.registry.families), and one float reference
+design, :data:`NY_LIMIT`: formula (9) with the *exact* A_R(Ny) in
 float64 on the same W-bit inputs, the best any ROM indexed by Ny (uniform or
 not) could do. Accuracy depends only on the spec, so it is swept with the
 NumPy models; the RTL is held to the same models bit for bit (the regression,
@@ -37,7 +37,13 @@ from tanspace.model.tbn import tbn_float
 from tanspace.model.vectorsets import pairs
 from tanspace.registry import families, family_design
 
-DESIGNS = (*families(), "ny_limit")
+#: the vector sets' names, the keys of every figure of an :class:`Accuracy` ("sphere"
+#: is the set of directions uniform on the sphere, not the render scene of that name)
+UNIFORM, POLE, N8, NONUNIT = "sphere", "pole", "n8", "nonunit"
+#: the float reference design: formula (9) with the exact A_R(Ny)
+NY_LIMIT = "ny_limit"
+#: what the sweep measures: every accuracy family, and the float limit
+SWEEP_FAMILIES = (*families(), NY_LIMIT)
 THRESHOLDS = (0.9, 0.99, 0.999)  # |Ny| limits of the "away from the pole" maxima
 
 
@@ -84,14 +90,14 @@ def vector_sets(quick: bool) -> dict[str, VectorSet]:
     """Uniform sphere (1e6), crowded at the pole (1e6), 8-bit normals (1e5),
     |N| in [0.9, 1.1] (1e5); a hundredth of that in the quick form."""
     scale = 100 if quick else 1
-    sizes = {"sphere": 1_000_000, "pole": 1_000_000, "n8": 100_000, "nonunit": 100_000}
+    sizes = {UNIFORM: 1_000_000, POLE: 1_000_000, N8: 100_000, NONUNIT: 100_000}
     return {k: make_set(k, m // scale, seed=100 + i) for i, (k, m) in enumerate(sizes.items())}
 
 
 def design_reference_q(design: str, vs: VectorSet, spec: Spec) -> np.ndarray:
     """The exact result for the inputs the design receives: for TBN its quantised
     A, T, B, N (T and B carry the frame); for the others the quantised A, N."""
-    if design == "ny_limit" or "T" not in family_design(design).blocks:
+    if design == NY_LIMIT or "T" not in family_design(design).blocks:
         return vs.quantised(spec)[2]
     a_q, n_q, _ = vs.quantised(spec)
     d = lambda x: dequantize(x, spec.frac_bits)  # noqa: E731
@@ -101,13 +107,13 @@ def design_reference_q(design: str, vs: VectorSet, spec: Spec) -> np.ndarray:
 
 def design_output(design: str, vs: VectorSet, spec: Spec) -> np.ndarray:
     """The design's A' (float, dequantised) for a vector set at ``spec``: the model of
-    the family's core (the registry's), or for ``ny_limit`` formula (9) in float."""
+    the family's core (the registry's), or for :data:`NY_LIMIT` formula (9) in float."""
     a_q, n_q, _ = vs.quantised(spec)
-    if design == "ny_limit":
+    if design == NY_LIMIT:
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             return f9_float(dequantize(a_q, spec.frac_bits), dequantize(n_q, spec.frac_bits))
-    if design not in DESIGNS:
-        raise ValueError(f"design {design!r}: expected one of {DESIGNS}")
+    if design not in SWEEP_FAMILIES:
+        raise ValueError(f"design {design!r}: expected one of {SWEEP_FAMILIES}")
     core = family_design(design)
     # the sets hold lat-long normals: the y axis is their pole (axis bit 0, the default)
     vectors = core.blocks_of(spec, A=a_q, N=n_q, T=vs.t, B=vs.b)
@@ -163,7 +169,7 @@ def ny_profile(design: str, spec: Spec, sets: dict[str, VectorSet], edges: np.nd
     """Max angle (against the quantised inputs' exact transform) per bin of
     1 - |Ny| (``edges`` ascending), over the sphere and pole sets."""
     gaps, angs = [], []
-    for name in ("sphere", "pole"):
+    for name in (UNIFORM, POLE):
         vs = sets[name]
         out = design_output(design, vs, spec)
         with np.errstate(invalid="ignore"):

@@ -7,39 +7,47 @@ from __future__ import annotations
 import numpy as np
 
 from tanspace.model.reference import TARGET_DEG
-from tanspace.model.spec import DEFAULT
-from tanspace.registry import CORES, family_design, get_design
+from tanspace.model.spec import DEFAULT, Spec
+from tanspace.registry import CORES, DESIGNS, families, family_design, family_summary, get_design, role
+from tanspace.render.scenes import REPORT_SCENES
 from tanspace.report.conclusions import conclusions, critical_text, equal_error_text, fmt, fmt_psnr
 from tanspace.report.cost import pareto
 from tanspace.report.data import ReportData
 from tanspace.report.meshes import mesh_section
+from tanspace.report.sweep import N8, NONUNIT, NY_LIMIT, POLE, UNIFORM
 from tanspace.synth.ecp5 import SEEDS, SPEED_GRADES
 
-#: the sweep table's order; families not named here follow in registry order
-SWEEP_FIRST = ("f9", "ny_limit", "robust_u", "robust", "tbn")
+#: the sweep table's table-size columns: the Spec fields that set a robust core's 1/c table
+TABLE_SIZE_AXES = ("robust_rsqrt_addr_bits", "rsqrt_addr_bits")
 
 
 def sweep_order(data: ReportData) -> list[str]:
-    """The sweep table's families, in the order the report shows them."""
-    return [*(d for d in SWEEP_FIRST if d in data.accuracy), *(d for d in data.accuracy if d not in SWEEP_FIRST)]
+    """The sweep table's families, in the order the report shows them: formula (9), its
+    float limit, the robust cores, the baseline; the others in registry order."""
+    first = (
+        role("formula9").family,
+        NY_LIMIT,
+        role("pole_safe_unit").family,
+        role("pole_safe").family,
+        role("baseline").family,
+    )
+    return [*(d for d in first if d in data.accuracy), *(d for d in data.accuracy if d not in first)]
 
 
 FORM_LABEL = {"quick": "quick form (the regression's)", "default": "default form", "long": "long form (LONG=1)"}
 SET_LABEL = {
-    "sphere": "uniform sphere",
-    "pole": "crowded at the pole",
-    "n8": "8-bit normals",
-    "nonunit": "|N| in [0.9, 1.1]",
-}
-#: the families whose label is more than their first core's summary (registry)
-DESIGN_LABEL = {
-    "f9": "formula (9), uniform A_R ROM (fig2, fig2_ii2, pipe)",
-    "ny_limit": "formula (9) with the exact A_R(Ny), float (the limit of any Ny-indexed ROM)",
+    UNIFORM: "uniform sphere",
+    POLE: "crowded at the pole",
+    N8: "8-bit normals",
+    NONUNIT: "|N| in [0.9, 1.1]",
 }
 
 
 def design_label(family: str) -> str:
-    return DESIGN_LABEL.get(family) or f"{family}: {family_design(family).summary}"
+    """A sweep family in words: the registry's, or the float limit's."""
+    if family == NY_LIMIT:
+        return "formula (9) with the exact A_R(Ny), float (the limit of any Ny-indexed ROM)"
+    return family_summary(family)
 
 
 def cost_points(data: ReportData) -> list[dict]:
@@ -68,13 +76,40 @@ def cost_points(data: ReportData) -> list[dict]:
                 "ram": r.dp16kd,
                 "fmax": r.fmax,
                 "mvps": r.mvectors_per_s,
-                "p999": acc.stats["sphere"]["p999"],
-                "pole_q": acc.stats_q["pole"]["max"],
-                "n8_max": acc.stats["n8"]["max"],
-                "nonunit_q": acc.stats_q["nonunit"]["max"],
+                "p999": acc.stats[UNIFORM]["p999"],
+                "pole_q": acc.stats_q[POLE]["max"],
+                "n8_max": acc.stats[N8]["max"],
+                "nonunit_q": acc.stats_q[NONUNIT]["max"],
             }
         )
     return pts
+
+
+def format_steps(data: ReportData) -> str:
+    """What each step in word width costs, per core synthesised at several widths (the
+    default table sizes): logic, DSP blocks, memories, flip-flops and the grade-6 Fmax."""
+    widths: dict[str, dict[int, object]] = {}
+    for (variant, spec), r in data.synth.items():
+        if spec == Spec(width=spec.width):
+            widths.setdefault(variant, {})[spec.width] = r
+    stepped = {v: dict(sorted(ws.items())) for v, ws in widths.items() if len(ws) > 1}
+    if not stepped:
+        return ""
+    g0 = SPEED_GRADES[0]
+    L = [
+        "The cost of each format step (the default tables; the change from the narrower width in brackets):\n",
+        f"| datapath | W | logic (LUT4 + 2 CCU2C) | MULT18X18D | DP16KD | FF | Fmax MHz (grade {g0}, min) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for variant, ws in stepped.items():
+        prev, prev_fmax = None, 0.0
+        for w, r in ws.items():
+            now = (r.lut4 + 2 * r.ccu2c, r.mult18, r.dp16kd, r.ff)
+            cells = [f"{x}" + ("" if prev is None else f" ({x - p:+d})") for x, p in zip(now, prev or now, strict=True)]
+            fmax = f"{r.fmax:.1f}" + ("" if prev is None else f" ({r.fmax - prev_fmax:+.1f})")
+            L.append(f"| {variant} | {w} | " + " | ".join(cells) + f" | {fmax} |")
+            prev, prev_fmax = now, r.fmax
+    return "\n".join(L) + "\n"
 
 
 def gates_table(data: ReportData) -> str:
@@ -125,8 +160,8 @@ def default_section(data: ReportData) -> str:
         L.append(
             f"| {name} | {v.multipliers} | {v.components} | {m.cycles_per_vector:.3f} | {m.latency} "
             f"| {m.vectors:,} | {syn} "
-            f"| {fmt(acc.below['sphere'][0.9])} | {fmt(acc.stats['sphere']['p999'])} "
-            f"| {fmt(acc.stats_q['pole']['max'])} | {fmt(acc.stats['n8']['max'])} "
+            f"| {fmt(acc.below[UNIFORM][0.9])} | {fmt(acc.stats[UNIFORM]['p999'])} "
+            f"| {fmt(acc.stats_q[POLE]['max'])} | {fmt(acc.stats[N8]['max'])} "
             f"| {fmt_psnr(acc.render['psnr_db'])} | {acc.render['max_abs_lsb']} |"
         )
     if synth and any(data.synth_at(n) and data.synth_at(n).fmax_seeds for n in measured):
@@ -146,13 +181,13 @@ def default_section(data: ReportData) -> str:
         L.append("\n(Synthesis is skipped in the quick form; `make report` runs it.)")
     L.append(
         "\nCycles per vector and latency (acceptance to output handshake) come from a full-rate run on the batch "
-        "path; multipliers are counted in the RTL (tbn: 9 + 3 squares + 3 Newton + 3 scale; robust: 11 + Ny^2 + "
-        "2 for 1/|N|; precise: robust_u's 11 + Ny^2 + the interpolation + 2 for the first-order 1/|N|). Input "
-        "words per vector are the components a renderer reads per transform (formula (9): A and N; TBN: A, T, B "
-        "and N): the memory bandwidth it pays. Synthesis: ECP5 LFE5U-85F, Yosys synth_ecp5 and nextpnr-ecp5 out "
-        f"of context, {len(SEEDS)} placement seeds, the Fmax the minimum over them; speed grade {g0} is the target "
-        f"(nextpnr's default, the part on the common open boards), grade {g8} the fastest. Mvectors/s = Fmax at "
-        f"grade {g0} / cycles per vector.\n"
+        "path; multipliers are counted in the RTL ("
+        + "; ".join(f"{d.name}: {d.multiplier_terms}" for d in DESIGNS.values() if d.name in measured)
+        + "). Input words per vector are the components a renderer reads per transform (formula (9): A and N; "
+        "TBN: A, T, B and N): the memory bandwidth it pays. Synthesis: ECP5 LFE5U-85F, Yosys synth_ecp5 and "
+        f"nextpnr-ecp5 out of context, {len(SEEDS)} placement seeds, the Fmax the minimum over them; speed grade "
+        f"{g0} is the target (nextpnr's default, the part on the common open boards), grade {g8} the fastest. "
+        f"Mvectors/s = Fmax at grade {g0} / cycles per vector.\n"
     )
     if synth:
         L.append(f"Critical paths at speed grade {g0} (nextpnr's names of its first and last cells):\n")
@@ -194,7 +229,7 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
     )
     L.append(
         "- Accuracy comes from the bit-exact models; the RTL equals them bit for bit (the regression, and the "
-        f"{data.sets['sphere']:,} sphere vectors pushed through every RTL datapath below)."
+        f"{data.sets[UNIFORM]:,} sphere vectors pushed through every RTL datapath below)."
     )
     L.append(
         f"- Model renders: the sphere scene of `tanspace render` at {p.render_size[0]}x{p.render_size[1]}, "
@@ -219,7 +254,7 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
     for design in sweep_order(data):
         for a in rows[design]:
             st = a.stats
-            if design == "ny_limit":
+            if design == NY_LIMIT:
                 table, sample = "exact", "-"
             else:
                 core = family_design(design)
@@ -227,10 +262,10 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
                 sample = a.spec.rom_sample if "ar" in core.tables else a.spec.rsqrt_sample
             render = a.render or {"psnr_db": float("nan"), "max_abs_lsb": "-"}  # no model render: "-"
             L.append(
-                f"| {design} | {a.spec.width} | {table} | {sample} | {fmt(st['sphere']['mean'])} "
-                f"| {fmt(st['sphere']['p999'])} | {fmt(st['sphere']['max'])} | {fmt(a.away['pole'])} "
-                f"| {fmt(a.stats_q['pole']['max'])} | {fmt(st['n8']['max'])} "
-                f"| {fmt(a.stats_q['nonunit']['max'])} | {fmt_psnr(render['psnr_db'])} | {render['max_abs_lsb']} |"
+                f"| {design} | {a.spec.width} | {table} | {sample} | {fmt(st[UNIFORM]['mean'])} "
+                f"| {fmt(st[UNIFORM]['p999'])} | {fmt(st[UNIFORM]['max'])} | {fmt(a.away[POLE])} "
+                f"| {fmt(a.stats_q[POLE]['max'])} | {fmt(st[N8]['max'])} "
+                f"| {fmt(a.stats_q[NONUNIT]['max'])} | {fmt_psnr(render['psnr_db'])} | {render['max_abs_lsb']} |"
             )
     L.append("")
     L.append("## Error against |Ny|\n")
@@ -241,11 +276,15 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
         L.append("## Error against hardware cost, throughput against error\n")
         L.append(f"![error against cost]({plots['error_vs_cost']})\n")
         L.append(f"![throughput against error]({plots['throughput_vs_error']})\n")
+        if "error_vs_gates" in plots:
+            L.append(f"![error against gates]({plots['error_vs_gates']})\n")
+        L.append(format_steps(data))
         L.append("## Pareto front\n")
         arr = np.array([[q["p999"], q["pole_q"], q["logic"], q["mult18"], 1.0 / q["mvps"]] for q in pts])
         front = pareto(arr)
         L.append(
-            "Synthesised designs (formula (9): 1024-entry midpoint ROM; robust: 2048-entry table). A design is on "
+            f"Synthesised designs at the default table sizes ({DEFAULT.rom_depth}-entry midpoint A_R ROM; "
+            f"{1 << DEFAULT.robust_rsqrt_addr_bits}-entry 1/c table). A design is on "
             "the front when no other is at least as good in every one of: p99.9 error on the uniform sphere, max "
             "error on the pole set, logic (LUT4 + 2 CCU2C), MULT18X18D, and throughput; and better in one.\n"
         )
@@ -268,8 +307,8 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
 
     L.append("## Simulation speed\n")
     L.append(
-        f"`pipe` at the default formats, the same {p.sim_speed_vectors:,} vectors on every path, every output "
-        "checked against the model; builds excluded.\n"
+        f"`{role('formula9').name}` at the default formats, the same {p.sim_speed_vectors:,} vectors on every "
+        "path, every output checked against the model; builds excluded.\n"
     )
     L.append("| path | vectors/s |")
     L.append("|---|---|")
@@ -283,18 +322,19 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
 
 def robust_lead(data: ReportData) -> str:
     """The robust section's first paragraph: the target and whether it holds."""
-    rob, robu = data.default_of("robust"), data.default_of("robust_u")
-    worst = max(rob.stats_q["sphere"]["max"], rob.stats_q["pole"]["max"])
-    worst_u = max(robu.stats_q["sphere"]["max"], robu.stats_q["pole"]["max"])
-    n_s, n_p = rob.stats_q["sphere"]["n"], rob.stats_q["pole"]["n"]
+    rob_d, robu_d = role("pole_safe"), role("pole_safe_unit")
+    rob, robu = data.default_of(rob_d.family), data.default_of(robu_d.family)
+    worst = max(rob.stats_q[UNIFORM]["max"], rob.stats_q[POLE]["max"])
+    worst_u = max(robu.stats_q[UNIFORM]["max"], robu.stats_q[POLE]["max"])
+    n_s, n_p = rob.stats_q[UNIFORM]["n"], rob.stats_q[POLE]["n"]
     verdict = "holds" if worst <= TARGET_DEG else "does NOT hold"
     return (
         f"Target at W = 16: max {TARGET_DEG} degrees against the exact transform over the whole sphere, "
         f"abs(Ny) >= 0.999 included. On {n_s:,} uniform and {n_p:,} pole-crowded vectors (1 - abs(Ny) "
-        f"log-uniform in [1e-6, 1e-1]) the max is **{fmt(worst, 4)} degrees for robust** and "
-        f"{fmt(worst_u, 4)} degrees for robust_u, against the exact transform of the same inputs: the target "
+        f"log-uniform in [1e-6, 1e-1]) the max is **{fmt(worst, 4)} degrees for {rob_d.name}** and "
+        f"{fmt(worst_u, 4)} degrees for {robu_d.name}, against the exact transform of the same inputs: the target "
         f"{verdict}" + (" for both." if worst_u <= TARGET_DEG and worst <= TARGET_DEG else ".") + " Against the "
-        f"float inputs the max is {fmt(rob.stats['pole']['max'])} degrees, of which input quantisation alone "
+        f"float inputs the max is {fmt(rob.stats[POLE]['max'])} degrees, of which input quantisation alone "
         f"(the exact transform of the quantised inputs against that of the float ones) accounts for "
         f"{fmt(data.quantisation_only_deg, 3)} degrees: no datapath with W = 16 inputs can do better there."
     )
@@ -309,40 +349,44 @@ def robust_section(data: ReportData) -> list[str]:
         "| undefined (pole set) | max deg, pole set, float inputs | LUT4 | CCU2C | MULT18X18D | DP16KD | Fmax MHz |"
     )
     L.append("|" + "---|" * 13)
-    entries = (
-        ("f9", "pipe", "A_R 1024"),
-        ("ny_limit", None, "exact A_R(Ny)"),
-        ("robust_u", "robust_u", "rsqrt 2048"),
-        ("robust", "robust", "rsqrt 2048 x 2"),
-        ("tbn", "tbn", "rsqrt 1024 + Newton"),
-    )
-    for design, variant, tables in entries:
-        a = data.default_of(design) if design != "ny_limit" else data.find(design, width=16)
-        s = data.synth_at(variant) if variant else None
-        # the float limit computes formula (9) itself: pipe's multiplications
-        mults = get_design(variant or "pipe").multipliers
+    f9_d, base = role("formula9"), role("baseline")
+    entries = [(f9_d.family, f9_d), (NY_LIMIT, None)]
+    entries += [(d.family, d) for d in DESIGNS.values() if "axis" in d.blocks and not d.synth_only]
+    entries.append((base.family, base))
+    for design, core in entries:
+        a = data.find(design, width=16) if core is None else data.default_of(design)
+        if a is None:
+            continue
+        s = data.synth_at(core.name) if core else None
+        # the float limit computes formula (9) itself: the uniform-ROM pipeline's multiplications
+        mults = (core or f9_d).multipliers
+        tables = core.table_label(DEFAULT) if core else "exact A_R(Ny)"
         syn = f"{s.lut4} | {s.ccu2c} | {s.mult18} | {s.dp16kd} | {s.fmax:.1f}" if s else "- | - | - | - | -"
         L.append(
-            f"| {design_label(design)} | {mults} | {tables} | {fmt(a.stats_q['sphere']['max'])} "
-            f"| {fmt(a.stats_q['pole']['max'])} | {fmt(a.stats_q['nonunit']['max'])} "
-            f"| {a.stats_q['pole']['nan']:,} | {fmt(a.stats['pole']['max'])} | {syn} |"
+            f"| {design_label(design)} | {mults} | {tables} | {fmt(a.stats_q[UNIFORM]['max'])} "
+            f"| {fmt(a.stats_q[POLE]['max'])} | {fmt(a.stats_q[NONUNIT]['max'])} "
+            f"| {a.stats_q[POLE]['nan']:,} | {fmt(a.stats[POLE]['max'])} | {syn} |"
         )
     L.append("")
+    sized = [
+        (f, family_design(f).sweep[0]) for f in families() if family_design(f).sweep in [(x,) for x in TABLE_SIZE_AXES]
+    ]
     L.append("Table size of the robust designs (W = 16, max degrees against the same inputs, pole set / non-unit N):\n")
-    L.append("| table entries | robust_u | robust |")
-    L.append("|---|---|---|")
-    for bits in sorted({a.spec.robust_rsqrt_addr_bits for a in rows["robust"]}):
-        u = data.find("robust_u", width=16, robust_rsqrt_addr_bits=bits)
-        r = data.find("robust", width=16, robust_rsqrt_addr_bits=bits)
-        L.append(
-            f"| {1 << bits} | {fmt(u.stats_q['pole']['max'])} / {fmt(u.stats_q['nonunit']['max'])} "
-            f"| {fmt(r.stats_q['pole']['max'])} / {fmt(r.stats_q['nonunit']['max'])} |"
-        )
+    L.append("| table entries | " + " | ".join(f for f, _ in sized) + " |")
+    L.append("|---|" + "---|" * len(sized))
+    sizes = sorted({getattr(a.spec, axis) for f, axis in sized for a in rows.get(f, [])})
+    for bits in sizes:
+        cells = []
+        for f, axis in sized:
+            r = data.find(f, width=16, **{axis: bits})
+            cells.append(f"{fmt(r.stats_q[POLE]['max'])} / {fmt(r.stats_q[NONUNIT]['max'])}" if r else "-")
+        L.append(f"| {1 << bits} | " + " | ".join(cells) + " |")
     L.append("")
-    if data.synth_at("robust") and data.synth_at("robust_noaxis"):
-        a, b = data.synth_at("robust"), data.synth_at("robust_noaxis")
+    rob_d, noaxis_d = role("pole_safe"), role("no_axis")
+    if data.synth_at(rob_d.name) and data.synth_at(noaxis_d.name):
+        a, b = data.synth_at(rob_d.name), data.synth_at(noaxis_d.name)
         L.append(
-            f"Polar-axis select, in synthesis (robust with and without it): {a.lut4 - b.lut4:+d} LUT4, "
+            f"Polar-axis select, in synthesis ({rob_d.name} with and without it): {a.lut4 - b.lut4:+d} LUT4, "
             f"{a.ccu2c - b.ccu2c:+d} CCU2C, {a.ff - b.ff:+d} FF, {a.mult18 - b.mult18:+d} MULT18X18D, "
             f"{a.dp16kd - b.dp16kd:+d} DP16KD: no carry chain, multiplier or memory, only multiplexers (the "
             "y/z swap, the reversed subtraction's operands) and the axis bit's pipeline registers. The swap on its "
@@ -359,7 +403,8 @@ def robust_section(data: ReportData) -> list[str]:
             f"| {100 * st['frac_gt_1lsb']:.2f}% | {fmt(st['max_ang_deg'])} | {st['mismatches']} |"
         )
     L.append("")
-    for scene in ("sphere", "floor"):
-        for variant in ("fig2", "robust"):
-            L.append(f"![{scene}, {variant}](report/renders/{variant}_{scene}/compare.png)\n")
+    for scene in REPORT_SCENES:
+        for variant, sc in renders:
+            if sc == scene:
+                L.append(f"![{scene}, {variant}](report/renders/{variant}_{scene}/compare.png)\n")
     return L

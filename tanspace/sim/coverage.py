@@ -25,7 +25,7 @@ from pathlib import Path
 
 from tanspace.exits import guarded
 from tanspace.model.spec import parse_spec
-from tanspace.registry import get_design
+from tanspace.registry import get_design, role
 from tanspace.sim.build import BUILD, FUNCOV, FUNCOV_XML, TestbenchFailed, build_dir, count_results, run_testbench
 from tanspace.sim.toolchain import ToolchainError
 
@@ -187,7 +187,7 @@ def summarise(points: list[dict[str, str]]) -> tuple[str, dict[str, tuple[int, i
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="Line and toggle coverage of one variant (Verilator)")
-    ap.add_argument("--variant", default=os.environ.get("VARIANT", "fig2"))
+    ap.add_argument("--variant", default=os.environ.get("VARIANT") or role("as_drawn").name)
     ap.add_argument("--spec", default=os.environ.get("SPEC", "default"))
     args = ap.parse_args(argv)
     try:

@@ -1,0 +1,31 @@
+"""The registry's roles: each names a registered core, and the report's and the
+quick start's choices come from them."""
+
+from pathlib import Path
+
+from tanspace.registry import DESIGNS, ROLES, role
+from tanspace.render.quickstart import map_renders, mesh_render
+from tanspace.render.scenes import REPORT_SCENES, SCENES, scene_for
+
+
+def test_every_role_names_a_core():
+    for name, (core, why) in ROLES.items():
+        assert core in DESIGNS, f"role {name} names {core}, not in the registry"
+        assert why, f"role {name} says nothing of why"
+        assert role(name).name == core
+
+
+def test_every_core_counts_its_multiplications_in_words():
+    for d in DESIGNS.values():
+        assert d.multiplier_terms, d.name
+
+
+def test_the_report_scenes_have_their_roles():
+    assert {SCENES[s].report_role for s in REPORT_SCENES} == {"exact", "pole"}
+    assert SCENES[scene_for("pole")].frame_exact
+
+
+def test_the_quick_start_renders_the_roles_cores():
+    names = [r.name for r in map_renders()]
+    assert names == [f"bricks-{role('as_drawn').name}", f"bricks-{role('pole_safe').name}"]
+    assert mesh_render(Path("m")).args[-1] == role("formula9").name
