@@ -14,7 +14,8 @@ PY      := $(VENV)/bin/python
 SIM     ?= icarus
 # a core of tanspace/registry.py (make sim, make cov; default: Fig. 2 as drawn)
 VARIANT ?=
-SPEC    ?= default
+# a format set of model/spec.py (a name, or key=value,...; default: the default set)
+SPEC    ?=
 SEED    ?=
 SPLITS  ?=
 GROUP   ?=
@@ -45,10 +46,10 @@ roms: bootstrap
 	@$(PY) -m tanspace.sim.generated 2>/dev/null
 
 lint: roms
-	@$(PY) -m tanspace.sim.lint
+	@$(PY) -m tanspace.cli lint
 
 # make test SPLITS=n GROUP=i: the i-th of n shards (pytest-split, by the durations in
-# tests/durations.json); each shard's coverage is merged by python -m tanspace.sim.coverage --merge
+# tests/durations.json); each shard's coverage is merged by tanspace coverage-merge
 SPLIT_ARGS = $(if $(SPLITS),--splits $(SPLITS) --group $(GROUP) --durations-path tests/durations.json,)
 test: lint
 	$(if $(SPLITS),TS_SHARD=$(GROUP)/$(SPLITS) ,)$(PY) -m pytest -n $(JOBS) $(SPLIT_ARGS) $(PYTEST_ARGS) tests tb
@@ -61,11 +62,11 @@ test-rtl: roms
 
 # make sim SIM=icarus|verilator VARIANT=<core> [SPEC=narrow] [SEED=n] [WAVES=1]
 sim: roms
-	@SIM=$(SIM) VARIANT=$(VARIANT) SPEC=$(SPEC) SEED=$(SEED) WAVES=$(WAVES) $(PY) -m tanspace.sim.build
+	@SIM=$(SIM) VARIANT=$(VARIANT) SPEC=$(SPEC) SEED=$(SEED) WAVES=$(WAVES) $(PY) -m tanspace.cli sim
 
 # Line and toggle coverage from Verilator --coverage, summarised per file.
 cov: roms
-	@SIM=verilator VARIANT=$(VARIANT) SPEC=$(SPEC) $(PY) -m tanspace.sim.coverage
+	@SIM=verilator VARIANT=$(VARIANT) SPEC=$(SPEC) $(PY) -m tanspace.cli cov
 
 # Fig. 2 as drawn and the robust core on the built-in map, a re-baked mirrored mesh (tanspace/render/quickstart.py)
 render: roms
@@ -73,7 +74,7 @@ render: roms
 
 # Refresh the README's generated blocks and docs/ from fresh renders and a fresh report.
 docs: render report
-	$(PY) -m tanspace.report.docs
+	$(PY) -m tanspace.cli docs
 
 bench: roms
 	$(PY) bench/model_speed.py
@@ -82,20 +83,20 @@ bench: roms
 # ECP5 figures at speed grades 6 (the target) and 8 over three placement seeds, then every
 # core in generic CMOS gates; cached under build/synth/.
 synth: roms
-	$(PY) -m tanspace.synth.ecp5 $(ONE_VARIANT)
-	$(PY) -m tanspace.synth.cmos $(ONE_VARIANT)
+	$(PY) -m tanspace.cli synth $(ONE_VARIANT)
+	$(PY) -m tanspace.cli gates $(ONE_VARIANT)
 
 # Every core's synthesised netlist simulated against the bit-exact model (100,000 vectors each).
 gate: roms
-	$(PY) -m tanspace.synth.gate $(ONE_VARIANT)
+	$(PY) -m tanspace.cli gate $(ONE_VARIANT)
 
 # Every core's stream contract proven by k-induction (SymbiYosys + Yices, pip-installed).
 formal: roms
-	$(PY) -m tanspace.formal $(ONE_VARIANT)
+	$(PY) -m tanspace.cli formal $(ONE_VARIANT)
 
 # Plausible bugs, one at a time in a scratch copy, against the regressions that cover them.
 mutants: roms
-	$(PY) -m tanspace.mutants
+	$(PY) -m tanspace.cli mutants
 
 report: roms
 	$(PY) -m tanspace.cli sweep --out renders $(if $(filter 1,$(LONG)),--long,)

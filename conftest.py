@@ -52,7 +52,7 @@ def pytest_terminal_summary(terminalreporter, exitstatus: int, config: pytest.Co
     if _SHARD in config.stash:
         terminalreporter.write_line(
             f"coverage: shard {config.stash[_SHARD]}: not gated here; merge every shard's build/sim with "
-            "python -m tanspace.sim.coverage --merge DIR ..."
+            ".venv/bin/tanspace coverage-merge DIR ..."
         )
         return
     if not empty:

@@ -19,7 +19,7 @@ from tanspace.model.f9 import f9_float, implied_frame
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import quantize
 from tanspace.model.rom import ar_rom, rsqrt_rom
-from tanspace.model.spec import parse_spec
+from tanspace.model.spec import DEFAULT_NAME, parse_spec
 from tanspace.model.tbn import tbn_fixed, tbn_float
 from tanspace.model.vectorsets import pairs
 
@@ -37,7 +37,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--m", type=int, default=1_000_000)
     ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--spec", default="default")
+    ap.add_argument("--spec", default=DEFAULT_NAME)
     args = ap.parse_args()
     try:
         spec = parse_spec(args.spec)

@@ -16,7 +16,7 @@ import numpy as np
 
 from tanspace.exits import guarded
 from tanspace.model.fixed import quantize
-from tanspace.model.spec import parse_spec
+from tanspace.model.spec import DEFAULT_NAME, parse_spec
 from tanspace.model.vectorsets import pairs
 from tanspace.registry import get_design, role
 from tanspace.sim.speed import all_rates, batch_rate
@@ -25,7 +25,7 @@ from tanspace.sim.speed import all_rates, batch_rate
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variant", default=role("formula9").name)
-    ap.add_argument("--spec", default="default")
+    ap.add_argument("--spec", default=DEFAULT_NAME)
     ap.add_argument("--m", type=int, default=100_000, help="vectors per path")
     ap.add_argument("--batch-m", type=int, default=1_000_000, help="vectors for the large Verilator batch run")
     args = ap.parse_args()

@@ -214,7 +214,10 @@ DEFAULT = Spec()
 #: The narrow format set of the regression.
 NARROW = Spec(width=12, guard=2, rom_addr_bits=10, rom_word_bits=14, rom_int_bits=5)
 
-NAMED: dict[str, Spec] = {"default": DEFAULT, "narrow": NARROW}
+#: the name of the default format set (what every tool takes when no SPEC is given)
+DEFAULT_NAME = "default"
+
+NAMED: dict[str, Spec] = {DEFAULT_NAME: DEFAULT, "narrow": NARROW}
 
 
 def parse_spec(text: str) -> Spec:

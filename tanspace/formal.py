@@ -33,7 +33,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from tanspace.exits import guarded
-from tanspace.model.spec import NAMED, Spec
+from tanspace.model.spec import DEFAULT_NAME, NAMED, Spec
 from tanspace.registry import DESIGNS, Design
 from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
 from tanspace.sim.toolchain import ToolchainError, pinned_tool
@@ -177,7 +177,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="make formal", description=__doc__.splitlines()[0])
     ap.add_argument("--variant", action="append", choices=sorted(DESIGNS), help="one core (repeatable); default all")
     ap.add_argument("--task", action="append", choices=list(TASKS), help="one task (repeatable); default all")
-    ap.add_argument("--spec", default="default", choices=sorted(NAMED), help="format set (default: default)")
+    ap.add_argument("--spec", default=DEFAULT_NAME, choices=sorted(NAMED), help=f"format set (default: {DEFAULT_NAME})")
     ap.add_argument("--depth", type=int, default=None, help="induction depth (default: per task)")
     ap.add_argument("--latency", type=int, default=None, help="prove this latency instead of the registry's")
     args = ap.parse_args(argv)

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from tanspace.exits import guarded
+from tanspace.model.spec import DEFAULT_NAME
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -360,7 +361,7 @@ def run_check(check: str, tree: Path, log) -> bool:
     env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
     if kind == "sim":
         variant, _, spec = rest.partition(":")
-        env.update(SIM="icarus", VARIANT=variant, SPEC=spec or "default", SEED="")
+        env.update(SIM="icarus", VARIANT=variant, SPEC=spec or DEFAULT_NAME, SEED="")
         cmd = [sys.executable, "-m", "tanspace.sim.build"]
     elif kind == "pytest":
         cmd = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", rest]

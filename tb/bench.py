@@ -15,12 +15,12 @@ import cocotb
 import numpy as np
 from cocotb.clock import Clock
 
-from tanspace.model.spec import parse_spec
+from tanspace.model.spec import DEFAULT_NAME, parse_spec
 from tanspace.registry import get_design, role
 from tanspace.sim.words import input_words, output_words, unpack_word
 from tb.streams import ClockedLoop, Item, Port, Schedule, Scoreboard, StreamDriver, StreamSink
 
-SPEC = parse_spec(os.environ.get("TS_SPEC", "default"))
+SPEC = parse_spec(os.environ.get("TS_SPEC") or DEFAULT_NAME)
 VARIANT = get_design(os.environ.get("TS_VARIANT") or role("as_drawn").name)
 SIM = os.environ.get("TS_SIM", "icarus")
 N_RANDOM = int(os.environ.get("TS_VECTORS", "3000"))

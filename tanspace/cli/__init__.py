@@ -8,7 +8,7 @@ from pathlib import Path
 
 from tanspace import exits
 from tanspace.inputs import InputError, writable_target
-from tanspace.model.spec import SpecError, parse_spec
+from tanspace.model.spec import DEFAULT, DEFAULT_NAME, SpecError, parse_spec
 from tanspace.registry import CORES, get_design, role
 from tanspace.render.scenes import MAP_SCENES
 
@@ -268,6 +268,30 @@ def cmd_rom(args: argparse.Namespace) -> int:
     return rom_main(["--spec", args.spec_text, "--out", str(args.out)])
 
 
+#: the make targets' tools, each behind a verb of its own: verb -> (module, its entry point,
+#: what it does); the verb's arguments go to the tool's own parser (`tanspace synth --help`)
+TOOLS = {
+    "sim": ("tanspace.sim.build", "main", "one cocotb testbench (make sim; SIM, VARIANT, SPEC, SEED, WAVES)"),
+    "cov": ("tanspace.sim.coverage", "main", "Verilator line/toggle coverage and the bench's bins (make cov)"),
+    "coverage-merge": ("tanspace.sim.coverage", "merge_main", "merge the functional coverage of build folders"),
+    "lint": ("tanspace.sim.lint", "main", "Verilator --lint-only -Wall over every core, then ruff (make lint)"),
+    "synth": ("tanspace.synth.ecp5", "main", "ECP5 synthesis and place-and-route over the seeds (make synth)"),
+    "gates": ("tanspace.synth.cmos", "main", "every core in generic CMOS gates (make synth)"),
+    "gate": ("tanspace.synth.gate", "main", "the synthesised netlists against the model (make gate)"),
+    "formal": ("tanspace.formal", "main", "the stream contract, rate and latency proofs (make formal)"),
+    "mutants": ("tanspace.mutants", "main", "mutation testing (make mutants)"),
+    "docs": ("tanspace.report.docs", "main", "refresh the README's generated blocks and docs/ (make docs)"),
+}
+
+
+def cmd_tool(args: argparse.Namespace) -> int:
+    import importlib
+
+    module, entry, _ = TOOLS[args.cmd]
+    sys.argv = [f"tanspace {args.cmd}", *args.tool_args]  # the tool's usage lines name the verb
+    return getattr(importlib.import_module(module), entry)(args.tool_args)
+
+
 def _log(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
@@ -282,7 +306,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--engine", choices=("model", "rtl"), default="model")
     p.add_argument("--variant", choices=CORES, default=role("as_drawn").name)
     p.add_argument("--sim", choices=("icarus", "verilator"), default="verilator")
-    p.add_argument("--spec", type=_spec_arg, default=parse_spec("default"), help="format set")
+    p.add_argument("--spec", type=_spec_arg, default=DEFAULT, help="format set")
     p.add_argument("--raw", action="store_true", help="also write the integer outputs (OUT.raw.npy)")
     p.set_defaults(func=cmd_vectors)
 
@@ -305,7 +329,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sim", choices=("auto", "icarus", "verilator"), default="auto")
     p.add_argument("--size", type=_size, default=(384, 384), help="render size WxH of the sphere and of a mesh")
     p.add_argument("--map-size", type=_size, default=(256, 256), help="size of the built-in default map")
-    p.add_argument("--spec", type=_spec_arg, default=parse_spec("default"), help="format set")
+    p.add_argument("--spec", type=_spec_arg, default=DEFAULT, help="format set")
     p.add_argument("--out", type=Path, default=Path("renders"))
     p.add_argument("--name", help="output folder under --out (default: <map>-<variant>)")
     p.set_defaults(func=cmd_render)
@@ -338,13 +362,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_sweep)
 
     p = sub.add_parser("bounds", help="print the derived error bounds per |Ny| band")
-    p.add_argument("--spec", type=_spec_arg, default=parse_spec("default"))
+    p.add_argument("--spec", type=_spec_arg, default=DEFAULT)
     p.set_defaults(func=cmd_bounds)
 
     p = sub.add_parser("rom", help="write the ROM images of a format set")
-    p.add_argument("--spec", dest="spec_text", default="default")
+    p.add_argument("--spec", dest="spec_text", default=DEFAULT_NAME)
     p.add_argument("--out", type=Path, default=Path("build/rom"))
     p.set_defaults(func=cmd_rom)
+
+    for verb, (_, _, what) in TOOLS.items():
+        p = sub.add_parser(verb, help=what, add_help=False)
+        p.add_argument("tool_args", nargs=argparse.REMAINDER, help="the tool's own options")
+        p.set_defaults(func=cmd_tool)
     return ap
 
 
@@ -352,7 +381,11 @@ def main(argv: list[str] | None = None) -> int:
     from tanspace.sim.batch import RtlCheckFailed
     from tanspace.sim.toolchain import ToolchainError
 
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in TOOLS:  # all the rest is the tool's (argparse's REMAINDER drops leading options)
+        args = argparse.Namespace(cmd=argv[0], tool_args=argv[1:], func=cmd_tool)
+    else:
+        args = build_parser().parse_args(argv)
 
     def run() -> int:
         try:

@@ -19,7 +19,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from tanspace.exits import guarded
-from tanspace.model.spec import Spec, parse_spec
+from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.registry import Design, get_design, role
 from tanspace.sim.generated import BUILD, HDL, ROOT, generated
 from tanspace.sim.toolchain import ToolchainError, use, with_pch_fix
@@ -186,7 +186,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="Run the cocotb testbench of one datapath")
     ap.add_argument("--sim", default=os.environ.get("SIM", "icarus"), choices=("icarus", "verilator"))
     ap.add_argument("--variant", default=os.environ.get("VARIANT") or role("as_drawn").name)
-    ap.add_argument("--spec", default=os.environ.get("SPEC", "default"))
+    ap.add_argument("--spec", default=os.environ.get("SPEC") or DEFAULT_NAME)
     ap.add_argument("--seed", default=os.environ.get("SEED") or None)
     ap.add_argument("--waves", action="store_true", default=os.environ.get("WAVES", "0") not in ("", "0"))
     ap.add_argument("--testcase", default=os.environ.get("TESTCASE") or None)

@@ -24,7 +24,7 @@ from collections import defaultdict
 from pathlib import Path
 
 from tanspace.exits import guarded
-from tanspace.model.spec import parse_spec
+from tanspace.model.spec import DEFAULT_NAME, parse_spec
 from tanspace.registry import get_design, role
 from tanspace.sim.build import BUILD, FUNCOV, FUNCOV_XML, TestbenchFailed, build_dir, count_results, run_testbench
 from tanspace.sim.toolchain import ToolchainError
@@ -38,11 +38,11 @@ def functional_files(since: float, root: Path | None = None) -> list[Path]:
 
 
 def merge_main(argv: list[str] | None = None) -> int:
-    """``python -m tanspace.sim.coverage --merge DIR ...``: the functional coverage of
-    several shards of the regression (each DIR a shard's ``build/sim``, or one folder
-    they all wrote into), merged into one summary; exit 1 on a bin no build hit."""
-    ap = argparse.ArgumentParser(prog="tanspace.sim.coverage --merge", description=merge_main.__doc__.splitlines()[0])
-    ap.add_argument("--merge", nargs="+", type=Path, required=True, metavar="DIR")
+    """``tanspace coverage-merge DIR ...``: the functional coverage of several shards
+    of the regression (each DIR a shard's ``build/sim``, or one folder they all wrote
+    into), merged into one summary; exit 1 on a bin no build hit."""
+    ap = argparse.ArgumentParser(prog="tanspace coverage-merge", description=merge_main.__doc__.splitlines()[0])
+    ap.add_argument("merge", nargs="+", type=Path, metavar="DIR")
     ap.add_argument("--since", type=float, default=0.0, help="only files written at or after this time.time()")
     args = ap.parse_args(argv)
     files = [f for d in args.merge for f in functional_files(args.since, d)]
@@ -188,7 +188,7 @@ def summarise(points: list[dict[str, str]]) -> tuple[str, dict[str, tuple[int, i
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="Line and toggle coverage of one variant (Verilator)")
     ap.add_argument("--variant", default=os.environ.get("VARIANT") or role("as_drawn").name)
-    ap.add_argument("--spec", default=os.environ.get("SPEC", "default"))
+    ap.add_argument("--spec", default=os.environ.get("SPEC") or DEFAULT_NAME)
     args = ap.parse_args(argv)
     try:
         variant, spec = get_design(args.variant), parse_spec(args.spec)
@@ -231,6 +231,6 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    if "--merge" in sys.argv[1:]:
-        raise SystemExit(guarded("coverage merge", merge_main))
+    if "--merge" in sys.argv[1:]:  # the older spelling of `tanspace coverage-merge`
+        raise SystemExit(guarded("coverage merge", lambda: merge_main([a for a in sys.argv[1:] if a != "--merge"])))
     raise SystemExit(guarded("make cov", main))

@@ -13,7 +13,7 @@ import subprocess
 import sys
 
 from tanspace.exits import guarded
-from tanspace.model.spec import NAMED
+from tanspace.model.spec import DEFAULT, NAMED
 from tanspace.registry import DESIGNS
 from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
 from tanspace.sim.toolchain import ToolchainError, use_verilator, verilator_env
@@ -24,7 +24,7 @@ def lint_rtl() -> int:
     failures = 0
     env = verilator_env()
     runs = [(v, name, spec, False) for v in DESIGNS.values() for name, spec in NAMED.items()]
-    runs += [(v, "ecp5", NAMED["default"], True) for v in DESIGNS.values()]
+    runs += [(v, "ecp5", DEFAULT, True) for v in DESIGNS.values()]
     for variant, name, spec, ecp5 in runs:
         _, inc_dir = generated(spec)
         cmd = ["verilator", "--lint-only", "-Wall", f"-I{inc_dir}", f"-I{HDL}", "--top-module", variant.top]
@@ -52,7 +52,7 @@ def lint_batch(env: dict[str, str]) -> int:
     from tanspace.sim.batch import BATCH_TB, MAX_VECTORS, dut_wrapper
 
     failures = 0
-    spec = NAMED["default"]
+    spec = DEFAULT
     _, inc_dir = generated(spec)
     for variant in DESIGNS.values():
         wrapper = BUILD / "lint" / variant.name / "ts_batch_dut.v"
@@ -67,7 +67,11 @@ def lint_batch(env: dict[str, str]) -> int:
     return failures
 
 
-def main() -> int:
+def main(argv: list[str] | None = None) -> int:
+    """Verilator --lint-only -Wall over every core and format, then ruff (no options)."""
+    if argv:
+        print(f"lint: error: no options expected, got {' '.join(argv)}", file=sys.stderr)
+        return 2
     try:
         use_verilator()
     except ToolchainError as exc:

@@ -10,7 +10,7 @@ the transistor estimate: 4 per NAND or NOR, 2 per NOT, 16 per flip-flop; ROM bit
 and the output FIFO's RAM bits are reported beside it, uncounted. Results are cached under build/synth/<core>_<format>/,
 keyed like the ECP5 results.
 
-    python -m tanspace.synth.cmos [--variant NAME] [--spec default]
+    tanspace gates [--variant NAME] [--spec default]
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from tanspace.exits import guarded
-from tanspace.model.spec import Spec, parse_spec
+from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.registry import CORES, Design, get_design
 from tanspace.synth.ecp5 import SynthError, _run, _tool, read_lines, source_key, work_dir
 
@@ -153,7 +153,7 @@ def _memory_bits(path: Path) -> tuple[int, int]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variant", action="append", help="a core (default: every core)")
-    ap.add_argument("--spec", default="default")
+    ap.add_argument("--spec", default=DEFAULT_NAME)
     ap.add_argument("--force", action="store_true")
     args = ap.parse_args(argv)
     try:

@@ -42,7 +42,7 @@ from importlib import metadata
 from pathlib import Path
 
 from tanspace.exits import guarded
-from tanspace.model.spec import Spec, parse_spec
+from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.registry import DESIGNS, Design, get_design
 from tanspace.sim.build import BUILD, HDL, generated, hdl_params, rom_files
 from tanspace.sim.toolchain import ToolchainError, pinned_tool
@@ -402,7 +402,7 @@ def table(results: list[SynthResult]) -> str:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="ECP5 synthesis figures of the datapaths")
     ap.add_argument("--variant", action="append", help="a datapath (default: all with RTL)")
-    ap.add_argument("--spec", default="default")
+    ap.add_argument("--spec", default=DEFAULT_NAME)
     ap.add_argument("--force", action="store_true", help="ignore the cache")
     ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args(argv)

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from tanspace.exits import guarded
-from tanspace.model.spec import Spec, parse_spec
+from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
 from tanspace.registry import CORES, Design, Vectors, get_design
 from tanspace.sim.batch import Netlist, RtlCheckFailed, run_batch
@@ -101,7 +101,7 @@ def check_gate(variant: Design, spec: Spec, m: int, seed: int = 1, log=print, jo
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="Gate-level simulation of the synthesised cores against the model")
     ap.add_argument("--variant", action="append", help="a core (default: every core with RTL)")
-    ap.add_argument("--spec", default="default")
+    ap.add_argument("--spec", default=DEFAULT_NAME)
     ap.add_argument("--vectors", type=int, default=100_000)
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args(argv)
