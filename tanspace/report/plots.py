@@ -79,14 +79,13 @@ def write_plots(data: ReportData, img_dir: Path) -> dict[str, str]:
                 axes[1].scatter([q["mult18"] for q in sel], [q["p999"] for q in sel], marker=marker, label=name)
                 for q in sel:
                     axes[0].annotate(f"W={q['w']}", (q["logic"], q["p999"]), fontsize=6)
-        axes[0].set_xlabel("logic: LUT4 + 2 x CCU2C")
-        axes[1].set_xlabel("MULT18X18D")
-        for ax in axes:
-            ax.set_yscale("log")
-            ax.set_ylabel("p99.9 angle, uniform sphere, degrees")
-            ax.grid(True, which="both", alpha=0.3)
-        axes[0].legend(fontsize=7)
-        fig.suptitle("Error against hardware cost (ECP5)")
+        _finish_pair(
+            fig,
+            axes,
+            ("logic: LUT4 + 2 x CCU2C", "MULT18X18D"),
+            "p99.9 angle, uniform sphere, degrees",
+            "Error against hardware cost (ECP5)",
+        )
         _save(fig, img_dir, "error_vs_cost", plots)
 
         fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=110)
@@ -120,12 +119,22 @@ def _gates_plot(data: ReportData, img_dir: Path, plots: dict[str, str]) -> None:
         s = data.synth_at(name)
         if s is not None:
             axes[1].scatter([s.mult18], [err], marker=marker, label=name)
-    axes[0].set_xlabel("transistors (generic CMOS, tables and FIFO as memories)")
-    axes[1].set_xlabel("MULT18X18D (ECP5)")
-    for ax in axes:
+    _finish_pair(
+        fig,
+        axes,
+        ("transistors (generic CMOS, tables and FIFO as memories)", "MULT18X18D (ECP5)"),
+        "max angle, sphere and pole sets, same inputs, degrees",
+        f"Error against gates and against DSP blocks, W = {DEFAULT.width}",
+    )
+    _save(fig, img_dir, "error_vs_gates", plots)
+
+
+def _finish_pair(fig, axes, xlabels: tuple[str, str], ylabel: str, title: str) -> None:
+    """Two cost panels sharing a log error axis: labels, grid, legend, title."""
+    for ax, xlabel in zip(axes, xlabels, strict=True):
+        ax.set_xlabel(xlabel)
         ax.set_yscale("log")
-        ax.set_ylabel("max angle, sphere and pole sets, same inputs, degrees")
+        ax.set_ylabel(ylabel)
         ax.grid(True, which="both", alpha=0.3)
     axes[0].legend(fontsize=7)
-    fig.suptitle(f"Error against gates and against DSP blocks, W = {DEFAULT.width}")
-    _save(fig, img_dir, "error_vs_gates", plots)
+    fig.suptitle(title)

@@ -40,6 +40,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field
 from importlib import metadata
 from pathlib import Path
+from typing import TypeVar
 
 from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
@@ -243,6 +244,22 @@ def _key(variant: Design, spec: Spec, script: str) -> str:
     return source_key(variant, spec, script, tools, *DEVICE, TARGET_MHZ, SPEED_GRADES, SEEDS, RESULT_SCHEMA)
 
 
+T = TypeVar("T")
+
+
+def cached_result(path: Path, key: str, from_json: Callable[[dict], T]) -> T | None:
+    """The result stored in ``path`` when it was made from inputs of digest ``key``
+    (:func:`source_key`), marked ``cached``; None when missing or stale."""
+    if not path.exists():
+        return None
+    stored = json.loads(path.read_text())
+    if stored.get("key") != key:
+        return None
+    res = from_json(stored["result"])
+    res.cached = True
+    return res
+
+
 def work_dir(variant: Design, spec: Spec) -> Path:
     return SYNTH_DIR / f"{variant.name}_{spec.tag}"
 
@@ -271,12 +288,9 @@ def synthesize(variant: Design, spec: Spec, force: bool = False) -> SynthResult:
     work.mkdir(parents=True, exist_ok=True)
     key = _key(variant, spec, yosys_script(variant, spec, work))
     result_file = work / "result.json"
-    if not force and result_file.exists() and (work / "netlist.v").exists():
-        cached = json.loads(result_file.read_text())
-        if cached.get("key") == key:
-            res = SynthResult.from_json(cached["result"])
-            res.cached = True
-            return res
+    res = None if force or not (work / "netlist.v").exists() else cached_result(result_file, key, SynthResult.from_json)
+    if res is not None:
+        return res
     t0 = time.perf_counter()
     netlist(variant, spec, force)
     fmax, crit, seeds = {}, {}, {}
