@@ -288,8 +288,11 @@ def cmd_tool(args: argparse.Namespace) -> int:
     import importlib
 
     module, entry, _ = TOOLS[args.cmd]
-    sys.argv = [f"tanspace {args.cmd}", *args.tool_args]  # the tool's usage lines name the verb
-    return getattr(importlib.import_module(module), entry)(args.tool_args)
+    saved, sys.argv = sys.argv, [f"tanspace {args.cmd}", *args.tool_args]  # the tool's usage lines name the verb
+    try:
+        return getattr(importlib.import_module(module), entry)(args.tool_args)
+    finally:
+        sys.argv = saved
 
 
 def _log(msg: str) -> None:
