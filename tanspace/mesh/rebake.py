@@ -48,7 +48,7 @@ from tanspace.mesh.load import Mesh
 from tanspace.model import rows
 from tanspace.model.f9 import implied_rotation
 from tanspace.progress import Progress
-from tanspace.render.maps import CodedMap, decode_normals, write_png16
+from tanspace.render.maps import CodedMap, decode_normals, encode_normals16, write_png16
 
 #: pairs whose Q differ by more than this rotation (degrees) need different map values
 CONFLICT_DEG = 0.5
@@ -170,10 +170,6 @@ def polar_axis_z(n: np.ndarray) -> np.ndarray:
     return n[:, 0] ** 2 + n[:, 2] ** 2 < AXIS_SWITCH_C**2
 
 
-def _encode(n: np.ndarray) -> np.ndarray:
-    return np.rint((np.clip(n, -1.0, 1.0) + 1.0) * (65535 / 2)).astype(np.uint16)
-
-
 _NEIGHBOURS = [(dy, dx) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if (dy, dx) != (0, 0)]
 
 
@@ -200,7 +196,7 @@ def _fill_gutter(maps: list[np.ndarray], axis: np.ndarray, covered: np.ndarray, 
             vec = decode_normals(codes[nbrs], 65535) * ok[..., None]
             mean = vec.sum(1)
             mean /= np.maximum(rows.norm(mean), 1e-300)[:, None]
-            codes[new] = _encode(mean)
+            codes[new] = encode_normals16(mean)
         axis[new] = (axis[nbrs] & ok).sum(1) * 2 > cnt
         have[new] = True
         gutter[new] = True
@@ -261,7 +257,7 @@ def rebake_map(
     bad = bad_flip if mirror_x else bad_raw
     # the values: n' = Q n_ts (f9), and with the per-texel axis (robust), coded as they come
     tex_idx = np.flatnonzero(covered)
-    flat = _encode(np.array([0.0, 0.0, 1.0]))
+    flat = encode_normals16(np.array([0.0, 0.0, 1.0]))
     f9 = np.tile(flat, (h * w, 1))
     robust = f9.copy()
     axis = np.zeros(h * w, dtype=bool)
@@ -283,7 +279,7 @@ def rebake_map(
             if sel is None:
                 pole += int(undefined.sum())
             val[undefined] = [0.0, 0.0, 1.0]
-            out[ti] = _encode(val)
+            out[ti] = encode_normals16(val)
         axis[ti] = az
         bar.advance(len(ti), "values")
     bar.close()

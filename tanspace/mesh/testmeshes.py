@@ -28,7 +28,7 @@ import numpy as np
 
 from tanspace.mesh.load import Material, Mesh
 from tanspace.mesh.write import write_gltf, write_obj
-from tanspace.render.maps import normals_from_height, write_png16
+from tanspace.render.maps import encode_normals16, normals_from_height, write_png16
 
 MAP_SIZE = 256
 
@@ -177,7 +177,7 @@ def write_test_mesh(name: str, folder: Path, map_size: int = MAP_SIZE, **resolut
     mesh = t.build(**resolution)
     nmap = normals_from_height(height_grid(t.height, map_size), STRENGTH * map_size / MAP_SIZE)
     map_path = folder / f"{name}_normal.png"
-    write_png16(map_path, np.rint((nmap + 1.0) * (65535 / 2)).astype(np.uint16))
+    write_png16(map_path, encode_normals16(nmap))
     maps = {mesh.materials[0].name: map_path.name}
     out = {
         "map": map_path,

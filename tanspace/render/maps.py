@@ -169,6 +169,12 @@ def _open(path: Path, data: bytes | None = None) -> tuple[Image.Image | None, np
 DECODE_ROWS = 256
 
 
+def encode_normals16(n: np.ndarray) -> np.ndarray:
+    """Unit normals (float, any shape ending in 3) as 16-bit codes, the inverse of
+    :func:`decode_normals` at ``full_scale`` 65535 (components clipped to [-1, 1])."""
+    return np.rint((np.clip(n, -1.0, 1.0) + 1.0) * (65535 / 2)).astype(np.uint16)
+
+
 def decode_normals(rgb: np.ndarray, full_scale: int, directx: bool = False, scale: float = 1.0) -> np.ndarray:
     """Codes in [0, full_scale] to unit tangent-space normals (OpenGL +Y up;
     ``directx`` flips Y; ``scale`` multiplies X and Y before normalising, as glTF's

@@ -302,12 +302,11 @@ def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
             out[lost] = geo.n[lost]
             return out
 
-        for name, nmap in (("rtl", band.core_map), ("rtl_original", band.n_map)):
+        err = _angle(shading_normal(band.core_map), n_obj)  # the RTL's, also split by cause below
+        for name, e in (("rtl", err), ("rtl_original", _angle(shading_normal(band.n_map), n_obj))):
             normal_err[name] = ErrorStats()
-            normal_err[name].add(_angle(shading_normal(nmap), n_obj))
-        err = _angle(shading_normal(band.core_map), n_obj)
-        flat_rtl = images["rtl"][geo.mask] if not geo.mask.all() else images["rtl"].reshape(-1, 3)
-        flat_ref = images["tbn_float"][geo.mask] if not geo.mask.all() else images["tbn_float"].reshape(-1, 3)
+            normal_err[name].add(e)
+        flat_rtl, flat_ref = images["rtl"][geo.mask], images["tbn_float"][geo.mask]
         for k, name in enumerate(sc.CAUSES):
             sel = band.cause == k
             es, diff = ErrorStats(), ImageDiff()
