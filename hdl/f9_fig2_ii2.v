@@ -47,7 +47,7 @@ module f9_fig2_ii2 #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     localparam integer MB_W = (ARL_W + 1 > W) ? ARL_W + 1 : W;  // operand b: Nx/Ny/Nz or A_R'
     localparam integer MP_W = MA_W + MB_W;
     localparam integer P7_W = WM + ROM_WORD_BITS;  // dx * A_R, signed
-    `TS_F9_LATENCIES;
+    `TS_F9_LATENCIES((MA_W > MB_W) ? MA_W : MB_W);
     localparam integer L_AR = 3 + Q;
     localparam integer L_DX = M + A + N;
     localparam integer L_AN = M + 2 * A + N;
@@ -111,11 +111,11 @@ module f9_fig2_ii2 #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     /* verilator lint_on UNUSEDSIGNAL */
     wire signed [MP_W-1:0] mul2, mul3;
     wire signed [PW-1:0] mul4, mul5;
-    ts_mul #(.A_W(MA_W), .B_W(MB_W)) u_mul1 (.clk(clk), .en(en), .a(m1_a), .b(m1_b), .p(mul1));
-    ts_mul #(.A_W(MA_W), .B_W(MB_W)) u_mul2 (.clk(clk), .en(en), .a(m2_a), .b(m2_b), .p(mul2));
-    ts_mul #(.A_W(MA_W), .B_W(MB_W)) u_mul3 (.clk(clk), .en(en), .a(m3_a), .b(m3_b), .p(mul3));
-    ts_mul #(.A_W(W), .B_W(W)) u_mul4 (.clk(clk), .en(en), .a(ax), .b(nz), .p(mul4));
-    ts_mul #(.A_W(W), .B_W(W)) u_mul5 (.clk(clk), .en(en), .a(az), .b(nx), .p(mul5));
+    ts_mulw #(.A_W(MA_W), .B_W(MB_W), .LAT(M)) u_mul1 (.clk(clk), .en(en), .a(m1_a), .b(m1_b), .p(mul1));
+    ts_mulw #(.A_W(MA_W), .B_W(MB_W), .LAT(M)) u_mul2 (.clk(clk), .en(en), .a(m2_a), .b(m2_b), .p(mul2));
+    ts_mulw #(.A_W(MA_W), .B_W(MB_W), .LAT(M)) u_mul3 (.clk(clk), .en(en), .a(m3_a), .b(m3_b), .p(mul3));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul4 (.clk(clk), .en(en), .a(ax), .b(nz), .p(mul4));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul5 (.clk(clk), .en(en), .a(az), .b(nx), .p(mul5));
 
     // ---- even-slot products: SUM1 (A.N), SUB1 (dx), then rounded -------------------------------------------
     wire signed [PW-1:0] p1 = mul1[PW-1:0];  // Ax*Nx, Ay*Ny, Az*Nz fit PW bits

@@ -37,7 +37,7 @@ module f9_pipe #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     `TS_F9_WIDTHS;
     localparam integer P6_W = WM + W;
     localparam integer P7_W = WM + ROM_WORD_BITS;  // signed dx or dy times unsigned A_R
-    `TS_F9_LATENCIES;
+    `TS_F9_LATENCIES((WM > ROM_WORD_BITS) ? WM : ROM_WORD_BITS);
     localparam integer L_AR = 3 + Q;  // A_R
     localparam integer L_DX = M + A + N;  // dx rounded
     localparam integer L_AN = M + 2 * A + N;  // A_N and A'z rounded
@@ -58,11 +58,11 @@ module f9_pipe #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
 
     // ---- the five first-level products ------------------------------------------------------
     wire signed [PW-1:0] p1, p2, p3, p4, p5;
-    ts_mul #(.A_W(W), .B_W(W)) u_mul1 (.clk(clk), .en(en), .a(ax), .b(nx), .p(p1));
-    ts_mul #(.A_W(W), .B_W(W)) u_mul2 (.clk(clk), .en(en), .a(ay), .b(ny), .p(p2));
-    ts_mul #(.A_W(W), .B_W(W)) u_mul3 (.clk(clk), .en(en), .a(az), .b(nz), .p(p3));
-    ts_mul #(.A_W(W), .B_W(W)) u_mul4 (.clk(clk), .en(en), .a(ax), .b(nz), .p(p4));
-    ts_mul #(.A_W(W), .B_W(W)) u_mul5 (.clk(clk), .en(en), .a(az), .b(nx), .p(p5));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul1 (.clk(clk), .en(en), .a(ax), .b(nx), .p(p1));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul2 (.clk(clk), .en(en), .a(ay), .b(ny), .p(p2));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul3 (.clk(clk), .en(en), .a(az), .b(nz), .p(p3));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul4 (.clk(clk), .en(en), .a(ax), .b(nz), .p(p4));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul5 (.clk(clk), .en(en), .a(az), .b(nx), .p(p5));
 
     // ---- PROM: the address (Ny copied at level 1, |Ny| at 2, clamped at 3), then the read ---------------------
     wire [ROM_WORD_BITS-1:0] ar;  // level L_AR
@@ -92,7 +92,7 @@ module f9_pipe #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     ts_delay #(.DATA_W(W), .DEPTH(L_P6)) u_ay_p6 (.clk(clk), .en(en), .din(ay), .dout(ay_p6));
 
     wire signed [P6_W-1:0] p6;
-    ts_mul #(.A_W(WM), .B_W(W)) u_mul6 (.clk(clk), .en(en), .a(an), .b(ny_an), .p(p6));
+    ts_mulw #(.A_W(WM), .B_W(W), .LAT(M)) u_mul6 (.clk(clk), .en(en), .a(an), .b(ny_an), .p(p6));
 
     wire signed [DY_W-1:0] dy_full;
     ts_add #(.W(DY_W), .SUB(1)) u_dy (
@@ -115,8 +115,8 @@ module f9_pipe #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     ts_delay #(.DATA_W(W), .DEPTH(L_RES - L_AN)) u_az_res (.clk(clk), .en(en), .din(az_out), .dout(az_res));
 
     wire signed [P7_W-1:0] p7, p8;
-    ts_mul #(.A_W(WM), .B_W(ROM_WORD_BITS), .B_SIGNED(0)) u_mul7 (.clk(clk), .en(en), .a(dx_dy), .b(ar_dy), .p(p7));
-    ts_mul #(.A_W(WM), .B_W(ROM_WORD_BITS), .B_SIGNED(0)) u_mul8 (.clk(clk), .en(en), .a(dy), .b(ar_dy), .p(p8));
+    ts_mulw #(.A_W(WM), .B_W(ROM_WORD_BITS), .B_SIGNED(0), .LAT(M)) u_mul7 (.clk(clk), .en(en), .a(dx_dy), .b(ar_dy), .p(p7));
+    ts_mulw #(.A_W(WM), .B_W(ROM_WORD_BITS), .B_SIGNED(0), .LAT(M)) u_mul8 (.clk(clk), .en(en), .a(dy), .b(ar_dy), .p(p8));
 
     wire signed [W-1:0] ox, oy;
     ts_narrow #(.IN_W(P7_W), .SHIFT(G + FR), .OUT_W(W)) u_rnd_x (.clk(clk), .en(en), .din(p7), .dout(ox));

@@ -23,8 +23,9 @@
 //
 // Every step is a registered block of hdl/; Ay c^2 and Ny P, wider than one
 // multiplier block, each take two (ts_mulw). Levels count clock edges after the
-// operand register (level 0); M, MW, N, A are `TS_MUL_LAT, `TS_MULW_LAT,
-// `TS_NARROW_LAT, `TS_ADD_LAT; RS the rsqrt's latency; V = `TS_NARROW_VAR_LAT:
+// operand register (level 0); M is `TS_MUL_LAT_FOR the widest operand of the other
+// products (`TS_MUL_LAT at the defaults); MW, N, A are `TS_MULW_LAT, `TS_NARROW_LAT,
+// `TS_ADD_LAT; RS the rsqrt's latency; V = `TS_NARROW_VAR_LAT:
 //
 //   value                                                 | ready at level
 //   ------------------------------------------------------+-------------------------------
@@ -77,12 +78,16 @@ module f9_robust #(
     // k = J_MAX - j in 0..RANGE covers j from J_MAX - RANGE up, below every j that occurs
     localparam integer RANGE = FI + 2;
     localparam integer K_W = $clog2(RANGE + 1) < 3 ? 3 : $clog2(RANGE + 1);
-    localparam integer M = `TS_MUL_LAT;
+    // the widest operand of the products scheduled by M (with FINE the rsqrt's slope and d too)
+    localparam integer WIDEST_MD = (WM > WR) ? WM : WR;
+    localparam integer SLOPE_W = W + 6 - RSQRT_ADDR_BITS;  // ts_rsqrt's SL_W; D is one less
+    localparam integer WIDEST = (FINE != 0 && SLOPE_W > WIDEST_MD) ? SLOPE_W : WIDEST_MD;
+    localparam integer M = `TS_MUL_LAT_FOR(WIDEST);
     localparam integer MW = `TS_MULW_LAT;
     localparam integer N = `TS_NARROW_LAT;
     localparam integer A = `TS_ADD_LAT;
     localparam integer V = `TS_NARROW_VAR_LAT;
-    localparam integer RS = (FINE != 0) ? `TS_RSQRT_LAT_LINEAR : (NEWTON != 0) ? `TS_RSQRT_LAT_NEWTON : `TS_RSQRT_LAT_TABLE;
+    localparam integer RS = (FINE != 0) ? `TS_RSQRT_LAT_LINEAR(M) : (NEWTON != 0) ? `TS_RSQRT_LAT_NEWTON(M) : `TS_RSQRT_LAT_TABLE;
     // the normalised d_x, Y': sQ2.FK in WM bits, or with FINE sQ1.W in W + 2 bits
     localparam integer DN_W = (FINE != 0) ? W + 2 : WM;
     localparam integer DN_F = (FINE != 0) ? W : FK;
@@ -153,13 +158,13 @@ module f9_robust #(
 
     // ---- products (level M) and exact sums (L_S1, L_S2) --------------------------------------------------
     wire signed [PW-1:0] pxx, pyy, pzz, pxz, pzx, qx, qz;
-    ts_mul #(.A_W(W), .B_W(W)) u_pxx (.clk(clk), .en(en), .a(ax), .b(nx), .p(pxx));
-    ts_mul #(.A_W(W), .B_W(W)) u_pyy (.clk(clk), .en(en), .a(ay), .b(ny), .p(pyy));
-    ts_mul #(.A_W(W), .B_W(W)) u_pzz (.clk(clk), .en(en), .a(az), .b(nz), .p(pzz));
-    ts_mul #(.A_W(W), .B_W(W)) u_pxz (.clk(clk), .en(en), .a(ax), .b(nz), .p(pxz));
-    ts_mul #(.A_W(W), .B_W(W)) u_pzx (.clk(clk), .en(en), .a(az), .b(nx), .p(pzx));
-    ts_mul #(.A_W(W), .B_W(W)) u_qx (.clk(clk), .en(en), .a(nx), .b(nx), .p(qx));
-    ts_mul #(.A_W(W), .B_W(W)) u_qz (.clk(clk), .en(en), .a(nz), .b(nz), .p(qz));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_pxx (.clk(clk), .en(en), .a(ax), .b(nx), .p(pxx));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_pyy (.clk(clk), .en(en), .a(ay), .b(ny), .p(pyy));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_pzz (.clk(clk), .en(en), .a(az), .b(nz), .p(pzz));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_pxz (.clk(clk), .en(en), .a(ax), .b(nz), .p(pxz));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_pzx (.clk(clk), .en(en), .a(az), .b(nx), .p(pzx));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_qx (.clk(clk), .en(en), .a(nx), .b(nx), .p(qx));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_qz (.clk(clk), .en(en), .a(nz), .b(nz), .p(qz));
 
     wire signed [PW:0] p_s1, dx_s1;
     wire [PW:0] c2;
@@ -219,7 +224,7 @@ module f9_robust #(
     wire signed [7:0] j_c;
     ts_rsqrt #(
         .W(W), .X_W(PW + 1), .X_FRAC(2 * FI), .ADDR_BITS(RSQRT_ADDR_BITS), .NEWTON(NEWTON), .LINEAR(FINE),
-        .RSQRT_FILE(RSQRT_FILE), .INIT(RSQRT_INIT)
+        .RSQRT_FILE(RSQRT_FILE), .INIT(RSQRT_INIT), .MUL_LAT(M)
     ) u_rsqrt_c (
         .clk(clk),
         .en (en),
@@ -263,7 +268,7 @@ module f9_robust #(
     wire [WR-1:0] yc_x;
     ts_delay #(.DATA_W(WR), .DEPTH(L_DXN - L_RC - 1)) u_yc_x (.clk(clk), .en(en), .din(yc_q), .dout(yc_x));
     wire signed [PD_W-1:0] px;
-    ts_mul #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0)) u_px (.clk(clk), .en(en), .a(dxn), .b(yc_x), .p(px));
+    ts_mulw #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_px (.clk(clk), .en(en), .a(dxn), .b(yc_x), .p(px));
     wire signed [W-1:0] ox;
     ts_narrow #(.IN_W(PD_W), .SHIFT(SX), .OUT_W(W)) u_rnd_ox (.clk(clk), .en(en), .din(px), .dout(ox));
 
@@ -272,7 +277,7 @@ module f9_robust #(
         if (NORMALIZE_N != 0) begin : g_normalize
             // ---- 1/|N| = y_n 2^j_n, |N|^2 = c^2 + Ny^2 (level L_RN); k_n = J_MAX - j_n ----------------------
             wire signed [PW-1:0] qy, qy_d;
-            ts_mul #(.A_W(W), .B_W(W)) u_qy (.clk(clk), .en(en), .a(ny), .b(ny), .p(qy));
+            ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_qy (.clk(clk), .en(en), .a(ny), .b(ny), .p(qy));
             ts_delay #(.DATA_W(PW), .DEPTH(A)) u_qy_d (.clk(clk), .en(en), .din(qy), .dout(qy_d));
             wire [SUM_W-1:0] s2;
             ts_add #(.W(SUM_W)) u_s2 (.clk(clk), .en(en), .a({1'b0, c2}), .b({2'b0, qy_d}), .s(s2));
@@ -280,7 +285,7 @@ module f9_robust #(
             wire signed [7:0] j_n;
             ts_rsqrt #(
                 .W(W), .X_W(SUM_W), .X_FRAC(2 * FI), .ADDR_BITS(RSQRT_ADDR_BITS), .NEWTON(NEWTON),
-                .RSQRT_FILE(RSQRT_FILE), .INIT(RSQRT_INIT)
+                .RSQRT_FILE(RSQRT_FILE), .INIT(RSQRT_INIT), .MUL_LAT(M)
             ) u_rsqrt_n (
                 .clk(clk),
                 .en (en),
@@ -300,7 +305,7 @@ module f9_robust #(
             ts_delay #(.DATA_W(WR), .DEPTH(L_YYIN - L_RC - 1)) u_yc_yy (.clk(clk), .en(en), .din(yc_q), .dout(yc_yy));
             ts_delay #(.DATA_W(WR), .DEPTH(L_YYIN - L_RN)) u_yn_yy (.clk(clk), .en(en), .din(y_n), .dout(yn_yy));
             wire [2*WR-1:0] yy_full;
-            ts_mul #(.A_W(WR), .A_SIGNED(0), .B_W(WR), .B_SIGNED(0)) u_yy (.clk(clk), .en(en), .a(yc_yy), .b(yn_yy), .p(yy_full));
+            ts_mulw #(.A_W(WR), .A_SIGNED(0), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_yy (.clk(clk), .en(en), .a(yc_yy), .b(yn_yy), .p(yy_full));
             // Waiver: y_c y_n <= 1 fits WR bits, the sign bit is always 0
             /* verilator lint_off UNUSEDSIGNAL */
             wire signed [WR:0] yy_r;
@@ -317,7 +322,7 @@ module f9_robust #(
             ts_delay #(.DATA_W(WR), .DEPTH(L_YIN - L_YY)) u_yy_y (.clk(clk), .en(en), .din(yy_r[WR-1:0]), .dout(yy_y));
             ts_delay #(.DATA_W(K_W), .DEPTH(L_YIN + M - L_RN - 1)) u_kn_y (.clk(clk), .en(en), .din(kn_q), .dout(kn_y));
             wire signed [PO_W-1:0] py;
-            ts_mul #(.A_W(WM), .B_W(WR), .B_SIGNED(0)) u_py (.clk(clk), .en(en), .a(ypn_y), .b(yy_y), .p(py));
+            ts_mulw #(.A_W(WM), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_py (.clk(clk), .en(en), .a(ypn_y), .b(yy_y), .p(py));
             ts_narrow_var #(.IN_W(PO_W), .SH_MIN(FK + FR - FI - J_MAX), .RANGE(RANGE), .OUT_W(W), .K_W(K_W)) u_rnd_oy (
                 .clk(clk), .en(en), .din(py), .k(kn_y), .dout(oy)
             );
@@ -331,14 +336,14 @@ module f9_robust #(
             ts_delay #(.DATA_W(WR), .DEPTH(L_ZIN - L_RN)) u_yn_z (.clk(clk), .en(en), .din(y_n), .dout(yn_z));
             ts_delay #(.DATA_W(K_W), .DEPTH(L_ZIN + M - L_RN - 1)) u_kn_z (.clk(clk), .en(en), .din(kn_q), .dout(kn_z));
             wire signed [PO_W-1:0] pz;
-            ts_mul #(.A_W(WM), .B_W(WR), .B_SIGNED(0)) u_pz (.clk(clk), .en(en), .a(an_z), .b(yn_z), .p(pz));
+            ts_mulw #(.A_W(WM), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_pz (.clk(clk), .en(en), .a(an_z), .b(yn_z), .p(pz));
             ts_narrow_var #(.IN_W(PO_W), .SH_MIN(FM + FR - FI - J_MAX), .RANGE(RANGE), .OUT_W(W), .K_W(K_W)) u_rnd_oz (
                 .clk(clk), .en(en), .din(pz), .k(kn_z), .dout(oz)
             );
         end else if (FINE != 0) begin : g_fine
             // ---- e = |N|^2 - 1 = c^2 + Ny^2 - 1, exact, then rounded to EW bits (level L_E) --------------------
             wire signed [PW-1:0] qy, qy_d;
-            ts_mul #(.A_W(W), .B_W(W)) u_qy (.clk(clk), .en(en), .a(ny), .b(ny), .p(qy));
+            ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_qy (.clk(clk), .en(en), .a(ny), .b(ny), .p(qy));
             ts_delay #(.DATA_W(PW), .DEPTH(A)) u_qy_d (.clk(clk), .en(en), .din(qy), .dout(qy_d));
             wire [SUM_W-1:0] s2;
             ts_add #(.W(SUM_W)) u_s2 (.clk(clk), .en(en), .a({1'b0, c2}), .b({2'b0, qy_d}), .s(s2));
@@ -359,7 +364,7 @@ module f9_robust #(
             ts_delay #(.DATA_W(WR), .DEPTH(L_CE - L_RC - 1)) u_yc_ce (.clk(clk), .en(en), .din(yc_q), .dout(yc_ce));
             ts_delay #(.DATA_W(EW), .DEPTH(L_CE - L_E)) u_e_ce (.clk(clk), .en(en), .din(e), .dout(e_ce));
             wire signed [WR+EW-1:0] yce;
-            ts_mul #(.A_W(WR), .A_SIGNED(0), .B_W(EW), .B_SIGNED(1)) u_yce (.clk(clk), .en(en), .a(yc_ce), .b(e_ce), .p(yce));
+            ts_mulw #(.A_W(WR), .A_SIGNED(0), .B_W(EW), .B_SIGNED(1), .LAT(M)) u_yce (.clk(clk), .en(en), .a(yc_ce), .b(e_ce), .p(yce));
             wire signed [WR:0] corr_y;
             ts_narrow #(.IN_W(WR + EW), .SHIFT(FE + 1), .OUT_W(WR + 1)) u_rnd_yce (.clk(clk), .en(en), .din(yce), .dout(corr_y));
             wire [WR-1:0] yc_s;
@@ -376,7 +381,7 @@ module f9_robust #(
             ts_delay #(.DATA_W(DN_W), .DEPTH(L_YIN - L_YPN)) u_ypn_y (.clk(clk), .en(en), .din(ypn), .dout(ypn_y));
             ts_delay #(.DATA_W(WR), .DEPTH(L_YIN - L_YCN)) u_ycn_y (.clk(clk), .en(en), .din(ycn_full[WR-1:0]), .dout(ycn_y));
             wire signed [PD_W-1:0] py;
-            ts_mul #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0)) u_py (.clk(clk), .en(en), .a(ypn_y), .b(ycn_y), .p(py));
+            ts_mulw #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_py (.clk(clk), .en(en), .a(ypn_y), .b(ycn_y), .p(py));
             ts_narrow #(.IN_W(PD_W), .SHIFT(SX), .OUT_W(W)) u_rnd_oy (.clk(clk), .en(en), .din(py), .dout(oy));
 
             // ---- A'z = A_N - rnd(A_N,r e / 2), 2 FI + 1 fraction bits, then rounded (level L_Z) ---------------------
@@ -386,7 +391,7 @@ module f9_robust #(
             ts_delay #(.DATA_W(AW), .DEPTH(L_AE - L_S2 - N)) u_an_ae (.clk(clk), .en(en), .din(an_r), .dout(an_ae));
             ts_delay #(.DATA_W(EW), .DEPTH(L_AE - L_E)) u_e_ae (.clk(clk), .en(en), .din(e), .dout(e_ae));
             wire signed [AW+EW-1:0] ae;
-            ts_mul #(.A_W(AW), .B_W(EW)) u_ae (.clk(clk), .en(en), .a(an_ae), .b(e_ae), .p(ae));
+            ts_mulw #(.A_W(AW), .B_W(EW), .LAT(M)) u_ae (.clk(clk), .en(en), .a(an_ae), .b(e_ae), .p(ae));
             wire signed [CZ_W-1:0] corr_z;
             ts_narrow #(.IN_W(AW + EW), .SHIFT(FA + FE - 2 * FI), .OUT_W(CZ_W)) u_rnd_ae (
                 .clk(clk), .en(en), .din(ae), .dout(corr_z)
@@ -403,7 +408,7 @@ module f9_robust #(
             wire [WR-1:0] yc_y;
             ts_delay #(.DATA_W(WR), .DEPTH(L_YIN - L_RC - 1)) u_yc_y (.clk(clk), .en(en), .din(yc_q), .dout(yc_y));
             wire signed [PD_W-1:0] py;
-            ts_mul #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0)) u_py (.clk(clk), .en(en), .a(ypn), .b(yc_y), .p(py));
+            ts_mulw #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_py (.clk(clk), .en(en), .a(ypn), .b(yc_y), .p(py));
             ts_narrow #(.IN_W(PD_W), .SHIFT(SX), .OUT_W(W)) u_rnd_oy (.clk(clk), .en(en), .din(py), .dout(oy));
             ts_narrow #(.IN_W(SUM_W), .SHIFT(FI), .OUT_W(W)) u_rnd_oz (.clk(clk), .en(en), .din(an), .dout(oz));
         end

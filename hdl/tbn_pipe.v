@@ -10,8 +10,9 @@
 // |v|^2, the reciprocal square root by table plus one Newton step (ts_rsqrt, 3
 // multiplications on 5 blocks: two are wider than one block), 3 products to scale v,
 // then each rounded by its vector's shift (ts_narrow_var). Every step is a registered
-// block; levels count clock edges after the operand register (level 0). M, N, A are
-// `TS_MUL_LAT, `TS_NARROW_LAT, `TS_ADD_LAT; R = `TS_RSQRT_LAT_NEWTON; V = `TS_NARROW_VAR_LAT:
+// block; levels count clock edges after the operand register (level 0). M is
+// `TS_MUL_LAT_FOR the widest operand (`TS_MUL_LAT at the defaults); N, A are
+// `TS_NARROW_LAT, `TS_ADD_LAT; R = `TS_RSQRT_LAT_NEWTON(M); V = `TS_NARROW_VAR_LAT:
 //
 //   value                                        | ready at level     | default
 //   ---------------------------------------------+--------------------+--------
@@ -47,12 +48,12 @@ module tbn_pipe #(
     localparam integer SH_MIN = G + FR - FM;
     localparam integer SH_RANGE = FM + 1;
     localparam integer K_W = $clog2(SH_RANGE + 1) < 3 ? 3 : $clog2(SH_RANGE + 1);
-    localparam integer M = `TS_MUL_LAT;
+    localparam integer M = `TS_MUL_LAT_FOR((WM > WR) ? WM : WR);  // every product's latency
     localparam integer N = `TS_NARROW_LAT;
     localparam integer A = `TS_ADD_LAT;
     localparam integer L_V = M + 2 * A + N;
     localparam integer L_S = L_V + M + 2 * A;
-    localparam integer L_R = L_S + `TS_RSQRT_LAT_NEWTON;
+    localparam integer L_R = L_S + `TS_RSQRT_LAT_NEWTON(M);
     localparam integer L_RES = L_R + M + `TS_NARROW_VAR_LAT;
 
     // the formats it takes: tanspace/registry.py, through the generated include
@@ -71,16 +72,16 @@ module tbn_pipe #(
     generate
         for (r = 0; r < 3; r = r + 1) begin : g_row
             wire signed [PW-1:0] p0, p1, p2, p2_d;
-            ts_mul #(.A_W(W), .B_W(W)) u_p0 (.clk(clk), .en(en), .a(ops[(3+3*r)*W+:W]), .b(ops[0*W+:W]), .p(p0));
-            ts_mul #(.A_W(W), .B_W(W)) u_p1 (.clk(clk), .en(en), .a(ops[(4+3*r)*W+:W]), .b(ops[1*W+:W]), .p(p1));
-            ts_mul #(.A_W(W), .B_W(W)) u_p2 (.clk(clk), .en(en), .a(ops[(5+3*r)*W+:W]), .b(ops[2*W+:W]), .p(p2));
+            ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_p0 (.clk(clk), .en(en), .a(ops[(3+3*r)*W+:W]), .b(ops[0*W+:W]), .p(p0));
+            ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_p1 (.clk(clk), .en(en), .a(ops[(4+3*r)*W+:W]), .b(ops[1*W+:W]), .p(p1));
+            ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_p2 (.clk(clk), .en(en), .a(ops[(5+3*r)*W+:W]), .b(ops[2*W+:W]), .p(p2));
             wire signed [DOT_W-1:0] s01, dot;
             ts_add #(.W(DOT_W)) u_s01 (.clk(clk), .en(en), .a({{2{p0[PW-1]}}, p0}), .b({{2{p1[PW-1]}}, p1}), .s(s01));
             ts_delay #(.DATA_W(PW), .DEPTH(A)) u_p2_d (.clk(clk), .en(en), .din(p2), .dout(p2_d));
             ts_add #(.W(DOT_W)) u_dot (.clk(clk), .en(en), .a(s01), .b({{2{p2_d[PW-1]}}, p2_d}), .s(dot));
             ts_narrow #(.IN_W(DOT_W), .SHIFT(FI - G), .OUT_W(WM)) u_rnd_v (.clk(clk), .en(en), .din(dot), .dout(v[r]));
             // v_r^2: 2 WM bits hold it exactly (signed product, never negative)
-            ts_mul #(.A_W(WM), .B_W(WM)) u_sq (.clk(clk), .en(en), .a(v[r]), .b(v[r]), .p(sq[r]));
+            ts_mulw #(.A_W(WM), .B_W(WM), .LAT(M)) u_sq (.clk(clk), .en(en), .a(v[r]), .b(v[r]), .p(sq[r]));
         end
     endgenerate
 
@@ -99,7 +100,8 @@ module tbn_pipe #(
         .ADDR_BITS (RSQRT_ADDR_BITS),
         .NEWTON    (1),
         .RSQRT_FILE(RSQRT_FILE),
-        .INIT      (RSQRT_INIT)
+        .INIT      (RSQRT_INIT),
+        .MUL_LAT   (M)
     ) u_rsqrt (
         .clk(clk),
         .en (en),
@@ -123,7 +125,7 @@ module tbn_pipe #(
             wire signed [WM-1:0] v_r;
             ts_delay #(.DATA_W(WM), .DEPTH(L_R - L_V)) u_v_r (.clk(clk), .en(en), .din(v[r]), .dout(v_r));
             wire signed [VY_W-1:0] vy;
-            ts_mul #(.A_W(WM), .B_W(WR), .B_SIGNED(0)) u_vy (.clk(clk), .en(en), .a(v_r), .b(y), .p(vy));
+            ts_mulw #(.A_W(WM), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_vy (.clk(clk), .en(en), .a(v_r), .b(y), .p(vy));
             ts_narrow_var #(.IN_W(VY_W), .SH_MIN(SH_MIN), .RANGE(SH_RANGE), .OUT_W(W), .K_W(K_W)) u_rnd_o (
                 .clk (clk),
                 .en  (en),

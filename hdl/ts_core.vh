@@ -79,10 +79,11 @@
     localparam integer DOT_W = PW + 2; \
     localparam integer DY_W = WM + W + 1
 
-// The pipelined formula (9) cores' block latencies (ts_lat.vh): M a multiplier, Q the
-// PROM read, N a narrowing, A an exact sum.
-`define TS_F9_LATENCIES \
-    localparam integer M = `TS_MUL_LAT; \
+// The pipelined formula (9) cores' block latencies (ts_lat.vh): M a product (one block's,
+// or the split's when WIDEST_, the core's widest product operand, outgrows a block), Q
+// the PROM read, N a narrowing, A an exact sum.
+`define TS_F9_LATENCIES(WIDEST_) \
+    localparam integer M = `TS_MUL_LAT_FOR(WIDEST_); \
     localparam integer Q = `TS_ROM_LAT; \
     localparam integer N = `TS_NARROW_LAT; \
     localparam integer A = `TS_ADD_LAT

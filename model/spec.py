@@ -219,6 +219,11 @@ DEFAULT_NAME = "default"
 
 NAMED: dict[str, Spec] = {DEFAULT_NAME: DEFAULT, "narrow": NARROW}
 
+#: the widest format the report synthesises: there every core's products outgrow one
+#: multiplier block (hdl/ts_mulw.v's splits, `TS_MUL_LAT_FOR in hdl/ts_lat.vh), so the
+#: lint and a regression build that branch of every core here
+WIDE = Spec(width=18)
+
 
 def parse_spec(text: str) -> Spec:
     """A spec from a name (``default``, ``narrow``) or ``key=value,...`` overrides.

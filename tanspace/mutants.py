@@ -306,6 +306,13 @@ MUTANTS: tuple[Mutant, ...] = (
         ("pytest:tests/test_blocks.py::test_ts_rsqrt",),
     ),
     Mutant(
+        "mulw (limb split): a shifted limb product one bit short",
+        "hdl/ts_mulw.v",
+        "assign terms[(i+NA*j)*P_W+:P_W] = {t_ext[P_W-SH-1:0], {SH{1'b0}}};",
+        "assign terms[(i+NA*j)*P_W+:P_W] = {t_ext[P_W-SH:0], {(SH - 1) {1'b0}}};",
+        ("pytest:tests/test_blocks.py::test_ts_mulw", "pytest:tests/test_formats.py"),
+    ),
+    Mutant(
         "delay: the line shifts with en low",
         "hdl/ts_delay.v",
         "                if (en) begin\n                    line_q[0] <= din;",

@@ -258,7 +258,7 @@ def _robust(normalize_n: bool, axis_select: bool = True, fine: bool = False) -> 
 # ---- the sources ----------------------------------------------------------------------------------------
 
 _SHELL = ("ts_formats.v", "ts_fifo.v", "ts_shell.v", "ts_delay.v", "ts_add.v", "ts_mul.v", "ts_narrow.v", "ts_rom.v")
-_RSQRT = ("ts_norm.v", "ts_mulw.v", "ts_narrow_var.v", "ts_rsqrt.v")
+_RSQRT = ("ts_norm.v", "ts_narrow_var.v", "ts_rsqrt.v")
 
 
 def _sources(top: str, *extra: str) -> tuple[str, ...]:
@@ -292,7 +292,7 @@ def _robust_core(
         name,
         "f9_robust",
         f"{summary}, 1 vector/cycle",
-        _sources("f9_robust", *_RSQRT, "f9_axis_swap.v"),
+        _sources("f9_robust", "ts_mulw.v", *_RSQRT, "f9_axis_swap.v"),
         blocks=("A", "N", "axis"),
         tables=("rsqrt_lin",) if fine else ("rsqrt_robust",),
         model=_robust(normalize_n, axis_select, fine),
@@ -329,7 +329,7 @@ DESIGNS: dict[str, Design] = {
             "fig2_ii2",
             "f9_fig2_ii2",
             "Fig. 2's 5 multipliers on a pipelined modulo schedule, 2 cycles/vector",
-            _sources("f9_fig2_ii2", "f9_ar_addr.v", "f9_ar_prom.v"),
+            _sources("f9_fig2_ii2", "ts_mulw.v", "f9_ar_addr.v", "f9_ar_prom.v"),
             cycles_per_vector=2,
             latency=24,
             multipliers=5,
@@ -341,7 +341,7 @@ DESIGNS: dict[str, Design] = {
             "pipe",
             "f9_pipe",
             "formula (9) fully pipelined: 8 multipliers, 1 vector/cycle",
-            _sources("f9_pipe", "f9_ar_addr.v", "f9_ar_prom.v"),
+            _sources("f9_pipe", "ts_mulw.v", "f9_ar_addr.v", "f9_ar_prom.v"),
             cycles_per_vector=1,
             latency=20,
             multipliers=8,
@@ -352,7 +352,7 @@ DESIGNS: dict[str, Design] = {
             "tbn",
             "tbn_pipe",
             "TBN + renormalisation (rsqrt table + Newton), 1 vector/cycle",
-            _sources("tbn_pipe", *_RSQRT),
+            _sources("tbn_pipe", "ts_mulw.v", *_RSQRT),
             blocks=("A", "T", "B", "N"),
             tables=("rsqrt",),
             model=_tbn,

@@ -16,14 +16,21 @@ from tanspace.model.fixed import from_unsigned, round_shift, saturate, to_unsign
 from tanspace.model.rsqrt import leading_one
 from tanspace.sim.build import HDL
 
-LAT = {m.group(1): m.group(2) for m in re.finditer(r"`define (TS_\w+LAT\w*)\s+(.+)", (HDL / "ts_lat.vh").read_text())}
+#: the latency defines of ts_lat.vh: name -> (argument or None, body)
+LAT = {
+    m.group(1): (m.group(2), m.group(3))
+    for m in re.finditer(r"`define (TS_\w+LAT\w*)(?:\((\w+)\))?\s+(.+)", (HDL / "ts_lat.vh").read_text())
+}
 
 
-def latency(name: str) -> int:
-    """A latency define of ts_lat.vh, evaluated (defines may refer to others)."""
-    expr = LAT[name]
+def latency(name: str, arg: int | None = None) -> int:
+    """A latency define of ts_lat.vh, evaluated (defines may refer to others); ``arg``
+    is the argument of one that takes one (the product latency M of ts_rsqrt's)."""
+    param, expr = LAT[name]
+    if param is not None:
+        expr = re.sub(rf"\b{param}\b", str(arg), expr)
     while "`" in expr:
-        expr = re.sub(r"`(TS_\w+LAT\w*)", lambda m: f"({LAT[m.group(1)]})", expr)
+        expr = re.sub(r"`(TS_\w+LAT\w*)", lambda m: f"({LAT[m.group(1)][1]})", expr)
     return int(eval(expr, {"__builtins__": {}}))  # only integers and + * of the defines
 
 
@@ -121,26 +128,35 @@ def test_ts_mul(tmp_path, aw, asg, bw, bsg):
     check_delayed(got["p"], to_unsigned(a * b, aw + bw), latency("TS_MUL_LAT"))
 
 
+#: ts_mulw's shapes: each branch (one block at `TS_MUL_LAT; at `TS_MULW_LAT one block
+#: padded, the two-block split, the limb split with 2, 3 and 4 limb products and a 1-bit
+#: top limb, and the behavioural fallback beyond it)
+MULW_SHAPES = [
+    (20, 1, 20, 1, "TS_MUL_LAT"),
+    (17, 0, 15, 0, "TS_MULW_LAT"),
+    (33, 0, 16, 1, "TS_MULW_LAT"),
+    (33, 1, 16, 1, "TS_MULW_LAT"),
+    (21, 0, 19, 0, "TS_MULW_LAT"),
+    (22, 1, 18, 0, "TS_MULW_LAT"),
+    (16, 1, 19, 0, "TS_MULW_LAT"),
+    (36, 1, 18, 1, "TS_MULW_LAT"),
+    (18, 1, 20, 1, "TS_MULW_LAT"),
+    (23, 0, 21, 0, "TS_MULW_LAT"),
+    (20, 1, 20, 1, "TS_MULW_LAT"),
+    (19, 1, 19, 1, "TS_MULW_LAT"),
+    (37, 1, 18, 1, "TS_MULW_LAT"),
+    (37, 0, 18, 1, "TS_MULW_LAT"),
+    (40, 1, 30, 1, "TS_MULW_LAT"),
+]
+
+
 @pytest.mark.sim
-@pytest.mark.parametrize(
-    "aw,asg,bw,bsg",
-    [
-        (33, 0, 16, 1),
-        (33, 1, 16, 1),
-        (21, 0, 19, 0),
-        (22, 1, 18, 0),
-        (17, 0, 15, 0),
-        (16, 1, 19, 0),
-        (36, 1, 18, 1),
-        (23, 0, 21, 0),
-        (37, 1, 18, 1),
-    ],
-)
-def test_ts_mulw(tmp_path, aw, asg, bw, bsg):
+@pytest.mark.parametrize("aw,asg,bw,bsg,lat", MULW_SHAPES)
+def test_ts_mulw(tmp_path, aw, asg, bw, bsg, lat):
     rng = np.random.default_rng(aw * 11 + bw)
     a, b = rand_ints(rng, N, aw, bool(asg)), rand_ints(rng, N, bw, bool(bsg))
     rng.shuffle(b)
-    params = {"A_W": aw, "A_SIGNED": asg, "B_W": bw, "B_SIGNED": bsg}
+    params = {"A_W": aw, "A_SIGNED": asg, "B_W": bw, "B_SIGNED": bsg, "LAT": latency(lat)}
     got = run_block(
         tmp_path,
         "ts_mulw",
@@ -151,7 +167,7 @@ def test_ts_mulw(tmp_path, aw, asg, bw, bsg):
     )
     # the exact product (Python ints: it may exceed 64 bits before the wrap)
     expect = np.array([(int(x) * int(y)) % (1 << (aw + bw)) for x, y in zip(a, b, strict=True)], dtype=object)
-    check_delayed(got["p"], expect, latency("TS_MULW_LAT"))
+    check_delayed(got["p"], expect, latency(lat))
 
 
 @pytest.mark.sim
@@ -282,10 +298,10 @@ def test_ts_rsqrt(tmp_path, newton, x_w, x_frac, table):
     got = run_block(tmp_path, "ts_rsqrt", params, {"x": (x_w, x)}, {"y": spec.rsqrt_word_bits, "j": 8}, files)
     if linear:
         y, j, _ = rsqrt_linear(x, x_frac, spec, *rsqrt_lin_rom(spec))
-        lat = latency("TS_RSQRT_LAT_LINEAR")
+        lat = latency("TS_RSQRT_LAT_LINEAR", latency("TS_MUL_LAT"))
     else:
         y, j, _ = rsqrt_fixed(x, x_frac, spec, words, bool(newton))
-        lat = latency("TS_RSQRT_LAT_NEWTON" if newton else "TS_RSQRT_LAT_TABLE")
+        lat = latency("TS_RSQRT_LAT_NEWTON", latency("TS_MUL_LAT")) if newton else latency("TS_RSQRT_LAT_TABLE")
     check_delayed(got["y"], y, lat)
     check_delayed(got["j"], to_unsigned(j, 8), lat)
 

@@ -7,7 +7,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from tanspace.model.spec import Spec
+from tanspace.model.spec import WIDE, Spec
 from tanspace.registry import CORES, get_design
 from tanspace.sim.build import HDL, generated, hdl_params
 
@@ -53,13 +53,15 @@ W10 = Spec(width=10)
 
 
 @pytest.mark.sim
+@pytest.mark.parametrize("spec", [W10, WIDE], ids=["w10", "wide"])
 @pytest.mark.parametrize("name", CORES)
-def test_every_core_at_w10_is_the_model(name):
-    """Every core at W = 10 on the batch path (Verilator), against its model."""
+def test_every_core_at_the_edge_formats_is_the_model(name, spec):
+    """Every core on the batch path (Verilator), against its model, at W = 10 and at the
+    wide format (every product split over blocks, each core's longer schedule)."""
     from tanspace.sim.batch import run_batch
     from tanspace.synth.gate import gate_vectors
 
     design = get_design(name)
-    vectors = gate_vectors(design, W10, 3000, seed=3)
-    res = run_batch(vectors, design, W10, sim="verilator", gap=5, backpressure=10, check=False)
-    np.testing.assert_equal(res.outputs, design.outputs(vectors, W10))
+    vectors = gate_vectors(design, spec, 3000, seed=3)
+    res = run_batch(vectors, design, spec, sim="verilator", gap=5, backpressure=10, check=False)
+    np.testing.assert_equal(res.outputs, design.outputs(vectors, spec))

@@ -1,7 +1,7 @@
 """``make lint``: Verilator ``--lint-only -Wall`` on every datapath at every
-regression format set, and on its ECP5 synthesis path (``TS_ECP5``: the
-instantiated MULT18X18D and DP16KD) at the default one (a gate: any warning
-fails), then ruff on the Python.
+regression format set and at the wide format (its split products), and on its ECP5
+synthesis path (``TS_ECP5``: the instantiated MULT18X18D and DP16KD) at the default
+and the wide one (a gate: any warning fails), then ruff on the Python.
 
 Waivers live in the sources, each next to the reason it is safe; the ECP5 path's
 few (the primitives' models and their open cascade ports) in tanspace/synth/models/lint.vlt.
@@ -13,7 +13,7 @@ import subprocess
 import sys
 
 from tanspace.exits import guarded
-from tanspace.model.spec import DEFAULT, NAMED
+from tanspace.model.spec import DEFAULT, NAMED, WIDE
 from tanspace.registry import DESIGNS
 from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
 from tanspace.sim.toolchain import ToolchainError, use_verilator, verilator_env
@@ -23,8 +23,10 @@ from tanspace.synth.gate import ECP5_MODELS as ECP5
 def lint_rtl() -> int:
     failures = 0
     env = verilator_env()
-    runs = [(v, name, spec, False) for v in DESIGNS.values() for name, spec in NAMED.items()]
-    runs += [(v, "ecp5", DEFAULT, True) for v in DESIGNS.values()]
+    forms = {**NAMED, "wide": WIDE}
+    runs = [(v, name, spec, False) for v in DESIGNS.values() for name, spec in forms.items()]
+    ecp5_forms = {"default": DEFAULT, "wide": WIDE}
+    runs += [(v, f"ecp5 {name}", spec, True) for v in DESIGNS.values() for name, spec in ecp5_forms.items()]
     for variant, name, spec, ecp5 in runs:
         _, inc_dir = generated(spec)
         cmd = ["verilator", "--lint-only", "-Wall", f"-I{inc_dir}", f"-I{HDL}", "--top-module", variant.top]
@@ -40,7 +42,7 @@ def _lint(cmd: list[str], what: str, form: str, env: dict[str, str]) -> bool:
     res = subprocess.run(cmd, capture_output=True, text=True, env=env)
     out = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.startswith("%")]
     ok = res.returncode == 0 and not out
-    print(f"lint {what:14s} {form:8s} {'clean' if ok else 'FAILED'}")
+    print(f"lint {what:14s} {form:12s} {'clean' if ok else 'FAILED'}")
     if not ok:
         print("\n".join(out[:40]))
     return ok
