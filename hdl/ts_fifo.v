@@ -15,7 +15,8 @@
 // even if nothing is read this cycle; with three places in the queue that still
 // moves one word per cycle. Each bank's read address is a flip-flop of its own and
 // its word always lands in a register, so no logic sits between a pointer, the
-// memory and a register either.
+// memory and a register either; the bank read is then picked by copies of the bank
+// index, each for a few bits, so no select drives more than a few loads.
 //
 // The writer must never push more than 2**ADDR_BITS + 1 words that have not been
 // read (tanspace's cores hold a credit: see ts_shell.v). That many always fit: while
@@ -48,14 +49,20 @@ module ts_fifo #(
 
     // ---- state ------------------------------------------------------------------------------------
     reg [ADDR_BITS-1:0] wptr_q, rptr_q;
-    reg [MEM_D-1:0] occ_q;  // thermometer: bit k set when the memory holds more than k words
+    // words the memory holds, and whether that is 0 or 1 as flip-flops of their own: the
+    // read decision needs only emptiness, and a count's flags keep each control net's
+    // fanout to a few loads (a thermometer of 2**ADDR_BITS bits, one bit per word, put
+    // the read decision on every bit: the slowest path of the deep cores)
+    localparam integer OCC_W = ADDR_BITS + 1;
+    reg [OCC_W-1:0] occ_q;
+    reg empty_q, one_q;
     reg rd_valid_q;  // the read register holds the word read last cycle
-    reg [DATA_W-1:0] rd_q;  // the word read last cycle (from the banks' registers)
+    wire [DATA_W-1:0] rd_q;  // the word read last cycle (from the banks' registers)
     reg [2:0] v_q;  // thermometer: queue entries held (v_q[k]: more than k)
     reg [DATA_W-1:0] e0_q;  // the queue's head
 
     // ---- the memory side: flip-flops and push only ----------------------------------------------------
-    wire mem_empty = ~occ_q[0];
+    wire mem_empty = empty_q;
     wire landing = rd_valid_q;  // the word read last cycle enters the queue now
     // room for one more arrival next cycle without a read: at most two entries after
     // this cycle's arrival
@@ -64,17 +71,24 @@ module ts_fifo #(
     wire bypass = push & mem_empty & ~landing & ~v_q[2];
     wire mem_wr = push & ~bypass;
 
+    localparam [OCC_W-1:0] TWO = 2;
+    wire occ_two = occ_q == TWO;  // from flip-flops alone
     always @(posedge clk) begin
         if (rst) begin
             wptr_q     <= {ADDR_BITS{1'b0}};
             rptr_q     <= {ADDR_BITS{1'b0}};
-            occ_q      <= {MEM_D{1'b0}};
+            occ_q      <= {OCC_W{1'b0}};
+            empty_q    <= 1'b1;
+            one_q      <= 1'b0;
             rd_valid_q <= 1'b0;
         end else begin
             if (mem_wr) wptr_q <= wptr_q + 1'b1;
             if (issue) rptr_q <= rptr_q + 1'b1;
-            if (mem_wr && !issue) occ_q <= {occ_q[MEM_D-2:0], 1'b1};
-            else if (issue && !mem_wr) occ_q <= {1'b0, occ_q[MEM_D-1:1]};
+            if (mem_wr && !issue) occ_q <= occ_q + 1'b1;
+            else if (issue && !mem_wr) occ_q <= occ_q - 1'b1;
+            // a read is issued only from a memory that holds a word
+            empty_q    <= (empty_q & ~mem_wr) | (one_q & issue & ~mem_wr);
+            one_q      <= (empty_q & mem_wr) | (one_q & ~(mem_wr ^ issue)) | (occ_two & issue & ~mem_wr);
             rd_valid_q <= issue;
         end
     end
@@ -111,20 +125,35 @@ module ts_fifo #(
         end
     endgenerate
     // every bank's word lands in a register of its own; the bank read last cycle is
-    // then picked in front of the queue
+    // then picked in front of the queue, each group of SEL_G bits by its own copy of the
+    // bank index (one select fanned out to every bit was the slowest path in some seeds;
+    // picking before the registers puts the memory's read on the path instead)
+    localparam integer SEL_G = 12;
+    localparam integer SEL_N = (DATA_W + SEL_G - 1) / SEL_G;
     reg [BANKS*DATA_W-1:0] bank_q;
-    reg [BSEL_W-1:0] bsel_q;
     always @(posedge clk) begin
         bank_q <= bank_rd;  // always: only a landing word is ever used
     end
+    genvar gs;
     generate
-        if (BANKS > 1) begin : g_bsel
-            always @(posedge clk) bsel_q <= rptr_q[ADDR_BITS-1:BANK_AW];
-        end else begin : g_one_bank
-            always @(posedge clk) bsel_q <= 1'b0;
+        for (gs = 0; gs < SEL_N; gs = gs + 1) begin : g_sel
+            localparam integer LO = gs * SEL_G;
+            localparam integer HI = (LO + SEL_G < DATA_W) ? LO + SEL_G : DATA_W;
+            reg [HI-LO-1:0] word;
+            if (BANKS > 1) begin : g_bsel
+                (* keep *) reg [BSEL_W-1:0] bsel_q;
+                always @(posedge clk) bsel_q <= rptr_q[ADDR_BITS-1:BANK_AW];
+                always @(*) begin : pick
+                    integer bk;
+                    word = bank_q[LO+:HI-LO];
+                    for (bk = 1; bk < BANKS; bk = bk + 1) if (bsel_q == bk[BSEL_W-1:0]) word = bank_q[bk*DATA_W+LO+:HI-LO];
+                end
+            end else begin : g_one_bank
+                always @(*) word = bank_q[LO+:HI-LO];
+            end
+            assign rd_q[HI-1:LO] = word;
         end
     endgenerate
-    always @(*) rd_q = bank_q[bsel_q*DATA_W+:DATA_W];
 
     // ---- the queue: the head register and a two-place ring behind it ---------------------------------
     // An arriving word is written into the ring's tail place whatever happens (it
@@ -172,7 +201,6 @@ module ts_fifo #(
     assign f_words = f_words_q;
     // words in the memory: the rest are in the read register and the queue
     wire [ADDR_BITS+2:0] f_mem = f_words_q - rd_valid_q - v_q[0] - v_q[1] - v_q[2];
-    wire [MEM_D:0] f_occ_expect = ({{MEM_D{1'b0}}, 1'b1} << f_mem) - 1'b1;  // a shift, not a count
     wire [ADDR_BITS-1:0] f_ptr_diff = wptr_q - rptr_q;
     reg f_past = 1'b0;
     always @(posedge clk) f_past <= 1'b1;
@@ -180,7 +208,8 @@ module ts_fifo #(
         if (f_past && !rst) begin
             queue : assert (v_q == 3'b000 || v_q == 3'b001 || v_q == 3'b011 || v_q == 3'b111);
             words : assert (f_mem <= MEM_D && f_words_q >= rd_valid_q + v_q[0] + v_q[1] + v_q[2]);
-            occupancy : assert ({1'b0, occ_q} == f_occ_expect && f_ptr_diff == f_mem[ADDR_BITS-1:0]);
+            occupancy : assert ({2'b00, occ_q} == f_mem && f_ptr_diff == f_mem[ADDR_BITS-1:0]);
+            flags : assert (empty_q == (occ_q == 0) && one_q == (occ_q == 1));
         end
     end
 `endif

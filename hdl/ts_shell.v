@@ -12,6 +12,8 @@
 // because in_ready is a credit check (vectors accepted and not yet read, against
 // the FIFO's room), so no enable has to reach the datapath's registers (at about
 // 1700 loads, such an enable alone took longer to route than a 200 MHz cycle).
+// The credit is a count with its boundary flags as flip-flops, so acceptance and the
+// sink's read each reach a few loads, not a thermometer of one bit per vector.
 // in_ready, out_valid and out_data come from flip-flops, so no combinational path
 // crosses a core. A vector that arrives while an II > 1 datapath is mid-vector
 // waits in a one-entry skid.
@@ -71,6 +73,10 @@ module ts_shell #(
 
     // ---- acceptance, the skid, the operand register -----------------------------------------------
     reg             in_ready_q;
+    // in_ready_q's twin, read by the credit alone: each copy drives a few tens of loads, and
+    // the placer can put each near its own (one flip-flop fanned out to the operand
+    // register's enables and the credit's thermometer was the slowest path in some seeds)
+    (* keep *) reg  credit_ready_q;
     reg             skid_valid_q;
     reg  [IN_W-1:0] skid_q;
     reg  [IN_W-1:0] ops_q;
@@ -121,20 +127,35 @@ module ts_shell #(
     wire pop = out_valid & out_ready;
 
     // ---- credit: vectors accepted and not yet read never exceed what the FIFO holds -----------------
-    reg [CAP-1:0] used_q;  // thermometer: bit k set when more than k vectors are inside
-    reg [CAP-1:0] used_d;
-    always @(*) begin
-        if (accept && !pop) used_d = {used_q[CAP-2:0], 1'b1};
-        else if (pop && !accept) used_d = {1'b0, used_q[CAP-1:1]};
-        else used_d = used_q;
-    end
+    // A count, and whether it is at CAP or one below as flip-flops of their own, so that
+    // in_ready is a few LUTs from flip-flops and no control net drives more than a few
+    // loads (a thermometer of CAP bits put accept and the read on every bit).
+    localparam integer USED_W = $clog2(CAP + 1);
+    localparam integer CAP_LESS_2 = CAP - 2;
+    reg [USED_W-1:0] used_q;  // vectors accepted and not yet read, 0..CAP
+    reg full_q;  // used_q == CAP
+    reg near_q;  // used_q == CAP - 1
+    wire credit_accept = in_valid & credit_ready_q;  // = accept
+    wire inc = credit_accept & ~pop;
+    wire dec = pop & ~credit_accept;
+    wire used_cap_less_2 = used_q == CAP_LESS_2[USED_W-1:0];  // from flip-flops alone
+    wire full_d = (full_q & ~dec) | (near_q & inc);
+    wire near_d = (full_q & dec) | (near_q & ~inc & ~dec) | (used_cap_less_2 & inc);
+    wire ready_d = ~skid_valid_d & ~full_d;
     always @(posedge clk) begin
         if (rst) begin
-            used_q     <= {CAP{1'b0}};
-            in_ready_q <= 1'b0;
+            used_q         <= {USED_W{1'b0}};
+            full_q         <= 1'b0;
+            near_q         <= 1'b0;
+            in_ready_q     <= 1'b0;
+            credit_ready_q <= 1'b0;
         end else begin
-            used_q     <= used_d;
-            in_ready_q <= ~skid_valid_d & ~used_d[CAP-1];
+            if (inc) used_q <= used_q + 1'b1;
+            else if (dec) used_q <= used_q - 1'b1;
+            full_q         <= full_d;
+            near_q         <= near_d;
+            in_ready_q     <= ready_d;
+            credit_ready_q <= ready_d;
         end
     end
 
@@ -171,8 +192,6 @@ module ts_shell #(
             for (k = 0; k < DEPTH; k = k + 1) f_ones = f_ones + bits[k];
         end
     endfunction
-    // the credit's thermometer with f_inflight bits set (a shift, not a count: easier on the solver)
-    wire [CAP:0] f_used_expect = ({{CAP{1'b0}}, 1'b1} << f_inflight) - 1'b1;
     // stage k marked while one of the II - 1 stages behind it is: two vectors too close
     reg [DEPTH:1] f_within_ii;
     integer f_k;
@@ -186,7 +205,12 @@ module ts_shell #(
         if (f_past && !rst) begin
             // a vector is in exactly one place: the skid, a stage, or the FIFO
             in_one_place : assert (f_inflight == skid_valid_q + f_ones(valid_q) + f_fifo_words);
-            credit : assert ({1'b0, used_q} == f_used_expect);
+            // the credit: the vectors inside, and its flags
+            credit : assert (used_q == f_inflight && used_q <= CAP && full_q == (used_q == CAP)
+                             && near_q == (used_q == CAP - 1));
+            // in_ready only below CAP (its twin with it)
+            ready_room : assert (!in_ready_q || (!skid_valid_q && !full_q));
+            twins : assert (credit_ready_q == in_ready_q);
             phase_take : assert (take == (phase_q == LAST) && phase_q <= LAST);
             // the operand register loads once every II cycles, so vectors are II stages apart
             spaced : assert ((valid_q & f_within_ii) == 0);

@@ -87,15 +87,15 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "shell: credit one short (needless stall)",
         "hdl/ts_shell.v",
-        "in_ready_q <= ~skid_valid_d & ~used_d[CAP-1];",
-        "in_ready_q <= ~skid_valid_d & ~used_d[CAP-2];",
+        "wire ready_d = ~skid_valid_d & ~full_d;",
+        "wire ready_d = ~skid_valid_d & ~full_d & ~near_d;",
         ("sim:pipe",),
     ),
     Mutant(
         "shell: credit ignored (FIFO overrun)",
         "hdl/ts_shell.v",
-        "in_ready_q <= ~skid_valid_d & ~used_d[CAP-1];",
-        "in_ready_q <= ~skid_valid_d;",
+        "wire ready_d = ~skid_valid_d & ~full_d;",
+        "wire ready_d = ~skid_valid_d;",
         ("sim:pipe", "formal:pipe:contract"),
     ),
     Mutant(
