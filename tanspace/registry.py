@@ -69,7 +69,9 @@ class Design:
     model: Callable[[Vectors, Spec], np.ndarray]  # the bit-exact model: int64 (M, 3) sQ1.FI
     cycles_per_vector: int  # by construction (measured in simulation too)
     # clock edges from the edge that accepts a vector to the edge that reads its result,
-    # the sink ready: proven as a bound by `make formal`, measured by the report
+    # the sink ready, at the default formats: proven as a bound by `make formal`, measured
+    # by the report (a format whose products outgrow one multiplier block schedules every
+    # product at the split's latency, hdl/ts_lat.vh, and takes longer)
     latency: int
     multipliers: int  # multiplications per vector, counted in the RTL
     # where those multiplications are, in words (the report's cost table)
