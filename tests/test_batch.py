@@ -9,7 +9,7 @@ import pytest
 
 from tanspace.model.spec import DEFAULT, Spec
 from tanspace.registry import BLOCK_COMPONENTS, DESIGNS
-from tanspace.sim.batch import build_batch, run_batch
+from tanspace.sim.batch import BatchSim, Traffic
 from tanspace.sim.toolchain import verilator_env
 from tanspace.sim.words import WordError, decode_hex, input_bytes, input_words
 
@@ -55,7 +55,7 @@ def test_decode_hex_refuses_x_and_blanks(bad):
 def test_gaps_and_backpressure_keep_every_vector(sim, name):
     design, spec = DESIGNS[name], Spec()
     vectors = _vectors(design, spec, 3000, np.random.default_rng(9))
-    res = run_batch(vectors, design, spec, sim=sim, gap=30, backpressure=40, seed=5, chunk=1000, jobs=2)
+    res = BatchSim(design, spec, sim).run(vectors, Traffic(gap=30, backpressure=40, seed=5), chunk=1000, jobs=2)
     np.testing.assert_equal(res.outputs, design.outputs(vectors, spec))  # in order, none lost
 
 
@@ -63,7 +63,7 @@ def test_gaps_and_backpressure_keep_every_vector(sim, name):
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
 def test_short_stimulus_is_a_clear_error(tmp_path, sim):
     design = DESIGNS["pipe"]
-    run, _ = build_batch(design, DEFAULT, sim)
+    run = BatchSim(design, DEFAULT, sim).run_cmd
     stim = tmp_path / "s.bin"
     stim.write_bytes(input_bytes(_vectors(design, DEFAULT, 5, np.random.default_rng(1)), design, DEFAULT))
     env = verilator_env() if sim == "verilator" else None

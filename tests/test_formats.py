@@ -58,10 +58,10 @@ W10 = Spec(width=10)
 def test_every_core_at_the_edge_formats_is_the_model(name, spec):
     """Every core on the batch path (Verilator), against its model, at W = 10 and at the
     wide format (every product split over blocks, each core's longer schedule)."""
-    from tanspace.sim.batch import run_batch
+    from tanspace.sim.batch import BatchSim, Traffic
     from tanspace.synth.gate import gate_vectors
 
     design = get_design(name)
     vectors = gate_vectors(design, spec, 3000, seed=3)
-    res = run_batch(vectors, design, spec, sim="verilator", gap=5, backpressure=10, check=False)
+    res = BatchSim(design, spec, "verilator").run(vectors, Traffic(gap=5, backpressure=10), check=False)
     np.testing.assert_equal(res.outputs, design.outputs(vectors, spec))

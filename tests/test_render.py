@@ -90,16 +90,16 @@ def test_bands_in_parallel_change_nothing(tmp_path, monkeypatch):
 def test_a_render_with_one_wrong_field_fails_and_names_the_pixel(tmp_path, capsys, monkeypatch):
     """One RTL output off by one LSB in one field (A'y of the 7th vector, a pixel's H)
     fails the render with exit 1, naming the pixel, the vector and the field."""
-    import tanspace.render.run as run
+    from tanspace.sim.batch import BatchSim
 
-    real = run.run_batch
+    real = BatchSim.run
 
     def one_wrong(*args, **kwargs):
         res = real(*args, **kwargs)
         res.outputs[7, 1] += 1
         return res
 
-    monkeypatch.setattr(run, "run_batch", one_wrong)
+    monkeypatch.setattr(BatchSim, "run", one_wrong)
     args = ["render", "--scene", "wall", "--variant", "pipe", "--sim", "verilator", "--map-size", "16x8"]
     code = main([*args, "--out", str(tmp_path)])
     err = capsys.readouterr().err

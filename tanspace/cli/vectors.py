@@ -98,11 +98,12 @@ def run_vectors(
         stats = {"vectors": len(rows), "seconds": time.perf_counter() - t0}
     elif engine == "rtl":
         from tanspace.progress import Progress
-        from tanspace.sim.batch import run_batch
+        from tanspace.sim.batch import BatchSim
 
+        batch = BatchSim(variant, spec, sim, log=log)
         bar = Progress(f"{len(rows):,} vectors through {variant.name} on {sim}", len(rows))
         # runs of at most 256k vectors, so the bar moves (a run costs about 0.1 s to start)
-        result = run_batch(vectors, variant, spec, sim=sim, log=log, chunk=1 << 18, progress=bar.advance)
+        result = batch.run(vectors, chunk=1 << 18, progress=bar.advance, log=log)
         bar.close()
         out_q = result.outputs
         stats = {"vectors": len(rows), "seconds": result.sim_seconds, "cycles": result.cycles}

@@ -38,7 +38,7 @@ from tanspace.render import scenes as sc
 from tanspace.render.figures import DIFF_RANGE, diff_map, thumb_step, write_compare, write_diff
 from tanspace.render.png import PngStream
 from tanspace.render.shade import ImageDiff, psnr_text, shade, to_image
-from tanspace.sim.batch import BatchResult, build_batch, run_batch
+from tanspace.sim.batch import BatchResult, BatchSim
 
 STAT_KEYS = (
     "scene",
@@ -228,10 +228,9 @@ class _Scene:
 
     scene: sc.Prepared
     variant: Design
-    sim: str
     spec: Spec
     images: tuple[str, ...]
-    run_cmd: list[str] | None  # build_batch's, built once for the render; None: the model stands in
+    batch: BatchSim | None  # built once for the render; None: the model stands in
     rtl_pool: ThreadPoolExecutor | None  # where the bands' RTL runs go
     heat: np.ndarray  # uint8 (H, W): largest channel |rtl - tbn_float|, filled band by band
 
@@ -246,16 +245,14 @@ def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
     q = quantized(inp, spec)
     rtl_in = rtl_vectors(inp, variant, spec, q)
     run = None
-    if job.run_cmd is not None:
-        run = job.rtl_pool.submit(
-            run_batch, rtl_in, variant, spec, sim=job.sim, check=False, chunk=1 << 18, jobs=1, run_cmd=job.run_cmd
-        )
+    if job.batch is not None:
+        run = job.rtl_pool.submit(job.batch.run, rtl_in, check=False, chunk=1 << 18, jobs=1)
     refs = {"tbn_float": tbn_float(inp.a, inp.t, inp.b, inp.n)}
     refs["tbn_fixed"] = dequantize(tbn_fixed(q["A"], q["T"], q["B"], q["N"], spec), spec.frac_bits)
     with np.errstate(invalid="ignore", over="ignore"):
         refs["f9_float"] = f9_float(inp.a, inp.n)
     expect = variant.outputs(rtl_in, spec)
-    res = run.result() if run is not None else BatchResult(expect, 0, 0.0, 0.0, 0)
+    res = run.result() if run is not None else BatchResult(expect, 0, 0.0, 0)
     if len(res.outputs) != len(expect):
         raise RenderFailed(f"{job.scene.kind.name}: the RTL gave {len(res.outputs)} outputs for {len(expect)} vectors")
     bad = (res.outputs != expect).any(1)  # a vector is wrong when any of A'x, A'y, A'z differs
@@ -400,6 +397,70 @@ class _Totals:
         return out
 
 
+def _bands(width: int, height: int) -> list[tuple[int, int]]:
+    """The render's row bands, [first row, end row), each about BAND_PIXELS pixels."""
+    step = max(1, BAND_PIXELS // width)
+    return [(r, min(r + step, height)) for r in range(0, height, step)]
+
+
+class _ImageFiles:
+    """A scene folder's PNGs, written row band by row band in order: one per image,
+    the mask, and causes.png from the first band that has causes."""
+
+    def __init__(self, files: ExitStack, work: Path, images: tuple[str, ...], width: int, height: int) -> None:
+        self.files, self.work, self.width, self.height = files, work, width, height
+        self.pngs = {n: files.enter_context(PngStream(work / f"{n}.png", width, height, 3)) for n in images}
+        self.mask = files.enter_context(PngStream(work / "mask.png", width, height, 1))
+        self.causes: PngStream | None = None
+
+    def write(self, band: _BandResult) -> None:
+        for n, png in self.pngs.items():
+            png.rows(band.images[n])
+        self.mask.rows(band.mask.astype(np.uint8) * 255)
+        if band.cause_img is not None:
+            if self.causes is None:
+                self.causes = self.files.enter_context(PngStream(self.work / "causes.png", self.width, self.height, 3))
+            self.causes.rows(band.cause_img)
+
+
+def _run_bands(job: _Scene, bands: list[tuple[int, int]], take) -> None:
+    """Render ``bands`` BAND_WORKERS at a time and hand each result to ``take``, in
+    order; at most BAND_WORKERS + 1 bands are in memory. On any error (an interrupt
+    too) the bands not started are cancelled."""
+    pending: deque[Future] = deque()
+    with ThreadPoolExecutor(max_workers=BAND_WORKERS) as band_pool:
+        try:
+            for rows_ in bands:
+                pending.append(band_pool.submit(_render_band, rows_, job))
+                if len(pending) > BAND_WORKERS:
+                    take(pending.popleft().result())
+            while pending:
+                take(pending.popleft().result())
+        except BaseException:
+            for fut in pending:
+                fut.cancel()
+            raise
+
+
+def _write_scene_folder(work: Path, out_dir: Path, stats: dict[str, object]) -> None:
+    """stats.json and stats.md into the finished ``work`` folder, then swap it in for ``out_dir``."""
+    (work / "stats.json").write_text(json.dumps(stats, indent=2, allow_nan=False) + "\n")
+    (work / "stats.md").write_text(stats_markdown(stats))
+    if out_dir.exists():
+        shutil.rmtree(out_dir)
+    work.rename(out_dir)
+
+
+def _refuse_mismatches(name: str, totals: _Totals, out_dir: Path) -> None:
+    """Raise RenderFailed naming the first RTL output that differs from the model, if any."""
+    if totals.mismatches:
+        i, where, got, want = totals.first_bad
+        raise RenderFailed(
+            f"{name}: {totals.mismatches} of {totals.count} RTL outputs differ from the model (first: vector {i}, "
+            f"{where}: RTL {got}, model {want}); stats in {out_dir / 'stats.json'}"
+        )
+
+
 def render_scene(
     scene: sc.Prepared,
     variant: Design,
@@ -416,15 +477,13 @@ def render_scene(
     t0 = time.perf_counter()
     name = scene.kind.name
     width, height = scene.width, scene.height
-    step = max(1, BAND_PIXELS // width)
-    bands = [(r, min(r + step, height)) for r in range(0, height, step)]
+    bands = _bands(width, height)
     heat = np.empty((height, width), dtype=np.uint8)
     images = (*IMAGES, *scene.images(variant.blocks))
     totals = _Totals(images, thumb_step((height, width)))  # compare.png's panels: every k-th row and column
-    bar = Progress(
-        f"{name}: {len(bands)} band(s) of {width}x{min(step, height)} through {variant.name} on {sim}", height
-    )
-    run_cmd, _ = build_batch(variant, spec, sim, log=log)  # a first build takes 15-25 s: it says so
+    band_rows = bands[0][1] - bands[0][0]
+    bar = Progress(f"{name}: {len(bands)} band(s) of {width}x{band_rows} through {variant.name} on {sim}", height)
+    batch = BatchSim(variant, spec, sim, log=log)  # a first build takes 15-25 s: it says so
 
     # the scene folder appears complete or not at all: written beside its place, then
     # swapped in (an interrupted run leaves no half-written folder, only the old one)
@@ -433,41 +492,18 @@ def render_scene(
         _made_for(out_dir.parent),
         tempfile.TemporaryDirectory(prefix=f"{_work_prefix(out_dir)}{os.getpid()}.", dir=out_dir.parent) as tmp,
         ExitStack() as files,
-        ThreadPoolExecutor(max_workers=BAND_WORKERS) as band_pool,
         ThreadPoolExecutor(max_workers=BAND_WORKERS) as rtl_pool,
     ):
         work = Path(tmp) / out_dir.name
         work.mkdir()
-        pngs = {n: files.enter_context(PngStream(work / f"{n}.png", width, height, 3)) for n in images}
-        mask_png = files.enter_context(PngStream(work / "mask.png", width, height, 1))
-        cause_png = None
-        pending: deque[Future] = deque()
-        job = _Scene(scene, variant, sim, spec, images, run_cmd, rtl_pool, heat)
+        pngs = _ImageFiles(files, work, images, width, height)
 
-        def collect(band: _BandResult) -> None:
-            """Merge a finished band, in order, and compress its rows."""
-            nonlocal cause_png
+        def take(band: _BandResult) -> None:
             totals.merge(band)
-            for n, png in pngs.items():
-                png.rows(band.images[n])
-            mask_png.rows(band.mask.astype(np.uint8) * 255)
-            if band.cause_img is not None:
-                if cause_png is None:
-                    cause_png = files.enter_context(PngStream(work / "causes.png", width, height, 3))
-                cause_png.rows(band.cause_img)
+            pngs.write(band)
             bar.advance(band.rows[1] - band.rows[0])
 
-        try:
-            for rows_ in bands:
-                pending.append(band_pool.submit(_render_band, rows_, job))
-                if len(pending) > BAND_WORKERS:  # bounded: at most BAND_WORKERS + 1 bands in memory
-                    collect(pending.popleft().result())
-            while pending:
-                collect(pending.popleft().result())
-        except BaseException:
-            for fut in pending:
-                fut.cancel()
-            raise
+        _run_bands(_Scene(scene, variant, spec, images, batch, rtl_pool, heat), bands, take)
         bar.close()
         files.close()  # the PNG streams, each checked complete
 
@@ -490,21 +526,12 @@ def render_scene(
         wall = time.perf_counter() - t0
         stats["wall_s"] = wall
         stats["pixels_per_s"] = totals.pixels / wall
-        (work / "stats.json").write_text(json.dumps(stats, indent=2, allow_nan=False) + "\n")
-        (work / "stats.md").write_text(stats_markdown(stats))
-        if out_dir.exists():
-            shutil.rmtree(out_dir)
-        work.rename(out_dir)
+        _write_scene_folder(work, out_dir, stats)
     log(
         f"{name}: {totals.pixels:,} pixels, {totals.mismatches} mismatches, PSNR {psnr_text(stats['psnr_db'])} dB, "
         f"max {stats['max_abs_lsb']} LSB, {wall:.1f} s -> {out_dir}"
     )
-    if totals.mismatches:
-        i, where, got, want = totals.first_bad
-        raise RenderFailed(
-            f"{name}: {totals.mismatches} of {totals.count} RTL outputs differ from the model (first: vector {i}, "
-            f"{where}: RTL {got}, model {want}); stats in {out_dir / 'stats.json'}"
-        )
+    _refuse_mismatches(name, totals, out_dir)
     return stats
 
 
@@ -540,10 +567,9 @@ def model_render(scene: sc.Prepared, variant: Design, spec: Spec) -> dict[str, o
     images = (*IMAGES, *scene.images(variant.blocks))
     heat = np.empty((scene.height, scene.width), dtype=np.uint8)
     totals = _Totals(images, 1 << 30)
-    job = _Scene(scene, variant, "model", spec, images, None, None, heat)
-    step = max(1, BAND_PIXELS // scene.width)
-    for r in range(0, scene.height, step):
-        totals.merge(_render_band((r, min(r + step, scene.height)), job))
+    job = _Scene(scene, variant, spec, images, None, None, heat)
+    for rows_ in _bands(scene.width, scene.height):
+        totals.merge(_render_band(rows_, job))
     return totals.stats()
 
 

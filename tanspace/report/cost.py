@@ -9,7 +9,7 @@ from tanspace.model.spec import Spec
 from tanspace.registry import Design
 from tanspace.report.data import Measured
 from tanspace.report.sweep import VectorSet
-from tanspace.sim.batch import run_batch
+from tanspace.sim.batch import BatchSim
 from tanspace.synth.ecp5 import SynthResult, synthesize_all
 
 
@@ -17,7 +17,7 @@ def measure(variant: Design, spec: Spec, vs: VectorSet, sim: str = "verilator") 
     """Full-rate batch run: every output checked against the model (raises otherwise)."""
     m = len(vs.a)
     vectors = variant.blocks_of(spec, A=vs.a, N=vs.n, T=vs.t, B=vs.b)
-    res = run_batch(vectors, variant, spec, sim=sim, jobs=1, chunk=1 << 20)
+    res = BatchSim(variant, spec, sim).run(vectors, jobs=1, chunk=1 << 20)
     return Measured(variant.name, m, res.cycles / m, res.latency, sim)
 
 

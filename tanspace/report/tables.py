@@ -207,9 +207,9 @@ def default_section(data: ReportData) -> str:
     return "\n".join(L)
 
 
-def report_text(data: ReportData, plots: dict[str, str]) -> str:
-    """The whole report.md."""
-    rows, synth, p = data.accuracy, data.synth, data.plan
+def method_section(data: ReportData) -> list[str]:
+    """The report's title, provenance and method: formats, vector sets, error references."""
+    p = data.plan
     L = ["# tanspace: speed against error\n"]
     L.append(
         f"Written by `tanspace sweep` (`make report`), {FORM_LABEL[data.form]}, {data.written}, in "
@@ -235,15 +235,12 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
         f"- Model renders: the sphere scene of `tanspace render` at {p.render_size[0]}x{p.render_size[1]}, "
         "through each model, against the float TBN render (8-bit).\n"
     )
+    return L
 
-    L.append("## The datapaths at the default formats\n")
-    L.append(default_section(data))
 
-    # -- robust
-    L.extend(robust_section(data))
-
-    # -- sweep
-    L.append("## Accuracy over the sweep\n")
+def sweep_section(data: ReportData, plots: dict[str, str]) -> list[str]:
+    """Accuracy of every design over the sweep of widths and table sizes, and against |Ny|."""
+    L = ["## Accuracy over the sweep\n"]
     L.append(f"![error against width]({plots['error_vs_width']})\n")
     L.append("Against the float inputs (sphere, 8-bit N) and against the same inputs (pole set, non-unit N).\n")
     L.append(
@@ -252,7 +249,7 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
     )
     L.append("|" + "---|" * 13)
     for design in sweep_order(data):
-        for a in rows[design]:
+        for a in data.accuracy[design]:
             st = a.stats
             if design == NY_LIMIT:
                 table, sample = "exact", "-"
@@ -270,51 +267,72 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
     L.append("")
     L.append("## Error against |Ny|\n")
     L.append(f"![error against Ny]({plots['error_vs_ny']})\n")
+    return L
 
-    if synth:
-        pts = cost_points(data)
-        L.append("## Error against hardware cost, throughput against error\n")
-        L.append(f"![error against cost]({plots['error_vs_cost']})\n")
-        L.append(f"![throughput against error]({plots['throughput_vs_error']})\n")
-        if "error_vs_gates" in plots:
-            L.append(f"![error against gates]({plots['error_vs_gates']})\n")
-        L.append(format_steps(data))
-        L.append("## Pareto front\n")
-        arr = np.array([[q["p999"], q["pole_q"], q["logic"], q["mult18"], 1.0 / q["mvps"]] for q in pts])
-        front = pareto(arr)
-        L.append(
-            f"Synthesised designs at the default table sizes ({DEFAULT.rom_depth}-entry midpoint A_R ROM; "
-            f"{1 << DEFAULT.robust_rsqrt_addr_bits}-entry 1/c table). A design is on "
-            "the front when no other is at least as good in every one of: p99.9 error on the uniform sphere, max "
-            "error on the pole set, logic (LUT4 + 2 CCU2C), MULT18X18D, and throughput; and better in one.\n"
-        )
-        L.append(
-            "| design | W | p99.9 deg (sphere) | max deg, pole, same inputs | max deg (8-bit N) | logic | MULT18X18D "
-            "| DP16KD | FF | Fmax MHz | Mvectors/s | on the front |"
-        )
-        L.append("|" + "---|" * 12)
-        for i in np.lexsort((arr[:, 2], arr[:, 0])):
-            q = pts[i]
-            L.append(
-                f"| {q['variant']} | {q['w']} | {fmt(q['p999'])} | {fmt(q['pole_q'])} | {fmt(q['n8_max'])} "
-                f"| {q['logic']} | {q['mult18']} | {q['ram']} | {q['ff']} | {q['fmax']:.1f} | {q['mvps']:.1f} "
-                f"| {'yes' if front[i] else ''} |"
-            )
-        L.append("")
-        L.append(equal_error_text(pts))
 
-    L.extend(mesh_section(data.meshes, p.render_size))
-
-    L.append("## Simulation speed\n")
+def cost_section(data: ReportData, plots: dict[str, str]) -> list[str]:
+    """Error against hardware cost: the plots, the format steps, the Pareto front and the
+    equal-error comparison (empty without synthesis)."""
+    if not data.synth:
+        return []
+    pts = cost_points(data)
+    L = ["## Error against hardware cost, throughput against error\n"]
+    L.append(f"![error against cost]({plots['error_vs_cost']})\n")
+    L.append(f"![throughput against error]({plots['throughput_vs_error']})\n")
+    if "error_vs_gates" in plots:
+        L.append(f"![error against gates]({plots['error_vs_gates']})\n")
+    L.append(format_steps(data))
+    L.append("## Pareto front\n")
+    arr = np.array([[q["p999"], q["pole_q"], q["logic"], q["mult18"], 1.0 / q["mvps"]] for q in pts])
+    front = pareto(arr)
     L.append(
-        f"`{role('formula9').name}` at the default formats, the same {p.sim_speed_vectors:,} vectors on every "
-        "path, every output checked against the model; builds excluded.\n"
+        f"Synthesised designs at the default table sizes ({DEFAULT.rom_depth}-entry midpoint A_R ROM; "
+        f"{1 << DEFAULT.robust_rsqrt_addr_bits}-entry 1/c table). A design is on "
+        "the front when no other is at least as good in every one of: p99.9 error on the uniform sphere, max "
+        "error on the pole set, logic (LUT4 + 2 CCU2C), MULT18X18D, and throughput; and better in one.\n"
+    )
+    L.append(
+        "| design | W | p99.9 deg (sphere) | max deg, pole, same inputs | max deg (8-bit N) | logic | MULT18X18D "
+        "| DP16KD | FF | Fmax MHz | Mvectors/s | on the front |"
+    )
+    L.append("|" + "---|" * 12)
+    for i in np.lexsort((arr[:, 2], arr[:, 0])):
+        q = pts[i]
+        L.append(
+            f"| {q['variant']} | {q['w']} | {fmt(q['p999'])} | {fmt(q['pole_q'])} | {fmt(q['n8_max'])} "
+            f"| {q['logic']} | {q['mult18']} | {q['ram']} | {q['ff']} | {q['fmax']:.1f} | {q['mvps']:.1f} "
+            f"| {'yes' if front[i] else ''} |"
+        )
+    L.append("")
+    L.append(equal_error_text(pts))
+    return L
+
+
+def speed_section(data: ReportData) -> list[str]:
+    """Simulation speed of each path, vectors per second."""
+    L = ["## Simulation speed\n"]
+    L.append(
+        f"`{role('formula9').name}` at the default formats, the same {data.plan.sim_speed_vectors:,} vectors on "
+        "every path, every output checked against the model; builds excluded.\n"
     )
     L.append("| path | vectors/s |")
     L.append("|---|---|")
     for name, rate in data.speeds:
         L.append(f"| {name} | {rate:,.0f} |")
     L.append("")
+    return L
+
+
+def report_text(data: ReportData, plots: dict[str, str]) -> str:
+    """The whole report.md, section by section."""
+    L = method_section(data)
+    L.append("## The datapaths at the default formats\n")
+    L.append(default_section(data))
+    L.extend(robust_section(data))
+    L.extend(sweep_section(data, plots))
+    L.extend(cost_section(data, plots))
+    L.extend(mesh_section(data.meshes, data.plan.render_size))
+    L.extend(speed_section(data))
     L.append("## What the data support\n")
     L.append(conclusions(data))
     return "\n".join(L) + "\n"

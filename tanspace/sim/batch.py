@@ -3,7 +3,8 @@
 A binary stimulus file (``$fread``) is played by ts_batch_tb.v (beside this module) through
 a per-core wrapper generated here from the registry, the outputs
 are dumped with ``$writememh`` and checked once, in NumPy, against the bit-exact
-model. Used by ``tanspace vectors --engine rtl``, the renders and the sweep.
+model. Used by ``tanspace vectors --engine rtl``, the renders, the gate check and the report's
+measurements, each through one :class:`BatchSim` per core and format set.
 Builds are cached per (simulator, variant, format set) under build/sim/.
 """
 
@@ -40,7 +41,6 @@ class BatchResult:
     outputs: np.ndarray  # int64 (M, 3) sQ1.FI
     cycles: int  # clock cycles from reset release to the last output, summed over runs
     sim_seconds: float  # wall time of the batch path: encoding, simulator runs, decoding
-    build_seconds: float
     latency: int  # cycles from the first acceptance to the first output (first run)
 
 
@@ -122,9 +122,7 @@ class Netlist:
     include_dirs: tuple[Path, ...]  # folders the models include from
 
 
-def build_batch(
-    variant: Design, spec: Spec, sim: str, netlist: Netlist | None = None, log=None
-) -> tuple[list[str], float]:
+def _build(variant: Design, spec: Spec, sim: str, netlist: Netlist | None, log) -> tuple[list[str], float]:
     """Compile the batch testbench (if its inputs changed); return (run command, seconds).
     With ``netlist``, the DUT is that gate-level netlist of ``variant`` at ``spec``,
     simulated with its cell models. The seconds include any wait for another process
@@ -224,45 +222,6 @@ class _Run:
     latency: int
 
 
-def _run_chunk(
-    run_cmd,
-    env,
-    work: Path,
-    tag: str,
-    start: int,
-    part: Vectors,
-    variant: Design,
-    sim: str,
-    spec: Spec,
-    plusargs: list[str],
-) -> _Run:
-    n = len(part["A"])
-    stim, out = work / f"{tag}_{start}.in.bin", work / f"{tag}_{start}.out.hex"
-    stim.write_bytes(input_bytes(part, variant, spec))
-    t0 = time.perf_counter()
-    res = subprocess.run([*run_cmd, f"+stim={stim}", f"+out={out}", f"+n={n}", *plusargs], capture_output=True, env=env)
-    seconds = time.perf_counter() - t0
-    found = _LINE.search(res.stdout)
-    try:
-        if not found:
-            tail = (res.stdout + res.stderr).decode(errors="replace").strip().splitlines()[-10:]
-            raise RtlCheckFailed(f"{sim} batch run of {variant.name} ended without a result line:\n" + "\n".join(tail))
-        n_in, n_out, extra, n_cyc, f_in, f_out = (int(x) for x in found.groups())
-        got = decode_hex(out.read_bytes(), 3, spec.width) if n_out else np.zeros((0, 3), np.int64)
-    except WordError as exc:
-        raise RtlCheckFailed(f"{variant.name} on {sim}: {exc}") from None
-    finally:
-        stim.unlink(missing_ok=True)
-        out.unlink(missing_ok=True)
-    if n_in != n or n_out != n or extra or len(got) != n_out:
-        what = _what_went_wrong(n, n_in, n_out, extra, len(got), start)
-        raise RtlCheckFailed(
-            f"{variant.name} on {sim}: {n} vectors in (rows {start}..{start + n - 1}), "
-            f"{n_in} accepted, {n_out} outputs, {extra} extra: {what}"
-        )
-    return _Run(start, got, n_cyc, seconds, f_out - f_in)
-
-
 def _what_went_wrong(n: int, n_in: int, n_out: int, extra: int, read: int, start: int) -> str:
     """The batch run's counts in words: what was lost, or what was more than it should be."""
     if n_in > n:
@@ -276,93 +235,126 @@ def _what_went_wrong(n: int, n_in: int, n_out: int, extra: int, read: int, start
     return f"the output file holds {read} of the {n_out} outputs the testbench counted"
 
 
-def run_batch(
-    vectors: Vectors,
-    variant: Design,
-    spec: Spec,
-    sim: str = "verilator",
-    gap: int = 0,
-    backpressure: int = 0,
-    seed: int = 1,
-    check: bool = True,
-    log=None,
-    chunk: int | None = None,
-    progress=None,
-    jobs: int = 2,
-    netlist: Netlist | None = None,
-    run_cmd: list[str] | None = None,
-) -> BatchResult:
-    """Push ``vectors`` (the registry's blocks, sQ1.FI) through the RTL of ``variant``;
-    with ``check``, raise :class:`RtlCheckFailed` on any mismatch with the model or
-    any lost output.
+@dataclass(frozen=True)
+class Traffic:
+    """How the testbench paces the stream: ``gap`` and ``backpressure`` are percentages
+    of idle input and stalled output cycles, drawn from ``seed``."""
 
-    ``gap`` and ``backpressure`` are percentages of idle input / stalled output cycles.
-    ``chunk`` vectors go through each simulator run (default: the rows split over
-    ``jobs`` runs, at least 64k each), ``jobs`` runs at a time; ``progress(n)`` is
-    called as each run ends. With ``netlist`` the DUT is that gate-level netlist.
-    ``run_cmd`` is :func:`build_batch`'s command, for a caller that runs many batches
-    of one build: it skips the build check (the toolchain check, the ROM images and
-    the hash of every source, each time).
-    """
-    from concurrent.futures import ThreadPoolExecutor
+    gap: int = 0
+    backpressure: int = 0
+    seed: int = 1
 
-    m = len(vectors["A"])
-    if chunk is None:
-        chunk = max(1 << 16, -(-m // max(1, jobs)))
-    chunk = max(1, min(chunk, MAX_VECTORS))
-    build_s = 0.0
-    if run_cmd is None:
-        run_cmd, build_s = build_batch(variant, spec, sim, netlist, log=log)
-    tag = f"{sim}_{variant.name}_{spec.tag}"
-    env = verilator_env() if sim == "verilator" else None
-    plusargs = [f"+gap={gap}", f"+bp={backpressure}", f"+seed={seed}"]
-    t0 = time.perf_counter()
-    # the stimulus and output files live in a temporary folder, outside the checkout,
-    # removed however the run ends (short of SIGKILL, which leaves them to the system's
-    # temporary-file cleanup)
-    with (
-        tempfile.TemporaryDirectory(prefix="tanspace-batch-") as tmp,
-        ThreadPoolExecutor(max_workers=max(1, jobs)) as pool,
-    ):
-        work = Path(tmp)
-        futures = [
-            pool.submit(
-                _run_chunk,
-                run_cmd,
-                env,
-                work,
-                tag,
-                start,
-                {k: v[start : start + chunk] for k, v in vectors.items()},
-                variant,
-                sim,
-                spec,
-                plusargs,
-            )
-            for start in range(0, m, chunk)
-        ]
-        runs = []
-        for fut in futures:
-            runs.append(fut.result())
-            if progress:
-                progress(len(runs[-1].outputs))
-    wall = time.perf_counter() - t0
-    outputs = np.concatenate([r.outputs for r in runs]) if runs else np.zeros((0, 3), np.int64)
-    cycles = sum(r.cycles for r in runs)
-    latency = runs[0].latency if runs else -1
-    if check:
-        expect = variant.outputs(vectors, spec)
-        bad = np.flatnonzero((outputs != expect).any(1))
-        if bad.size:
-            i = int(bad[0])
-            given = {k: np.asarray(v[i]).tolist() for k, v in vectors.items()}
+    def plusargs(self) -> list[str]:
+        return [f"+gap={self.gap}", f"+bp={self.backpressure}", f"+seed={self.seed}"]
+
+
+class BatchSim:
+    """One core at one format set on one simulator (its RTL, or with ``netlist`` that
+    gate-level netlist): built once when made (cached across processes under
+    build/sim/, keyed by every input of the build), then run on any number of batches.
+    ``log`` gets the build's progress; ``build_seconds`` is how long the build (or the
+    check that it was current) took."""
+
+    def __init__(self, variant: Design, spec: Spec, sim: str = "verilator", netlist: Netlist | None = None, log=None):
+        self.variant, self.spec, self.sim = variant, spec, sim
+        self.run_cmd, self.build_seconds = _build(variant, spec, sim, netlist, log)
+        self.env = verilator_env() if sim == "verilator" else None
+
+    def run(
+        self,
+        vectors: Vectors,
+        traffic: Traffic = Traffic(),
+        check: bool = True,
+        chunk: int | None = None,
+        jobs: int = 2,
+        progress=None,
+        log=None,
+    ) -> BatchResult:
+        """Push ``vectors`` (the registry's blocks, sQ1.FI) through the simulator; with
+        ``check``, raise :class:`RtlCheckFailed` on any mismatch with the model (any
+        lost or surplus output raises always).
+
+        ``chunk`` vectors go through each simulator run (default: the rows split over
+        ``jobs`` runs, at least 64k each), ``jobs`` runs at a time; ``progress(n)`` is
+        called as each run ends; ``log`` gets a line for the batch. Several threads may
+        run batches of one BatchSim at once."""
+        from concurrent.futures import ThreadPoolExecutor
+
+        variant, spec, sim = self.variant, self.spec, self.sim
+        m = len(vectors["A"])
+        if chunk is None:
+            chunk = max(1 << 16, -(-m // max(1, jobs)))
+        chunk = max(1, min(chunk, MAX_VECTORS))
+        tag = f"{sim}_{variant.name}_{spec.tag}"
+        t0 = time.perf_counter()
+        # the stimulus and output files live in a temporary folder, outside the checkout,
+        # removed however the run ends (short of SIGKILL, which leaves them to the system's
+        # temporary-file cleanup)
+        with (
+            tempfile.TemporaryDirectory(prefix="tanspace-batch-") as tmp,
+            ThreadPoolExecutor(max_workers=max(1, jobs)) as pool,
+        ):
+            work = Path(tmp)
+            futures = [
+                pool.submit(
+                    self._run_chunk,
+                    work / f"{tag}_{start}",
+                    start,
+                    {k: v[start : start + chunk] for k, v in vectors.items()},
+                    traffic,
+                )
+                for start in range(0, m, chunk)
+            ]
+            runs = []
+            for fut in futures:
+                runs.append(fut.result())
+                if progress:
+                    progress(len(runs[-1].outputs))
+        wall = time.perf_counter() - t0
+        outputs = np.concatenate([r.outputs for r in runs]) if runs else np.zeros((0, 3), np.int64)
+        cycles = sum(r.cycles for r in runs)
+        latency = runs[0].latency if runs else -1
+        if check:
+            expect = variant.outputs(vectors, spec)
+            bad = np.flatnonzero((outputs != expect).any(1))
+            if bad.size:
+                i = int(bad[0])
+                given = {k: np.asarray(v[i]).tolist() for k, v in vectors.items()}
+                raise RtlCheckFailed(
+                    f"{variant.name} on {sim}: {bad.size} of {m} outputs differ from the model; first at row {i}: "
+                    f"inputs {given}, RTL {outputs[i].tolist()}, model {expect[i].tolist()}"
+                )
+        if log:
+            log(f"RTL {variant.name} on {sim}: {m} vectors, {cycles} cycles, {wall:.2f} s on the batch path")
+        return BatchResult(outputs, cycles, wall, latency)
+
+    def _run_chunk(self, base: Path, start: int, part: Vectors, traffic: Traffic) -> _Run:
+        """One simulator run on ``part`` (rows ``start``...), through files named from ``base``."""
+        variant, spec, sim = self.variant, self.spec, self.sim
+        n = len(part["A"])
+        stim, out = Path(f"{base}.in.bin"), Path(f"{base}.out.hex")
+        stim.write_bytes(input_bytes(part, variant, spec))
+        t0 = time.perf_counter()
+        cmd = [*self.run_cmd, f"+stim={stim}", f"+out={out}", f"+n={n}", *traffic.plusargs()]
+        res = subprocess.run(cmd, capture_output=True, env=self.env)
+        seconds = time.perf_counter() - t0
+        found = _LINE.search(res.stdout)
+        try:
+            if not found:
+                tail = (res.stdout + res.stderr).decode(errors="replace").strip().splitlines()[-10:]
+                what = f"{sim} batch run of {variant.name} ended without a result line"
+                raise RtlCheckFailed(f"{what}:\n" + "\n".join(tail))
+            n_in, n_out, extra, n_cyc, f_in, f_out = (int(x) for x in found.groups())
+            got = decode_hex(out.read_bytes(), 3, spec.width) if n_out else np.zeros((0, 3), np.int64)
+        except WordError as exc:
+            raise RtlCheckFailed(f"{variant.name} on {sim}: {exc}") from None
+        finally:
+            stim.unlink(missing_ok=True)
+            out.unlink(missing_ok=True)
+        if n_in != n or n_out != n or extra or len(got) != n_out:
+            what = _what_went_wrong(n, n_in, n_out, extra, len(got), start)
             raise RtlCheckFailed(
-                f"{variant.name} on {sim}: {bad.size} of {m} outputs differ from the model; first at row {i}: "
-                f"inputs {given}, RTL {outputs[i].tolist()}, model {expect[i].tolist()}"
+                f"{variant.name} on {sim}: {n} vectors in (rows {start}..{start + n - 1}), "
+                f"{n_in} accepted, {n_out} outputs, {extra} extra: {what}"
             )
-    if log:
-        log(
-            f"RTL {variant.name} on {sim}: {m} vectors, {cycles} cycles, {wall:.2f} s on the batch path"
-            + (f", built in {build_s:.1f} s" if build_s > 1 else "")
-        )
-    return BatchResult(outputs, cycles, wall, build_s, latency)
+        return _Run(start, got, n_cyc, seconds, f_out - f_in)

@@ -14,7 +14,7 @@ import numpy as np
 
 from tanspace.model.spec import Spec
 from tanspace.registry import Design
-from tanspace.sim.batch import run_batch
+from tanspace.sim.batch import BatchSim
 from tanspace.sim.build import run_testbench
 
 
@@ -41,8 +41,7 @@ def streaming_rate(sim: str, variant: Design, spec: Spec, rows: np.ndarray) -> f
 
 def batch_rate(sim: str, variant: Design, spec: Spec, rows: np.ndarray) -> float:
     vectors = variant.vectors_from_rows(rows, spec)
-    run_batch({k: v[:1] for k, v in vectors.items()}, variant, spec, sim=sim)  # compile outside the timing
-    res = run_batch(vectors, variant, spec, sim=sim)
+    res = BatchSim(variant, spec, sim).run(vectors)  # built before, outside the timing
     return len(rows) / res.sim_seconds
 
 

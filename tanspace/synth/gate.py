@@ -25,7 +25,7 @@ from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
 from tanspace.registry import CORES, Design, Vectors, get_design
-from tanspace.sim.batch import Netlist, RtlCheckFailed, run_batch
+from tanspace.sim.batch import BatchSim, Netlist, RtlCheckFailed, Traffic
 from tanspace.synth.ecp5 import SynthError, netlist
 
 ECP5_MODELS = Path(__file__).resolve().parent / "models"
@@ -77,9 +77,8 @@ def check_gate(variant: Design, spec: Spec, m: int, seed: int = 1, log=print, jo
     difference, unless every output came out and equals it."""
     gates = Netlist(netlist(variant, spec), tuple(cell_models()), (yosys_share(),))
     vectors = gate_vectors(variant, spec, m, seed)
-    res = run_batch(
-        vectors, variant, spec, sim="verilator", netlist=gates, gap=5, backpressure=10, jobs=jobs, check=False
-    )
+    batch = BatchSim(variant, spec, "verilator", netlist=gates)
+    res = batch.run(vectors, Traffic(gap=5, backpressure=10), check=False, jobs=jobs)
     expect = variant.outputs(vectors, spec)
     n = min(len(res.outputs), m)
     bad = np.flatnonzero((res.outputs[:n] != expect[:n]).any(1))
@@ -90,7 +89,7 @@ def check_gate(variant: Design, spec: Spec, m: int, seed: int = 1, log=print, jo
             f"gate {variant.name} ({spec.tag}): {result.outputs} outputs for {m} vectors, "
             f"{result.mismatches} differ from the model" + (f"; {first}" if bad.size else "")
         )
-    built = f", built in {res.build_seconds:.0f} s" if res.build_seconds > 1 else ""
+    built = f", built in {batch.build_seconds:.0f} s" if batch.build_seconds > 1 else ""
     log(
         f"gate {variant.name} ({spec.tag}): {m} vectors through the netlist, bit-exact with the model, "
         f"{res.sim_seconds:.1f} s simulated{built}"
