@@ -5,8 +5,7 @@ The merged summary is printed last, after pytest's own short summary, so a faili
 test's message comes first; with tests already failed the empty bins are reported
 as what follows from them, not as one more failure. A shard of a split regression
 (``make test SPLITS=n GROUP=i``, TS_SHARD set) reports its builds' coverage and
-leaves the gate to the merge of every shard's (``python -m tanspace.sim.coverage
---merge``)."""
+leaves the gate to the merge of every shard's (``tanspace coverage-merge``)."""
 
 from __future__ import annotations
 

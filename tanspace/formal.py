@@ -32,7 +32,6 @@ import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT_NAME, NAMED, Spec
 from tanspace.registry import DESIGNS, Design
 from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
@@ -202,7 +201,3 @@ def main(argv: list[str] | None = None) -> int:
     if any(p.status == "ERROR" for p in bad):
         return 3
     return 1 if bad else 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(guarded("make formal", main))

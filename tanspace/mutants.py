@@ -23,7 +23,6 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT_NAME
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -369,12 +368,12 @@ def run_check(check: str, tree: Path, log) -> bool:
     if kind == "sim":
         variant, _, spec = rest.partition(":")
         env.update(SIM="icarus", VARIANT=variant, SPEC=spec or DEFAULT_NAME, SEED="")
-        cmd = [sys.executable, "-m", "tanspace.sim.build"]
+        cmd = [sys.executable, "-m", "tanspace.cli", "sim"]
     elif kind == "pytest":
         cmd = [sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", rest]
     elif kind == "formal":
         variant, _, task = rest.partition(":")
-        cmd = [sys.executable, "-m", "tanspace.formal", "--variant", variant, "--task", task]
+        cmd = [sys.executable, "-m", "tanspace.cli", "formal", "--variant", variant, "--task", task]
     else:
         raise SystemExit(f"mutants: unknown check {check!r}")
     res = subprocess.run(cmd, cwd=tree, env=env, stdout=log, stderr=subprocess.STDOUT)
@@ -439,7 +438,3 @@ def main(argv: list[str] | None = None) -> int:
     for m in equivalent:
         print(f"equivalent: {m.name}: {m.equivalent}")
     return 1 if survivors or wrong_equivalents else 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(guarded("make mutants", main))

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tanspace.keyed import by_name
 from tanspace.model.f9 import implied_frame
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize, quantize
@@ -313,95 +314,92 @@ def _robust_core(
     )
 
 
-DESIGNS: dict[str, Design] = {
-    d.name: d
-    for d in (
-        Design(
-            "fig2",
-            "f9_fig2",
-            "Fig. 2 as drawn: 5 multipliers, MUL5 time-shared, 4 cycles/vector",
-            _sources("f9_fig2", "f9_ar_addr.v", "ts_rnd_sat.v"),
-            cycles_per_vector=4,
-            latency=8,
-            multipliers=5,
-            multiplier_terms="formula (9)'s 8 on 5 multipliers, MUL5 taking four of them",
-            **_F9,
-        ),
-        Design(
-            "fig2_ii2",
-            "f9_fig2_ii2",
-            "Fig. 2's 5 multipliers on a pipelined modulo schedule, 2 cycles/vector",
-            _sources("f9_fig2_ii2", "ts_mulw.v", "f9_ar_addr.v", "f9_ar_prom.v"),
-            cycles_per_vector=2,
-            latency=24,
-            multipliers=5,
-            multiplier_terms="formula (9)'s 8 on 5 multipliers, two cycles a vector",
-            limits=Limits(rom_word_bits_max=18),
-            **_F9,
-        ),
-        Design(
-            "pipe",
-            "f9_pipe",
-            "formula (9) fully pipelined: 8 multipliers, 1 vector/cycle",
-            _sources("f9_pipe", "ts_mulw.v", "f9_ar_addr.v", "f9_ar_prom.v"),
-            cycles_per_vector=1,
-            latency=20,
-            multipliers=8,
-            multiplier_terms="formula (9)'s 8",
-            **_F9,
-        ),
-        Design(
-            "tbn",
-            "tbn_pipe",
-            "TBN + renormalisation (rsqrt table + Newton), 1 vector/cycle",
-            _sources("tbn_pipe", "ts_mulw.v", *_RSQRT),
-            blocks=("A", "T", "B", "N"),
-            tables=("rsqrt",),
-            model=_tbn,
-            cycles_per_vector=1,
-            latency=55,
-            multipliers=18,
-            multiplier_terms="9 + 3 squares + 3 Newton + 3 scale",
-            testbench="tb.test_tbn",
-            family="tbn",
-        ),
-        _robust_core(
-            "robust",
-            "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select",
-            True,
-            14,
-            "robust_u's 11 + Ny^2 + 2 for 1/|N|",
-            34,
-        ),
-        _robust_core(
-            "robust_u",
-            "robust for unit normals (no |N| division), axis select",
-            False,
-            11,
-            "5 of A and N + Nx^2, Nz^2 + 2 for Y' + 2 to divide by c",
-            29,
-        ),
-        _robust_core(
-            "precise",
-            "formula (9) at TBN's accuracy for unit normals: 1/c linearly interpolated, |N| divided out to first "
-            "order, axis select",
-            False,
-            15,
-            "robust_u's 11 + Ny^2 + the interpolation + 2 for the first-order 1/|N|",
-            32,
-            fine=True,
-        ),
-        _robust_core(
-            "robust_noaxis",
-            "robust without the polar-axis select (synthesis comparison only)",
-            True,
-            14,
-            "robust's 14",
-            34,
-            False,
-        ),
-    )
-}
+DESIGNS: dict[str, Design] = by_name(
+    Design(
+        "fig2",
+        "f9_fig2",
+        "Fig. 2 as drawn: 5 multipliers, MUL5 time-shared, 4 cycles/vector",
+        _sources("f9_fig2", "f9_ar_addr.v", "ts_rnd_sat.v"),
+        cycles_per_vector=4,
+        latency=8,
+        multipliers=5,
+        multiplier_terms="formula (9)'s 8 on 5 multipliers, MUL5 taking four of them",
+        **_F9,
+    ),
+    Design(
+        "fig2_ii2",
+        "f9_fig2_ii2",
+        "Fig. 2's 5 multipliers on a pipelined modulo schedule, 2 cycles/vector",
+        _sources("f9_fig2_ii2", "ts_mulw.v", "f9_ar_addr.v", "f9_ar_prom.v"),
+        cycles_per_vector=2,
+        latency=24,
+        multipliers=5,
+        multiplier_terms="formula (9)'s 8 on 5 multipliers, two cycles a vector",
+        limits=Limits(rom_word_bits_max=18),
+        **_F9,
+    ),
+    Design(
+        "pipe",
+        "f9_pipe",
+        "formula (9) fully pipelined: 8 multipliers, 1 vector/cycle",
+        _sources("f9_pipe", "ts_mulw.v", "f9_ar_addr.v", "f9_ar_prom.v"),
+        cycles_per_vector=1,
+        latency=20,
+        multipliers=8,
+        multiplier_terms="formula (9)'s 8",
+        **_F9,
+    ),
+    Design(
+        "tbn",
+        "tbn_pipe",
+        "TBN + renormalisation (rsqrt table + Newton), 1 vector/cycle",
+        _sources("tbn_pipe", "ts_mulw.v", *_RSQRT),
+        blocks=("A", "T", "B", "N"),
+        tables=("rsqrt",),
+        model=_tbn,
+        cycles_per_vector=1,
+        latency=55,
+        multipliers=18,
+        multiplier_terms="9 + 3 squares + 3 Newton + 3 scale",
+        testbench="tb.test_tbn",
+        family="tbn",
+    ),
+    _robust_core(
+        "robust",
+        "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select",
+        True,
+        14,
+        "robust_u's 11 + Ny^2 + 2 for 1/|N|",
+        34,
+    ),
+    _robust_core(
+        "robust_u",
+        "robust for unit normals (no |N| division), axis select",
+        False,
+        11,
+        "5 of A and N + Nx^2, Nz^2 + 2 for Y' + 2 to divide by c",
+        29,
+    ),
+    _robust_core(
+        "precise",
+        "formula (9) at TBN's accuracy for unit normals: 1/c linearly interpolated, |N| divided out to first "
+        "order, axis select",
+        False,
+        15,
+        "robust_u's 11 + Ny^2 + the interpolation + 2 for the first-order 1/|N|",
+        32,
+        fine=True,
+    ),
+    _robust_core(
+        "robust_noaxis",
+        "robust without the polar-axis select (synthesis comparison only)",
+        True,
+        14,
+        "robust's 14",
+        34,
+        False,
+    ),
+)
 
 #: the cores users run (synthesis-only entries aside)
 CORES = [d.name for d in DESIGNS.values() if not d.synth_only]

@@ -21,3 +21,25 @@ def run_regression(sim: str, variant: str, spec_name: str) -> None:
         seed=seed,
         extra_env={"TS_VECTORS": os.environ.get("TS_VECTORS", "3000")},
     )
+
+
+def rtl_regression(module: str):
+    """Decorate a unit's pytest function ``f(sim, variant, spec_name)``: the ``sim``
+    mark, every core the registry tests with ``module`` (its ``__name__``), every named
+    format set (spec.NAMED), on Icarus and Verilator, each in its own build folder."""
+    import pytest
+
+    from tanspace.model.spec import NAMED
+    from tanspace.registry import cores_tested_by
+
+    def decorate(fn):
+        for mark in (
+            pytest.mark.parametrize("sim", ["icarus", "verilator"]),
+            pytest.mark.parametrize("variant", cores_tested_by(module)),
+            pytest.mark.parametrize("spec_name", list(NAMED)),
+            pytest.mark.sim,
+        ):
+            fn = mark(fn)
+        return fn
+
+    return decorate

@@ -18,6 +18,7 @@ from tb.coverage import Coverage
 
 Rows = Callable[[Bench, int], np.ndarray]
 Finish = Callable[[Bench], None]
+Cases = Callable[[Spec, np.random.Generator], dict]  # (spec, rng) -> {case name: rows}
 
 
 async def run_bench(bench: Bench, rows_q: np.ndarray, finish: Finish) -> None:
@@ -40,7 +41,7 @@ async def run_stimulus(
     await run_bench(bench, stimulus(bench.np_rng), finish)
 
 
-async def run_directed(dut, name: str, cases: Callable[[Spec, np.random.Generator], dict], finish: Finish) -> None:
+async def run_directed(dut, name: str, cases: Cases, finish: Finish) -> None:
     """The named directed cases (``cases(spec, rng)``: name -> rows), logged, every one
     sent with idle gaps and backpressure."""
 
@@ -99,12 +100,19 @@ IDLE_DRIVES = ["x", "z", "noise"]
 STALL_RATES = [(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5), (0.9, 0.9)]
 
 
-def stream_tests(module: str, rows: Rows, finish: Finish, final: Callable[[object], None]) -> dict[str, object]:
+def stream_tests(
+    module: str, rows: Rows, finish: Finish, final: Callable[[object], None], directed: tuple[str, Cases]
+) -> dict[str, object]:
     """The shared tests as cocotb tests of ``module`` (its ``__name__``), for its
-    ``globals().update(...)`` after its own tests: the stream tests, then
+    ``globals().update(...)`` after its own tests: the unit's directed cases
+    (``directed``: the bench's name and the cases), the stream tests, then
     ``test_coverage_and_float_error``, which checks a sphere set of its own (so it
     asserts the module's bound in any order) and runs ``final(dut)`` (the coverage and
     error report of everything the module's tests checked)."""
+
+    async def test_directed(dut):
+        """Every named hard case of the unit, with idle gaps and backpressure."""
+        await run_directed(dut, *directed, finish)
 
     async def test_stall_patterns(dut, stalls):
         """Idle gaps, backpressure, both, at several rates; also the full-rate case."""
@@ -129,10 +137,12 @@ def stream_tests(module: str, rows: Rows, finish: Finish, final: Callable[[objec
         assert bench.board.matched == 500, f"{bench.board.matched} of 500 outputs checked"
         final(dut)
 
-    for fn in (test_stall_patterns, test_reset_midstream, test_idle_inputs_ignored, test_coverage_and_float_error):
+    shared = (test_directed, test_stall_patterns, test_reset_midstream, test_idle_inputs_ignored)
+    for fn in (*shared, test_coverage_and_float_error):
         # cocotb names a test by its function's module and name
         fn.__module__, fn.__qualname__ = module, fn.__name__
     return {
+        "test_directed": cocotb.test()(test_directed),
         "test_stall_patterns": cocotb.test()(cocotb.parametrize(stalls=STALL_RATES)(test_stall_patterns)),
         "test_reset_midstream": cocotb.test()(cocotb.parametrize(reset_cycles=[1, 2])(test_reset_midstream)),
         "test_idle_inputs_ignored": cocotb.test()(cocotb.parametrize(idle=IDLE_DRIVES)(test_idle_inputs_ignored)),

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import cocotb
 import numpy as np
-import pytest
 
 from tanspace.model.bounds import f9_bound_lsb, f9_unsaturated
 from tanspace.model.f9 import f9_float
@@ -16,13 +15,11 @@ from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import BANDS, angle_deg, band_index, band_label, format_bands, summarize_bands
 from tanspace.model.reference import exact_transform
 from tanspace.model.rom import ar_address
-from tanspace.model.spec import NAMED
-from tanspace.registry import cores_tested_by
 from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
 from tb.coverage import Coverage
 from tb.f9_stimulus import directed, random_set, rom_sweep
-from tb.runner import run_regression
-from tb.shared_tests import run_directed, run_stimulus, stream_tests
+from tb.runner import rtl_regression, run_regression
+from tb.shared_tests import run_stimulus, stream_tests
 
 COVERAGE = Coverage(
     "f9",
@@ -91,12 +88,6 @@ def check_float_error(bench: Bench, rows: np.ndarray, outs: np.ndarray) -> None:
 
 
 @cocotb.test()
-async def test_directed(dut):
-    """Every named hard case, with idle gaps and backpressure."""
-    await run_directed(dut, "directed", directed, finish)
-
-
-@cocotb.test()
 async def test_rom_sweep(dut):
     """One vector per ROM entry and Ny sign: every address read, in order."""
     await run_stimulus(dut, "rom_sweep", lambda rng: rom_sweep(SPEC, rng), finish)
@@ -141,15 +132,12 @@ def report_float_error(dut) -> None:
         )
 
 
-globals().update(stream_tests(__name__, sphere_rows, finish, final=report_float_error))
+globals().update(stream_tests(__name__, sphere_rows, finish, final=report_float_error, directed=("directed", directed)))
 
 
 # ---- the pytest regression -------------------------------------------------------
 
 
-@pytest.mark.sim
-@pytest.mark.parametrize("spec_name", list(NAMED))
-@pytest.mark.parametrize("variant", cores_tested_by(__name__))
-@pytest.mark.parametrize("sim", ["icarus", "verilator"])
+@rtl_regression(__name__)
 def test_f9_rtl(sim, variant, spec_name):
     run_regression(sim, variant, spec_name)

@@ -8,19 +8,16 @@ from __future__ import annotations
 
 import cocotb
 import numpy as np
-import pytest
 
 from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
 from tanspace.model.reference import TARGET_DEG, exact_transform
 from tanspace.model.robust import robust_fixed
-from tanspace.model.spec import NAMED
-from tanspace.registry import cores_tested_by
 from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
 from tb.coverage import Coverage
 from tb.robust_stimulus import directed, local, random_set, rsqrt_sweep
-from tb.runner import run_regression
-from tb.shared_tests import log_final, run_directed, run_stimulus, stream_tests
+from tb.runner import rtl_regression, run_regression
+from tb.shared_tests import log_final, run_stimulus, stream_tests
 
 NORMALIZE = bool(dict(VARIANT.params).get("NORMALIZE_N", 1))
 FINE = bool(dict(VARIANT.params).get("FINE", 0))  # the precise core: the linear rsqrt table
@@ -93,11 +90,6 @@ def finish(bench: Bench) -> None:
 
 
 @cocotb.test()
-async def test_directed(dut):
-    await run_directed(dut, "robust_directed", directed, finish)
-
-
-@cocotb.test()
 async def test_rsqrt_sweep(dut):
     await run_stimulus(dut, "robust_rsqrt_sweep", lambda rng: rsqrt_sweep(SPEC, rng), finish)
 
@@ -115,14 +107,15 @@ def sphere_rows(bench: Bench, m: int) -> np.ndarray:
 
 globals().update(
     stream_tests(
-        __name__, sphere_rows, finish, final=lambda dut: log_final(dut, COVERAGE, ERRORS, "the exact transform")
+        __name__,
+        sphere_rows,
+        finish,
+        final=lambda dut: log_final(dut, COVERAGE, ERRORS, "the exact transform"),
+        directed=("robust_directed", directed),
     )
 )
 
 
-@pytest.mark.sim
-@pytest.mark.parametrize("spec_name", list(NAMED))
-@pytest.mark.parametrize("variant", cores_tested_by(__name__))
-@pytest.mark.parametrize("sim", ["icarus", "verilator"])
+@rtl_regression(__name__)
 def test_robust_rtl(sim, variant, spec_name):
     run_regression(sim, variant, spec_name)

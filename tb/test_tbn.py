@@ -7,18 +7,15 @@ from __future__ import annotations
 
 import cocotb
 import numpy as np
-import pytest
 
 from tanspace.model.bounds import rsqrt_newton_delta, tbn_bound_lsb
 from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
-from tanspace.model.spec import NAMED
 from tanspace.model.tbn import tbn_fixed, tbn_float
-from tanspace.registry import cores_tested_by
 from tb.bench import N_RANDOM, SPEC, Bench
 from tb.coverage import Coverage
-from tb.runner import run_regression
-from tb.shared_tests import log_final, run_directed, run_stimulus, stream_tests
+from tb.runner import rtl_regression, run_regression
+from tb.shared_tests import log_final, run_stimulus, stream_tests
 from tb.tbn_stimulus import directed, random_set
 
 # declared coverage: every rsqrt table entry, every exponent the unit can produce
@@ -77,11 +74,6 @@ def finish(bench: Bench) -> None:
 
 
 @cocotb.test()
-async def test_directed(dut):
-    await run_directed(dut, "tbn_directed", directed, finish)
-
-
-@cocotb.test()
 @cocotb.parametrize(vectors=["frames", "implied", "interpolated", "n8"])
 async def test_random(dut, vectors):
     m = max(N_RANDOM * 3, 8000) if vectors == "frames" else max(N_RANDOM // 3, 300)
@@ -96,12 +88,9 @@ def report_error(dut) -> None:
     log_final(dut, COVERAGE, ERRORS, "float TBN")
 
 
-globals().update(stream_tests(__name__, frame_rows, finish, final=report_error))
+globals().update(stream_tests(__name__, frame_rows, finish, final=report_error, directed=("tbn_directed", directed)))
 
 
-@pytest.mark.sim
-@pytest.mark.parametrize("spec_name", list(NAMED))
-@pytest.mark.parametrize("variant", cores_tested_by(__name__))
-@pytest.mark.parametrize("sim", ["icarus", "verilator"])
+@rtl_regression(__name__)
 def test_tbn_rtl(sim, variant, spec_name):
     run_regression(sim, variant, spec_name)

@@ -7,10 +7,10 @@ disagree fails here)."""
 from __future__ import annotations
 
 import re
-import subprocess
 
 import numpy as np
 import pytest
+from icarus_run import icarus
 
 from tanspace.model.fixed import from_unsigned, round_shift, saturate, to_unsigned
 from tanspace.model.rsqrt import leading_one
@@ -66,11 +66,7 @@ def run_block(tmp_path, module: str, params: dict, inputs: dict, outputs: dict, 
         lines.append(f'        $writememh("{tmp_path}/{name}.out", {name}_mem);')
     lines += ["        $finish;", "    end", "endmodule"]
     (tmp_path / "tb.v").write_text("\n".join(lines) + "\n")
-    exe = tmp_path / "tb.vvp"
-    cmd = ["iverilog", "-g2012", "-o", str(exe), "-s", "tb", f"-I{HDL}", str(tmp_path / "tb.v")]
-    cmd += [str(HDL / f) for f in files]
-    subprocess.run(cmd, check=True, capture_output=True, text=True)
-    subprocess.run(["vvp", "-n", str(exe)], check=True, capture_output=True, text=True)
+    icarus(tmp_path, [tmp_path / "tb.v", *[HDL / f for f in files]], includes=(HDL,))
     out = {}
     for name in outputs:
         lines_out = (tmp_path / f"{name}.out").read_text().splitlines()
@@ -375,14 +371,7 @@ module tb;
 endmodule
 """
     (tmp_path / "tb.v").write_text(tb)
-    exe = tmp_path / "tb.vvp"
-    subprocess.run(
-        ["iverilog", "-g2012", "-o", str(exe), "-s", "tb", str(tmp_path / "tb.v"), str(HDL / "ts_fifo.v")],
-        check=True,
-        capture_output=True,
-        text=True,
-    )
-    out = subprocess.run(["vvp", "-n", str(exe)], check=True, capture_output=True, text=True).stdout
+    out = icarus(tmp_path, [tmp_path / "tb.v", HDL / "ts_fifo.v"])
     m = re.search(r"RESULT got=(\d+) bad=(\d+) max_used=(\d+)", out)
     assert m, out
     got, bad, max_used = (int(x) for x in m.groups())

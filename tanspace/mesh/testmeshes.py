@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tanspace.keyed import by_name
 from tanspace.mesh.load import Material, Mesh
 from tanspace.mesh.write import write_gltf, write_obj
 from tanspace.render.maps import encode_normals16, normals_from_height, write_png16
@@ -133,33 +134,30 @@ def seam(n_around: int = 48, n_up: int = 8) -> Mesh:
     return _mesh("seam", pos, nrm, uv, faces)
 
 
-TEST_MESHES: dict[str, TestMesh] = {
-    t.name: t
-    for t in (
-        TestMesh(
-            "torus",
-            "torus about z: UV seams on both axes, two lines of poles",
-            torus,
-            lambda u, v: _bumps(u, v, 6, 3),
-            (20.0, 50.0),
-        ),
-        TestMesh(
-            "mirrored",
-            "ellipsoid mirrored across x = 0, halves sharing their UVs",
-            mirrored,
-            lambda u, v: _bumps(u, v, 5, 4),
-            (30.0, 20.0),
-            True,
-        ),
-        TestMesh(
-            "seam",
-            "open cylinder about x with a UV seam and one zero-UV-area triangle",
-            seam,
-            lambda u, v: _bumps(u, v, 8, 2),
-            (40.0, 30.0),
-        ),
-    )
-}
+TEST_MESHES: dict[str, TestMesh] = by_name(
+    TestMesh(
+        "torus",
+        "torus about z: UV seams on both axes, two lines of poles",
+        torus,
+        lambda u, v: _bumps(u, v, 6, 3),
+        (20.0, 50.0),
+    ),
+    TestMesh(
+        "mirrored",
+        "ellipsoid mirrored across x = 0, halves sharing their UVs",
+        mirrored,
+        lambda u, v: _bumps(u, v, 5, 4),
+        (30.0, 20.0),
+        True,
+    ),
+    TestMesh(
+        "seam",
+        "open cylinder about x with a UV seam and one zero-UV-area triangle",
+        seam,
+        lambda u, v: _bumps(u, v, 8, 2),
+        (40.0, 30.0),
+    ),
+)
 STRENGTH = 6.0  # height units per texel of the maps' slopes
 #: the test mesh `make render` and the report draw through the RTL: its mirrored halves
 #: are the re-bake's hard case (every texel shared), which the mirror flip resolves

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tanspace.keyed import by_name
 from tanspace.render.bands import CAUSES, Band, Geometry, Prepared, Request
 
 __all__ = ["CAUSES", "MAP_SCENES", "SCENES", "Band", "Geometry", "Prepared", "Request", "SceneKind", "get_scene"]
@@ -165,36 +166,33 @@ def _mesh_scene(kind: SceneKind, req: Request) -> Prepared:
     return MeshScene(kind, req)
 
 
-SCENES: dict[str, SceneKind] = {
-    k.name: k
-    for k in (
-        SceneKind(
-            "sphere",
-            "lat-long sphere from 25 degrees above, north cap in view: formula (9)'s frame exactly",
-            "map",
-            True,
-            surface=lambda w, h, r: sphere(w, h, rows=r),
-            report_role="exact",
-        ),
-        SceneKind("wall", "the map on a wall, a texel a pixel: formula (9)'s frame exactly", "map", True, "map", wall),
-        SceneKind(
-            "floor",
-            "the map on a floor seen from above, a texel a pixel: formula (9)'s pole, the axis select's frame",
-            "map",
-            True,
-            "map",
-            floor,
-            report_role="pole",
-        ),
-        SceneKind(
-            "mesh",
-            "an OBJ or glTF mesh with its own maps, ray cast: its UV frame is not formula (9)'s until re-baked",
-            "mesh",
-            False,
-            prepare=_mesh_scene,
-        ),
-    )
-}
+SCENES: dict[str, SceneKind] = by_name(
+    SceneKind(
+        "sphere",
+        "lat-long sphere from 25 degrees above, north cap in view: formula (9)'s frame exactly",
+        "map",
+        True,
+        surface=lambda w, h, r: sphere(w, h, rows=r),
+        report_role="exact",
+    ),
+    SceneKind("wall", "the map on a wall, a texel a pixel: formula (9)'s frame exactly", "map", True, "map", wall),
+    SceneKind(
+        "floor",
+        "the map on a floor seen from above, a texel a pixel: formula (9)'s pole, the axis select's frame",
+        "map",
+        True,
+        "map",
+        floor,
+        report_role="pole",
+    ),
+    SceneKind(
+        "mesh",
+        "an OBJ or glTF mesh with its own maps, ray cast: its UV frame is not formula (9)'s until re-baked",
+        "mesh",
+        False,
+        prepare=_mesh_scene,
+    ),
+)
 #: the scenes a normal map alone renders (`--scene all`)
 MAP_SCENES = tuple(name for name, k in SCENES.items() if k.needs == "map")
 #: the scene a mesh file renders in (`--mesh`)

@@ -24,7 +24,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 from PIL import Image
 
-from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT
 from tanspace.render.figures import DIFF_RANGE, diff_map
 from tanspace.render.quickstart import map_renders, mesh_render
@@ -231,7 +230,3 @@ def main(argv: list[str] | None = None) -> int:
     args.readme.write_text(text)
     print(f"docs: {args.readme} and {args.docs} refreshed")
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(guarded("make docs", main))

@@ -18,7 +18,6 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.registry import Design, get_design, role
 from tanspace.sim.generated import BUILD, HDL, ROOT, generated
@@ -220,7 +219,3 @@ def main(argv: list[str] | None = None) -> int:
     if failed_msg:
         print(f"make sim: {failed_msg}", file=sys.stderr)
     return 1 if failed or failed_msg else 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(guarded("make sim", main))

@@ -23,7 +23,6 @@ import xml.etree.ElementTree as ET
 from collections import defaultdict
 from pathlib import Path
 
-from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT_NAME, parse_spec
 from tanspace.registry import get_design, role
 from tanspace.sim.build import BUILD, FUNCOV, FUNCOV_XML, TestbenchFailed, build_dir, count_results, run_testbench
@@ -228,9 +227,3 @@ def main(argv: list[str] | None = None) -> int:
     if problem:
         print(f"make cov: {problem}", file=sys.stderr)
     return 1 if failed or problem else 0
-
-
-if __name__ == "__main__":
-    if "--merge" in sys.argv[1:]:  # the older spelling of `tanspace coverage-merge`
-        raise SystemExit(guarded("coverage merge", lambda: merge_main([a for a in sys.argv[1:] if a != "--merge"])))
-    raise SystemExit(guarded("make cov", main))

@@ -12,7 +12,6 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT, NAMED, WIDE
 from tanspace.registry import DESIGNS
 from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
@@ -86,7 +85,3 @@ def main(argv: list[str] | None = None) -> int:
     fmt = ruff.returncode
     print("ruff", "clean" if fmt == 0 else "FAILED")
     return 1 if failures or fmt else 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(guarded("make lint", main))

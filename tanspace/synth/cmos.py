@@ -22,7 +22,6 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.registry import CORES, Design, get_design
 from tanspace.synth.ecp5 import SynthError, _run, _tool, cached_result, read_lines, source_key, work_dir
@@ -174,7 +173,3 @@ def main(argv: list[str] | None = None) -> int:
             flush=True,
         )
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(guarded("cmos", main))

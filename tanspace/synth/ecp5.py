@@ -42,7 +42,6 @@ from importlib import metadata
 from pathlib import Path
 from typing import TypeVar
 
-from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.registry import DESIGNS, Design, get_design
 from tanspace.sim.build import BUILD, HDL, generated, hdl_params, rom_files
@@ -440,7 +439,3 @@ def main(argv: list[str] | None = None) -> int:
     print(table(results))
     (SYNTH_DIR / f"summary_{spec.tag}.json").write_text(json.dumps([r.to_json() for r in results], indent=2) + "\n")
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(guarded("make synth", main))

@@ -21,7 +21,6 @@ from pathlib import Path
 
 import numpy as np
 
-from tanspace.exits import guarded
 from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
 from tanspace.registry import CORES, Design, Vectors, get_design
@@ -128,7 +127,3 @@ def main(argv: list[str] | None = None) -> int:
         f"({time.perf_counter() - t0:.0f} s)"
     )
     return 1 if failed else 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(guarded("make gate", main))
