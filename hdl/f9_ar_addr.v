@@ -26,26 +26,13 @@ module f9_ar_addr #(
 
     // |Ny| = (Ny ^ s) + s with s the sign; it fits W bits unsigned, the most negative
     // code included (2**(W-1)). Pipelined, the inversion, the carry chain of the +s
-    // and the clamp each end in a register.
-    wire sign = ny[W-1];
-    wire [W-1:0] inv_d = ny ^ {W{sign}};
-    wire [W-1:0] mag;
-    generate
-        if (PIPELINED != 0) begin : g_mag_reg
-            reg [W-1:0] inv_q, mag_q;
-            reg sign_q;
-            always @(posedge clk) begin
-                if (en) begin
-                    inv_q  <= inv_d;
-                    sign_q <= sign;
-                    mag_q  <= inv_q + {{(W - 1) {1'b0}}, sign_q};
-                end
-            end
-            assign mag = mag_q;
-        end else begin : g_mag_comb
-            assign mag = inv_d + {{(W - 1) {1'b0}}, sign};
-        end
-    endgenerate
+    // and the clamp each end in a register (a ts_delay of depth PIPELINED).
+    wire sign_d = ny[W-1];
+    wire [W-1:0] inv_d = ny ^ {W{sign_d}};
+    wire sign;
+    wire [W-1:0] inv, mag;
+    ts_delay #(.DATA_W(W + 1), .DEPTH(PIPELINED)) u_inv (.clk(clk), .en(en), .din({sign_d, inv_d}), .dout({sign, inv}));
+    ts_delay #(.DATA_W(W), .DEPTH(PIPELINED)) u_mag (.clk(clk), .en(en), .din(inv + {{(W - 1) {1'b0}}, sign}), .dout(mag));
 
     // Waiver: the bits below the ROM index are dropped by design (floor).
     /* verilator lint_off UNUSEDSIGNAL */
@@ -60,20 +47,8 @@ module f9_ar_addr #(
             // narrow inputs reach every 2**(R-FI)-th entry only
             always @(*) addr_d = (|mag_all[W-1:FI]) ? {R{1'b1}} : {mag_all[FI-1:0], {(R - FI) {1'b0}}};
         end
-        if (PIPELINED != 0) begin : g_addr_reg
-            reg [R-1:0] addr_q;
-            always @(posedge clk) begin
-                if (en) addr_q <= addr_d;
-            end
-            assign addr = addr_q;
-        end else begin : g_addr_comb
-            // Waiver: combinational, so no clock.
-            /* verilator lint_off UNUSEDSIGNAL */
-            wire unused = clk ^ en;
-            /* verilator lint_on UNUSEDSIGNAL */
-            assign addr = addr_d;
-        end
     endgenerate
+    ts_delay #(.DATA_W(R), .DEPTH(PIPELINED)) u_addr (.clk(clk), .en(en), .din(addr_d), .dout(addr));
 endmodule
 
 `default_nettype wire

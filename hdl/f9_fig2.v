@@ -25,9 +25,31 @@
 // Throughput 1 vector / 4 cycles (MUL5 is busy every cycle). The stream front and
 // back are the shell every core shares (ts_shell): a vector arriving in C0-C2 waits
 // in its skid, and the result enters its output FIFO at the end of C3.
-// Parameters W, G and the A_R PROM's; ports in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x} (ts_core.vh).
-module f9_fig2 #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
-    `TS_F9_WIDTHS;
+// Ports (ts_core.vh): in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x}.
+module f9_fig2 #(
+    // W: bits per input/output component, sQ1.(W-2)
+    parameter integer W = `TS_W,
+    // G: guard fraction bits of the intermediates A_N, dx, dy
+    parameter integer G = `TS_G,
+    // R: the A_R PROM's address bits (2**R entries over |Ny| in [0, 1))
+    parameter integer ROM_ADDR_BITS = `TS_ROM_ADDR_BITS,
+    // the A_R word, unsigned uQ(ROM_INT_BITS).(ROM_WORD_BITS - ROM_INT_BITS): its width
+    parameter integer ROM_WORD_BITS = `TS_ROM_WORD_BITS,
+    // and its integer bits
+    parameter integer ROM_INT_BITS = `TS_ROM_INT_BITS,
+    // the PROM's image file, made by make from model/spec.py
+    parameter ROM_FILE = `TS_ROM_FILE,
+    // the same image as one vector, for ECP5 synthesis only (ts_rom.v)
+    parameter [(1 << ROM_ADDR_BITS) * ROM_WORD_BITS - 1:0] ROM_INIT = 0
+) (
+    `TS_CORE_PORTS(6 * W)
+);
+    localparam integer FI = W - 2;  // fraction bits of inputs and outputs
+    localparam integer WM = W + G;  // A_N, dx, dy: sQ1.(FI+G)
+    localparam integer FR = ROM_WORD_BITS - ROM_INT_BITS;  // A_R's fraction bits
+    localparam integer PW = 2 * W;  // a first-level product, sQ3.(2FI)
+    localparam integer DOT_W = PW + 2;  // a sum of three
+    localparam integer DY_W = WM + W + 1;  // Ay 2^(FI+G) - A_N Ny
     localparam integer M5A_W = WM;  // MX1: Az, an_q, dx_q, dy_q
     localparam integer M5B_W = (ROM_WORD_BITS + 1 > W) ? ROM_WORD_BITS + 1 : W;  // MX2: Nx, Ny, A_R
     localparam integer M5_W = M5A_W + M5B_W;

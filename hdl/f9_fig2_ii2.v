@@ -39,9 +39,28 @@
 //   A'x, A'y rounded: the result             | L_DY + M + A + N
 //
 // M = `TS_MUL_LAT, Q = `TS_ROM_LAT, N = `TS_NARROW_LAT, A = `TS_ADD_LAT.
-// Parameters W, G and the A_R PROM's; ports in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x} (ts_core.vh).
-module f9_fig2_ii2 #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
-    `TS_F9_WIDTHS;
+// Ports (ts_core.vh): in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x}.
+module f9_fig2_ii2 #(
+    // W: bits per input/output component, sQ1.(W-2)
+    parameter integer W = `TS_W,
+    // G: guard fraction bits of the intermediates A_N, dx, dy
+    parameter integer G = `TS_G,
+    // R: the A_R PROM's address bits (2**R entries over |Ny| in [0, 1))
+    parameter integer ROM_ADDR_BITS = `TS_ROM_ADDR_BITS,
+    // the A_R word, unsigned uQ(ROM_INT_BITS).(ROM_WORD_BITS - ROM_INT_BITS): its width
+    parameter integer ROM_WORD_BITS = `TS_ROM_WORD_BITS,
+    // and its integer bits
+    parameter integer ROM_INT_BITS = `TS_ROM_INT_BITS,
+    // the PROM's image file, made by make from model/spec.py
+    parameter ROM_FILE = `TS_ROM_FILE,
+    // the same image as one vector, for ECP5 synthesis only (ts_rom.v)
+    parameter [(1 << ROM_ADDR_BITS) * ROM_WORD_BITS - 1:0] ROM_INIT = 0
+) (
+    `TS_CORE_PORTS(6 * W)
+);
+    localparam integer WM = W + G;  // A_N, dx, dy: sQ1.(W-2+G)
+    localparam integer FR = ROM_WORD_BITS - ROM_INT_BITS;  // A_R's fraction bits
+    localparam integer PW = 2 * W;  // a first-level product, sQ3.(2W-4)
     localparam integer ARL_W = ROM_WORD_BITS - 1;  // A_R': the low bits, zero-extended to a signed operand
     localparam integer MA_W = WM;  // MUL1-MUL3 operand a: Ax/Ay/Az or A_N/dx/dy
     localparam integer MB_W = (ARL_W + 1 > W) ? ARL_W + 1 : W;  // operand b: Nx/Ny/Nz or A_R'
@@ -84,9 +103,8 @@ module f9_fig2_ii2 #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     wire signed [WM-1:0] an, dx, dy, dx_dy;
     wire signed [W-1:0] ny_p6, ay_dy, az_out, az_res;
     wire [ROM_WORD_BITS-1:0] ar_dy;
-    reg signed [WM-1:0] an_p6_q;  // A_N held one cycle into the odd slot when L_AN is even
-    always @(posedge clk) an_p6_q <= an;
-    wire signed [WM-1:0] an_p6 = (L_P6 != L_AN) ? an_p6_q : an;
+    wire signed [WM-1:0] an_p6;  // A_N held one cycle into the odd slot when L_AN is even
+    ts_delay #(.DATA_W(WM), .DEPTH(L_P6 - L_AN)) u_an_p6 (.clk(clk), .en(en), .din(an), .dout(an_p6));
     ts_delay #(.DATA_W(W), .DEPTH(L_P6)) u_ny_p6 (.clk(clk), .en(en), .din(ny), .dout(ny_p6));
     ts_delay #(.DATA_W(W), .DEPTH(L_P6 + M)) u_ay_dy (.clk(clk), .en(en), .din(ay), .dout(ay_dy));
     ts_delay #(.DATA_W(WM), .DEPTH(L_DY - L_DX)) u_dx_dy (.clk(clk), .en(en), .din(dx), .dout(dx_dy));
@@ -121,29 +139,14 @@ module f9_fig2_ii2 #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     wire signed [PW-1:0] p1 = mul1[PW-1:0];  // Ax*Nx, Ay*Ny, Az*Nz fit PW bits
     wire signed [PW-1:0] p2 = mul2[PW-1:0];
     wire signed [PW-1:0] p3 = mul3[PW-1:0];
-    wire signed [DOT_W-1:0] s12, dot;
-    wire signed [PW-1:0] p3_s12;
-    wire signed [PW:0] dx_full;
-    ts_add #(.W(DOT_W)) u_s12 (.clk(clk), .en(en), .a({{2{p1[PW-1]}}, p1}), .b({{2{p2[PW-1]}}, p2}), .s(s12));
-    ts_delay #(.DATA_W(PW), .DEPTH(A)) u_p3_s12 (.clk(clk), .en(en), .din(p3), .dout(p3_s12));
-    ts_add #(.W(DOT_W)) u_dot (.clk(clk), .en(en), .a(s12), .b({{2{p3_s12[PW-1]}}, p3_s12}), .s(dot));
-    ts_add #(.W(PW + 1), .SUB(1)) u_dx (.clk(clk), .en(en), .a({mul4[PW-1], mul4}), .b({mul5[PW-1], mul5}), .s(dx_full));
-    ts_narrow #(.IN_W(DOT_W), .SHIFT(FI - G), .OUT_W(WM)) u_rnd_an (.clk(clk), .en(en), .din(dot), .dout(an));
-    ts_narrow #(.IN_W(DOT_W), .SHIFT(FI), .OUT_W(W)) u_rnd_az (.clk(clk), .en(en), .din(dot), .dout(az_out));
-    ts_narrow #(.IN_W(PW + 1), .SHIFT(FI - G), .OUT_W(WM)) u_rnd_dx (.clk(clk), .en(en), .din(dx_full), .dout(dx));
+    f9_sums #(.W(W), .G(G)) u_sums (
+        .clk(clk), .en(en), .ax_nx(p1), .ay_ny(p2), .az_nz(p3), .ax_nz(mul4), .az_nx(mul5), .an(an), .az(az_out), .dx(dx)
+    );
 
-    // ---- odd slot of MUL1: SUB2 (dy = Ay 2^FM - A_N Ny), rounded ------------------------------------------
+    // ---- odd slot of MUL1: dy = Ay 2^FM - A_N Ny, rounded (f9_dy) --------------------------------------------
     localparam integer P6_W = WM + W;
     wire signed [P6_W-1:0] p6 = mul1[P6_W-1:0];
-    wire signed [DY_W-1:0] dy_full;
-    ts_add #(.W(DY_W), .SUB(1)) u_dy (
-        .clk(clk),
-        .en (en),
-        .a  ($signed({{(DY_W - W) {ay_dy[W-1]}}, ay_dy}) <<< (FI + G)),
-        .b  ({p6[P6_W-1], p6}),
-        .s  (dy_full)
-    );
-    ts_narrow #(.IN_W(DY_W), .SHIFT(FI), .OUT_W(WM)) u_rnd_dy (.clk(clk), .en(en), .din(dy_full), .dout(dy));
+    f9_dy #(.W(W), .G(G)) u_dy (.clk(clk), .en(en), .ay(ay_dy), .an_ny(p6), .dy(dy));
 
     // ---- odd slots of MUL2, MUL3: (dx, dy) * A_R, the top bit's term added, rounded ---------------------------
     wire signed [WM-1:0] dx_p7, dy_p7;

@@ -32,9 +32,28 @@
 //
 // The shell (ts_shell) holds the operand register, the valid bits, the credit that
 // sets in_ready and the output FIFO; its DEPTH is the result's level + 1.
-// Parameters W, G and the A_R PROM's; ports in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x} (ts_core.vh).
-module f9_pipe #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
-    `TS_F9_WIDTHS;
+// Ports (ts_core.vh): in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x}.
+module f9_pipe #(
+    // W: bits per input/output component, sQ1.(W-2)
+    parameter integer W = `TS_W,
+    // G: guard fraction bits of the intermediates A_N, dx, dy
+    parameter integer G = `TS_G,
+    // R: the A_R PROM's address bits (2**R entries over |Ny| in [0, 1))
+    parameter integer ROM_ADDR_BITS = `TS_ROM_ADDR_BITS,
+    // the A_R word, unsigned uQ(ROM_INT_BITS).(ROM_WORD_BITS - ROM_INT_BITS): its width
+    parameter integer ROM_WORD_BITS = `TS_ROM_WORD_BITS,
+    // and its integer bits
+    parameter integer ROM_INT_BITS = `TS_ROM_INT_BITS,
+    // the PROM's image file, made by make from model/spec.py
+    parameter ROM_FILE = `TS_ROM_FILE,
+    // the same image as one vector, for ECP5 synthesis only (ts_rom.v)
+    parameter [(1 << ROM_ADDR_BITS) * ROM_WORD_BITS - 1:0] ROM_INIT = 0
+) (
+    `TS_CORE_PORTS(6 * W)
+);
+    localparam integer WM = W + G;  // A_N, dx, dy: sQ1.(W-2+G)
+    localparam integer FR = ROM_WORD_BITS - ROM_INT_BITS;  // A_R's fraction bits
+    localparam integer PW = 2 * W;  // a first-level product, sQ3.(2W-4)
     localparam integer P6_W = WM + W;
     localparam integer P7_W = WM + ROM_WORD_BITS;  // signed dx or dy times unsigned A_R
     `TS_F9_LATENCIES((WM > ROM_WORD_BITS) ? WM : ROM_WORD_BITS);
@@ -70,23 +89,14 @@ module f9_pipe #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
         .W(W), .ROM_ADDR_BITS(ROM_ADDR_BITS), .ROM_WORD_BITS(ROM_WORD_BITS), .ROM_FILE(ROM_FILE), .ROM_INIT(ROM_INIT)
     ) u_ar (.clk(clk), .en(en), .ny(ny), .ar(ar));
 
-    // ---- the exact sums: Ax Nx + Ay Ny and dx at M + A, dot at M + 2A --------------------------
-    wire signed [DOT_W-1:0] s12, dot;
-    wire signed [PW-1:0] p3_s12;
-    wire signed [PW:0] dx_full;
-    ts_add #(.W(DOT_W)) u_s12 (.clk(clk), .en(en), .a({{2{p1[PW-1]}}, p1}), .b({{2{p2[PW-1]}}, p2}), .s(s12));
-    ts_delay #(.DATA_W(PW), .DEPTH(A)) u_p3_s12 (.clk(clk), .en(en), .din(p3), .dout(p3_s12));
-    ts_add #(.W(DOT_W)) u_dot (.clk(clk), .en(en), .a(s12), .b({{2{p3_s12[PW-1]}}, p3_s12}), .s(dot));
-    ts_add #(.W(PW + 1), .SUB(1)) u_dx (.clk(clk), .en(en), .a({p4[PW-1], p4}), .b({p5[PW-1], p5}), .s(dx_full));
-
-    // ---- A_N, A'z and dx rounded --------------------------------------------------------------------
+    // ---- the exact sums A.N and dx, then rounded: dx at L_DX, A_N and A'z at L_AN (f9_sums) --------------
     wire signed [WM-1:0] an, dx;
     wire signed [W-1:0] az_out;
-    ts_narrow #(.IN_W(DOT_W), .SHIFT(FI - G), .OUT_W(WM)) u_rnd_an (.clk(clk), .en(en), .din(dot), .dout(an));
-    ts_narrow #(.IN_W(DOT_W), .SHIFT(FI), .OUT_W(W)) u_rnd_az (.clk(clk), .en(en), .din(dot), .dout(az_out));
-    ts_narrow #(.IN_W(PW + 1), .SHIFT(FI - G), .OUT_W(WM)) u_rnd_dx (.clk(clk), .en(en), .din(dx_full), .dout(dx));
+    f9_sums #(.W(W), .G(G)) u_sums (
+        .clk(clk), .en(en), .ax_nx(p1), .ay_ny(p2), .az_nz(p3), .ax_nz(p4), .az_nx(p5), .an(an), .az(az_out), .dx(dx)
+    );
 
-    // ---- A_N * Ny, then dy = Ay 2^FM - A_N Ny (exact), then rounded ------------------------------------
+    // ---- A_N * Ny, then dy = Ay 2^FM - A_N Ny (exact), then rounded (f9_dy) -------------------------------
     wire signed [W-1:0] ny_an, ay_p6;
     ts_delay #(.DATA_W(W), .DEPTH(L_AN)) u_ny_an (.clk(clk), .en(en), .din(ny), .dout(ny_an));
     ts_delay #(.DATA_W(W), .DEPTH(L_P6)) u_ay_p6 (.clk(clk), .en(en), .din(ay), .dout(ay_p6));
@@ -94,17 +104,8 @@ module f9_pipe #(`TS_F9_PARAMS) (`TS_CORE_PORTS(6 * W));
     wire signed [P6_W-1:0] p6;
     ts_mulw #(.A_W(WM), .B_W(W), .LAT(M)) u_mul6 (.clk(clk), .en(en), .a(an), .b(ny_an), .p(p6));
 
-    wire signed [DY_W-1:0] dy_full;
-    ts_add #(.W(DY_W), .SUB(1)) u_dy (
-        .clk(clk),
-        .en (en),
-        .a  ($signed({{(DY_W - W) {ay_p6[W-1]}}, ay_p6}) <<< (FI + G)),
-        .b  ({p6[P6_W-1], p6}),
-        .s  (dy_full)
-    );
-
     wire signed [WM-1:0] dy;
-    ts_narrow #(.IN_W(DY_W), .SHIFT(FI), .OUT_W(WM)) u_rnd_dy (.clk(clk), .en(en), .din(dy_full), .dout(dy));
+    f9_dy #(.W(W), .G(G)) u_dy (.clk(clk), .en(en), .ay(ay_p6), .an_ny(p6), .dy(dy));
 
     // ---- dx * A_R, dy * A_R, rounded to A'x, A'y ----------------------------------------------------------
     wire signed [WM-1:0] dx_dy;

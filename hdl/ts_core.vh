@@ -5,21 +5,6 @@
 `ifndef TS_CORE_VH
 `define TS_CORE_VH
 
-// The formula (9) cores' parameters: W, bits per input/output component,
-// sQ1.(W-2); G, guard fraction bits of the intermediates A_N, dx, dy; the A_R
-// PROM's address bits R (2**R entries over |Ny| in [0, 1)); its unsigned word,
-// uQ(ROM_INT_BITS).(ROM_WORD_BITS - ROM_INT_BITS); the image file make generates
-// from model/spec.py; and the same image as one vector, for ECP5 synthesis only
-// (ts_rom.v). The defaults are the regression's formats (tanspace_spec.vh).
-`define TS_F9_PARAMS \
-    parameter integer W = `TS_W, \
-    parameter integer G = `TS_G, \
-    parameter integer ROM_ADDR_BITS = `TS_ROM_ADDR_BITS, \
-    parameter integer ROM_WORD_BITS = `TS_ROM_WORD_BITS, \
-    parameter integer ROM_INT_BITS = `TS_ROM_INT_BITS, \
-    parameter ROM_FILE = `TS_ROM_FILE, \
-    parameter [(1 << ROM_ADDR_BITS) * ROM_WORD_BITS - 1:0] ROM_INIT = 0
-
 // An rsqrt table's parameters (the TBN and robust cores): address bits (1 parity bit
 // + mantissa bits), the image file make generates from model/spec.py, and the same
 // image as one vector of WORD_BITS_-bit words, for ECP5 synthesis only (ts_rom.v):
@@ -66,18 +51,6 @@
         .out_valid(out_valid), .out_ready(out_ready), .out_data(out_data), \
         .phase(phase), .ops(ops), .res(`TS_SHELL_RESULT) \
     )
-
-// The formula (9) cores' derived widths: FI fraction bits of inputs and outputs; WM
-// the width of A_N, dx, dy (G guard bits); FR the fraction bits of A_R; PW a
-// first-level product (2 FI fraction bits); DOT_W a sum of three; DY_W
-// Ay 2^FM - A_N Ny (FM + FI fraction bits).
-`define TS_F9_WIDTHS \
-    localparam integer FI = W - 2; \
-    localparam integer WM = W + G; \
-    localparam integer FR = ROM_WORD_BITS - ROM_INT_BITS; \
-    localparam integer PW = 2 * W; \
-    localparam integer DOT_W = PW + 2; \
-    localparam integer DY_W = WM + W + 1
 
 // The pipelined formula (9) cores' block latencies (ts_lat.vh): M a product (one block's,
 // or the split's when WIDEST_, the core's widest product operand, outgrows a block), Q

@@ -26,8 +26,7 @@ module ts_narrow #(
 );
     localparam integer T_W = (SHIFT > 0) ? IN_W - SHIFT + 1 : IN_W;  // bits at and above the rounding position
     localparam integer Q_W = (SHIFT > 0) ? T_W : IN_W;  // the rounded value (t + 1 cannot overflow T_W + 1 bits)
-    localparam [OUT_W-1:0] MAX_CODE = {1'b0, {(OUT_W - 1) {1'b1}}};
-    localparam [OUT_W-1:0] MIN_CODE = {1'b1, {(OUT_W - 1) {1'b0}}};
+`include "ts_sat.vh"
 
     generate
         if (SHIFT < 0 || SHIFT >= IN_W || OUT_W < 2) begin : g_bad_params
@@ -73,7 +72,7 @@ module ts_narrow #(
             // in range when the bits above the output's sign all equal the sign
             wire fits = &q_q[Q_W-1:OUT_W-1] | ~|q_q[Q_W-1:OUT_W-1];
             always @(posedge clk) begin
-                if (en) dout <= fits ? q_q[OUT_W-1:0] : (q_q[Q_W-1] ? MIN_CODE : MAX_CODE);
+                if (en) dout <= ts_saturate(fits, q_q[Q_W-1], q_q[OUT_W-1:0]);
             end
         end
     endgenerate

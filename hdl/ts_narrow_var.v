@@ -40,8 +40,7 @@ module ts_narrow_var #(
     localparam integer X_W = IN_W + LEFT;
     localparam integer T_W = X_W - S1 + 1;  // t = floor(x / 2**(S1 - 1 + k)): at most T_W bits
     localparam integer COARSE = RANGE / 4 + 1;  // group shifts 0, 4, ..
-    localparam [OUT_W-1:0] MAX_CODE = {1'b0, {(OUT_W - 1) {1'b1}}};
-    localparam [OUT_W-1:0] MIN_CODE = {1'b1, {(OUT_W - 1) {1'b0}}};
+`include "ts_sat.vh"
 
     generate
         if (IN_W < 2 || RANGE < 0 || OUT_W < 2 || T_W < 2 || K_W < 3 || (1 << K_W) <= RANGE) begin : g_bad_params
@@ -147,7 +146,7 @@ module ts_narrow_var #(
                 end
             end
             always @(posedge clk) begin
-                if (en) dout_q <= (&ones_q | &zeros_q) ? low_q : (sign_q ? MIN_CODE : MAX_CODE);
+                if (en) dout_q <= ts_saturate(&ones_q | &zeros_q, sign_q, low_q);
             end
         end
     endgenerate

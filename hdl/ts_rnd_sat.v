@@ -19,8 +19,7 @@ module ts_rnd_sat #(
     localparam integer SUM_W = IN_W + 1;  // one more bit: adding half an LSB cannot overflow
     localparam integer Q_W = SUM_W - SHIFT;  // width of the shifted value
     localparam [SUM_W-1:0] HALF = (SHIFT > 0) ? ({{(SUM_W - 1) {1'b0}}, 1'b1} << (SHIFT - 1)) : {SUM_W{1'b0}};
-    localparam [OUT_W-1:0] MAX_CODE = {1'b0, {(OUT_W - 1) {1'b1}}};
-    localparam [OUT_W-1:0] MIN_CODE = {1'b1, {(OUT_W - 1) {1'b0}}};
+`include "ts_sat.vh"
 
     generate
         if (SHIFT < 0 || SHIFT >= IN_W || OUT_W < 2 || Q_W > 64) begin : g_bad_params
@@ -47,8 +46,7 @@ module ts_rnd_sat #(
                 biased = {din[IN_W-1], din} + HALF;
                 q = biased[SUM_W-1:SHIFT];
                 // in range when the bits above the output's sign all equal the sign
-                if (&q[Q_W-1:OUT_W-1] || ~|q[Q_W-1:OUT_W-1]) dout = q[OUT_W-1:0];
-                else dout = q[Q_W-1] ? MIN_CODE : MAX_CODE;
+                dout = ts_saturate(&q[Q_W-1:OUT_W-1] | ~|q[Q_W-1:OUT_W-1], q[Q_W-1], q[OUT_W-1:0]);
             end
         end
     endgenerate

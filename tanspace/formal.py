@@ -101,7 +101,7 @@ def _params(design: Design, spec: Spec, top: str, files: list[Path]) -> list[str
 
 def _includes(spec: Spec) -> list[Path]:
     _, inc = generated(spec)
-    return [inc / "tanspace_spec.vh", HDL / "ts_lat.vh", HDL / "ts_core.vh"]
+    return [inc / "tanspace_spec.vh", *sorted(HDL.glob("*.vh"))]
 
 
 def sby_text(design: Design, spec: Spec, task: str, depth: int, work: Path) -> str:

@@ -49,9 +49,9 @@ MUTANTS: tuple[Mutant, ...] = (
     ),
     Mutant(
         "narrow: saturation ends swapped",
-        "hdl/ts_narrow.v",
-        "(q_q[Q_W-1] ? MIN_CODE : MAX_CODE)",
-        "(q_q[Q_W-1] ? MAX_CODE : MIN_CODE)",
+        "hdl/ts_sat.vh",
+        "else if (negative) ts_saturate",
+        "else if (!negative) ts_saturate",
         ("sim:pipe",),
     ),
     Mutant(
@@ -70,7 +70,7 @@ MUTANTS: tuple[Mutant, ...] = (
     ),
     Mutant(
         "add: subtract becomes add",
-        "hdl/f9_pipe.v",
+        "hdl/f9_sums.v",
         "ts_add #(.W(PW + 1), .SUB(1)) u_dx",
         "ts_add #(.W(PW + 1), .SUB(0)) u_dx",
         ("sim:pipe",),
@@ -78,8 +78,8 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "ar_addr: |Ny| as ones' complement",
         "hdl/f9_ar_addr.v",
-        "mag_q  <= inv_q + {{(W - 1) {1'b0}}, sign_q};",
-        "mag_q  <= inv_q;",
+        ".din(inv + {{(W - 1) {1'b0}}, sign}), .dout(mag)",
+        ".din(inv), .dout(mag)",
         ("sim:pipe",),
     ),
     # ---- the shell and its FIFO ---------------------------------------------------------------
@@ -200,8 +200,8 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "fig2_ii2: dx's subtraction reversed",
         "hdl/f9_fig2_ii2.v",
-        ".a({mul4[PW-1], mul4}), .b({mul5[PW-1], mul5}), .s(dx_full));",
-        ".a({mul5[PW-1], mul5}), .b({mul4[PW-1], mul4}), .s(dx_full));",
+        ".ax_nz(mul4), .az_nx(mul5)",
+        ".ax_nz(mul5), .az_nx(mul4)",
         ("sim:fig2_ii2",),
     ),
     Mutant(

@@ -268,14 +268,27 @@ def _sources(top: str, *extra: str) -> tuple[str, ...]:
     return (*_SHELL, *extra, f"{top}.v")
 
 
-_F9 = dict(
-    blocks=("A", "N"),
-    tables=("ar",),
-    model=_f9,
-    testbench="tb.test_f9",
-    family="f9",
-    sweep=("rom_addr_bits", "rom_sample"),
-)
+#: the blocks the pipelined formula (9) cores share besides the shell's
+_F9_PIPELINED = ("ts_mulw.v", "f9_ar_addr.v", "f9_ar_prom.v", "f9_sums.v", "f9_dy.v")
+
+
+def _f9_core(name: str, summary: str, blocks: tuple[str, ...], **design) -> Design:
+    """A formula (9) core with the uniform A_R PROM: top f9_<name>, the A and N blocks,
+    model/f9_fixed.py as its model, tb/test_f9.py as its testbench."""
+    top = f"f9_{name}"
+    return Design(
+        name,
+        top,
+        summary,
+        _sources(top, *blocks),
+        blocks=("A", "N"),
+        tables=("ar",),
+        model=_f9,
+        testbench="tb.test_f9",
+        family="f9",
+        sweep=("rom_addr_bits", "rom_sample"),
+        **design,
+    )
 
 
 def _robust_core(
@@ -315,39 +328,33 @@ def _robust_core(
 
 
 DESIGNS: dict[str, Design] = by_name(
-    Design(
+    _f9_core(
         "fig2",
-        "f9_fig2",
         "Fig. 2 as drawn: 5 multipliers, MUL5 time-shared, 4 cycles/vector",
-        _sources("f9_fig2", "f9_ar_addr.v", "ts_rnd_sat.v"),
+        ("f9_ar_addr.v", "ts_rnd_sat.v"),
         cycles_per_vector=4,
         latency=8,
         multipliers=5,
         multiplier_terms="formula (9)'s 8 on 5 multipliers, MUL5 taking four of them",
-        **_F9,
     ),
-    Design(
+    _f9_core(
         "fig2_ii2",
-        "f9_fig2_ii2",
         "Fig. 2's 5 multipliers on a pipelined modulo schedule, 2 cycles/vector",
-        _sources("f9_fig2_ii2", "ts_mulw.v", "f9_ar_addr.v", "f9_ar_prom.v"),
+        _F9_PIPELINED,
         cycles_per_vector=2,
         latency=24,
         multipliers=5,
         multiplier_terms="formula (9)'s 8 on 5 multipliers, two cycles a vector",
         limits=Limits(rom_word_bits_max=18),
-        **_F9,
     ),
-    Design(
+    _f9_core(
         "pipe",
-        "f9_pipe",
         "formula (9) fully pipelined: 8 multipliers, 1 vector/cycle",
-        _sources("f9_pipe", "ts_mulw.v", "f9_ar_addr.v", "f9_ar_prom.v"),
+        _F9_PIPELINED,
         cycles_per_vector=1,
         latency=20,
         multipliers=8,
         multiplier_terms="formula (9)'s 8",
-        **_F9,
     ),
     Design(
         "tbn",

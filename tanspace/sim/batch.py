@@ -189,7 +189,9 @@ def _build(variant: Design, spec: Spec, sim: str, netlist: Netlist | None, log) 
         run = [str(exe)]
         env = verilator_env()
     stamp = bdir / "stamp"
-    key = _stamp(cmd, [*sources, *rom_files(variant, spec)])
+    # the includes too: a latency in ts_lat.vh or a format in tanspace_spec.vh is a new build
+    headers = sorted(HDL.glob("*.vh")) + sorted(inc_dir.glob("*.vh"))
+    key = _stamp(cmd, [*sources, *headers, *rom_files(variant, spec)])
     t0 = time.perf_counter()
     with build_lock(bdir):
         if not (exe.exists() and stamp.exists() and stamp.read_text() == key):
