@@ -15,7 +15,9 @@
 // The credit is a count with its boundary flags as flip-flops, so acceptance and the
 // sink's read each reach a few loads, not a thermometer of one bit per vector.
 // in_ready, out_valid and out_data come from flip-flops, so no combinational path
-// crosses a core. A vector that arrives while an II > 1 datapath is mid-vector
+// crosses a core. The result is registered once more here before the FIFO (so the
+// core's last stage drives one register, not the FIFO's every bank: on the deep
+// cores that fanout put the last choice of the rounding on the slowest path). A vector that arrives while an II > 1 datapath is mid-vector
 // waits in a one-entry skid.
 module ts_shell #(
     // width of one input vector, bits
@@ -40,9 +42,10 @@ module ts_shell #(
     output wire [ IN_W-1:0] ops,        // stage 1: the operand register
     input  wire [OUT_W-1:0] res         // the result of the vector at stage DEPTH
 );
-    // Vectors between acceptance and the sink's read at full rate: DEPTH + 1 cycles
-    // at one vector per II, plus the skid and the credit's one-cycle lag.
-    localparam integer IN_FLIGHT = (DEPTH + 1 + II - 1) / II + 3;
+    // Vectors between acceptance and the sink's read at full rate: DEPTH + 2 cycles
+    // (the stages, the result register, the FIFO's head) at one vector per II, plus the
+    // skid and the credit's one-cycle lag.
+    localparam integer IN_FLIGHT = (DEPTH + 2 + II - 1) / II + 3;
     localparam integer MEM_AW = $clog2(IN_FLIGHT);  // the FIFO's memory: 2**MEM_AW words
     // Vectors the core may hold. The FIFO's memory never overflows at this: while the
     // memory holds a word, the read register or the queue holds at least one more.
@@ -76,7 +79,7 @@ module ts_shell #(
     // in_ready_q's twin, read by the credit alone: each copy drives a few tens of loads, and
     // the placer can put each near its own (one flip-flop fanned out to the operand
     // register's enables and the credit's thermometer was the slowest path in some seeds)
-    (* keep *) reg  credit_ready_q;
+    reg             credit_ready_q;  // its own process, kept (Yosys merges identical flip-flops otherwise)
     reg             skid_valid_q;
     reg  [IN_W-1:0] skid_q;
     reg  [IN_W-1:0] ops_q;
@@ -97,14 +100,21 @@ module ts_shell #(
         if (take && op_valid) ops_q <= skid_valid_q ? skid_q : in_data;
     end
 
-    // ---- valid bits: valid_q[k] = stage k holds a vector in its first cycle there ----------------
-    reg [DEPTH:1] valid_q;
+    // ---- valid bits: valid_q[k] = stage k holds a vector in its first cycle there; stage
+    // DEPTH + 1 is the result register -------------------------------------------------------------
+    localparam integer STAGES = DEPTH + 1;
+    reg [STAGES:1] valid_q;
+    reg [OUT_W-1:0] res_q;
     always @(posedge clk) begin
-        if (rst) valid_q <= {DEPTH{1'b0}};
-        else valid_q <= {valid_q[DEPTH-1:1], take & op_valid};
+        if (rst) valid_q <= {STAGES{1'b0}};
+        else valid_q <= {valid_q[STAGES-1:1], take & op_valid};
     end
-    wire push = valid_q[DEPTH];
+    always @(posedge clk) begin
+        res_q <= res;  // always: only a valid stage's result is ever pushed
+    end
+    wire push = valid_q[STAGES];
 
+    wire fifo_credit_valid;
 `ifdef FORMAL
     wire [MEM_AW+2:0] f_fifo_words;  // words the FIFO holds (its own count, checked there)
 `endif
@@ -116,15 +126,16 @@ module ts_shell #(
         .clk      (clk),
         .rst      (rst),
         .push     (push),
-        .din      (res),
+        .din      (res_q),
         .out_valid(out_valid),
         .out_ready(out_ready),
-        .out_data (out_data)
+        .out_data (out_data),
+        .credit_valid(fifo_credit_valid)
 `ifdef FORMAL
         , .f_words(f_fifo_words)
 `endif
     );
-    wire pop = out_valid & out_ready;
+    wire pop = fifo_credit_valid & out_ready;  // out_valid's twin: the credit's own copy
 
     // ---- credit: vectors accepted and not yet read never exceed what the FIFO holds -----------------
     // A count, and whether it is at CAP or one below as flip-flops of their own, so that
@@ -148,15 +159,18 @@ module ts_shell #(
             full_q         <= 1'b0;
             near_q         <= 1'b0;
             in_ready_q     <= 1'b0;
-            credit_ready_q <= 1'b0;
         end else begin
             if (inc) used_q <= used_q + 1'b1;
             else if (dec) used_q <= used_q - 1'b1;
             full_q         <= full_d;
             near_q         <= near_d;
             in_ready_q     <= ready_d;
-            credit_ready_q <= ready_d;
         end
+    end
+    (* keep *)
+    always @(posedge clk) begin
+        if (rst) credit_ready_q <= 1'b0;
+        else credit_ready_q <= ready_d;
     end
 
     assign in_ready = in_ready_q;
@@ -166,8 +180,9 @@ module ts_shell #(
 `ifdef FORMAL
 `ifndef TS_FORMAL_LATENCY_BOUND
     // the core's promised latency (tanspace/registry.py, set by tanspace/formal.py); this
-    // default is what the shell's structure gives: DEPTH stages, up to II - 1 cycles in the skid, the FIFO's head
-`define TS_FORMAL_LATENCY_BOUND (DEPTH + II)
+    // default is what the shell's structure gives: DEPTH stages, the result register, up to
+    // II - 1 cycles in the skid, the FIFO's head
+`define TS_FORMAL_LATENCY_BOUND (DEPTH + 1 + II)
 `endif
     // ---- formal: the ports' contract (formal/ts_stream_contract.v), and the invariants
     // that tie its count of vectors inside to this shell's state (for k-induction) -------------------
@@ -185,18 +200,18 @@ module ts_shell #(
         .out_ready(out_ready), .out_data(out_data), .inflight(f_inflight), .accepted(f_accepted)
     );
 
-    function automatic [CNT_W-1:0] f_ones(input [DEPTH-1:0] bits);
+    function automatic [CNT_W-1:0] f_ones(input [STAGES-1:0] bits);
         integer k;
         begin
             f_ones = 0;
-            for (k = 0; k < DEPTH; k = k + 1) f_ones = f_ones + bits[k];
+            for (k = 0; k < STAGES; k = k + 1) f_ones = f_ones + bits[k];
         end
     endfunction
     // stage k marked while one of the II - 1 stages behind it is: two vectors too close
-    reg [DEPTH:1] f_within_ii;
+    reg [STAGES:1] f_within_ii;
     integer f_k;
     always @(*) begin
-        f_within_ii = {DEPTH{1'b0}};
+        f_within_ii = {STAGES{1'b0}};
         for (f_k = 1; f_k < II; f_k = f_k + 1) f_within_ii = f_within_ii | (valid_q >> f_k);
     end
     reg f_past = 1'b0;
@@ -220,10 +235,10 @@ module ts_shell #(
 `endif
 `ifdef TS_FORMAL_LATENCY
             // one vector per cycle: a vector accepted p cycles ago is at stage p, or in the
-            // FIFO's head at DEPTH + 1 (the checker's history of acceptances, for induction)
+            // FIFO's head at STAGES + 1 (the checker's history of acceptances, for induction)
             if (II == 1) begin
-                at_its_stage : assert (valid_q == f_accepted[DEPTH:1]);
-                at_the_head : assert (f_fifo_words == f_accepted[DEPTH+1]);
+                at_its_stage : assert (valid_q == f_accepted[STAGES:1]);
+                at_the_head : assert (f_fifo_words == f_accepted[STAGES+1]);
             end
 `endif
 `ifdef TS_FORMAL_FULL_RATE

@@ -3,6 +3,8 @@ quick start's choices come from them."""
 
 from pathlib import Path
 
+import pytest
+
 from tanspace.registry import DESIGNS, ROLES, role
 from tanspace.render.quickstart import map_renders, mesh_render
 from tanspace.render.scenes import REPORT_SCENES, SCENES, scene_for
@@ -29,3 +31,14 @@ def test_the_quick_start_renders_the_roles_cores():
     names = [r.name for r in map_renders()]
     assert names == [f"bricks-{role('as_drawn').name}", f"bricks-{role('pole_safe').name}"]
     assert mesh_render(Path("m")).args[-1] == role("formula9").name
+
+
+def test_a_name_given_twice_in_a_registry_is_refused():
+    from dataclasses import replace
+
+    from tanspace.keyed import by_name
+
+    pipe = DESIGNS["pipe"]
+    assert list(by_name(pipe, DESIGNS["tbn"])) == ["pipe", "tbn"]
+    with pytest.raises(ValueError, match="'pipe' is given twice"):
+        by_name(pipe, replace(DESIGNS["tbn"], name="pipe"))

@@ -24,7 +24,7 @@ from pathlib import Path
 
 from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.registry import CORES, Design, get_design
-from tanspace.synth.ecp5 import SynthError, _run, _tool, cached_result, read_lines, source_key, work_dir
+from tanspace.synth.ecp5 import SynthError, _run, _tool, cached_result, counted, read_lines, source_key, work_dir
 
 SCHEMA = 1
 GATES = "cmos2"  # NAND, NOR (and NOT): the gates stat -tech cmos prices
@@ -93,6 +93,10 @@ def cmos_script(variant: Design, spec: Spec, work: Path) -> str:
     )
 
 
+#: the figures a CMOS count holds, each a Yosys gate type (the only types the mapping leaves)
+CMOS_CELLS = {"nand": "$_NAND_", "nor": "$_NOR_", "inv": "$_NOT_", "ff": "$_DFF_P_"}
+
+
 def gate_count(variant: Design, spec: Spec, force: bool = False) -> GateCount:
     """``variant`` at ``spec`` in generic CMOS gates (cached)."""
     work = work_dir(variant, spec)
@@ -109,21 +113,17 @@ def gate_count(variant: Design, spec: Spec, force: bool = False) -> GateCount:
     design = json.loads((work / "cmos.json").read_text())["design"]
     cells = design["num_cells_by_type"]
     rom_bits, ram_bits = _memory_bits(work / "mems.json")
-    ff = int(cells.get("$_DFF_P_", 0))
     res = GateCount(
         variant=variant.name,
         spec=spec.tag,
-        nand=int(cells.get("$_NAND_", 0)),
-        nor=int(cells.get("$_NOR_", 0)),
-        inv=int(cells.get("$_NOT_", 0)),
-        ff=ff,
+        **counted(cells, CMOS_CELLS),
         rom_bits=rom_bits,
         ram_bits=ram_bits,
         transistors=int(design["estimated_num_transistors"]),
         cycles_per_vector=variant.cycles_per_vector,
         seconds=time.perf_counter() - t0,
     )
-    others = sorted(k for k in cells if k not in ("$_NAND_", "$_NOR_", "$_NOT_", "$_DFF_P_"))
+    others = sorted(k for k in cells if k not in CMOS_CELLS.values())
     if others:
         raise SynthError(f"{variant.name}: cells the CMOS estimate does not price: {', '.join(others)} (see {work})")
     out.write_text(json.dumps({"key": key, "result": res.to_json()}, indent=2) + "\n")

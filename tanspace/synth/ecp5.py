@@ -328,11 +328,7 @@ def synthesize(variant: Design, spec: Spec, force: bool = False) -> SynthResult:
     res = SynthResult(
         variant=variant.name,
         spec=spec.tag,
-        lut4=int(cells.get("LUT4", 0)),
-        ccu2c=int(cells.get("CCU2C", 0)),
-        mult18=int(cells.get("MULT18X18D", 0)),
-        ff=int(cells.get("TRELLIS_FF", 0)),
-        dp16kd=int(cells.get("DP16KD", 0)),
+        **counted(cells, ECP5_CELLS),
         fmax_mhz=fmax,
         cycles_per_vector=variant.cycles_per_vector,
         critical=crit,
@@ -341,6 +337,15 @@ def synthesize(variant: Design, spec: Spec, force: bool = False) -> SynthResult:
     )
     result_file.write_text(json.dumps({"key": key, "result": res.to_json()}, indent=2) + "\n")
     return res
+
+
+#: the figures a synthesis result counts, each a Yosys cell type
+ECP5_CELLS = {"lut4": "LUT4", "ccu2c": "CCU2C", "mult18": "MULT18X18D", "ff": "TRELLIS_FF", "dp16kd": "DP16KD"}
+
+
+def counted(cells: dict[str, int], names: dict[str, str]) -> dict[str, int]:
+    """``{figure: how many cells of its type}`` from Yosys's ``num_cells_by_type``."""
+    return {field: int(cells.get(cell, 0)) for field, cell in names.items()}
 
 
 def synthesize_module(top: str, files: list[str], params: dict[str, object]) -> dict[str, int]:
