@@ -206,31 +206,18 @@ module f9_robust #(
     wire signed [YPP_W-1:0] ayc2, nyp;
     ts_mulw #(.A_W(PW + 1), .A_SIGNED(0), .B_W(W), .B_SIGNED(1)) u_ayc2 (.clk(clk), .en(en), .a(c2_m), .b(ay_y), .p(ayc2));
     ts_mulw #(.A_W(PW + 1), .A_SIGNED(1), .B_W(W), .B_SIGNED(1)) u_nyp (.clk(clk), .en(en), .a(py_q), .b(ny_y), .p(nyp));
-    // the select in front of the subtraction, its last stage a copy per SEL_G operand bits
-    // (kept: Yosys merges identical flip-flops otherwise), so the select's fanout does not
-    // share the cycle with the subtraction's first carry chain (one flip-flop driving all
-    // 2 YP_W multiplexers was the slowest path of robust_u and precise)
-    localparam integer SEL_G = 12;
-    localparam integer SEL_N = (YP_W + SEL_G - 1) / SEL_G;
-    wire axis_pre;
-    ts_delay #(.DATA_W(1), .DEPTH(L_MUX + MW - 1)) u_axis_yp (.clk(clk), .en(en), .din(axis), .dout(axis_pre));
-    reg [SEL_N-1:0] axis_yp_q;
-    (* keep *)
-    always @(posedge clk) begin
-        if (en) axis_yp_q <= {SEL_N{axis_pre}};
-    end
+    wire axis_yp;
+    ts_delay #(.DATA_W(1), .DEPTH(L_MUX + MW)) u_axis_yp (.clk(clk), .en(en), .din(axis), .dout(axis_yp));
     wire signed [YP_W-1:0] ayc2_w = {ayc2[YPP_W-1], ayc2};
     wire signed [YP_W-1:0] nyp_w = {nyp[YPP_W-1], nyp};
-    reg signed [YP_W-1:0] yp_a, yp_b;
-    always @(*) begin : yp_swap
-        integer i;
-        for (i = 0; i < YP_W; i = i + 1) begin
-            yp_a[i] = axis_yp_q[i/SEL_G] ? nyp_w[i] : ayc2_w[i];
-            yp_b[i] = axis_yp_q[i/SEL_G] ? ayc2_w[i] : nyp_w[i];
-        end
-    end
     wire signed [YP_W-1:0] yp;
-    ts_add #(.W(YP_W), .SUB(1), .STAGES(A_YP)) u_yp (.clk(clk), .en(en), .a(yp_a), .b(yp_b), .s(yp));
+    ts_add #(.W(YP_W), .SUB(1), .STAGES(A_YP)) u_yp (
+        .clk(clk),
+        .en (en),
+        .a  (axis_yp ? nyp_w : ayc2_w),
+        .b  (axis_yp ? ayc2_w : nyp_w),
+        .s  (yp)
+    );
 
     // ---- 1/c = y_c 2^j_c, the pole's fallback y_c = 1, j_c = 0; k_c = J_MAX - j_c (level L_K) ---------------
     wire [WR-1:0] y_c;
