@@ -8,8 +8,8 @@
 
 // Bit-exact with model/robust.py. Local vectors: the polar-axis select (the
 // vector's axis bit) means the signed swizzle (x, -z, y) of A and N; it is wired
-// as the reflection (x, z, y), Y' then subtracted the other way round (a mux, no
-// negation: see model/robust.py). Then
+// as the reflection (x, z, y), Y' then subtracted the other way round (the two
+// products trade operands, no negation: see model/robust.py). Then
 //   P = Ax Nx + Az Nz,  A_N = P + Ay Ny,  d_x = Ax Nz - Az Nx,  c^2 = Nx^2 + Nz^2
 //   Y' = Ay c^2 - Ny P                           (Ay - Ny A_N without the cancellation)
 //   1/c = y_c 2^j (rsqrt table); d_x and Y' scaled by 2^j, then rounded (ts_narrow_var)
@@ -32,7 +32,7 @@
 //   Ax Nx, Ay Ny, Az Nz, Ax Nz, Az Nx, Nx^2, Nz^2 (, Ny^2) | M (the axis swap in front)
 //   P, d_x, c^2; A_N, |N|^2                               | L_S1 = M + A; L_S2 = M + 2A
 //   pole (c^2 = 0, in two stages); its fallback mux      | L_S1 + 2; L_MUX = L_S1 + 3
-//   Ay c^2, Ny P; Y' (the axis swaps the operands)         | L_MUX + MW; + 3 (50 bits)
+//   Ay c^2, Ny P (the axis swaps them); Y'                 | L_MUX + MW; + 3 (50 bits)
 //   y_c 2^j_c = 1/c (fallback at the pole); k_c from j_c  | L_S1 + RS + 1; + 1 = L_K
 //   d_x, Y' rounded by 2^j_c                               | L_K + V; max(L_YP, L_K) + V
 //   y_n 2^j_n = 1/|N|; k_n              (NORMALIZE_N)     | L_S2 + RS; + 1
@@ -69,7 +69,6 @@ module f9_robust #(
     localparam integer FR = W + 1;
     localparam integer SUM_W = PW + 2;  // A_N, |N|^2
     localparam integer YP_W = 3 * W + 2;  // Y', 3 FI fraction bits
-    localparam integer YPP_W = W + PW + 1;  // Ay c^2, Ny P
     localparam integer PO_W = WM + WR;  // the final products, signed
     // j of 1/sqrt(x), x with 2 FI fraction bits: from J_MIN (x's top bit set) to FI
     localparam integer J_C_MIN = (2 * FI - PW + 1) >>> 1;  // c^2 in PW + 1 bits (rounded toward -inf: see below)
@@ -189,35 +188,37 @@ module f9_robust #(
 
     // ---- the pole's fallback feeds d_x and P: as if (Nx, Nz) = (0, 1) (level L_MUX) -----------------------
     wire signed [W-1:0] ax_m, az_m, ay_m, ny_m;
+    wire axis_m;
     wire signed [PW:0] p_m, dx_m;
-    ts_delay #(.DATA_W(4 * W), .DEPTH(L_POLE)) u_a_pole (.clk(clk), .en(en), .din({ny, ay, az, ax}), .dout({ny_m, ay_m, az_m, ax_m}));
-    ts_delay #(.DATA_W(2 * PW + 2), .DEPTH(L_POLE - L_S1)) u_s1_pole (.clk(clk), .en(en), .din({p_s1, dx_s1}), .dout({p_m, dx_m}));
-    reg signed [PW:0] dx_f_q, py_q;
+    wire [PW:0] c2_m;
+    ts_delay #(.DATA_W(4 * W + 1), .DEPTH(L_POLE)) u_a_pole (
+        .clk(clk), .en(en), .din({axis, ny, ay, az, ax}), .dout({axis_m, ny_m, ay_m, az_m, ax_m})
+    );
+    ts_delay #(.DATA_W(3 * PW + 3), .DEPTH(L_POLE - L_S1)) u_s1_pole (
+        .clk(clk), .en(en), .din({c2, p_s1, dx_s1}), .dout({c2_m, p_m, dx_m})
+    );
+    wire signed [PW:0] py_m = pole_q ? {{3{az_m[W-1]}}, az_m, {FI{1'b0}}} : p_m;
+    wire signed [PW+1:0] py_w = {py_m[PW], py_m};
+    wire signed [PW+1:0] c2_w = {1'b0, c2_m};
+    // Y' = Ay c^2 - Ny P; under the axis select Ny P - Ay c^2: the two products trade
+    // operands here, a register ahead of the multipliers, so no multiplexer sits in
+    // front of the subtraction's carry chain (both differences are exact: the same bits)
+    reg signed [PW:0] dx_f_q;
+    reg signed [PW+1:0] yp_a_q, yp_c_q;  // minuend's and subtrahend's wide factors
+    reg signed [W-1:0] yp_b_q, yp_d_q;  // their component factors
     always @(posedge clk) begin
         dx_f_q <= pole_q ? {{3{ax_m[W-1]}}, ax_m, {FI{1'b0}}} : dx_m;  // Ax 2^FI: d_x as if (Nx, Nz) = (0, 1)
-        py_q   <= pole_q ? {{3{az_m[W-1]}}, az_m, {FI{1'b0}}} : p_m;
+        yp_a_q <= axis_m ? py_w : c2_w;
+        yp_b_q <= axis_m ? ny_m : ay_m;
+        yp_c_q <= axis_m ? c2_w : py_w;
+        yp_d_q <= axis_m ? ay_m : ny_m;
     end
 
-    // ---- Y' = Ay c^2 - Ny P, exact; under the axis select Ny P - Ay c^2 (level L_YP) ----------------------
-    wire [PW:0] c2_m;
-    wire signed [W-1:0] ay_y, ny_y;
-    ts_delay #(.DATA_W(PW + 1), .DEPTH(L_MUX - L_S1)) u_c2_m (.clk(clk), .en(en), .din(c2), .dout(c2_m));
-    ts_delay #(.DATA_W(2 * W), .DEPTH(1)) u_ay_y (.clk(clk), .en(en), .din({ny_m, ay_m}), .dout({ny_y, ay_y}));
-    wire signed [YPP_W-1:0] ayc2, nyp;
-    ts_mulw #(.A_W(PW + 1), .A_SIGNED(0), .B_W(W), .B_SIGNED(1)) u_ayc2 (.clk(clk), .en(en), .a(c2_m), .b(ay_y), .p(ayc2));
-    ts_mulw #(.A_W(PW + 1), .A_SIGNED(1), .B_W(W), .B_SIGNED(1)) u_nyp (.clk(clk), .en(en), .a(py_q), .b(ny_y), .p(nyp));
-    wire axis_yp;
-    ts_delay #(.DATA_W(1), .DEPTH(L_MUX + MW)) u_axis_yp (.clk(clk), .en(en), .din(axis), .dout(axis_yp));
-    wire signed [YP_W-1:0] ayc2_w = {ayc2[YPP_W-1], ayc2};
-    wire signed [YP_W-1:0] nyp_w = {nyp[YPP_W-1], nyp};
-    wire signed [YP_W-1:0] yp;
-    ts_add #(.W(YP_W), .SUB(1), .STAGES(A_YP)) u_yp (
-        .clk(clk),
-        .en (en),
-        .a  (axis_yp ? nyp_w : ayc2_w),
-        .b  (axis_yp ? ayc2_w : nyp_w),
-        .s  (yp)
-    );
+    // ---- Y' = Ay c^2 - Ny P, exact (level L_YP) -------------------------------------------------------------
+    wire signed [YP_W-1:0] yp_ab, yp_cd, yp;
+    ts_mulw #(.A_W(PW + 2), .B_W(W)) u_yp_ab (.clk(clk), .en(en), .a(yp_a_q), .b(yp_b_q), .p(yp_ab));
+    ts_mulw #(.A_W(PW + 2), .B_W(W)) u_yp_cd (.clk(clk), .en(en), .a(yp_c_q), .b(yp_d_q), .p(yp_cd));
+    ts_add #(.W(YP_W), .SUB(1), .STAGES(A_YP)) u_yp (.clk(clk), .en(en), .a(yp_ab), .b(yp_cd), .s(yp));
 
     // ---- 1/c = y_c 2^j_c, the pole's fallback y_c = 1, j_c = 0; k_c = J_MAX - j_c (level L_K) ---------------
     wire [WR-1:0] y_c;
