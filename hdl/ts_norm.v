@@ -52,17 +52,14 @@ module ts_norm #(
         end
     end
 
-    // ---- 2: the leading group, one-hot --------------------------------------------------------------
-    reg [XP_W-1:0] x2_q;
+    // ---- 2: the leading group, one-hot (the word and the places wait beside it) -------------------------
+    wire [XP_W-1:0] x2_q;
+    wire [2*G-1:0] pos2_q;
+    ts_delay #(.DATA_W(XP_W + 2 * G), .DEPTH(1)) u_s2 (.clk(clk), .en(en), .din({pos1_q, x1_q}), .dout({pos2_q, x2_q}));
     reg [G-1:0] h2_q;
-    reg [2*G-1:0] pos2_q;
     always @(posedge clk) begin : s2
         integer i;
-        if (en) begin
-            x2_q   <= x1_q;
-            pos2_q <= pos1_q;
-            for (i = 0; i < G; i = i + 1) h2_q[i] <= f1_q[i] & ~|(f1_q >> (i + 1));
-        end
+        if (en) for (i = 0; i < G; i = i + 1) h2_q[i] <= f1_q[i] & ~|(f1_q >> (i + 1));
     end
 
     // ---- 3: shift by whole groups; the group's index and the place within it ---------------------------

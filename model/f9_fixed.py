@@ -21,18 +21,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .fixed import narrow
+from .fixed import FixedResult, Int, narrow
 from .rom import ar_address, ar_rom
 from .spec import Spec
 
 
-def f9_fixed(
-    a_q: np.ndarray,
-    n_q: np.ndarray,
-    spec: Spec,
-    rom: np.ndarray | None = None,
-    detail: bool = False,
-) -> np.ndarray | tuple[np.ndarray, dict[str, np.ndarray]]:
+def f9_fixed(a_q: Int, n_q: Int, spec: Spec, rom: Int | None = None, detail: bool = False) -> FixedResult:
     """A' as int64 (M, 3) sQ1.FI; with ``detail`` also the intermediates by name."""
     a_q = np.asarray(a_q, dtype=np.int64)
     n_q = np.asarray(n_q, dtype=np.int64)

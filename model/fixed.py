@@ -12,6 +12,8 @@ import numpy as np
 from .spec import Spec
 
 Int = np.ndarray  # int64 arrays
+#: a bit-exact model's answer: A' (M, 3) sQ1.FI, or with ``detail`` also its intermediates by name
+FixedResult = Int | tuple[Int, dict[str, Int]]
 
 
 class RangeError(ValueError):

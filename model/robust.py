@@ -48,7 +48,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .fixed import narrow, round_shift
+from .fixed import FixedResult, Int, narrow, round_shift
 from .rom import robust_rsqrt_rom, rsqrt_lin_rom
 from .rsqrt import rsqrt_fixed, rsqrt_linear
 from .spec import Spec
@@ -83,16 +83,16 @@ def fine_formats(spec: Spec) -> dict[str, int]:
 
 
 def robust_fixed(
-    a_q: np.ndarray,
-    n_q: np.ndarray,
+    a_q: Int,
+    n_q: Int,
     spec: Spec,
-    axis_z: np.ndarray | None = None,
+    axis_z: Int | None = None,
     newton: bool = False,
     normalize_n: bool = True,
-    table: np.ndarray | None = None,
+    table: Int | None = None,
     detail: bool = False,
     fine: bool = False,
-):
+) -> FixedResult:
     """A' int64 (M, 3) sQ1.FI; ``axis_z`` bool (M,) selects the z polar axis;
     ``fine``: the precise core (module docstring; unit normals, no ``normalize_n``)."""
     if fine and (normalize_n or newton):

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import rows
-from .fixed import narrow
+from .fixed import FixedResult, Int, narrow
 from .rom import rsqrt_rom
 from .rsqrt import rsqrt_fixed
 from .spec import Spec
@@ -33,14 +33,8 @@ def tbn_float(a: np.ndarray, t: np.ndarray, b: np.ndarray, n: np.ndarray) -> np.
 
 
 def tbn_fixed(
-    a_q: np.ndarray,
-    t_q: np.ndarray,
-    b_q: np.ndarray,
-    n_q: np.ndarray,
-    spec: Spec,
-    table: np.ndarray | None = None,
-    detail: bool = False,
-) -> np.ndarray | tuple[np.ndarray, dict[str, np.ndarray]]:
+    a_q: Int, t_q: Int, b_q: Int, n_q: Int, spec: Spec, table: Int | None = None, detail: bool = False
+) -> FixedResult:
     """Bit-exact fixed TBN: int64 (M, 3) sQ1.FI from four (M, 3) sQ1.FI inputs."""
     if table is None:
         table = rsqrt_rom(spec)

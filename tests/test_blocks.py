@@ -196,7 +196,9 @@ def test_ts_norm(tmp_path, x_w):
         ]
     )
     p_w = int(np.ceil(np.log2(x_w)))
-    got = run_block(tmp_path, "ts_norm", {"X_W": x_w}, {"x": (x_w, x)}, {"p": p_w, "xn": x_w}, ["ts_norm.v"])
+    got = run_block(
+        tmp_path, "ts_norm", {"X_W": x_w}, {"x": (x_w, x)}, {"p": p_w, "xn": x_w}, ["ts_norm.v", "ts_delay.v"]
+    )
     p = leading_one(x)
     xn = np.where(x > 0, x << (x_w - 1 - p), 0)
     lat = latency("TS_NORM_LAT")

@@ -143,7 +143,7 @@ def ensure_compiled(tool: str, log=None) -> None:
             if res.returncode == 0 and "Preparing to run" not in res.stderr:
                 stamp.touch()
                 return
-        log(f"toolchain: compiling {tool}'s WebAssembly for this machine, once (yosys takes about a minute) -> {root}")
+        log(f"toolchain: compiling {tool}'s WebAssembly for this machine, once (a minute or two) -> {root}")
         with tempfile.TemporaryDirectory(prefix=_COMPILE_WORK, dir=root) as work:
             res = _run_version(exe, mod, Path(work), Path(work))
             built = compiled_path(tool, Path(work))

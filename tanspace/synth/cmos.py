@@ -17,14 +17,23 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
-from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
-from tanspace.registry import CORES, Design, get_design
-from tanspace.synth.ecp5 import SynthError, _run, _tool, cached_result, counted, read_lines, source_key, work_dir
+from tanspace.model.spec import Spec
+from tanspace.registry import Design
+from tanspace.synth.ecp5 import (
+    SynthError,
+    _run,
+    _tool,
+    cached_result,
+    counted,
+    read_lines,
+    source_key,
+    synth_verb,
+    work_dir,
+)
 
 SCHEMA = 1
 GATES = "cmos2"  # NAND, NOR (and NOT): the gates stat -tech cmos prices
@@ -147,29 +156,19 @@ def _memory_bits(path: Path) -> tuple[int, int]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--variant", action="append", help="a core (default: every core)")
-    ap.add_argument("--spec", default=DEFAULT_NAME)
-    ap.add_argument("--force", action="store_true")
-    args = ap.parse_args(argv)
-    try:
-        variants = [get_design(n) for n in (args.variant or CORES)]
-        spec = parse_spec(args.spec)
-    except ValueError as exc:
-        print(f"cmos: error: {exc}", file=sys.stderr)
-        return 2
-    print("| core | NAND | NOR | NOT | flip-flops | ROM bits | RAM bits | transistors | s |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for v in variants:
-        try:
-            r = gate_count(v, spec, args.force)
-        except SynthError as exc:
-            print(f"cmos: {v.name}: {exc}", file=sys.stderr)
-            return 1
-        print(
-            f"| {r.variant} | {r.nand:,} | {r.nor:,} | {r.inv:,} | {r.ff:,} | {r.rom_bits:,} | {r.ram_bits:,} "
-            f"| {r.transistors:,} "
-            f"| {'cached' if r.cached else f'{r.seconds:.0f}'} |",
-            flush=True,
-        )
-    return 0
+    def work(args: argparse.Namespace, variants: list[Design], spec: Spec) -> None:
+        print("| core | NAND | NOR | NOT | flip-flops | ROM bits | RAM bits | transistors | s |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        for v in variants:
+            try:
+                r = gate_count(v, spec, args.force)
+            except SynthError as exc:
+                raise SynthError(f"{v.name}: {exc}") from exc
+            print(
+                f"| {r.variant} | {r.nand:,} | {r.nor:,} | {r.inv:,} | {r.ff:,} | {r.rom_bits:,} | {r.ram_bits:,} "
+                f"| {r.transistors:,} "
+                f"| {'cached' if r.cached else f'{r.seconds:.0f}'} |",
+                flush=True,
+            )
+
+    return synth_verb("cmos", __doc__.splitlines()[0], argv, work, synth_only=False)

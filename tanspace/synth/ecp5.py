@@ -43,7 +43,7 @@ from pathlib import Path
 from typing import TypeVar
 
 from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
-from tanspace.registry import DESIGNS, Design, get_design
+from tanspace.registry import CORES, DESIGNS, Design, get_design
 from tanspace.sim.build import BUILD, HDL, generated, hdl_params, rom_files
 from tanspace.sim.toolchain import ToolchainError, pinned_tool
 
@@ -417,30 +417,49 @@ def table(results: list[SynthResult]) -> str:
     return "\n".join(rows)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description="ECP5 synthesis figures of the datapaths")
-    ap.add_argument("--variant", action="append", help="a datapath (default: all with RTL)")
+def synth_verb(
+    tool: str,
+    description: str,
+    argv: list[str] | None,
+    work: Callable[[argparse.Namespace, list[Design], Spec], None],
+    *,
+    synth_only: bool,
+    jobs: bool = False,
+) -> int:
+    """A synthesis verb: its arguments (--variant, --spec, --force, maybe --jobs) checked, then
+    ``work(args, entries, spec)``; exit 2 on a bad argument, 1 when a tool fails, each with a
+    one-line error on stderr."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--variant", action="append", help="a core (default: every core with RTL)")
     ap.add_argument("--spec", default=DEFAULT_NAME)
     ap.add_argument("--force", action="store_true", help="ignore the cache")
-    ap.add_argument("--jobs", type=int, default=2)
+    if jobs:
+        ap.add_argument("--jobs", type=int, default=2)
     args = ap.parse_args(argv)
     try:
-        names = args.variant or list(DESIGNS)
-        for n in names:
-            get_design(n, include_synth_only=True)
+        names = args.variant or (list(DESIGNS) if synth_only else CORES)
+        designs = [get_design(n, include_synth_only=synth_only) for n in names]
         spec = parse_spec(args.spec)
     except ValueError as exc:
-        print(f"synth: error: {exc}", file=sys.stderr)
+        print(f"{tool}: error: {exc}", file=sys.stderr)
         return 2
     try:
-        results = synthesize_all(names, spec, jobs=args.jobs, force=args.force, log=lambda s: print(s, flush=True))
+        work(args, designs, spec)
     except SynthError as exc:
-        print(f"synth: error: {exc}", file=sys.stderr)
+        print(f"{tool}: error: {exc}", file=sys.stderr)
         return 1
-    print(
-        f"ECP5 LFE5U-85F, out of context, nextpnr seeds {', '.join(map(str, SEEDS))}, speed grade "
-        f"{SPEED_GRADES[0]} (target) and {', '.join(str(g) for g in SPEED_GRADES[1:])}; {spec.describe()}"
-    )
-    print(table(results))
-    (SYNTH_DIR / f"summary_{spec.tag}.json").write_text(json.dumps([r.to_json() for r in results], indent=2) + "\n")
     return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    def work(args: argparse.Namespace, designs: list[Design], spec: Spec) -> None:
+        names = [d.name for d in designs]
+        results = synthesize_all(names, spec, jobs=args.jobs, force=args.force, log=lambda s: print(s, flush=True))
+        print(
+            f"ECP5 LFE5U-85F, out of context, nextpnr seeds {', '.join(map(str, SEEDS))}, speed grade "
+            f"{SPEED_GRADES[0]} (target) and {', '.join(str(g) for g in SPEED_GRADES[1:])}; {spec.describe()}"
+        )
+        print(table(results))
+        (SYNTH_DIR / f"summary_{spec.tag}.json").write_text(json.dumps([r.to_json() for r in results], indent=2) + "\n")
+
+    return synth_verb("synth", "ECP5 synthesis figures of the datapaths", argv, work, synth_only=True, jobs=True)
