@@ -15,7 +15,7 @@
 //   2. shift right by the rest (a 4-to-1 multiplexer): t = floor(din / 2**(shift-1));
 //   3, 4. t + 1 (ts_add: a carry chain split in two);
 //   5. halve; whether the bits above the output's sign are all ones, all zeros, in
-//      groups of four;
+//      groups of 16;
 //   6. the groups' verdicts combined: the rounded value or the nearest end of the range.
 module ts_narrow_var #(
     // input width, signed two's complement
@@ -115,9 +115,13 @@ module ts_narrow_var #(
     ts_add #(.W(T_W + 1)) u_inc (.clk(clk), .en(en), .a({t_q[T_W-1], t_q}), .b({{T_W{1'b0}}, 1'b1}), .s(u));
     wire signed [T_W-1:0] q = u[T_W:1];  // floor((t + 1) / 2) = the rounded value
 
-    // ---- 5, 6: saturation: the bits above the output's sign, checked in groups of four, then selected ------
+    // ---- 5, 6: saturation: the bits above the output's sign, checked in groups, then selected ---------------
+    // A group of 16 bits is two LUT levels in stage 5, so stage 6 only combines a few
+    // verdicts beside the select (with groups of four, the verdicts' AND and the select
+    // were three levels and the slowest path of several cores).
     localparam integer C_W = T_W - OUT_W + 1;  // bits that must all equal the sign to fit
-    localparam integer NG = (C_W + 3) / 4;
+    localparam integer GRP = 16;
+    localparam integer NG = (C_W + GRP - 1) / GRP;
     reg signed [OUT_W-1:0] dout_q;
     generate
         if (T_W <= OUT_W) begin : g_extend
@@ -130,7 +134,7 @@ module ts_narrow_var #(
             end
         end else begin : g_saturate
             // padded with copies of the sign, which change no group's verdict
-            wire [4*NG-1:0] top = {{(4 * NG - C_W) {q[T_W-1]}}, q[T_W-1:OUT_W-1]};
+            wire [GRP*NG-1:0] top = {{(GRP * NG - C_W) {q[T_W-1]}}, q[T_W-1:OUT_W-1]};
             reg [NG-1:0] ones_q, zeros_q;
             reg [OUT_W-1:0] low_q;
             reg sign_q;
@@ -138,8 +142,8 @@ module ts_narrow_var #(
                 integer gi;
                 if (en) begin
                     for (gi = 0; gi < NG; gi = gi + 1) begin
-                        ones_q[gi]  <= &top[4*gi+:4];
-                        zeros_q[gi] <= ~|top[4*gi+:4];
+                        ones_q[gi]  <= &top[GRP*gi+:GRP];
+                        zeros_q[gi] <= ~|top[GRP*gi+:GRP];
                     end
                     low_q  <= q[OUT_W-1:0];
                     sign_q <= q[T_W-1];
