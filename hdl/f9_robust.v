@@ -176,13 +176,16 @@ module f9_robust #(
     ts_add #(.W(SUM_W)) u_an (.clk(clk), .en(en), .a({p_s1[PW], p_s1}), .b({{2{pyy_d[PW-1]}}, pyy_d}), .s(an));
 
     // ---- the pole: c^2 = 0, its zero test in two stages (level L_POLE) ---------------------------------
-    localparam integer ZG = (PW + 1 + 3) / 4;
-    wire [4*ZG-1:0] c2_pad = {{(4 * ZG - PW - 1) {1'b0}}, c2};
+    // groups of 16 bits: two LUT levels each, then an AND of a few (groups of four left an
+    // AND of nine, three levels, on a grade-6 path of precise)
+    localparam integer ZB = 16;
+    localparam integer ZG = (PW + 1 + ZB - 1) / ZB;
+    wire [ZB*ZG-1:0] c2_pad = {{(ZB * ZG - PW - 1) {1'b0}}, c2};
     reg [ZG-1:0] c2_zero_q;
     reg pole_q;
     always @(posedge clk) begin : pole_test
         integer g;
-        for (g = 0; g < ZG; g = g + 1) c2_zero_q[g] <= ~|c2_pad[4*g+:4];
+        for (g = 0; g < ZG; g = g + 1) c2_zero_q[g] <= ~|c2_pad[ZB*g+:ZB];
         pole_q <= &c2_zero_q;
     end
 

@@ -11,6 +11,7 @@
 //            the bits at and above the rounding position (floor((t + 1) / 2) with
 //            t = floor(din / 2**(SHIFT-1)) equals floor(din / 2**SHIFT + 1/2));
 //   stage 2: q, or the nearest end of the OUT_W-bit range when it does not fit.
+// With SHIFT = 0 (saturation only) stage 1 holds the range check, stage 2 the select.
 module ts_narrow #(
     // input width, signed two's complement
     parameter integer IN_W  = 36,
@@ -38,7 +39,7 @@ module ts_narrow #(
         end
     endgenerate
 
-    // ---- stage 1: the rounding add ----------------------------------------------------------
+    // ---- stage 1: the rounding add (SHIFT = 0: none, the range check instead) ----------------------
     reg signed [Q_W-1:0] q_q;
     generate
         if (SHIFT > 0) begin : g_round
@@ -67,6 +68,19 @@ module ts_narrow #(
         if (Q_W <= OUT_W) begin : g_extend
             always @(posedge clk) begin
                 if (en) dout <= {{(OUT_W - Q_W) {q_q[Q_W-1]}}, q_q};
+            end
+        end else if (SHIFT == 0) begin : g_check_first
+            // nothing to round: the range check takes stage 1 (its own AND trees), so
+            // stage 2 is the select alone
+            reg ones_q, zeros_q;
+            always @(posedge clk) begin
+                if (en) begin
+                    ones_q  <= &din[IN_W-1:OUT_W-1];
+                    zeros_q <= ~|din[IN_W-1:OUT_W-1];
+                end
+            end
+            always @(posedge clk) begin
+                if (en) dout <= ts_saturate(ones_q | zeros_q, q_q[Q_W-1], q_q[OUT_W-1:0]);
             end
         end else begin : g_saturate
             // in range when the bits above the output's sign all equal the sign
