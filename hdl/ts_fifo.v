@@ -217,8 +217,10 @@ module ts_fifo #(
     reg [SEL_N-1:0] land_g_q, v0_g_q, v1_g_q, bypass_ok_g_q;
     reg credit_valid_q, bypass_ok_q;
     // next cycle: the memory empty, no read on its way (none issued now, none landing
-    // then), room in the queue
-    wire bypass_ok_d = empty_d & ~issue & ~rd_valid_q & ~v_d[3];
+    // then), room in the queue. empty_d & ~issue is empty_q & ~mem_wr (no read is issued
+    // from an empty memory, and a memory left empty by a read had one issued), so
+    // neither the issue rule nor one_q is in the decision's cone
+    wire bypass_ok_d = empty_q & ~mem_wr & ~rd_valid_q & ~v_d[3];
     (* keep *)
     always @(posedge clk) begin
         if (rst) begin

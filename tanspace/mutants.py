@@ -133,10 +133,10 @@ MUTANTS: tuple[Mutant, ...] = (
         ("sim:fig2",),
     ),
     Mutant(
-        "fifo: bypass past a word still in the bank registers",
+        "fifo: bypass past a word still on its way from the memory",
         "hdl/ts_fifo.v",
-        "wire bypass_ok_d = empty_d & ~issue & ~rd_valid_q & ~v_d[3];",
-        "wire bypass_ok_d = empty_d & ~rd_valid_q & ~v_d[3];",
+        "wire bypass_ok_d = empty_q & ~mem_wr & ~rd_valid_q & ~v_d[3];",
+        "wire bypass_ok_d = empty_q & ~mem_wr & ~v_d[3];",
         ("sim:pipe",),
     ),
     Mutant(
