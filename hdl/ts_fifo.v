@@ -88,6 +88,7 @@ module ts_fifo #(
 
     localparam [OCC_W-1:0] TWO = 2;
     wire occ_two = occ_q == TWO;  // from flip-flops alone
+    (* keep *)  // land_valid_q has copies below (g_copy)
     always @(posedge clk) begin
         if (rst) begin
             wptr_q     <= {ADDR_BITS{1'b0}};
@@ -196,6 +197,7 @@ module ts_fifo #(
 
     wire [QUEUE-1:0] v_d = arrive ? {left[QUEUE-2:0], 1'b1} : left;
 
+    (* keep *)  // v_q[0], v_q[1] have copies below (g_copy, credit_valid_q)
     always @(posedge clk) begin
         if (rst) begin
             v_q         <= {QUEUE{1'b0}};
@@ -212,9 +214,10 @@ module ts_fifo #(
     // landing word's select and the head's load, each from flip-flops a few loads away,
     // not one net fanned out to every bit of the queue and to the control beside it (in
     // some seeds such a net was the slowest path); and one of the head's valid bit for
-    // the shell's credit, which sits elsewhere. The block is marked keep: Yosys merges
-    // identical flip-flops unless their process is (a keep on the reg is not enough).
-    reg [SEL_N-1:0] land_g_q, v0_g_q, v1_g_q, bypass_ok_g_q;
+    // the shell's credit, which sits elsewhere. Each copy is a process of its own marked
+    // keep, and so are the flip-flops they copy: Yosys merges identical flip-flops into a
+    // kept one, and identical bits of one process, whatever a keep on a reg says.
+    wire [SEL_N-1:0] land_g_q, v0_g_q, v1_g_q, bypass_ok_g_q;
     reg credit_valid_q, bypass_ok_q;
     // next cycle: the memory empty, no read on its way (none issued now, none landing
     // then), room in the queue. empty_d & ~issue is empty_q & ~mem_wr (no read is issued
@@ -223,22 +226,38 @@ module ts_fifo #(
     wire bypass_ok_d = empty_q & ~mem_wr & ~rd_valid_q & ~v_d[3];
     (* keep *)
     always @(posedge clk) begin
-        if (rst) begin
-            land_g_q       <= {SEL_N{1'b0}};
-            v0_g_q         <= {SEL_N{1'b0}};
-            v1_g_q         <= {SEL_N{1'b0}};
-            bypass_ok_g_q  <= {SEL_N{1'b1}};
-            credit_valid_q <= 1'b0;
-            bypass_ok_q    <= 1'b1;
-        end else begin
-            land_g_q       <= {SEL_N{rd_valid_q}};
-            v0_g_q         <= {SEL_N{v_d[0]}};
-            v1_g_q         <= {SEL_N{v_d[1]}};
-            bypass_ok_g_q  <= {SEL_N{bypass_ok_d}};
-            credit_valid_q <= v_d[0];
-            bypass_ok_q    <= bypass_ok_d;
-        end
+        if (rst) credit_valid_q <= 1'b0;
+        else credit_valid_q <= v_d[0];
     end
+    (* keep *)
+    always @(posedge clk) begin
+        if (rst) bypass_ok_q <= 1'b1;
+        else bypass_ok_q <= bypass_ok_d;
+    end
+    genvar gc;
+    generate
+        for (gc = 0; gc < SEL_N; gc = gc + 1) begin : g_copy
+            reg land_c_q, v0_c_q, v1_c_q, bypass_ok_c_q;
+            (* keep *)
+            always @(posedge clk) begin
+                if (rst) begin
+                    land_c_q      <= 1'b0;
+                    v0_c_q        <= 1'b0;
+                    v1_c_q        <= 1'b0;
+                    bypass_ok_c_q <= 1'b1;
+                end else begin
+                    land_c_q      <= rd_valid_q;
+                    v0_c_q        <= v_d[0];
+                    v1_c_q        <= v_d[1];
+                    bypass_ok_c_q <= bypass_ok_d;
+                end
+            end
+            assign land_g_q[gc] = land_c_q;
+            assign v0_g_q[gc] = v0_c_q;
+            assign v1_g_q[gc] = v1_c_q;
+            assign bypass_ok_g_q[gc] = bypass_ok_c_q;
+        end
+    endgenerate
     assign bypass_ok = bypass_ok_q;
 
     // The data side, SEL_G bits at a time: the arrival (the landing word or din), the

@@ -79,7 +79,7 @@ module ts_shell #(
     // in_ready_q's twin, read by the credit alone: each copy drives a few tens of loads, and
     // the placer can put each near its own (one flip-flop fanned out to the operand
     // register's enables and the credit's thermometer was the slowest path in some seeds)
-    reg             credit_ready_q;  // its own process, kept (Yosys merges identical flip-flops otherwise)
+    reg             credit_ready_q;  // its own process, kept, as in_ready_q's is
     reg             skid_valid_q;
     reg  [IN_W-1:0] skid_q;
     reg  [IN_W-1:0] ops_q;
@@ -158,14 +158,19 @@ module ts_shell #(
             used_q         <= {USED_W{1'b0}};
             full_q         <= 1'b0;
             near_q         <= 1'b0;
-            in_ready_q     <= 1'b0;
         end else begin
             if (inc) used_q <= used_q + 1'b1;
             else if (dec) used_q <= used_q - 1'b1;
             full_q         <= full_d;
             near_q         <= near_d;
-            in_ready_q     <= ready_d;
         end
+    end
+    // the twins, each a kept process of its own: Yosys merges identical flip-flops into a
+    // kept one otherwise (and a keep on a reg does not stop it)
+    (* keep *)
+    always @(posedge clk) begin
+        if (rst) in_ready_q <= 1'b0;
+        else in_ready_q <= ready_d;
     end
     (* keep *)
     always @(posedge clk) begin
