@@ -188,14 +188,17 @@ module ts_fifo #(
     wire head_free = ~v_q[0] | pop;
     wire head_from_ring = head_free & ~ring_empty;
     wire head_from_arrival = head_free & ring_empty & arrive;
-    wire [QUEUE-1:0] left = pop ? {1'b0, v_q[QUEUE-1:1]} : v_q;  // entries after this cycle's read
+    // entries after this cycle's read; v_q a thermometer, so v_q[k] implies v_q[0] and
+    // a read leaves v_q[k + 1]: written as a sum of products (two LUT levels with the
+    // arrival below, where the multiplexers' form mapped to three)
+    wire [QUEUE-1:0] left = {1'b0, v_q[QUEUE-1:1]} | (v_q & {QUEUE{~out_ready}});
     localparam integer RING_LAST_I = RING - 1;
     localparam [1:0] RING_LAST = RING_LAST_I[1:0];
     function automatic [1:0] ring_next(input [1:0] p);
         ring_next = (p == RING_LAST) ? 2'd0 : p + 2'd1;
     endfunction
 
-    wire [QUEUE-1:0] v_d = arrive ? {left[QUEUE-2:0], 1'b1} : left;
+    wire [QUEUE-1:0] v_d = left | ({QUEUE{arrive}} & {left[QUEUE-2:0], 1'b1});  // left a thermometer too
 
     (* keep *)  // v_q[0], v_q[1] have copies below (g_copy, credit_valid_q)
     always @(posedge clk) begin
