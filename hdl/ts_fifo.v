@@ -41,7 +41,7 @@ module ts_fifo #(
     output wire              out_valid,
     input  wire              out_ready,
     output wire [DATA_W-1:0] out_data,
-    output wire              credit_valid  // out_valid's twin, for the writer's credit
+    output wire              credit_valid  // out_valid, for the writer's credit
 `ifdef FORMAL
     , output wire [ADDR_BITS+2:0] f_words  // words held (formal only: ts_shell's invariants)
 `endif
@@ -88,7 +88,6 @@ module ts_fifo #(
 
     localparam [OCC_W-1:0] TWO = 2;
     wire occ_two = occ_q == TWO;  // from flip-flops alone
-    (* keep *)  // land_valid_q has copies below (g_copy)
     always @(posedge clk) begin
         if (rst) begin
             wptr_q     <= {ADDR_BITS{1'b0}};
@@ -200,7 +199,6 @@ module ts_fifo #(
 
     wire [QUEUE-1:0] v_d = left | ({QUEUE{arrive}} & {left[QUEUE-2:0], 1'b1});  // left a thermometer too
 
-    (* keep *)  // v_q[0], v_q[1] have copies below (g_copy, credit_valid_q)
     always @(posedge clk) begin
         if (rst) begin
             v_q         <= {QUEUE{1'b0}};
@@ -213,54 +211,19 @@ module ts_fifo #(
         end
     end
 
-    // Copies of the queue's control flip-flops for its data, one per SEL_G bits: a
-    // landing word's select and the head's load, each from flip-flops a few loads away,
-    // not one net fanned out to every bit of the queue and to the control beside it (in
-    // some seeds such a net was the slowest path); and one of the head's valid bit for
-    // the shell's credit, which sits elsewhere. Each copy is a process of its own marked
-    // keep, and so are the flip-flops they copy: Yosys merges identical flip-flops into a
-    // kept one, and identical bits of one process, whatever a keep on a reg says.
-    wire [SEL_N-1:0] land_g_q, v0_g_q, v1_g_q, bypass_ok_g_q;
-    reg credit_valid_q, bypass_ok_q;
+    // One flip-flop per control bit: copies per group of the queue's data (each a kept
+    // process, or Yosys merges them) measured no faster than one flip-flop, their shared
+    // next-state logic then reaching every copy across the queue.
+    reg bypass_ok_q;
     // next cycle: the memory empty, no read on its way (none issued now, none landing
     // then), room in the queue. empty_d & ~issue is empty_q & ~mem_wr (no read is issued
     // from an empty memory, and a memory left empty by a read had one issued), so
     // neither the issue rule nor one_q is in the decision's cone
     wire bypass_ok_d = empty_q & ~mem_wr & ~rd_valid_q & ~v_d[3];
-    (* keep *)
-    always @(posedge clk) begin
-        if (rst) credit_valid_q <= 1'b0;
-        else credit_valid_q <= v_d[0];
-    end
-    (* keep *)
     always @(posedge clk) begin
         if (rst) bypass_ok_q <= 1'b1;
         else bypass_ok_q <= bypass_ok_d;
     end
-    genvar gc;
-    generate
-        for (gc = 0; gc < SEL_N; gc = gc + 1) begin : g_copy
-            reg land_c_q, v0_c_q, v1_c_q, bypass_ok_c_q;
-            (* keep *)
-            always @(posedge clk) begin
-                if (rst) begin
-                    land_c_q      <= 1'b0;
-                    v0_c_q        <= 1'b0;
-                    v1_c_q        <= 1'b0;
-                    bypass_ok_c_q <= 1'b1;
-                end else begin
-                    land_c_q      <= rd_valid_q;
-                    v0_c_q        <= v_d[0];
-                    v1_c_q        <= v_d[1];
-                    bypass_ok_c_q <= bypass_ok_d;
-                end
-            end
-            assign land_g_q[gc] = land_c_q;
-            assign v0_g_q[gc] = v0_c_q;
-            assign v1_g_q[gc] = v1_c_q;
-            assign bypass_ok_g_q[gc] = bypass_ok_c_q;
-        end
-    endgenerate
     assign bypass_ok = bypass_ok_q;
 
     // The data side, SEL_G bits at a time: the arrival (the landing word or din), the
@@ -272,12 +235,12 @@ module ts_fifo #(
         for (gq = 0; gq < SEL_N; gq = gq + 1) begin : g_queue
             localparam integer LO = gq * SEL_G;
             localparam integer HI = (LO + SEL_G < DATA_W) ? LO + SEL_G : DATA_W;
-            wire land = land_g_q[gq];
+            wire land = land_valid_q;
             wire [HI-LO-1:0] arrival = land ? land_q[HI-1:LO] : din[HI-1:LO];
-            wire free = ~v0_g_q[gq] | out_ready;
-            wire from_ring = free & v1_g_q[gq];
-            wire bypass_g = push & bypass_ok_g_q[gq];
-            wire from_arrival = free & ~v1_g_q[gq] & (land | bypass_g);
+            wire free = ~v_q[0] | out_ready;
+            wire from_ring = free & v_q[1];
+            wire bypass_g = push & bypass_ok_q;
+            wire from_arrival = free & ~v_q[1] & (land | bypass_g);
             reg [HI-LO-1:0] ring_q[0:RING-1];
             reg [HI-LO-1:0] head_q;
             always @(posedge clk) begin
@@ -291,7 +254,7 @@ module ts_fifo #(
 
     assign out_valid = v_q[0];
     assign out_data = e0_q;
-    assign credit_valid = credit_valid_q;
+    assign credit_valid = v_q[0];
 
 `ifdef FORMAL
     // ---- formal: words pushed and not read, against where the FIFO keeps them --------------------
@@ -320,9 +283,6 @@ module ts_fifo #(
             room : assert (v_q[0] + v_q[1] + v_q[2] + v_q[3] + rd_valid_q + land_valid_q <= QUEUE);
             occupancy : assert ({2'b00, occ_q} == f_mem && f_ptr_diff == f_mem[ADDR_BITS-1:0]);
             flags : assert (empty_q == (occ_q == 0) && one_q == (occ_q == 1));
-            twins : assert (land_g_q == {SEL_N{land_valid_q}} && v0_g_q == {SEL_N{v_q[0]}}
-                            && v1_g_q == {SEL_N{v_q[1]}} && credit_valid_q == v_q[0]
-                            && bypass_ok_g_q == {SEL_N{bypass_ok_q}});
             // the bypass's flip-flop is what it stands for
             bypass_flag : assert (bypass_ok_q == (empty_q & ~rd_valid_q & ~land_valid_q & ~v_q[3]));
         end

@@ -76,10 +76,6 @@ module ts_shell #(
 
     // ---- acceptance, the skid, the operand register -----------------------------------------------
     reg             in_ready_q;
-    // in_ready_q's twin, read by the credit alone: each copy drives a few tens of loads, and
-    // the placer can put each near its own (one flip-flop fanned out to the operand
-    // register's enables and the credit's thermometer was the slowest path in some seeds)
-    reg             credit_ready_q;  // its own process, kept, as in_ready_q's is
     reg             skid_valid_q;
     reg  [IN_W-1:0] skid_q;
     reg  [IN_W-1:0] ops_q;
@@ -135,7 +131,7 @@ module ts_shell #(
         , .f_words(f_fifo_words)
 `endif
     );
-    wire pop = fifo_credit_valid & out_ready;  // out_valid's twin: the credit's own copy
+    wire pop = fifo_credit_valid & out_ready;  // = out_valid & out_ready
 
     // ---- credit: vectors accepted and not yet read never exceed what the FIFO holds -----------------
     // A count, and whether it is at CAP or one below as flip-flops of their own, so that
@@ -146,9 +142,8 @@ module ts_shell #(
     reg [USED_W-1:0] used_q;  // vectors accepted and not yet read, 0..CAP
     reg full_q;  // used_q == CAP
     reg near_q;  // used_q == CAP - 1
-    wire credit_accept = in_valid & credit_ready_q;  // = accept
-    wire inc = credit_accept & ~pop;
-    wire dec = pop & ~credit_accept;
+    wire inc = accept & ~pop;
+    wire dec = pop & ~accept;
     wire used_cap_less_2 = used_q == CAP_LESS_2[USED_W-1:0];  // from flip-flops alone
     wire full_d = (full_q & ~dec) | (near_q & inc);
     wire near_d = (full_q & dec) | (near_q & ~inc & ~dec) | (used_cap_less_2 & inc);
@@ -165,17 +160,9 @@ module ts_shell #(
             near_q         <= near_d;
         end
     end
-    // the twins, each a kept process of its own: Yosys merges identical flip-flops into a
-    // kept one otherwise (and a keep on a reg does not stop it)
-    (* keep *)
     always @(posedge clk) begin
         if (rst) in_ready_q <= 1'b0;
         else in_ready_q <= ready_d;
-    end
-    (* keep *)
-    always @(posedge clk) begin
-        if (rst) credit_ready_q <= 1'b0;
-        else credit_ready_q <= ready_d;
     end
 
     assign in_ready = in_ready_q;
@@ -228,9 +215,8 @@ module ts_shell #(
             // the credit: the vectors inside, and its flags
             credit : assert (used_q == f_inflight && used_q <= CAP && full_q == (used_q == CAP)
                              && near_q == (used_q == CAP - 1));
-            // in_ready only below CAP (its twin with it)
+            // in_ready only below CAP
             ready_room : assert (!in_ready_q || (!skid_valid_q && !full_q));
-            twins : assert (credit_ready_q == in_ready_q);
             phase_take : assert (take == (phase_q == LAST) && phase_q <= LAST);
             // the operand register loads once every II cycles, so vectors are II stages apart
             spaced : assert ((valid_q & f_within_ii) == 0);
