@@ -11,7 +11,11 @@
 //            the bits at and above the rounding position (floor((t + 1) / 2) with
 //            t = floor(din / 2**(SHIFT-1)) equals floor(din / 2**SHIFT + 1/2));
 //   stage 2: q, or the nearest end of the OUT_W-bit range when it does not fit.
-// With SHIFT = 0 (saturation only) stage 1 holds the range check, stage 2 the select.
+// The range check is made in stage 1 too, on t, beside the add (q fits exactly when
+// -2**OUT_W - 1 <= t <= 2**OUT_W - 2), its terms registered, so stage 2 combines four
+// flags and selects: the verdict, which reaches every output bit, no longer waits for
+// an AND tree over q. With SHIFT = 0 (saturation only) stage 1 holds the range check
+// alone.
 module ts_narrow #(
     // input width, signed two's complement
     parameter integer IN_W  = 36,
@@ -83,8 +87,27 @@ module ts_narrow #(
                 if (en) dout <= ts_saturate(ones_q | zeros_q, q_q[Q_W-1], q_q[OUT_W-1:0]);
             end
         end else begin : g_saturate
-            // in range when the bits above the output's sign all equal the sign
-            wire fits = &q_q[Q_W-1:OUT_W-1] | ~|q_q[Q_W-1:OUT_W-1];
+            // t = {hi, lo}, lo its low OUT_W bits: q fits when hi is 0 and lo is not all
+            // ones, hi is -1, or hi is -2 and lo is all ones (t = -2**OUT_W - 1)
+            localparam integer HI_W = T_W - OUT_W;
+            wire [T_W-1:0] t_bits = din[IN_W-1:SHIFT-1];
+            wire [HI_W-1:0] hi = t_bits[T_W-1:OUT_W];
+            wire hi_minus_2;
+            if (HI_W > 1) begin : g_minus_2
+                assign hi_minus_2 = &hi[HI_W-1:1] & ~hi[0];
+            end else begin : g_no_minus_2
+                assign hi_minus_2 = 1'b0;  // one bit holds only 0 and -1
+            end
+            reg hi_zero_q, hi_ones_q, hi_minus_2_q, lo_ones_q;
+            always @(posedge clk) begin
+                if (en) begin
+                    hi_zero_q    <= ~|hi;
+                    hi_ones_q    <= &hi;
+                    hi_minus_2_q <= hi_minus_2;
+                    lo_ones_q    <= &t_bits[OUT_W-1:0];
+                end
+            end
+            wire fits = (hi_zero_q & ~lo_ones_q) | hi_ones_q | (hi_minus_2_q & lo_ones_q);
             always @(posedge clk) begin
                 if (en) dout <= ts_saturate(fits, q_q[Q_W-1], q_q[OUT_W-1:0]);
             end

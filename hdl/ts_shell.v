@@ -44,7 +44,7 @@ module ts_shell #(
 );
     // Vectors between acceptance and the sink's read at full rate: DEPTH + 2 cycles
     // (the stages, the result register, the FIFO's head) at one vector per II, plus the
-    // skid and the credit's one-cycle lag.
+    // skid, the credit's one-cycle lag and the read's (pop_q).
     localparam integer IN_FLIGHT = (DEPTH + 2 + II - 1) / II + 3;
     localparam integer MEM_AW = $clog2(IN_FLIGHT);  // the FIFO's memory: 2**MEM_AW words
     // Vectors the core may hold. The FIFO's memory never overflows at this: while the
@@ -90,10 +90,14 @@ module ts_shell #(
 
     // The skid copies the port whenever it is empty (it only counts when skid_valid_q
     // says so); the operand register loads only with a vector, so X on in_data while
-    // in_valid is low never enters the datapath.
+    // in_valid is low never enters the datapath. At II = 1 it loads whatever the port
+    // offers, accepted or not (only an accepted vector sets valid_q[1]): acceptance then
+    // reaches a few loads, not the register's IN_W enables, which had pulled it away
+    // from the credit it also drives.
+    wire ops_load = (II == 1) ? in_valid : (take & op_valid);
     always @(posedge clk) begin
         if (!skid_valid_q) skid_q <= in_data;
-        if (take && op_valid) ops_q <= skid_valid_q ? skid_q : in_data;
+        if (ops_load) ops_q <= skid_valid_q ? skid_q : in_data;
     end
 
     // ---- valid bits: valid_q[k] = stage k holds a vector in its first cycle there; stage
@@ -132,6 +136,15 @@ module ts_shell #(
 `endif
     );
     wire pop = fifo_credit_valid & out_ready;  // = out_valid & out_ready
+    // The credit frees a read's slot a cycle late: the FIFO's head and the credit sit at
+    // opposite ends of the core, and the read crossing between them in one cycle, into
+    // the flags' logic, was the slowest path of the largest cores. Late is safe (the
+    // count only overstates what is inside) and IN_FLIGHT allows for it.
+    reg pop_q;
+    always @(posedge clk) begin
+        if (rst) pop_q <= 1'b0;
+        else pop_q <= pop;
+    end
 
     // ---- credit: vectors accepted and not yet read never exceed what the FIFO holds -----------------
     // A count, and whether it is at CAP or one below as flip-flops of their own, so that
@@ -139,11 +152,11 @@ module ts_shell #(
     // loads (a thermometer of CAP bits put accept and the read on every bit).
     localparam integer USED_W = $clog2(CAP + 1);
     localparam integer CAP_LESS_2 = CAP - 2;
-    reg [USED_W-1:0] used_q;  // vectors accepted and not yet read, 0..CAP
+    reg [USED_W-1:0] used_q;  // vectors accepted and not yet freed (read before the last cycle), 0..CAP
     reg full_q;  // used_q == CAP
     reg near_q;  // used_q == CAP - 1
-    wire inc = accept & ~pop;
-    wire dec = pop & ~accept;
+    wire inc = accept & ~pop_q;
+    wire dec = pop_q & ~accept;
     wire used_cap_less_2 = used_q == CAP_LESS_2[USED_W-1:0];  // from flip-flops alone
     wire full_d = (full_q & ~dec) | (near_q & inc);
     wire near_d = (full_q & dec) | (near_q & ~inc & ~dec) | (used_cap_less_2 & inc);
@@ -212,8 +225,8 @@ module ts_shell #(
         if (f_past && !rst) begin
             // a vector is in exactly one place: the skid, a stage, or the FIFO
             in_one_place : assert (f_inflight == skid_valid_q + f_ones(valid_q) + f_fifo_words);
-            // the credit: the vectors inside, and its flags
-            credit : assert (used_q == f_inflight && used_q <= CAP && full_q == (used_q == CAP)
+            // the credit: the vectors inside and the one read last cycle, and its flags
+            credit : assert (used_q == f_inflight + pop_q && used_q <= CAP && full_q == (used_q == CAP)
                              && near_q == (used_q == CAP - 1));
             // in_ready only below CAP
             ready_room : assert (!in_ready_q || (!skid_valid_q && !full_q));

@@ -55,11 +55,11 @@ MUTANTS: tuple[Mutant, ...] = (
         ("sim:pipe",),
     ),
     Mutant(
-        "narrow: range check one bit short",
+        "narrow: range check blind to the rounding's carry (the range's ends)",
         "hdl/ts_narrow.v",
-        "wire fits = &q_q[Q_W-1:OUT_W-1] | ~|q_q[Q_W-1:OUT_W-1];",
-        "wire fits = &q_q[Q_W-1:OUT_W] | ~|q_q[Q_W-1:OUT_W];",
-        ("sim:pipe",),
+        "wire fits = (hi_zero_q & ~lo_ones_q) | hi_ones_q | (hi_minus_2_q & lo_ones_q);",
+        "wire fits = hi_zero_q | hi_ones_q;",
+        ("pytest:tests/test_blocks.py::test_ts_narrow",),
     ),
     Mutant(
         "rnd_sat (fig2): no rounding bias",

@@ -224,8 +224,9 @@ class Scoreboard:
 @dataclass(frozen=True)
 class Schedule:
     """What a core's schedule allows (ts_shell.v): one acceptance per ``ii`` cycles, at
-    most ``capacity`` vectors accepted and not yet read, and in_ready low for the one
-    cycle after a reset. in_ready low at any other time is a needless stall."""
+    most ``capacity`` vectors accepted and not yet freed (a read frees its slot a cycle
+    after it), and in_ready low for the one cycle after a reset. in_ready low at any
+    other time is a needless stall."""
 
     ii: int
     capacity: int
@@ -251,6 +252,7 @@ class ClockedLoop:
         self.needless_stalls: list[str] = []
         self.waited = 0  # cycles a presented vector was refused
         self._last_accept = -(1 << 30)  # the cycle whose edge accepted the last vector
+        self._read_last_cycle = False  # the sink read a word at the last cycle's edge
         self._reset_end = 0  # the last cycle of the last reset
         self.fall = FallingEdge(dut.clk)
         self.cycles = 0
@@ -284,8 +286,11 @@ class ClockedLoop:
                 self._check_x()
             in_ready = in_ready_p.read_str() == "1"
             out_valid = out_valid_p.read_str() == "1"
-            inside = len(board.expected)  # after the last edge: what in_ready was computed from
+            # after the last edge, with the word read at it (its slot freed a cycle late):
+            # what in_ready was computed from
+            inside = len(board.expected) + self._read_last_cycle
             ready = sink.step(self.in_reset)
+            self._read_last_cycle = out_valid and ready
             if out_valid and ready:
                 board.observe(out_data_p.read())
                 stale = 0

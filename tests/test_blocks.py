@@ -171,6 +171,11 @@ def test_ts_mulw(tmp_path, aw, asg, bw, bsg, lat):
 def test_ts_narrow(tmp_path, in_w, shift, out_w):
     rng = np.random.default_rng(in_w * 3 + shift)
     x = rand_ints(rng, N, in_w, True)
+    # a few codes either side of where the rounded value leaves the output's range
+    half = (1 << shift) >> 1
+    ends = [(1 << (out_w - 1 + shift)) - half, -(1 << (out_w - 1 + shift)) - half]
+    near = [c + d for c in ends for d in range(-2, 3) if -(1 << (in_w - 1)) <= c + d < (1 << (in_w - 1))]
+    x[len(x) - len(near) :] = near
     got = run_block(
         tmp_path,
         "ts_narrow",

@@ -75,8 +75,8 @@ def equal_error_text(pts: list[dict]) -> str:
             best = min(cands, key=lambda q: (q["logic"], q["mult18"]))
             lines.append(
                 f"- {base} W={t['w']} ({what} {fmt(t[key])} deg; logic {t['logic']}, {t['mult18']} MULT18X18D, "
-                f"{t['mvps']:.1f} Mvectors/s) against {family} W={best['w']} ({fmt(best[key])} deg; logic "
-                f"{best['logic']}, {best['mult18']} MULT18X18D, {best['mvps']:.1f} Mvectors/s)."
+                f"{t['mvps']:.1f} Mvectors/s) against {family} W={best['w']}, {best['tables']} ({fmt(best[key])} deg; "
+                f"logic {best['logic']}, {best['mult18']} MULT18X18D, {best['mvps']:.1f} Mvectors/s)."
             )
     return "\n".join(lines) + "\n"
 

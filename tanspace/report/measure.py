@@ -14,6 +14,7 @@ import itertools
 import os
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -77,16 +78,35 @@ def plan(form: str) -> Plan:
     )
 
 
-def sweep_specs(p: Plan) -> dict[str, list[Spec]]:
-    """The formats each accuracy family is measured at (the widths, times the values
-    of the Spec fields its registry entry sweeps), and the float ``ny_limit`` at each width."""
+def sweep_values(p: Plan) -> dict[str, tuple]:
+    """The values the plan sweeps each swept Spec field over."""
     # the rsqrt tables' sizes share one range of the plan (robust_bits)
-    values = {
+    return {
         "rom_addr_bits": p.rom_bits,
         "rom_sample": p.samples,
         "robust_rsqrt_addr_bits": p.robust_bits,
         "rsqrt_addr_bits": p.robust_bits,
     }
+
+
+def table_size_specs(p: Plan, names: list[str]) -> dict[Spec, list[str]]:
+    """The default width at every table size each core's family sweeps (the default
+    tables left out), with the cores synthesised at each."""
+    values = sweep_values(p)
+    out: dict[Spec, list[str]] = {}
+    for name in names:
+        for axis in get_design(name).sweep:
+            if axis.endswith("_addr_bits"):
+                for v in values[axis]:
+                    if v != getattr(DEFAULT, axis):
+                        out.setdefault(replace(DEFAULT, **{axis: v}), []).append(name)
+    return out
+
+
+def sweep_specs(p: Plan) -> dict[str, list[Spec]]:
+    """The formats each accuracy family is measured at (the widths, times the values
+    of the Spec fields its registry entry sweeps), and the float ``ny_limit`` at each width."""
+    values = sweep_values(p)
     out: dict[str, list[Spec]] = {}
     for family in families():
         axes = family_design(family).sweep
@@ -142,8 +162,12 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         swap_cells = synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": DEFAULT.width})
         synth = synthesis(list(DESIGNS), [DEFAULT], log=log)
         others = [Spec(width=w) for w in p.synth_widths if w != DEFAULT.width]
-        at_widths = [role(r).name for r in ("formula9", "baseline", "pole_safe")]
+        # every pipelined core (Fig. 2 as drawn is kept unregistered on purpose) at every width
+        at_widths = [n for n in CORES if n != role("as_drawn").name]
         synth.update(synthesis(at_widths, others, log=log))
+        # and at every table size its family sweeps, at the default width
+        for spec, names in table_size_specs(p, at_widths).items():
+            synth.update(synthesis(names, [spec], log=log))
         log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
         from tanspace.synth.cmos import gate_count
 

@@ -51,7 +51,8 @@ def design_label(family: str) -> str:
 
 
 def cost_points(data: ReportData) -> list[dict]:
-    """One point per synthesised core and width: its cost beside its family's accuracy."""
+    """One point per synthesised core and format (width and table sizes): its cost beside
+    its family's accuracy at that format."""
     pts = []
     for (variant, spec), r in data.synth.items():
         if variant not in CORES:
@@ -60,9 +61,10 @@ def cost_points(data: ReportData) -> list[dict]:
         acc = data.find(
             get_design(variant).family,
             width=w,
-            rom_addr_bits=DEFAULT.rom_addr_bits,
-            rom_sample="mid",
-            robust_rsqrt_addr_bits=DEFAULT.robust_rsqrt_addr_bits,
+            rom_addr_bits=spec.rom_addr_bits,
+            rom_sample=spec.rom_sample,
+            robust_rsqrt_addr_bits=spec.robust_rsqrt_addr_bits,
+            rsqrt_addr_bits=spec.rsqrt_addr_bits,
         )
         if acc is None:
             continue
@@ -70,6 +72,7 @@ def cost_points(data: ReportData) -> list[dict]:
             {
                 "variant": variant,
                 "w": w,
+                "tables": get_design(variant).table_label(spec),
                 "logic": r.lut4 + 2 * r.ccu2c,
                 "mult18": r.mult18,
                 "ff": r.ff,
@@ -110,6 +113,66 @@ def format_steps(data: ReportData) -> str:
             L.append(f"| {variant} | {w} | " + " | ".join(cells) + f" | {fmax} |")
             prev, prev_fmax = now, r.fmax
     return "\n".join(L) + "\n"
+
+
+def table_sizes(spec: Spec) -> tuple[int, ...]:
+    """A spec's table address bits, for ordering formats by table size."""
+    return (spec.rom_addr_bits, spec.rsqrt_addr_bits, spec.robust_rsqrt_addr_bits)
+
+
+def table_steps(data: ReportData) -> str:
+    """What each table size costs, per core synthesised at several (the default width):
+    logic, DSP blocks, memories, flip-flops and the grade-6 Fmax, beside the default tables'."""
+    g0 = SPEED_GRADES[0]
+    L = []
+    for variant in CORES:
+        base = data.synth_at(variant)
+        sized = [
+            (spec, r)
+            for (v, spec), r in data.synth.items()
+            if v == variant and spec.width == DEFAULT.width and spec != DEFAULT
+        ]
+        if base is None or not sized:
+            continue
+        design = get_design(variant)
+        for spec, r in sorted([(DEFAULT, base), *sized], key=lambda sr: table_sizes(sr[0])):
+            now = (r.lut4 + 2 * r.ccu2c, r.mult18, r.dp16kd, r.ff)
+            was = (base.lut4 + 2 * base.ccu2c, base.mult18, base.dp16kd, base.ff)
+            cells = [f"{x}" + ("" if spec == DEFAULT else f" ({x - b:+d})") for x, b in zip(now, was, strict=True)]
+            fmax = f"{r.fmax:.1f}" + ("" if spec == DEFAULT else f" ({r.fmax - base.fmax:+.1f})")
+            L.append(f"| {variant} | {design.table_label(spec)} | " + " | ".join(cells) + f" | {fmax} |")
+    if not L:
+        return ""
+    head = [
+        f"The cost of each table size (W = {DEFAULT.width}; the change from the default tables in brackets):\n",
+        f"| datapath | tables | logic (LUT4 + 2 CCU2C) | MULT18X18D | DP16KD | FF | Fmax MHz (grade {g0}, min) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    return "\n".join(head + L) + "\n"
+
+
+def slowest_format(data: ReportData) -> str:
+    """The lowest grade-6 Fmax (the minimum over seeds) of each pipelined core over every
+    format synthesised: the clock a user can count on whatever format they choose."""
+    g0 = SPEED_GRADES[0]
+    rows = []
+    for variant in CORES:
+        if variant == role("as_drawn").name:
+            continue
+        runs = [(r.fmax, spec) for (v, spec), r in data.synth.items() if v == variant]
+        if len(runs) < 2:
+            continue
+        fmax, spec = min(runs, key=lambda fs: fs[0])
+        label = f"W = {spec.width}, {get_design(variant).table_label(spec)}"
+        rows.append(f"| {variant} | {len(runs)} | {fmax:.1f} | {label} |")
+    if not rows:
+        return ""
+    head = [
+        f"Each pipelined core's slowest format (grade {g0}, the minimum over seeds, over every format synthesised):\n",
+        "| datapath | formats synthesised | lowest Fmax MHz | at |",
+        "|---|---|---|---|",
+    ]
+    return "\n".join(head + rows) + "\n"
 
 
 def gates_table(data: ReportData) -> str:
@@ -282,24 +345,27 @@ def cost_section(data: ReportData, plots: dict[str, str]) -> list[str]:
     if "error_vs_gates" in plots:
         L.append(f"![error against gates]({plots['error_vs_gates']})\n")
     L.append(format_steps(data))
+    L.append(table_steps(data))
+    L.append(slowest_format(data))
     L.append("## Pareto front\n")
     arr = np.array([[q["p999"], q["pole_q"], q["logic"], q["mult18"], 1.0 / q["mvps"]] for q in pts])
     front = pareto(arr)
     L.append(
-        f"Synthesised designs at the default table sizes ({DEFAULT.rom_depth}-entry midpoint A_R ROM; "
-        f"{1 << DEFAULT.robust_rsqrt_addr_bits}-entry 1/c table). A design is on "
+        "Every synthesised design, at each width and table size synthesised (the tables column; the defaults "
+        f"are the {DEFAULT.rom_depth}-entry midpoint A_R ROM and the {1 << DEFAULT.robust_rsqrt_addr_bits}-entry "
+        "1/c table). A design is on "
         "the front when no other is at least as good in every one of: p99.9 error on the uniform sphere, max "
         "error on the pole set, logic (LUT4 + 2 CCU2C), MULT18X18D, and throughput; and better in one.\n"
     )
     L.append(
-        "| design | W | p99.9 deg (sphere) | max deg, pole, same inputs | max deg (8-bit N) | logic | MULT18X18D "
-        "| DP16KD | FF | Fmax MHz | Mvectors/s | on the front |"
+        "| design | W | tables | p99.9 deg (sphere) | max deg, pole, same inputs | max deg (8-bit N) | logic "
+        "| MULT18X18D | DP16KD | FF | Fmax MHz | Mvectors/s | on the front |"
     )
-    L.append("|" + "---|" * 12)
+    L.append("|" + "---|" * 13)
     for i in np.lexsort((arr[:, 2], arr[:, 0])):
         q = pts[i]
         L.append(
-            f"| {q['variant']} | {q['w']} | {fmt(q['p999'])} | {fmt(q['pole_q'])} | {fmt(q['n8_max'])} "
+            f"| {q['variant']} | {q['w']} | {q['tables']} | {fmt(q['p999'])} | {fmt(q['pole_q'])} | {fmt(q['n8_max'])} "
             f"| {q['logic']} | {q['mult18']} | {q['ram']} | {q['ff']} | {q['fmax']:.1f} | {q['mvps']:.1f} "
             f"| {'yes' if front[i] else ''} |"
         )
