@@ -277,7 +277,7 @@ def method_section(data: ReportData) -> list[str]:
     L.append(
         f"Written by `tanspace sweep` (`make report`), {FORM_LABEL[data.form]}, {data.written}, in "
         f"{data.seconds:.0f} s on {data.cpus} cores. Every number here was computed by that run; nothing is "
-        "typed by hand.\n"
+        "typed by hand." + reuse_text(data) + "\n"
     )
     L.append("## Method\n")
     L.append(f"- Default formats: {DEFAULT.describe()}.")
@@ -402,6 +402,19 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
     L.append("## What the data support\n")
     L.append(conclusions(data))
     return "\n".join(L) + "\n"
+
+
+def reuse_text(data: ReportData) -> str:
+    """What the run took from the synthesis cache (build/synth/, keyed by the sources, the
+    ROM images, the tools' versions and the flow's settings), so that its time reads right."""
+    reused = [r for r in data.synth.values() if r.cached]
+    if not reused:
+        return ""
+    return (
+        f" {len(reused)} of its {len(data.synth)} synthesis results came from the cache, made earlier from "
+        "the same sources and tools; their own synthesis and place and route took "
+        f"{sum(r.seconds for r in reused):.0f} s when they were made, not counted in that time."
+    )
 
 
 def robust_lead(data: ReportData) -> str:
