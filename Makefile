@@ -81,10 +81,11 @@ bench: roms
 	$(PY) bench/sim_speed.py
 
 # ECP5 figures at speed grades 6 (the target) and 8 over three placement seeds, then every
-# core in generic CMOS gates; cached under build/synth/.
+# core in generic CMOS gates; cached under build/synth/. SPEC= another format (e.g.
+# SPEC=width=18 or SPEC=rom_addr_bits=12; `make report` synthesises every one it reports).
 synth: roms
-	$(PY) -m tanspace.cli synth $(ONE_VARIANT)
-	$(PY) -m tanspace.cli gates $(ONE_VARIANT)
+	$(PY) -m tanspace.cli synth $(ONE_VARIANT) $(if $(SPEC),--spec $(SPEC),)
+	$(PY) -m tanspace.cli gates $(ONE_VARIANT) $(if $(SPEC),--spec $(SPEC),)
 
 # Every core's synthesised netlist simulated against the bit-exact model (100,000 vectors each).
 gate: roms

@@ -90,15 +90,17 @@ def sweep_values(p: Plan) -> dict[str, tuple]:
 
 
 def table_size_specs(p: Plan, names: list[str]) -> dict[Spec, list[str]]:
-    """The default width at every table size each core's family sweeps (the default
-    tables left out), with the cores synthesised at each."""
+    """The default width at every table size each core's family sweeps that the ECP5
+    mapping holds (the default tables left out), with the cores synthesised at each."""
+    from tanspace.synth.ecp5 import ROM_MAX_ADDR_BITS
+
     values = sweep_values(p)
     out: dict[Spec, list[str]] = {}
     for name in names:
         for axis in get_design(name).sweep:
             if axis.endswith("_addr_bits"):
                 for v in values[axis]:
-                    if v != getattr(DEFAULT, axis):
+                    if v != getattr(DEFAULT, axis) and v <= ROM_MAX_ADDR_BITS:
                         out.setdefault(replace(DEFAULT, **{axis: v}), []).append(name)
     return out
 

@@ -15,7 +15,7 @@ from tanspace.report.cost import pareto
 from tanspace.report.data import ReportData
 from tanspace.report.meshes import mesh_section
 from tanspace.report.sweep import N8, NONUNIT, NY_LIMIT, POLE, UNIFORM
-from tanspace.synth.ecp5 import SEEDS, SPEED_GRADES
+from tanspace.synth.ecp5 import ROM_MAX_ADDR_BITS, SEEDS, SPEED_GRADES
 
 #: the sweep table's table-size columns: the Spec fields that set a robust core's 1/c table
 TABLE_SIZE_AXES = ("robust_rsqrt_addr_bits", "rsqrt_addr_bits")
@@ -144,7 +144,9 @@ def table_steps(data: ReportData) -> str:
     if not L:
         return ""
     head = [
-        f"The cost of each table size (W = {DEFAULT.width}; the change from the default tables in brackets):\n",
+        f"The cost of each table size (W = {DEFAULT.width}; the change from the default tables in brackets; the "
+        f"sizes the sweep measures beyond {1 << ROM_MAX_ADDR_BITS} entries are not synthesised: `hdl/ts_rom.v` maps "
+        f"up to {1 << ROM_MAX_ADDR_BITS} words onto DP16KD blocks and stops elaboration beyond):\n",
         f"| datapath | tables | logic (LUT4 + 2 CCU2C) | MULT18X18D | DP16KD | FF | Fmax MHz (grade {g0}, min) |",
         "|---|---|---|---|---|---|---|",
     ]

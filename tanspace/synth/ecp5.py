@@ -51,6 +51,8 @@ DEVICE = ["--85k", "--package", "CABGA381"]
 TARGET_MHZ = 250
 SPEED_GRADES = (6, 8)  # the first is the target; the others are printed beside it
 SEEDS = (1, 2, 3)  # nextpnr placement seeds, each a run per speed grade
+#: the deepest table hdl/ts_rom.v maps onto DP16KD blocks (2048 words, 9 bits a block): it stops elaboration beyond
+ROM_MAX_ADDR_BITS = 11
 SYNTH_DIR = BUILD / "synth"
 RESULT_SCHEMA = 4  # bump when SynthResult gains fields: cached results are redone
 
