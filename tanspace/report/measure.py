@@ -32,6 +32,7 @@ from tanspace.report.cost import synthesis
 from tanspace.report.data import Plan, ReportData
 from tanspace.report.meshes import measure_meshes, mesh_scene
 from tanspace.report.sweep import NY_LIMIT, POLE, UNIFORM, Accuracy, VectorSet, accuracy, ny_profile, vector_sets
+from tanspace.synth.ecp5 import ROM_MAX_ADDR_BITS
 
 FORMS = ("quick", "default", "long")
 #: the |Ny| limits of the conclusions' "share of the sphere" figures
@@ -92,8 +93,6 @@ def sweep_values(p: Plan) -> dict[str, tuple]:
 def table_size_specs(p: Plan, names: list[str]) -> dict[Spec, list[str]]:
     """The default width at every table size each core's family sweeps that the ECP5
     mapping holds (the default tables left out), with the cores synthesised at each."""
-    from tanspace.synth.ecp5 import ROM_MAX_ADDR_BITS
-
     values = sweep_values(p)
     out: dict[Spec, list[str]] = {}
     for name in names:
