@@ -52,6 +52,7 @@ TARGET_MHZ = 250
 SPEED_GRADES = (6, 8)  # the first is the target; the others are printed beside it
 SEEDS = (1, 2, 3)  # nextpnr placement seeds, each a run per speed grade
 #: the deepest table hdl/ts_rom.v maps onto DP16KD blocks (2048 words, 9 bits a block): it stops elaboration beyond
+#: (a restatement of its check; tests/test_ecp5.py::test_report_rom_depth_limit_is_ts_roms holds the two equal)
 ROM_MAX_ADDR_BITS = 11
 SYNTH_DIR = BUILD / "synth"
 RESULT_SCHEMA = 4  # bump when SynthResult gains fields: cached results are redone
