@@ -136,10 +136,15 @@ class Design:
                     ROM_FILE=str(images["ar"]),
                 )
             else:
-                bits = spec.robust_rsqrt_addr_bits if table == "rsqrt_robust" else spec.rsqrt_addr_bits
-                params.update(RSQRT_ADDR_BITS=bits, RSQRT_FILE=str(images[table]))
+                params.update(RSQRT_ADDR_BITS=self.table_addr_bits(table, spec), RSQRT_FILE=str(images[table]))
         params.update(dict(self.params))
         return params
+
+    def table_addr_bits(self, table: str, spec: Spec) -> int:
+        """Address bits of ``table`` at ``spec``: it holds 2**bits words."""
+        if table == "ar":
+            return spec.rom_addr_bits
+        return spec.robust_rsqrt_addr_bits if table == "rsqrt_robust" else spec.rsqrt_addr_bits
 
     def table_words(self, table: str, spec: Spec) -> int:
         """Bits of one word of ``table``."""

@@ -239,3 +239,23 @@ def test_a_killed_renders_work_folder_is_removed_by_the_next(tmp_path, capsys):
     code, _ = run(capsys, *argv, "--out", tmp_path, "--name", "r")
     assert code == 0
     assert sorted(p.name for p in scene_dir.iterdir()) == sorted([live.name, "wall"])
+
+
+@pytest.mark.parametrize(
+    "verb,variant,field",
+    [
+        ("synth", "pipe", "rom_addr_bits"),
+        ("synth", "robust", "robust_rsqrt_addr_bits"),
+        ("gate", "tbn", "rsqrt_addr_bits"),
+    ],
+)
+def test_a_table_deeper_than_block_ram_is_refused_before_synthesis(capsys, monkeypatch, verb, variant, field):
+    """A format whose table ts_rom cannot map onto ECP5 block RAM stops with a line naming
+    the core and the table (Yosys's own words were a line about `$fatal`), before any tool runs."""
+    from tanspace.synth import ecp5
+
+    monkeypatch.setattr(ecp5, "synthesize", lambda *a, **k: pytest.fail("synthesis ran"))
+    depth = 1 << (ecp5.ROM_MAX_ADDR_BITS + 1)
+    code, err = run(capsys, verb, "--variant", variant, "--spec", f"{field}={ecp5.ROM_MAX_ADDR_BITS + 1}")
+    assert code == 2 and f"{variant} would read" in err and f"a table of {depth} words" in err
+    assert len(err.strip().splitlines()) == 1

@@ -171,4 +171,4 @@ def main(argv: list[str] | None = None) -> int:
                 flush=True,
             )
 
-    return synth_verb("cmos", __doc__.splitlines()[0], argv, work, synth_only=False)
+    return synth_verb("cmos", __doc__.splitlines()[0], argv, work, synth_only=False, ecp5=False)

@@ -420,6 +420,18 @@ def table(results: list[SynthResult]) -> str:
     return "\n".join(rows)
 
 
+def check_fits_block_ram(design: Design, spec: Spec) -> None:
+    """Raise ValueError when one of ``design``'s tables at ``spec`` is deeper than
+    hdl/ts_rom.v maps onto ECP5 block RAM (its elaboration would stop, in Yosys's words)."""
+    deepest = max((design.table_addr_bits(t, spec) for t in design.tables), default=0)
+    if deepest > ROM_MAX_ADDR_BITS:
+        raise ValueError(
+            f"{design.name} would read {design.table_label(spec)}: a table of {1 << deepest} "
+            f"words, more than the {1 << ROM_MAX_ADDR_BITS} hdl/ts_rom.v maps onto ECP5 block RAM "
+            "(make report measures such tables for accuracy only)"
+        )
+
+
 def synth_verb(
     tool: str,
     description: str,
@@ -428,10 +440,12 @@ def synth_verb(
     *,
     synth_only: bool,
     jobs: bool = False,
+    ecp5: bool = True,
 ) -> int:
     """A synthesis verb: its arguments (--variant, --spec, --force, maybe --jobs) checked, then
-    ``work(args, entries, spec)``; exit 2 on a bad argument, 1 when a tool fails, each with a
-    one-line error on stderr."""
+    ``work(args, entries, spec)``; exit 2 on a bad argument (for ``ecp5`` verbs, a table
+    the block RAM mapping does not hold too), 1 when a tool fails, each with a one-line
+    error on stderr."""
     ap = argparse.ArgumentParser(description=description)
     ap.add_argument("--variant", action="append", help="a core (default: every core with RTL)")
     ap.add_argument("--spec", default=DEFAULT_NAME)
@@ -443,6 +457,9 @@ def synth_verb(
         names = args.variant or (list(DESIGNS) if synth_only else CORES)
         designs = [get_design(n, include_synth_only=synth_only) for n in names]
         spec = parse_spec(args.spec)
+        if ecp5:
+            for design in designs:
+                check_fits_block_ram(design, spec)
     except ValueError as exc:
         print(f"{tool}: error: {exc}", file=sys.stderr)
         return 2

@@ -25,7 +25,7 @@ from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
 from tanspace.registry import CORES, Design, Vectors, get_design
 from tanspace.sim.batch import BatchSim, Netlist, RtlCheckFailed, Traffic
-from tanspace.synth.ecp5 import SynthError, netlist
+from tanspace.synth.ecp5 import SynthError, check_fits_block_ram, netlist
 
 ECP5_MODELS = Path(__file__).resolve().parent / "models"
 
@@ -107,6 +107,8 @@ def main(argv: list[str] | None = None) -> int:
         names = args.variant or CORES
         variants = [get_design(n) for n in names]
         spec = parse_spec(args.spec)
+        for v in variants:
+            check_fits_block_ram(v, spec)
     except ValueError as exc:
         print(f"gate: error: {exc}", file=sys.stderr)
         return 2
