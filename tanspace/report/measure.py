@@ -32,7 +32,7 @@ from tanspace.report.cost import synthesis
 from tanspace.report.data import Plan, ReportData
 from tanspace.report.meshes import measure_meshes, mesh_scene
 from tanspace.report.sweep import NY_LIMIT, POLE, UNIFORM, Accuracy, VectorSet, accuracy, ny_profile, vector_sets
-from tanspace.synth.ecp5 import ROM_MAX_ADDR_BITS
+from tanspace.synth.ecp5 import fits_block_ram
 
 FORMS = ("quick", "default", "long")
 #: the |Ny| limits of the conclusions' "share of the sphere" figures
@@ -96,11 +96,13 @@ def table_size_specs(p: Plan, names: list[str]) -> dict[Spec, list[str]]:
     values = sweep_values(p)
     out: dict[Spec, list[str]] = {}
     for name in names:
-        for axis in get_design(name).sweep:
+        design = get_design(name)
+        for axis in design.sweep:
             if axis.endswith("_addr_bits"):
                 for v in values[axis]:
-                    if v != getattr(DEFAULT, axis) and v <= ROM_MAX_ADDR_BITS:
-                        out.setdefault(replace(DEFAULT, **{axis: v}), []).append(name)
+                    spec = replace(DEFAULT, **{axis: v})
+                    if v != getattr(DEFAULT, axis) and fits_block_ram(design, spec):
+                        out.setdefault(spec, []).append(name)
     return out
 
 

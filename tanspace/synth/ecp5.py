@@ -420,11 +420,20 @@ def table(results: list[SynthResult]) -> str:
     return "\n".join(rows)
 
 
+def _deepest_table(design: Design, spec: Spec) -> int:
+    return max((design.table_addr_bits(t, spec) for t in design.tables), default=0)
+
+
+def fits_block_ram(design: Design, spec: Spec) -> bool:
+    """Whether every table ``design`` reads at ``spec`` is one hdl/ts_rom.v maps onto ECP5 block RAM."""
+    return _deepest_table(design, spec) <= ROM_MAX_ADDR_BITS
+
+
 def check_fits_block_ram(design: Design, spec: Spec) -> None:
     """Raise ValueError when one of ``design``'s tables at ``spec`` is deeper than
     hdl/ts_rom.v maps onto ECP5 block RAM (its elaboration would stop, in Yosys's words)."""
-    deepest = max((design.table_addr_bits(t, spec) for t in design.tables), default=0)
-    if deepest > ROM_MAX_ADDR_BITS:
+    if not fits_block_ram(design, spec):
+        deepest = _deepest_table(design, spec)
         raise ValueError(
             f"{design.name} would read {design.table_label(spec)}: a table of {1 << deepest} "
             f"words, more than the {1 << ROM_MAX_ADDR_BITS} hdl/ts_rom.v maps onto ECP5 block RAM "
