@@ -4,7 +4,7 @@ synthesis path (``TS_ECP5``: the instantiated MULT18X18D and DP16KD) at the defa
 and the wide one (a gate: any warning fails), then ruff on the Python.
 
 Waivers live in the sources, each next to the reason it is safe; the ECP5 path's
-few (the primitives' models and their open cascade ports) in tanspace/synth/models/lint.vlt.
+few (the primitives' models, and the ROM port B outputs ts_rom leaves open) in tanspace/synth/models/lint.vlt.
 """
 
 from __future__ import annotations

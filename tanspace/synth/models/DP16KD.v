@@ -7,11 +7,13 @@
 //   - port A read only (WEA low), DATA_WIDTH_A 18 (1024 words) or 9 (2048 words);
 //   - REGMODE_A "NOREG" (data one cycle after the address, the array's read latch
 //     enabled by CEA) or "OUTREG" (a second register behind it, enabled by OCEA);
-//   - chip selects decoded as 0b000 and tied low; port B idle.
+//   - chip selects decoded as 0b000 and tied low;
+//   - port B idle (Yosys's own ROM mapping ties its inputs off and leaves DOB open):
+//     CEB or WEB high stops the simulation, and DOB reads X.
 // The contents come from INITVAL_00..3F: row r holds 16 slots of 20 bits, each slot
 // one 18-bit word of the 1024 x 18 array in its low bits; a 9-bit port reads word
 // a from slot a/2, bits [9 (a mod 2) +: 9] (Yosys's brams_map_16kd.v packs its INIT
-// this way, and tests/test_gate.py checks ts_rom's packing against Yosys's own).
+// this way, and tests/test_ecp5.py checks ts_rom's packing against Yosys's own).
 module DP16KD (
     input  wire DIA17, DIA16, DIA15, DIA14, DIA13, DIA12, DIA11, DIA10, DIA9, DIA8, DIA7, DIA6, DIA5, DIA4,
     input  wire DIA3, DIA2, DIA1, DIA0,
@@ -189,10 +191,12 @@ module DP16KD (
 
     wire [13:0] ada = {ADA13, ADA12, ADA11, ADA10, ADA9, ADA8, ADA7, ADA6, ADA5, ADA4, ADA3, ADA2, ADA1, ADA0};
 
-    // the port is read only here: any write, reset or chip select is outside the model
+    // port A is read only here and port B idle (its inputs tied off, so checked at port
+    // A's edges): any write, reset, chip select or port B enable is outside the model
     always @(posedge CLKA) begin
-        if (WEA === 1'b1 || RSTA === 1'b1 || CSA0 === 1'b1 || CSA1 === 1'b1 || CSA2 === 1'b1) begin
-            $display("DP16KD %m: a write, reset or chip select on port A: not covered by this model");
+        if (WEA === 1'b1 || RSTA === 1'b1 || CSA0 === 1'b1 || CSA1 === 1'b1 || CSA2 === 1'b1
+            || CEB === 1'b1 || WEB === 1'b1) begin
+            $display("DP16KD %m: a write, reset or chip select on port A, or port B enabled: not covered by this model");
             $finish(1);
         end
     end
@@ -210,7 +214,7 @@ module DP16KD (
     assign {DOA17, DOA16, DOA15, DOA14, DOA13, DOA12, DOA11, DOA10, DOA9, DOA8, DOA7, DOA6, DOA5, DOA4,
             DOA3, DOA2, DOA1, DOA0} = doa;
     assign {DOB17, DOB16, DOB15, DOB14, DOB13, DOB12, DOB11, DOB10, DOB9, DOB8, DOB7, DOB6, DOB5, DOB4,
-            DOB3, DOB2, DOB1, DOB0} = 18'd0;
+            DOB3, DOB2, DOB1, DOB0} = {18{1'bx}};
 endmodule
 
 `default_nettype wire
