@@ -63,5 +63,6 @@ def test_every_core_at_the_edge_formats_is_the_model(name, spec):
 
     design = get_design(name)
     vectors = gate_vectors(design, spec, 3000, seed=3)
-    res = BatchSim(design, spec, "verilator").run(vectors, Traffic(gap=5, backpressure=10), check=False)
+    batch = BatchSim(design, spec, "verilator", optimise=False)  # 3000 vectors: the build dominates
+    res = batch.run(vectors, Traffic(gap=5, backpressure=10), check=False)
     np.testing.assert_equal(res.outputs, design.outputs(vectors, spec))

@@ -120,13 +120,17 @@ class Netlist:
     include_dirs: tuple[Path, ...]  # folders the models include from
 
 
-def _build(variant: Design, spec: Spec, sim: str, netlist: Netlist | None, log) -> tuple[list[str], float]:
+def _build(
+    variant: Design, spec: Spec, sim: str, netlist: Netlist | None, log, optimise: bool = True
+) -> tuple[list[str], float]:
     """Compile the batch testbench (if its inputs changed); return (run command, seconds).
     With ``netlist``, the DUT is that gate-level netlist of ``variant`` at ``spec``,
-    simulated with its cell models. The seconds include any wait for another process
-    building the same folder."""
+    simulated with its cell models. Without ``optimise`` (and always for a netlist)
+    Verilator's C++ is compiled unoptimised, in a folder of its own. The seconds include
+    any wait for another process building the same folder."""
     use(sim)
-    bdir = build_dir(sim, variant, spec, "gate" if netlist else "batch")
+    optimise = optimise and netlist is None
+    bdir = build_dir(sim, variant, spec, "gate" if netlist else ("batch" if optimise else "batch-check"))
     bdir.mkdir(parents=True, exist_ok=True)
     _, inc_dir = generated(spec)
     wrapper = bdir / "ts_batch_dut.v"
@@ -173,9 +177,10 @@ def _build(variant: Design, spec: Spec, sim: str, netlist: Netlist | None, log) 
             "fast",
             "--noassert",
             "-CFLAGS",
-            # a netlist is simulated for correctness, on few vectors: unoptimised C++ compiles
-            # in a third of the time (Verilator's own -O3 keeps the C++ small)
-            "-std=c++20 -O0" if netlist else "-std=c++20 -O2",
+            # a netlist, or a check, is simulated for correctness on a few thousand vectors:
+            # unoptimised C++ compiles in a third less CPU time (Verilator's own -O3 keeps
+            # the C++ small); renders and speed figures want -O2
+            "-std=c++20 -O2" if optimise else "-std=c++20 -O0",
             "--top-module",
             "ts_batch_tb",
             "-Mdir",
@@ -252,12 +257,22 @@ class BatchSim:
     """One core at one format set on one simulator (its RTL, or with ``netlist`` that
     gate-level netlist): built once when made (cached across processes under
     build/sim/, keyed by every input of the build), then run on any number of batches.
+    ``optimise=False`` is for a check on few vectors: a quicker build that runs slower
+    (Verilator only; kept apart from the optimised build renders use).
     ``log`` gets the build's progress; ``build_seconds`` is how long the build (or the
     check that it was current) took."""
 
-    def __init__(self, variant: Design, spec: Spec, sim: str = "verilator", netlist: Netlist | None = None, log=None):
+    def __init__(
+        self,
+        variant: Design,
+        spec: Spec,
+        sim: str = "verilator",
+        netlist: Netlist | None = None,
+        log=None,
+        optimise: bool = True,
+    ):
         self.variant, self.spec, self.sim = variant, spec, sim
-        self.run_cmd, self.build_seconds = _build(variant, spec, sim, netlist, log)
+        self.run_cmd, self.build_seconds = _build(variant, spec, sim, netlist, log, optimise)
         self.env = verilator_env() if sim == "verilator" else None
 
     def run(
