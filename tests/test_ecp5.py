@@ -131,6 +131,73 @@ def test_mult18x18d_model_against_numpy(tmp_path):
         assert checked > n // 3
 
 
+# ---- what the primitives' models refuse ----------------------------------------------------------------
+
+MULT_TIES = ", ".join(
+    [f".{port}{b}(1'b0)" for port in "ABC" for b in range(18)]
+    + [f".{s}(1'b0)" for s in ("SIGNEDA", "SIGNEDB", "SOURCEB", "CE0", "RST0")]
+)
+BRAM_TIES = ", ".join(
+    [f".{port}{b}(1'b0)" for port in ("DIA", "DIB") for b in range(18)]
+    + [f".{port}{b}(1'b0)" for port in ("ADA", "ADB") for b in range(14)]
+    + [f".{s}(1'b0)" for s in ("CEA", "OCEA", "WEA", "RSTA", "CSA0", "CSA1", "CSA2", "CLKB", "OCEB", "RSTB")]
+    + [f".{s}(1'b0)" for s in ("CSB0", "CSB1", "CSB2")]
+)
+
+
+def refusal_tb(cell: str) -> str:
+    """A testbench clocking one primitive set up outside its model; ``ran to the end``
+    is printed only if the model let it run."""
+    return f"""`timescale 1ns / 1ps
+module tb;
+    reg clk = 0;
+    {cell}
+    initial begin
+        repeat (4) begin #5 clk = 1; #5 clk = 0; end
+        $display("ran to the end");
+        $finish;
+    end
+endmodule
+"""
+
+
+@pytest.mark.parametrize(
+    "cell, model, message",
+    [
+        (
+            f"MULT18X18D u (.SOURCEA(1'b1), .CLK0(clk), {MULT_TIES});",
+            "MULT18X18D.v",
+            "SOURCEA/SOURCEB (cascade) set",
+        ),
+        (
+            f'MULT18X18D #(.REG_INPUTC_CLK("CLK0")) u (.SOURCEA(1\'b0), .CLK0(clk), {MULT_TIES});',
+            "MULT18X18D.v",
+            "a mode this model does not cover",
+        ),
+        (f"DP16KD u (.CLKA(clk), .CEB(1'b1), .WEB(1'b0), {BRAM_TIES});", "DP16KD.v", "port B enabled"),
+        (f"DP16KD u (.CLKA(clk), .CEB(1'b0), .WEB(1'b1), {BRAM_TIES});", "DP16KD.v", "port B enabled"),
+    ],
+    ids=["mult-cascade", "mult-c-register", "bram-port-b-enabled", "bram-port-b-written"],
+)
+def test_primitive_models_stop_outside_what_they_cover(tmp_path, cell, model, message):
+    """A primitive set up in a way its model does not cover stops the simulation with
+    a line naming what, instead of simulating a guess."""
+    (tmp_path / "tb.v").write_text(refusal_tb(cell))
+    out = icarus(tmp_path, [tmp_path / "tb.v", ECP5_MODELS / model])
+    assert message in out
+    assert "ran to the end" not in out
+
+
+def test_mult18x18d_model_has_no_cascade_ports(tmp_path):
+    """The model declares no cascade output: a netlist reading one fails to elaborate."""
+    (tmp_path / "tb.v").write_text(
+        refusal_tb(f"wire s; MULT18X18D u (.SOURCEA(1'b0), .CLK0(clk), {MULT_TIES}, .SROA0(s));")
+    )
+    with pytest.raises(subprocess.CalledProcessError) as err:
+        icarus(tmp_path, [tmp_path / "tb.v", ECP5_MODELS / "MULT18X18D.v"])
+    assert "SROA0" in err.value.stderr + err.value.stdout
+
+
 # ---- DP16KD and ts_rom's INITVAL packing --------------------------------------------------------------
 
 # the tables the regression's formats use (A_R and rsqrt 1024 x 18, robust rsqrt 2048 x 18,

@@ -8,7 +8,7 @@
 //   - REGMODE_A "NOREG" (data one cycle after the address, the array's read latch
 //     enabled by CEA) or "OUTREG" (a second register behind it, enabled by OCEA);
 //   - chip selects decoded as 0b000 and tied low;
-//   - port B idle (Yosys's own ROM mapping ties its inputs off and leaves DOB open):
+//   - port B idle (Yosys's own ROM mapping holds CLKB, CEB and WEB low, DOB open):
 //     CEB or WEB high stops the simulation, and DOB reads X.
 // The contents come from INITVAL_00..3F: row r holds 16 slots of 20 bits, each slot
 // one 18-bit word of the 1024 x 18 array in its low bits; a 9-bit port reads word
