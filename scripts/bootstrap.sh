@@ -48,6 +48,20 @@ fi
 # Reinstalled only when pyproject.toml (the pins) changes.
 stamp="$VENV/.tanspace-$(cksum pyproject.toml | cut -d' ' -f1)"
 if [ ! -f "$stamp" ]; then
+  # ccache (optional, tried once per setup): Verilator's generated makefiles compile
+  # through it when it is installed (tanspace/sim/toolchain.py), so the runtime library
+  # every build compiles alike is compiled once; without it every build compiles its own.
+  if ! command -v ccache >/dev/null 2>&1; then
+    if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+      echo "bootstrap: installing ccache with apt-get (optional: it caches Verilator's compiled runtime)"
+      { DEBIAN_FRONTEND=noninteractive apt-get install -y -qq ccache >/dev/null 2>&1 \
+          || { DEBIAN_FRONTEND=noninteractive apt-get update -qq >/dev/null 2>&1 \
+               && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq ccache >/dev/null 2>&1; }; } \
+        || echo "bootstrap: ccache could not be installed; going on without it (Verilator builds take longer)"
+    else
+      echo "bootstrap: ccache is not installed (optional: sudo apt-get install -y ccache makes Verilator builds faster)"
+    fi
+  fi
   [ -x "$VENV/bin/python" ] || "$PYTHON" -m venv "$VENV"
   "$VENV/bin/python" -m pip install -q --upgrade pip
   # -qq: errors only (the editable install otherwise warns that a folder named like the
