@@ -9,8 +9,10 @@ few (the primitives' models, and the ROM port B outputs ts_rom leaves open) in t
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 from tanspace.model.spec import DEFAULT, NAMED, WIDE
 from tanspace.registry import DESIGNS
@@ -18,43 +20,34 @@ from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
 from tanspace.sim.toolchain import ToolchainError, use_verilator, verilator_env
 from tanspace.synth.gate import ECP5_MODELS as ECP5
 
+Lint = tuple[list[str], str, str]  # a Verilator command, what it lints, at which form
 
-def lint_rtl() -> int:
-    failures = 0
-    env = verilator_env()
+
+def rtl_lints() -> list[Lint]:
+    """Every core at every regression format set and the wide one, then its ECP5 path."""
     forms = {**NAMED, "wide": WIDE}
     runs = [(v, name, spec, False) for v in DESIGNS.values() for name, spec in forms.items()]
     ecp5_forms = {"default": DEFAULT, "wide": WIDE}
     runs += [(v, f"ecp5 {name}", spec, True) for v in DESIGNS.values() for name, spec in ecp5_forms.items()]
+    lints = []
     for variant, name, spec, ecp5 in runs:
         _, inc_dir = generated(spec)
         cmd = ["verilator", "--lint-only", "-Wall", f"-I{inc_dir}", f"-I{HDL}", "--top-module", variant.top]
         if ecp5:
             cmd += ["-DTS_ECP5", str(ECP5 / "lint.vlt"), str(ECP5 / "MULT18X18D.v"), str(ECP5 / "DP16KD.v")]
         cmd += [f"-G{k}={v}" for k, v in hdl_params(variant, spec).items()] + [str(HDL / f) for f in variant.sources]
-        failures += not _lint(cmd, variant.top, name, env)
-    return failures + lint_batch(env)
+        lints.append((cmd, variant.top, name))
+    return lints
 
 
-def _lint(cmd: list[str], what: str, form: str, env: dict[str, str]) -> bool:
-    """Run one Verilator lint; print its verdict (and its first messages)."""
-    res = subprocess.run(cmd, capture_output=True, text=True, env=env)
-    out = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.startswith("%")]
-    ok = res.returncode == 0 and not out
-    print(f"lint {what:14s} {form:12s} {'clean' if ok else 'FAILED'}")
-    if not ok:
-        print("\n".join(out[:40]))
-    return ok
-
-
-def lint_batch(env: dict[str, str]) -> int:
+def batch_lints() -> list[Lint]:
     """The batch testbench (tanspace/sim/ts_batch_tb.v) with each core's generated
     wrapper, at the default formats."""
     from tanspace.sim.batch import BATCH_TB, MAX_VECTORS, dut_wrapper
 
-    failures = 0
     spec = DEFAULT
     _, inc_dir = generated(spec)
+    lints = []
     for variant in DESIGNS.values():
         wrapper = BUILD / "lint" / variant.name / "ts_batch_dut.v"
         wrapper.parent.mkdir(parents=True, exist_ok=True)
@@ -64,7 +57,27 @@ def lint_batch(env: dict[str, str]) -> int:
         widths = {"IN_W": variant.in_width(spec), "OUT_W": variant.out_width(spec), "MAX_VECTORS": MAX_VECTORS}
         cmd += ["--top-module", "ts_batch_tb", *(f"-G{k}={v}" for k, v in widths.items())]
         cmd += [str(HDL / f) for f in variant.sources] + [str(wrapper), str(BATCH_TB)]
-        failures += not _lint(cmd, "ts_batch_tb", variant.name, env)
+        lints.append((cmd, "ts_batch_tb", variant.name))
+    return lints
+
+
+def lint_rtl() -> int:
+    """Run every lint, as many at once as there are CPUs (each Verilator lint is one
+    process on one core); print each verdict, in order; return how many failed."""
+    env = verilator_env()
+
+    def run(lint: Lint) -> tuple[Lint, list[str], bool]:
+        res = subprocess.run(lint[0], capture_output=True, text=True, env=env)
+        out = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.startswith("%")]
+        return lint, out, res.returncode == 0 and not out
+
+    failures = 0
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
+        for (_, what, form), out, ok in pool.map(run, rtl_lints() + batch_lints()):
+            print(f"lint {what:14s} {form:12s} {'clean' if ok else 'FAILED'}", flush=True)
+            if not ok:
+                print("\n".join(out[:40]))
+            failures += not ok
     return failures
 
 
