@@ -41,23 +41,6 @@ def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
 
 
 @pytest.hookimpl(trylast=True)
-def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Run the longest tests first, by the durations pytest-split shards with
-    (tests/durations.json; a test it does not know counts as long), so that the
-    workers end together instead of one finishing a long test picked up last. No
-    test depends on the order (each builds in its own folder, under a lock)."""
-    import json
-
-    path = config.rootpath / "tests" / "durations.json"
-    try:
-        seconds = json.loads(path.read_text())
-    except (OSError, ValueError):
-        return
-    unknown = max(seconds.values(), default=0.0)
-    items.sort(key=lambda item: -seconds.get(item.nodeid, unknown))
-
-
-@pytest.hookimpl(trylast=True)
 def pytest_terminal_summary(terminalreporter, exitstatus: int, config: pytest.Config) -> None:
     if _SUMMARY not in config.stash:
         return
