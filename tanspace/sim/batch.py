@@ -129,7 +129,8 @@ def _build(
     Verilator's C++ is compiled unoptimised, in a folder of its own. The seconds include
     any wait for another process building the same folder."""
     use(sim)
-    optimise = optimise and netlist is None
+    # -O0 is a Verilator build's choice: Icarus builds one way, so it keeps one folder
+    optimise = netlist is None and (optimise or sim != "verilator")
     bdir = build_dir(sim, variant, spec, "gate" if netlist else ("batch" if optimise else "batch-check"))
     bdir.mkdir(parents=True, exist_ok=True)
     _, inc_dir = generated(spec)
