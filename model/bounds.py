@@ -33,6 +33,8 @@ vector moves by at most ``2 |v - d| / |v|``, the rsqrt is off by a relative
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .fixed import dequantize
@@ -151,3 +153,76 @@ def tbn_bound_lsb(v_q: np.ndarray, ref: np.ndarray, spec: Spec, delta: float) ->
         move = np.where(v > 0, 2.0 * np.sqrt(3.0) * h / v, np.inf)[:, None]  # LSB
     # the rsqrt error scales v_k/|v|, which is within `move` of ref_k
     return 0.5 + move + (np.abs(np.asarray(ref)) + move * spec.lsb) * delta / spec.lsb
+
+
+# float64's unit roundoff: one rounding errs by a relative 2**-53 at most
+_U = 2.0**-53
+# the rounding terms of f9_tbn_float_gap, in u, each summed in its docstring
+_F9_ROUNDING_U = 7
+_TBN_ROUNDING_U = 20
+_UNIT_A_U = 4
+
+
+def unit_defect(v: np.ndarray) -> np.ndarray:
+    """``|v|^2 - 1`` per row of a float64 (M, 3) array, exact and then rounded once.
+
+    A float unit vector is unit only to a few u, and that defect is all formula (9)'s
+    float error near the pole: the squares are split (Veltkamp) into parts whose
+    products float64 holds exactly, and summed exactly (``math.fsum``). Extended
+    precision would not do: near the pole the defect is smaller than its rounding."""
+    v = np.asarray(v, dtype=np.float64)
+    hi = v * (2.0**27 + 1)
+    hi = hi - (hi - v)  # the top 26 bits of v
+    lo = v - hi
+    parts = np.concatenate([hi * hi, 2 * hi * lo, lo * lo], axis=1)
+    return np.array([math.fsum([*row, -1.0]) for row in parts.tolist()])
+
+
+def f9_tbn_float_gap(a: np.ndarray, n: np.ndarray) -> np.ndarray:
+    """Per-component bound (M, 3) on ``|f9_float(A, N) - tbn_float(A, T, B, N)|``, (T, B)
+    the frame formula (9) implies (``f9.implied_frame``), both in float64: the two float
+    references agree to it. ``a``, ``n``: (M, 3) float64, A normalised in float (|A| - 1
+    within 4u, u = 2**-53, as ``vectorsets.unit_sphere`` makes it), N of any length near
+    1: its exact defect ``nu = |N|^2 - 1`` (:func:`unit_defect`) enters the bound.
+    Infinite where ``c^2 = Nx^2 + Nz^2`` is not above ``4 |nu|``.
+
+    Exactly, and with |N| = 1, A'x = (Ax Nz - Az Nx)/c = A.T and A'y = (Ay - Ny A_N)/c =
+    A.B, because c (A.B) = Ay (c^2 + Ny^2) - Ny A_N. In float64 they differ by:
+
+    * N not unit. Formula (9) takes 1 - Ny^2 = c^2 - nu for c^2, so its A_R is
+      (1/c) (1 - nu/c^2)^(-1/2), off by a relative ``g = |nu| / (2 c^2) (1 + |nu| / c^2)``
+      (for ``|nu| <= c^2 / 4``) on A'x and A'y, which are at most |A| (Cauchy-Schwarz:
+      ``|Ax Nz - Az Nx| <= |A| c``). And Ay - Ny A_N = c (A.B) - nu Ay: ``|nu| |A| / c``
+      more on A'y. TBN divides by |(A.T, A.B, A.N)| = |A| (1 + nu'), |nu'| <= |nu| / 2
+      (T is unit, B and N have length sqrt(1 + nu), all three orthogonal), and formula (9)
+      keeps |A|: ``|nu| / 2 + (|A| - 1)`` on every component.
+    * Formula (9)'s rounding. Ay - Ny A_N is computed to 5u |A| absolute (A_N to 3u, the
+      product and the difference one u each), not in proportion to c, so A_R makes it
+      ``5u |A| / c``. The rest is relative, 7u: Ax Nz - Az Nx (2u of |A| c), A_R (3.5u:
+      (1 - |Ny|)(1 + |Ny|), the square root, the division), the last product (u); A'z
+      = A_N (3u) is within it.
+    * TBN's rounding, relative to |A|, 20u: T and B (8u at most, B_y = c^2 / c with c
+      to 2u), the dot products (3u), the renormalisation (3.5u), second-order terms
+      (rounded up).
+
+    So, with ``r = (7 + 20 + 4) u + |nu| / 2``::
+
+        |dx| <= |A| (g + r)
+        |dy| <= |A| (g + (|nu| + 5u) / c + r)
+        |dz| <= |A| r
+
+    g's 1/c^2 is formula (9)'s own near the pole: there a float N whose length is off by
+    a few u already moves A' by ``nu / (2 c^2)``.
+    """
+    a = np.asarray(a, dtype=np.float64)
+    n = np.asarray(n, dtype=np.float64)
+    nu = np.abs(unit_defect(n))
+    c2 = n[:, 0] ** 2 + n[:, 2] ** 2
+    c = np.sqrt(c2)
+    a_len = np.linalg.norm(a, axis=1) * (1 + 4 * _U)
+    r = (_F9_ROUNDING_U + _TBN_ROUNDING_U + _UNIT_A_U) * _U + nu / 2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ok = c2 > 4 * nu
+        g = np.where(ok, nu / (2 * c2) * (1 + nu / c2), np.inf)
+        gy = np.where(ok, (nu + 5 * _U) / c, np.inf)
+    return a_len[:, None] * np.stack([g + r, g + gy + r, np.where(ok, r, np.inf)], axis=1)

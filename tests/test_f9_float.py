@@ -2,26 +2,27 @@
 
 import numpy as np
 
+from tanspace.model.bounds import f9_tbn_float_gap, unit_defect
 from tanspace.model.f9 import f9_float, implied_frame, swizzle_z
 from tanspace.model.tbn import tbn_float
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
 
-EPS = np.finfo(np.float64).eps
-
 
 def test_f9_equals_tbn_with_implied_frame(rng):
+    """Within the derived gap (model/bounds.py, f9_tbn_float_gap), and the gap is tight
+    at the pole: its 1/c^2 term is what the float inputs really cost there."""
     m = 200_000
     a = unit_sphere(m, rng)
-    n = np.concatenate([unit_sphere(m, rng), pole_crowded(m // 4, rng)])[:m]
+    n = np.concatenate([unit_sphere(m - m // 4, rng), pole_crowded(m // 4, rng)])
     t, b = implied_frame(n)
-    diff = np.abs(f9_float(a, n) - tbn_float(a, t, b, n)).max(1)
-    c2 = n[:, 0] ** 2 + n[:, 2] ** 2
-    # Float N is unit only to a few eps; formula (9) assumes 1 - Ny^2 == Nx^2 + Nz^2,
-    # so that residue is amplified by A_R^2 = 1/c^2 (derived in tests/README.md).
-    away = c2 >= 1e-3
-    assert away.sum() >= 100_000
-    assert diff[away].max() <= 1e-12
-    assert (diff <= 1e-14 + 8 * EPS / c2).all()
+    diff = np.abs(f9_float(a, n) - tbn_float(a, t, b, n))
+    gap = f9_tbn_float_gap(a, n)
+    assert np.isfinite(gap).all()
+    worst = np.unravel_index(np.argmax(diff / gap), diff.shape)
+    assert (diff <= gap).all(), f"vector {worst[0]}: |d{'xyz'[worst[1]]}| {diff[worst]:.3g} > {gap[worst]:.3g}"
+    pole = n[:, 0] ** 2 + n[:, 2] ** 2 < 1e-4
+    assert pole.sum() >= 10_000
+    assert (diff[pole, :2] / gap[pole, :2]).max() > 0.5
 
 
 def test_frame_is_right_handed_and_orthonormal(rng):
@@ -56,3 +57,12 @@ def test_swizzle_moves_the_pole_to_z():
     a = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
     out = f9_float(swizzle_z(a), np.repeat(swizzle_z(floor), 3, 0))
     np.testing.assert_allclose(out, np.eye(3), atol=1e-15)
+
+
+def test_unit_defect_is_exact(rng):
+    """|v|^2 - 1 from exact rationals, on vectors whose defect is far below 2**-64."""
+    from fractions import Fraction
+
+    v = np.concatenate([unit_sphere(200, rng), pole_crowded(200, rng)])
+    exact = [float(sum(Fraction(x) ** 2 for x in row) - 1) for row in v.tolist()]
+    np.testing.assert_array_equal(unit_defect(v), exact)
