@@ -278,6 +278,8 @@ def test_mesh_without_a_normal_map_and_bad_arguments(tmp_path, capsys, assets):
     assert "--normal-map" in _render_error(tmp_path, capsys, "--mesh", str(tmp_path / "m.obj"))
     mesh = str(assets["seam"]["obj"])
     assert "--view" in _render_error(tmp_path, capsys, "--mesh", mesh, "--view", "12")
+    for flag in (["--strength", "2"], ["--map-size", "16x16"], ["--strict-map"]):
+        assert f"{flag[0]} with --mesh" in _render_error(tmp_path, capsys, "--mesh", mesh, *flag)
     assert "rebake" in _render_error(tmp_path, capsys, "--mesh", mesh, "--maps", str(tmp_path))
     assert "needs --mesh" in _render_error(tmp_path, capsys, "--mirror-x")
     wrong = tmp_path / "baked"

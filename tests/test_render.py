@@ -156,6 +156,23 @@ def test_missing_file_and_bad_size(tmp_path, capsys):
     assert "expected WxH" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(
+    "args, says",
+    [
+        (["--view", "10,20"], "--view needs --mesh"),
+        (["--camera", "ortho"], "--camera needs --mesh"),
+        (["--strength", "2"], "--strength needs --height"),
+        (["--normal-map", "MAP", "--map-size", "16x16"], "--map-size sizes the built-in map"),
+        (["--height", "MAP", "--directx"], "--directx needs --normal-map"),
+        (["--height", "MAP", "--strict-map"], "--strict-map needs --normal-map"),
+    ],
+)
+def test_an_option_that_would_do_nothing_is_refused(tmp_path, capsys, args, says):
+    path = tmp_path / "map.png"
+    Image.fromarray(np.full((8, 8, 3), 128, dtype=np.uint8)).save(path)
+    assert says in _render_error(tmp_path, capsys, *[str(path) if a == "MAP" else a for a in args])
+
+
 def test_bad_height_strength(tmp_path, capsys):
     path = tmp_path / "h.png"
     Image.fromarray(np.zeros((8, 8), dtype=np.uint8)).save(path)

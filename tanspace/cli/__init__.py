@@ -8,6 +8,7 @@ from pathlib import Path
 
 from tanspace import exits
 from tanspace.inputs import InputError, writable_target
+from tanspace.mesh.camera import View
 from tanspace.model.spec import DEFAULT, DEFAULT_NAME, SpecError, parse_spec
 from tanspace.registry import CORES, get_design, role
 from tanspace.render.scenes import MAP_SCENES
@@ -53,6 +54,8 @@ def cmd_vectors(args: argparse.Namespace) -> int:
 MIN_SIZE = 8  # the smallest render whose sphere still covers pixels
 #: maps larger than this say so before they are decoded (a 2.8 MB 16-bit Paeth PNG of 2048^2 took about 2 s)
 READ_LOG_BYTES = 1 << 20
+HEIGHT_STRENGTH = 4.0  # --height's slope scale, height units per texel
+DEFAULT_MAP_SIZE = (256, 256)  # the built-in map's texels, W x H
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -91,9 +94,10 @@ def _load_map(args: argparse.Namespace):
         if args.normal_map:
             (nmap, invalid), stem = load_normal_map_checked(args.normal_map, args.directx), args.normal_map.stem
         elif args.height:
-            nmap, stem = normals_from_height(load_height(args.height), args.strength), args.height.stem
+            strength = HEIGHT_STRENGTH if args.strength is None else args.strength
+            nmap, stem = normals_from_height(load_height(args.height), strength), args.height.stem
         else:
-            nmap, stem = default_map(*args.map_size), "bricks"
+            nmap, stem = default_map(*(args.map_size or DEFAULT_MAP_SIZE)), "bricks"
     except MapError as exc:
         raise InputError(str(exc)) from None
     if invalid:
@@ -110,15 +114,19 @@ def _load_map(args: argparse.Namespace):
 
 def _mesh_request(args: argparse.Namespace):
     """The mesh scene's request, its arguments checked (before anything is loaded)."""
-    from tanspace.mesh.camera import View, parse_view
+    from tanspace.mesh.camera import parse_view
     from tanspace.render.scenes import Request
 
     if args.height is not None:
         raise InputError("--height with --mesh: a mesh takes a normal map (--normal-map) or its materials' own")
     if args.scene not in ("all", "mesh"):
         raise InputError(f"--scene {args.scene} with --mesh: a mesh render draws the mesh (leave --scene out)")
+    for flag in ("strength", "map_size", "strict_map"):
+        if getattr(args, flag) not in (None, False):
+            raise InputError(f"--{flag.replace('_', '-')} with --mesh: it is for the map scenes, not a mesh")
+    default = View()
     try:
-        az, el = parse_view(args.view)
+        az, el = parse_view(args.view) if args.view else (default.azimuth_deg, default.elevation_deg)
     except ValueError as exc:
         raise InputError(f"--view: {exc}") from None
     if args.maps is not None and not args.maps.is_dir():
@@ -130,9 +138,24 @@ def _mesh_request(args: argparse.Namespace):
         directx=args.directx,
         maps=args.maps,
         mirror_x=args.mirror_x,
-        view=View(args.camera, az, el),
+        view=View(args.camera or default.camera, az, el),
         log=_log,
     )
+
+
+def _refuse_unused(args: argparse.Namespace) -> None:
+    """A map render's options that would do nothing: refused, not ignored."""
+    for flag in ("maps", "mirror_x", "view", "camera"):
+        if getattr(args, flag) not in (None, False):
+            raise InputError(f"--{flag.replace('_', '-')} needs --mesh")
+    if args.strength is not None and args.height is None:
+        raise InputError("--strength needs --height (it scales a height map's slopes)")
+    if args.map_size is not None and (args.normal_map or args.height):
+        raise InputError("--map-size sizes the built-in map: not with --normal-map or --height (the file's size)")
+    if args.height is not None:
+        for flag in ("directx", "strict_map"):
+            if getattr(args, flag) not in (None, False):
+                raise InputError(f"--{flag.replace('_', '-')} needs --normal-map (normals from --height are made here)")
 
 
 def cmd_render(args: argparse.Namespace) -> int:
@@ -146,9 +169,7 @@ def cmd_render(args: argparse.Namespace) -> int:
         scenes, stem, invalid = ("mesh",), args.mesh.stem, None
         what = f"mesh {args.mesh.name}"
     else:
-        for flag in ("maps", "mirror_x"):
-            if getattr(args, flag):
-                raise InputError(f"--{flag.replace('_', '-')} needs --mesh")
+        _refuse_unused(args)
         nmap, stem, invalid = _load_map(args)
         req = Request(nmap=nmap, size=args.size, log=_log)
         scenes = MAP_SCENES if args.scene == "all" else (args.scene,)
@@ -320,9 +341,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mesh", type=Path, help="render a mesh (OBJ, glTF .gltf/.glb) with its materials' normal maps")
     p.add_argument("--maps", type=Path, help="with --mesh: the re-baked maps `tanspace rebake` wrote (else baked here)")
     p.add_argument("--mirror-x", action="store_true", help="with --mesh and no --maps: re-bake with the mirror flip")
-    p.add_argument("--view", default="30,20", help="with --mesh: camera azimuth,elevation in degrees")
-    p.add_argument("--camera", choices=("perspective", "ortho"), default="perspective", help="with --mesh")
-    p.add_argument("--strength", type=float, default=4.0, help="height-map slope scale (height units per texel)")
+    view = View()
+    p.add_argument(
+        "--view",
+        help=f"with --mesh: camera azimuth,elevation in degrees (default {view.azimuth_deg:g},{view.elevation_deg:g})",
+    )
+    p.add_argument("--camera", choices=("perspective", "ortho"), help=f"with --mesh (default {view.camera})")
+    p.add_argument(
+        "--strength", type=float, help=f"with --height: slope scale, height units per texel (default {HEIGHT_STRENGTH})"
+    )
     p.add_argument("--directx", action="store_true", help="the map is DirectX convention (-Y): flip green")
     p.add_argument(
         "--strict-map", action="store_true", help="refuse a map with texels that are not unit normals (exit 2)"
@@ -331,7 +358,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--variant", choices=CORES, default=role("formula9").name)
     p.add_argument("--sim", choices=("auto", "icarus", "verilator"), default="auto")
     p.add_argument("--size", type=_size, default=(384, 384), help="render size WxH of the sphere and of a mesh")
-    p.add_argument("--map-size", type=_size, default=(256, 256), help="size of the built-in default map")
+    p.add_argument(
+        "--map-size", type=_size, help="size of the built-in default map (default {}x{})".format(*DEFAULT_MAP_SIZE)
+    )
     p.add_argument("--spec", type=_spec_arg, default=DEFAULT, help="format set")
     p.add_argument("--out", type=Path, default=Path("renders"))
     p.add_argument("--name", help="output folder under --out (default: <map>-<variant>)")
