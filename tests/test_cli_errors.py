@@ -33,6 +33,13 @@ def test_vectors_output_must_be_npy_and_not_the_input(vec_in, capsys):
     assert np.load(vec_in).shape == (20, 6)  # untouched
 
 
+def test_vectors_sim_without_the_rtl_engine_is_refused(vec_in, capsys):
+    out = vec_in.with_name("o.npy")
+    code, err = run(capsys, "vectors", vec_in, out, "--sim", "icarus")
+    assert code == 2 and "--sim icarus needs --engine rtl" in err
+    assert not out.exists()
+
+
 def test_vectors_output_under_a_file_is_refused(vec_in, tmp_path, capsys):
     (tmp_path / "afile").write_text("x")
     code, err = run(capsys, "vectors", vec_in, tmp_path / "afile" / "o.npy")

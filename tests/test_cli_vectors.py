@@ -151,7 +151,7 @@ def test_robust_axis_column(tmp_path, rows, capsys):
 def test_robust_rtl_engine(tmp_path, rows):
     axis = (np.arange(len(rows)) % 2).astype(float)[:, None]
     np.save(tmp_path / "in.npy", np.concatenate([rows, axis], axis=1))
-    for engine in ("rtl", "model"):
+    for engine, sim in (("rtl", ["--sim", "verilator"]), ("model", [])):
         args = ["vectors", str(tmp_path / "in.npy"), str(tmp_path / f"{engine}.npy"), "--variant", "robust", "--raw"]
-        assert main([*args, "--engine", engine, "--sim", "verilator"]) == 0
+        assert main([*args, "--engine", engine, *sim]) == 0
     np.testing.assert_equal(np.load(tmp_path / "rtl.raw.npy"), np.load(tmp_path / "model.raw.npy"))

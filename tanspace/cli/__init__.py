@@ -39,11 +39,14 @@ def cmd_vectors(args: argparse.Namespace) -> int:
     from tanspace.cli.vectors import raw_path, run_vectors
 
     variant = _core(args)
-    stats = run_vectors(args.input, args.output, variant, args.spec, args.engine, raw=args.raw, sim=args.sim, log=_log)
+    if args.sim is not None and args.engine != "rtl":
+        raise InputError(f"--sim {args.sim} needs --engine rtl (the model runs in NumPy)")
+    sim = args.sim or VECTORS_SIM
+    stats = run_vectors(args.input, args.output, variant, args.spec, args.engine, raw=args.raw, sim=sim, log=_log)
     rate = stats["vectors"] / stats["seconds"] if stats["seconds"] > 0 else float("inf")
     _log(
         f"{stats['vectors']} vectors through {args.engine} ({variant.name}, {args.spec.tag}"
-        + (f", {args.sim}" if args.engine == "rtl" else "")
+        + (f", {sim}" if args.engine == "rtl" else "")
         + f") in {stats['seconds']:.3f} s: {rate:,.0f} vectors/s -> {args.output}"
     )
     if args.raw:
@@ -56,6 +59,7 @@ MIN_SIZE = 8  # the smallest render whose sphere still covers pixels
 READ_LOG_BYTES = 1 << 20
 HEIGHT_STRENGTH = 4.0  # --height's slope scale, height units per texel
 DEFAULT_MAP_SIZE = (256, 256)  # the built-in map's texels, W x H
+VECTORS_SIM = "verilator"  # `tanspace vectors --engine rtl`'s simulator: the batch path's fast one
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -329,7 +333,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("output", type=Path, help="OUT.npy, float64 (M, 3): A'")
     p.add_argument("--engine", choices=("model", "rtl"), default="model")
     p.add_argument("--variant", choices=CORES, default=role("as_drawn").name)
-    p.add_argument("--sim", choices=("icarus", "verilator"), default="verilator")
+    p.add_argument("--sim", choices=("icarus", "verilator"), help=f"with --engine rtl (default {VECTORS_SIM})")
     p.add_argument("--spec", type=_spec_arg, default=DEFAULT, help="format set")
     p.add_argument("--raw", action="store_true", help="also write the integer outputs (OUT.raw.npy)")
     p.set_defaults(func=cmd_vectors)
