@@ -332,6 +332,14 @@ MUTANTS: tuple[Mutant, ...] = (
         "if (issue)",
         ("pytest:tests/test_blocks.py::test_ts_fifo_order_under_credit",),
     ),
+    # ---- the float references (every accuracy figure is measured against them) ----
+    Mutant(
+        "reference: exact A_R as 1/sqrt(1 - y*y), cancelling at the pole",
+        "model/rom.py",
+        "return 1.0 / np.sqrt((1.0 - y) * (1.0 + y))",
+        "return 1.0 / np.sqrt(1.0 - y * y)",
+        ("pytest:tests/test_f9_float.py",),
+    ),
     Mutant(
         "rom: quantiser truncates",
         "model/rom.py",
