@@ -3,7 +3,11 @@
 The exact transform: A in the tangent frame that formula (9) implies for the unit
 normal N/|N| (model/f9.py's implied_frame: exact for lat-long spheres and walls,
 method.md), |A| kept. Float64; NaN where that frame is undefined (Nx = Nz = 0, or
-N = 0).
+N = 0). Its own rounding is at most about 30 u |A| (u = 2**-53) per component, up to
+the pole: every rounding of N/|N|, T and B is relative to its component (T and B divide
+by c without cancelling, so the frame's azimuth keeps its accuracy), and the frame is
+applied as a TBN product (the TBN terms of model/bounds.py's f9_tbn_float_gap). That is
+about 2e-13 degrees, against the thousandths of a degree and more the figures report.
 """
 
 from __future__ import annotations

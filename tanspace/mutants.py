@@ -341,6 +341,13 @@ MUTANTS: tuple[Mutant, ...] = (
         ("pytest:tests/test_f9_float.py",),
     ),
     Mutant(
+        "reference: the implied frame's c as sqrt(1 - Ny^2), cancelling at the pole",
+        "model/f9.py",
+        "c = np.sqrt(nx * nx + nz * nz)",
+        "c = np.sqrt(1 - ny * ny)",
+        ("pytest:tests/test_f9_float.py",),
+    ),
+    Mutant(
         "rom: quantiser truncates",
         "model/rom.py",
         "q = np.floor(np.asarray(v, dtype=np.float64) * (1 << frac) + 0.5)",

@@ -1,6 +1,7 @@
 """Float formula (9) against the float TBN transform with its implied frame."""
 
 import numpy as np
+import pytest
 
 from tanspace.model.bounds import f9_tbn_float_gap, unit_defect
 from tanspace.model.f9 import f9_float, implied_frame, swizzle_z
@@ -66,3 +67,25 @@ def test_unit_defect_is_exact(rng):
     v = np.concatenate([unit_sphere(200, rng), pole_crowded(200, rng)])
     exact = [float(sum(Fraction(x) ** 2 for x in row) - 1) for row in v.tolist()]
     np.testing.assert_array_equal(unit_defect(v), exact)
+
+
+def test_exact_transform_rounds_to_30u_up_to_the_pole(rng):
+    """model/reference.py's claim: the exact transform in float64 is within 30 u |A| of
+    the same formula in extended precision, however close N is to the pole."""
+    from tanspace.model.reference import exact_transform
+
+    if np.finfo(np.longdouble).nmant < 63:
+        pytest.skip("no extended-precision long double here to evaluate the reference in")
+    m = 100_000
+    a = unit_sphere(m, rng) * rng.uniform(0.5, 2.0, size=(m, 1))
+    n = np.concatenate([unit_sphere(m // 2, rng), pole_crowded(m // 2, rng, lo=1e-12)]) * 1.3
+    al, nl = a.astype(np.longdouble), n.astype(np.longdouble)
+    un = nl / np.sqrt((nl**2).sum(1))[:, None]
+    nx, ny, nz = un[:, 0], un[:, 1], un[:, 2]
+    c = np.sqrt(nx * nx + nz * nz)[:, None]
+    t = np.stack([nz, 0 * nz, -nx], 1) / c
+    b = np.stack([-nx * ny, c[:, 0] ** 2, -ny * nz], 1) / c
+    v = np.stack([(t * al).sum(1), (b * al).sum(1), (un * al).sum(1)], 1)
+    ref = v / np.sqrt((v**2).sum(1))[:, None] * np.sqrt((al**2).sum(1))[:, None]
+    err = np.abs(exact_transform(a, n) - ref.astype(np.float64)).max(1)
+    assert (err <= 30 * 2.0**-53 * np.linalg.norm(a, axis=1)).all()
