@@ -19,6 +19,19 @@ _SUMMARY = pytest.StashKey[tuple[str, list[str]]]()
 _SHARD = pytest.StashKey[str]()
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    """A checkout under a path with a space stops here, in one line: the regression
+    builds every core on Verilator, which cannot build there (tanspace.sim.toolchain)."""
+    from tanspace.sim.generated import ROOT
+
+    if not hasattr(config, "workerinput") and any(ch.isspace() for ch in str(ROOT)):
+        pytest.exit(
+            f"tanspace: the checkout's path {str(ROOT)!r} holds a space, and Verilator cannot build under one; "
+            "clone or move it to a path without spaces",
+            returncode=pytest.ExitCode.USAGE_ERROR,
+        )
+
+
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
     if hasattr(session.config, "workerinput"):
         return  # an xdist worker: the controller merges once all have finished
