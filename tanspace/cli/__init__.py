@@ -136,7 +136,7 @@ def _mesh_request(args: argparse.Namespace):
             raise InputError(f"--{flag.replace('_', '-')} with --mesh: it is for the map scenes, not a mesh")
     default = View()
     try:
-        az, el = parse_view(args.view) if args.view else (default.azimuth_deg, default.elevation_deg)
+        az, el = parse_view(args.view) if args.view is not None else (default.azimuth_deg, default.elevation_deg)
     except ValueError as exc:
         raise InputError(f"--view: {exc}") from None
     if args.maps is not None and not args.maps.is_dir():
