@@ -87,13 +87,15 @@ synth: roms
 	$(PY) -m tanspace.cli synth $(ONE_VARIANT) $(if $(SPEC),--spec $(SPEC),)
 	$(PY) -m tanspace.cli gates $(ONE_VARIANT) $(if $(SPEC),--spec $(SPEC),)
 
-# Every core's synthesised netlist simulated against the bit-exact model (100,000 vectors each).
+# Every core's synthesised netlist simulated against the bit-exact model (100,000 vectors each;
+# SPEC= another format, SEED= other vectors).
 gate: roms
-	$(PY) -m tanspace.cli gate $(ONE_VARIANT)
+	$(PY) -m tanspace.cli gate $(ONE_VARIANT) $(if $(SPEC),--spec $(SPEC),) $(if $(SEED),--seed $(SEED),)
 
-# Every core's stream contract proven by k-induction (SymbiYosys + Yices, pip-installed).
+# Every core's stream contract proven by k-induction (SymbiYosys + Yices, pip-installed;
+# SPEC=narrow for the narrow format set).
 formal: roms
-	$(PY) -m tanspace.cli formal $(ONE_VARIANT)
+	$(PY) -m tanspace.cli formal $(ONE_VARIANT) $(if $(SPEC),--spec $(SPEC),)
 
 # Plausible bugs, one at a time in a scratch copy, against the regressions that cover them.
 mutants: roms

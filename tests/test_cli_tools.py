@@ -4,6 +4,7 @@ one line and exit 2."""
 
 import importlib
 import re
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -35,3 +36,37 @@ def test_coverage_merge_of_nothing_is_one_line(tmp_path, capsys):
     assert main(["coverage-merge", str(tmp_path / "none")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "none" in err[0], err
+
+
+# make's variables and the verb options they stand for
+_MAKE_VARS = {"VARIANT": ("--variant", "pipe"), "SPEC": ("--spec", "narrow"), "SEED": ("--seed", "3")}
+
+
+def _targets_and_verbs():
+    """(target, verb) for every Makefile recipe that runs a `tanspace` verb."""
+    target, found = None, []
+    for line in (ROOT / "Makefile").read_text().splitlines():
+        if m := re.match(r"([\w-]+):", line):
+            target = m.group(1)
+        elif line.startswith("\t") and (m := re.search(r"-m tanspace\.cli (\w[\w-]*)", line)):
+            found.append((target, m.group(1)))
+    return found
+
+
+@pytest.mark.parametrize("target, verb", _targets_and_verbs())
+def test_make_passes_every_variable_its_verb_takes(target, verb, capsys):
+    """`make gate SPEC=narrow` must not run the default format: each make variable whose
+    option the verb has reaches its command line (or its environment, for sim and cov)."""
+    try:
+        main([verb, "--help"])
+    except SystemExit:
+        pass  # argparse's --help; a verb without options refuses it in a line instead
+    options = set(re.findall(r"--[\w-]+", capsys.readouterr().out))
+    wanted = {var: opt for var, opt in _MAKE_VARS.items() if opt[0] in options}
+    if not wanted:
+        pytest.skip(f"{verb} takes none of {', '.join(_MAKE_VARS)}")
+    args = [f"{var}={value}" for var, (_opt, value) in wanted.items()]
+    out = subprocess.run(["make", "-n", target, *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    line = next(ln for ln in out.splitlines() if f"tanspace.cli {verb}" in ln)
+    for var, (opt, value) in wanted.items():
+        assert f"{opt} {value}" in line or f"{var}={value}" in line, f"make {target} {var}={value}: {line}"
