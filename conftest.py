@@ -20,16 +20,18 @@ _SHARD = pytest.StashKey[str]()
 
 
 def pytest_configure(config: pytest.Config) -> None:
-    """A checkout under a path with a space stops here, in one line: the regression
-    builds every core on Verilator, which cannot build there (tanspace.sim.toolchain)."""
-    from tanspace.sim.generated import ROOT
+    """A checkout Verilator cannot build under (a path with a space) stops here, in
+    tanspace.sim.toolchain's one line: the regression builds every core on Verilator."""
+    from tanspace.sim.toolchain import SpacedPathError, ToolchainError, use_verilator
 
-    if not hasattr(config, "workerinput") and any(ch.isspace() for ch in str(ROOT)):
-        pytest.exit(
-            f"tanspace: the checkout's path {str(ROOT)!r} holds a space, and Verilator cannot build under one; "
-            "clone or move it to a path without spaces",
-            returncode=pytest.ExitCode.USAGE_ERROR,
-        )
+    if hasattr(config, "workerinput"):
+        return
+    try:
+        use_verilator()
+    except SpacedPathError as exc:
+        pytest.exit(f"tanspace: {exc}", returncode=pytest.ExitCode.USAGE_ERROR)
+    except ToolchainError:
+        pass  # a missing or old Verilator: its tests say so, each in its own line
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:

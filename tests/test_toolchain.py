@@ -19,7 +19,6 @@ _SPEC.loader.exec_module(root_conftest)
 def spaced_build(monkeypatch, tmp_path):
     spaced = tmp_path / "my clone"
     monkeypatch.setattr(generated, "BUILD", spaced / "build")
-    monkeypatch.setattr(generated, "ROOT", spaced)
     monkeypatch.setattr(cli, "_FALLBACKS_SAID", set())
     return spaced
 
@@ -48,13 +47,13 @@ def test_the_regression_stops_in_one_line(spaced_build):
     class Config:  # the controller's: no workerinput
         pass
 
-    with pytest.raises(pytest.exit.Exception, match=r"holds a space, and Verilator cannot build under one") as exc:
+    with pytest.raises(pytest.exit.Exception, match=r"Verilator cannot build under a path with a space") as exc:
         root_conftest.pytest_configure(Config())
     assert exc.value.returncode == pytest.ExitCode.USAGE_ERROR
 
 
 def test_a_plain_checkout_passes(monkeypatch):
-    monkeypatch.setattr(generated, "ROOT", Path("/tmp/plain/tanspace"))
+    monkeypatch.setattr(generated, "BUILD", Path("/tmp/plain/tanspace/build"))
 
     class Config:
         pass

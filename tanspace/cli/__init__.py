@@ -131,9 +131,8 @@ def _mesh_request(args: argparse.Namespace):
         raise InputError("--height with --mesh: a mesh takes a normal map (--normal-map) or its materials' own")
     if args.scene not in ("all", "mesh"):
         raise InputError(f"--scene {args.scene} with --mesh: a mesh render draws the mesh (leave --scene out)")
-    for flag in ("strength", "map_size", "strict_map"):
-        if getattr(args, flag) not in (None, False):
-            raise InputError(f"--{flag.replace('_', '-')} with --mesh: it is for the map scenes, not a mesh")
+    if flag := _first_given(args, "strength", "map_size", "strict_map"):
+        raise InputError(f"{flag} with --mesh: it is for the map scenes, not a mesh")
     default = View()
     try:
         az, el = parse_view(args.view) if args.view is not None else (default.azimuth_deg, default.elevation_deg)
@@ -153,19 +152,24 @@ def _mesh_request(args: argparse.Namespace):
     )
 
 
+def _first_given(args: argparse.Namespace, *dests: str) -> str | None:
+    """The first of these options the command line gave, spelt as typed (``--map-size``)."""
+    for dest in dests:
+        if getattr(args, dest) not in (None, False):
+            return "--" + dest.replace("_", "-")
+    return None
+
+
 def _refuse_unused(args: argparse.Namespace) -> None:
     """A map render's options that would do nothing: refused, not ignored."""
-    for flag in ("maps", "mirror_x", "view", "camera"):
-        if getattr(args, flag) not in (None, False):
-            raise InputError(f"--{flag.replace('_', '-')} needs --mesh")
+    if flag := _first_given(args, "maps", "mirror_x", "view", "camera"):
+        raise InputError(f"{flag} needs --mesh")
     if args.strength is not None and args.height is None:
         raise InputError("--strength needs --height (it scales a height map's slopes)")
     if args.map_size is not None and (args.normal_map or args.height):
         raise InputError("--map-size sizes the built-in map: not with --normal-map or --height (the file's size)")
-    if args.height is not None:
-        for flag in ("directx", "strict_map"):
-            if getattr(args, flag) not in (None, False):
-                raise InputError(f"--{flag.replace('_', '-')} needs --normal-map (normals from --height are made here)")
+    if args.height is not None and (flag := _first_given(args, "directx", "strict_map")):
+        raise InputError(f"{flag} needs --normal-map (normals from --height are made here)")
 
 
 def cmd_render(args: argparse.Namespace) -> int:
