@@ -21,3 +21,25 @@ def test_sim_with_waves(sim, capsys):
 def test_unknown_variant_is_a_clear_error(capsys):
     assert main(["--variant", "nope"]) == 2
     assert "variant 'nope': expected one of" in capsys.readouterr().err
+
+
+@pytest.mark.sim
+def test_a_build_that_fails_says_why_on_its_line(tmp_path, monkeypatch):
+    """The regression's summary line is what a cut log keeps: a build that fails names
+    the failing step and the compiler's first error there, not only 'no results'."""
+    import dataclasses
+
+    from tanspace.model.spec import parse_spec
+    from tanspace.registry import get_design
+    from tanspace.sim import build
+
+    broken = tmp_path / "broken.v"
+    broken.write_text("`timescale 1ns/1ps\nmodule fig2_pipe(input wire clk); assign nowhere = ; endmodule\n")
+    design = get_design("fig2")
+    design = dataclasses.replace(design, sources=(*design.sources[:-1], str(broken)))
+    monkeypatch.setattr(build, "BUILD", tmp_path / "build")
+    with pytest.raises(build.TestbenchFailed) as exc:
+        build.run_testbench("icarus", design, parse_spec("default"))
+    line = str(exc.value)
+    assert "ended without a results file: Process iverilog terminated with error" in line, line
+    assert "; stderr: " in line and "broken.v" in line and "(log above; build in" in line, line

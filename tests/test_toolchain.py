@@ -59,3 +59,37 @@ def test_a_plain_checkout_passes(monkeypatch):
         pass
 
     root_conftest.pytest_configure(Config())
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("split", [False, True])
+def test_verilator_builds_are_one_file(tmp_path, split):
+    """tbn is large enough for Verilator to split its C++, and a split build compiles
+    against two precompiled headers of 80-100 MB each: every build here asks for one
+    file (VERILATOR_BUILD_ARGS). Verilated both ways, so the check can fail."""
+    import subprocess
+
+    from tanspace.model.spec import parse_spec
+    from tanspace.registry import get_design
+    from tanspace.sim.build import hdl_params
+
+    toolchain.use_verilator()
+    design, spec = get_design("tbn"), parse_spec("default")
+    _, inc_dir = generated.generated(spec)
+    # as cocotb-test verilates a bench: every signal public, which is what makes tbn split
+    cmd = [
+        "verilator",
+        "--cc",
+        "--vpi",
+        "--public-flat-rw",
+        "-Wno-fatal",
+        "-Mdir",
+        str(tmp_path),
+        "--top-module",
+        design.top,
+    ]
+    cmd += [] if split else list(toolchain.VERILATOR_BUILD_ARGS)
+    cmd += [f"-I{inc_dir}", f"-I{generated.HDL}", *(f"-G{k}={v}" for k, v in hdl_params(design, spec).items())]
+    subprocess.run([*cmd, *(str(generated.HDL / f) for f in design.sources)], check=True, capture_output=True)
+    classes = next(tmp_path.glob("*_classes.mk")).read_text()
+    assert f"VM_PARALLEL_BUILDS = {int(split)}" in classes

@@ -24,7 +24,7 @@ from tanspace.model.rom import write_atomic
 from tanspace.model.spec import Spec
 from tanspace.registry import Design, Vectors
 from tanspace.sim.build import HDL, build_dir, build_lock, generated, hdl_params, rom_files
-from tanspace.sim.toolchain import use, verilator_env
+from tanspace.sim.toolchain import VERILATOR_BUILD_ARGS, use, verilator_env
 from tanspace.sim.words import WordError, decode_hex, input_bytes
 
 BATCH_TB = Path(__file__).resolve().parent / "ts_batch_tb.v"
@@ -165,6 +165,7 @@ def _build(
             "--exe",
             "--build",
             "--no-timing",
+            *VERILATOR_BUILD_ARGS,
             "-j",
             "2",
             "-Wno-fatal",

@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import argparse
 import fcntl
+import logging
 import os
+import re
 import sys
 import zlib
 from collections.abc import Iterator
@@ -21,7 +23,7 @@ from pathlib import Path
 from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.registry import Design, get_design, role
 from tanspace.sim.generated import BUILD, HDL, ROOT, generated
-from tanspace.sim.toolchain import ToolchainError, use, with_pch_fix
+from tanspace.sim.toolchain import VERILATOR_BUILD_ARGS, ToolchainError, use
 
 
 def rom_files(variant: Design, spec: Spec) -> list[Path]:
@@ -57,6 +59,30 @@ def build_lock(bdir: Path) -> Iterator[None]:
 
 class TestbenchFailed(AssertionError):
     """A cocotb test failed; the message names the first failure."""
+
+
+class _StderrTail(logging.Handler):
+    """The standard error cocotb-test relays (at ERROR) from the compiler and the
+    simulator, kept so a run that ends without results can say why on its one line
+    (the log above it may be cut)."""
+
+    KEEP = 200
+    CAUSE = re.compile(r"\berror\b|fatal|killed|signal|no space left|segmentation", re.I)
+
+    def __init__(self) -> None:
+        super().__init__(logging.ERROR)
+        self.lines: list[str] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.lines = [*self.lines[-(self.KEEP - 1) :], record.getMessage()]
+
+    def cause(self) -> str:
+        """``; stderr: <the first line naming an error, else the last line>``, or nothing."""
+        if not self.lines:
+            return ""
+        named = [ln for ln in self.lines if self.CAUSE.search(ln)]
+        line = (named or self.lines)[0 if named else -1].strip()
+        return f"; stderr: {line[:300]}"
 
 
 def _first_failure(results: Path) -> str:
@@ -149,10 +175,8 @@ def run_testbench(
         # a wave file left from an earlier run must not pass for this one
         wave_file(sim, variant, bdir).unlink(missing_ok=True)
     if sim == "verilator":
-        # cocotb-test runs make itself, with this process's environment
-        os.environ["MAKEFLAGS"] = with_pch_fix(os.environ.get("MAKEFLAGS", ""))
         runner = Verilator(
-            compile_args=["--coverage"] if coverage else [],
+            compile_args=[*VERILATOR_BUILD_ARGS, *(["--coverage"] if coverage else [])],
             make_args=["-j", "2"],
             # cocotb's Verilator main traces only when the binary is given --trace
             plus_args=["--trace"] if waves else [],
@@ -166,13 +190,18 @@ def run_testbench(
     with build_lock(bdir):
         results.unlink(missing_ok=True)
         os.environ["COCOTB_RESULTS_FILE"] = str(results)
+        stderr = _StderrTail()
+        logging.getLogger("cocotb").addHandler(stderr)
         try:
             runner.run()
-        except SystemExit:
-            raise TestbenchFailed(
-                f"{variant.name} on {sim} ({spec.tag}): {_first_failure(results)} (log above; build in {bdir})"
-            ) from None
+        except SystemExit as exc:
+            why = _first_failure(results)
+            if not results.exists():
+                # a build or a simulator that died: the summary line says which and how
+                why = f"{why}: {exc}{stderr.cause()}"
+            raise TestbenchFailed(f"{variant.name} on {sim} ({spec.tag}): {why} (log above; build in {bdir})") from None
         finally:
+            logging.getLogger("cocotb").removeHandler(stderr)
             if saved is None:
                 os.environ.pop("COCOTB_RESULTS_FILE", None)
             else:
