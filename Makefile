@@ -64,7 +64,7 @@ test-rtl: roms
 sim: roms
 	@SIM=$(SIM) VARIANT=$(VARIANT) SPEC=$(SPEC) SEED=$(SEED) WAVES=$(WAVES) $(PY) -m tanspace.cli sim
 
-# Line and toggle coverage from Verilator --coverage, summarised per file.
+# Verilator line, branch, toggle and expression coverage of one core, summarised per file.
 cov: roms
 	@SIM=verilator VARIANT=$(VARIANT) SPEC=$(SPEC) $(PY) -m tanspace.cli cov
 

@@ -6,7 +6,7 @@ it (the family, the build, the groups' labels); the regression merges the XML fi
 of one family across builds and simulators with cocotb-coverage's ``merge_coverage``
 (tanspace.sim.coverage.merge_functional, run at the end of every pytest session by
 conftest.py) and fails on a bin no build hit. ``make cov`` prints them beside
-Verilator's line and toggle coverage."""
+Verilator's code coverage."""
 
 from __future__ import annotations
 

@@ -2,12 +2,16 @@
 says so in one line (the map renders fall back to Icarus, the regression stops)."""
 
 import importlib.util
+import subprocess
 from pathlib import Path
 
 import pytest
 
 from tanspace import cli
+from tanspace.model.spec import parse_spec
+from tanspace.registry import CORES, get_design
 from tanspace.sim import generated, toolchain
+from tanspace.sim.build import hdl_params
 
 # the repository's own conftest.py (tests/conftest.py is the one `import conftest` finds)
 _SPEC = importlib.util.spec_from_file_location("root_conftest", generated.ROOT / "conftest.py")
@@ -61,22 +65,12 @@ def test_a_plain_checkout_passes(monkeypatch):
     root_conftest.pytest_configure(Config())
 
 
-@pytest.mark.sim
-@pytest.mark.parametrize("split", [False, True])
-def test_verilator_builds_are_one_file(tmp_path, split):
-    """tbn is large enough for Verilator to split its C++, and a split build compiles
-    against two precompiled headers of 80-100 MB each: every build here asks for one
-    file (VERILATOR_BUILD_ARGS). Verilated both ways, so the check can fail."""
-    import subprocess
-
-    from tanspace.model.spec import parse_spec
-    from tanspace.registry import get_design
-    from tanspace.sim.build import hdl_params
-
-    toolchain.use_verilator()
-    design, spec = get_design("tbn"), parse_spec("default")
+def _verilate(design_name: str, out: Path, *args: str) -> subprocess.CompletedProcess:
+    """Verilate one core at the default formats as cocotb-test does for a bench (every
+    signal public), with ``args`` added; C++ only, nothing compiled."""
+    design, spec = get_design(design_name), parse_spec("default")
     _, inc_dir = generated.generated(spec)
-    # as cocotb-test verilates a bench: every signal public, which is what makes tbn split
+    toolchain.use_verilator()
     cmd = [
         "verilator",
         "--cc",
@@ -84,12 +78,44 @@ def test_verilator_builds_are_one_file(tmp_path, split):
         "--public-flat-rw",
         "-Wno-fatal",
         "-Mdir",
-        str(tmp_path),
+        str(out),
         "--top-module",
         design.top,
     ]
-    cmd += [] if split else list(toolchain.VERILATOR_BUILD_ARGS)
-    cmd += [f"-I{inc_dir}", f"-I{generated.HDL}", *(f"-G{k}={v}" for k, v in hdl_params(design, spec).items())]
-    subprocess.run([*cmd, *(str(generated.HDL / f) for f in design.sources)], check=True, capture_output=True)
-    classes = next(tmp_path.glob("*_classes.mk")).read_text()
-    assert f"VM_PARALLEL_BUILDS = {int(split)}" in classes
+    cmd += [*args, f"-I{inc_dir}", f"-I{generated.HDL}"]
+    cmd += [f"-G{k}={v}" for k, v in hdl_params(design, spec).items()]
+    return subprocess.run([*cmd, *(str(generated.HDL / f) for f in design.sources)], capture_output=True, text=True)
+
+
+def _splits(out: Path) -> bool:
+    return "VM_PARALLEL_BUILDS = 1" in next(out.glob("*_classes.mk")).read_text()
+
+
+@pytest.mark.sim
+def test_some_core_would_split_its_cpp(tmp_path):
+    """Without VERILATOR_BUILD_ARGS a bench's build of the larger cores is split C++,
+    each file compiled against two precompiled headers of 80-100 MB: the reason for the
+    argument, and what makes the next test able to fail."""
+    for core in CORES:
+        out = tmp_path / core
+        assert _verilate(core, out).returncode == 0
+        if _splits(out):
+            return
+    pytest.fail("no core's bench build is split C++ any more: VERILATOR_BUILD_ARGS may go")
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("core", CORES)
+def test_every_build_is_one_cpp_file(tmp_path, core):
+    res = _verilate(core, tmp_path, *toolchain.VERILATOR_BUILD_ARGS)
+    assert res.returncode == 0, res.stderr
+    assert not _splits(tmp_path)
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("core", CORES)
+def test_every_core_verilates_for_make_cov(tmp_path, core):
+    """`make cov` stopped in Verilator with an internal error for every core whose FIFO
+    has more than one bank: --coverage's FSM points on ts_fifo's bank select."""
+    res = _verilate(core, tmp_path, *toolchain.VERILATOR_BUILD_ARGS, *toolchain.VERILATOR_COVERAGE_ARGS)
+    assert res.returncode == 0, f"{core}: " + " ".join(ln for ln in res.stderr.splitlines() if "%Error" in ln)

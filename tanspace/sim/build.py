@@ -23,7 +23,7 @@ from pathlib import Path
 from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
 from tanspace.registry import Design, get_design, role
 from tanspace.sim.generated import BUILD, HDL, ROOT, generated
-from tanspace.sim.toolchain import VERILATOR_BUILD_ARGS, ToolchainError, use
+from tanspace.sim.toolchain import VERILATOR_BUILD_ARGS, VERILATOR_COVERAGE_ARGS, ToolchainError, use
 
 
 def rom_files(variant: Design, spec: Spec) -> list[Path]:
@@ -176,7 +176,7 @@ def run_testbench(
         wave_file(sim, variant, bdir).unlink(missing_ok=True)
     if sim == "verilator":
         runner = Verilator(
-            compile_args=[*VERILATOR_BUILD_ARGS, *(["--coverage"] if coverage else [])],
+            compile_args=[*VERILATOR_BUILD_ARGS, *(VERILATOR_COVERAGE_ARGS if coverage else ())],
             make_args=["-j", "2"],
             # cocotb's Verilator main traces only when the binary is given --trace
             plus_args=["--trace"] if waves else [],
