@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from tanspace import cli
-from tanspace.model.spec import parse_spec
+from tanspace.model.spec import DEFAULT
 from tanspace.registry import CORES, get_design
 from tanspace.sim import generated, toolchain
 from tanspace.sim.build import hdl_params
@@ -68,7 +68,7 @@ def test_a_plain_checkout_passes(monkeypatch):
 def _verilate(design_name: str, out: Path, *args: str) -> subprocess.CompletedProcess:
     """Verilate one core at the default formats as cocotb-test does for a bench (every
     signal public), with ``args`` added; C++ only, nothing compiled."""
-    design, spec = get_design(design_name), parse_spec("default")
+    design, spec = get_design(design_name), DEFAULT
     _, inc_dir = generated.generated(spec)
     toolchain.use_verilator()
     cmd = [
