@@ -28,6 +28,7 @@ def test_a_build_that_fails_says_why_on_its_line(tmp_path, monkeypatch):
     """The regression's summary line is what a cut log keeps: a build that fails names
     the failing step and the compiler's first error there, not only 'no results'."""
     import dataclasses
+    import signal
 
     from tanspace.model.spec import parse_spec
     from tanspace.registry import get_design
@@ -38,8 +39,11 @@ def test_a_build_that_fails_says_why_on_its_line(tmp_path, monkeypatch):
     design = get_design("fig2")
     design = dataclasses.replace(design, sources=(*design.sources[:-1], str(broken)))
     monkeypatch.setattr(build, "BUILD", tmp_path / "build")
+    handlers = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
     with pytest.raises(build.TestbenchFailed) as exc:
         build.run_testbench("icarus", design, parse_spec("default"))
+    # cocotb-test's runner would leave its own handlers behind (Ctrl-C a traceback)
+    assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == handlers
     line = str(exc.value)
     assert "ended without a results file: Process iverilog terminated with error" in line, line
     assert "; stderr: " in line and "broken.v" in line and "(log above; build in" in line, line

@@ -14,7 +14,9 @@ import fcntl
 import logging
 import os
 import re
+import signal
 import sys
+import threading
 import zlib
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -184,6 +186,12 @@ def run_testbench(
         )
     else:
         runner = Icarus(**kwargs)
+    if threading.current_thread() is threading.main_thread():
+        # cocotb-test's runner installs its own Ctrl-C and SIGTERM handler, which dies on
+        # its asyncio child ("Event loop is closed"): keep this process's, so that an
+        # interrupt stays one (tanspace.exits: one line, 130) and pytest's stays pytest's
+        signal.signal(signal.SIGINT, runner.old_sigint_h)
+        signal.signal(signal.SIGTERM, runner.old_sigterm_h)
     results = bdir / "results.xml"
     # cocotb-test takes the results file's name from this process's environment only
     saved = os.environ.get("COCOTB_RESULTS_FILE")
