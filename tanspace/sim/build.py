@@ -18,6 +18,7 @@ import signal
 import sys
 import threading
 import zlib
+from collections import deque
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -73,10 +74,10 @@ class _StderrTail(logging.Handler):
 
     def __init__(self) -> None:
         super().__init__(logging.ERROR)
-        self.lines: list[str] = []
+        self.lines: deque[str] = deque(maxlen=self.KEEP)
 
     def emit(self, record: logging.LogRecord) -> None:
-        self.lines = [*self.lines[-(self.KEEP - 1) :], record.getMessage()]
+        self.lines.append(record.getMessage())
 
     def cause(self) -> str:
         """``; stderr: <the first line naming an error, else the last line>``, or nothing."""

@@ -200,7 +200,9 @@ def verilator_env(env: dict[str, str] | None = None) -> dict[str, str]:
     env = dict(os.environ if env is None else env)
     root = verilator_root()
     env["VERILATOR_ROOT"] = str(root)
-    env["PATH"] = f"{root / 'bin'}{os.pathsep}{env.get('PATH', '')}"
+    path = env.get("PATH", "")
+    if path.split(os.pathsep)[0] != str(root / "bin"):  # called per build: put it first once
+        env["PATH"] = f"{root / 'bin'}{os.pathsep}{path}"
     # Every build compiles Verilator's runtime library (and cocotb's main) alike: about
     # a third of a cocotb bench's build here. ccache keeps those objects across builds;
     # OBJCACHE= (empty) turns it off.
