@@ -21,6 +21,15 @@ BAD_INPUT = 2
 INTERNAL_ERROR = 3
 INTERRUPTED = 130
 
+#: the codes above as ``tanspace --help`` ends with them
+HELP = f"""exit codes:
+  {OK}    success
+  {CHECK_FAILED}    the check failed: RTL differs from the model, outputs lost or extra,
+       a proof refuted, a design that does not build
+  {BAD_INPUT}    bad input or usage: one line naming the file, row or value
+  {INTERNAL_ERROR}    an internal error: the traceback, then a line saying it is a bug
+  {INTERRUPTED}  interrupted (Ctrl-C or SIGTERM)"""
+
 
 def internal_error(name: str, exc: BaseException) -> int:
     """Print the traceback of ``exc`` and the line saying it is a bug; the code."""

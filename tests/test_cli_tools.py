@@ -70,3 +70,14 @@ def test_make_passes_every_variable_its_verb_takes(target, verb, capsys):
     line = next(ln for ln in out.splitlines() if f"tanspace.cli {verb}" in ln)
     for var, (opt, value) in wanted.items():
         assert f"{opt} {value}" in line or f"{var}={value}" in line, f"make {target} {var}={value}: {line}"
+
+
+def test_the_help_lists_every_exit_code(capsys):
+    from tanspace import exits
+
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    out = capsys.readouterr().out
+    codes = {v for k, v in vars(exits).items() if k.isupper() and isinstance(v, int)}
+    listed = {int(m) for m in re.findall(r"^  (\d+) ", out.split("exit codes:")[1], re.M)}
+    assert listed == codes, (listed, codes)

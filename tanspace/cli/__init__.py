@@ -1,4 +1,4 @@
-"""The ``tanspace`` command line; its exit codes are :mod:`tanspace.exits`'."""
+"""The ``tanspace`` command line; its exit codes are those of :mod:`tanspace.exits`."""
 
 from __future__ import annotations
 
@@ -335,7 +335,12 @@ def _log(msg: str) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="tanspace", description=__doc__)
+    ap = argparse.ArgumentParser(
+        prog="tanspace",
+        description="The tanspace command line: formula (9) normal mapping in RTL, its models and their checks.",
+        epilog=exits.HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     sub = ap.add_subparsers(dest="cmd", required=True)
 
     p = sub.add_parser("vectors", help="transform a .npy file of vectors through a model or the RTL")
