@@ -219,6 +219,13 @@ DEFAULT_NAME = "default"
 
 NAMED: dict[str, Spec] = {DEFAULT_NAME: DEFAULT, "narrow": NARROW}
 
+#: what a command's --spec (make's SPEC=) takes, as its --help says it
+SPEC_HELP = (
+    "format set: "
+    + ", ".join(f"{name} (the default)" if name == DEFAULT_NAME else name for name in NAMED)
+    + f", or key=value,... changes to {DEFAULT_NAME}, e.g. width=12,rom_addr_bits=8"
+)
+
 #: the widest format the report synthesises: there every core's products outgrow one
 #: multiplier block (hdl/ts_mulw.v's splits, `TS_MUL_LAT_FOR in hdl/ts_lat.vh), so the
 #: lint and a regression build that branch of every core here

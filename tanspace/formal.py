@@ -173,7 +173,7 @@ def _say(p: Proof) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="make formal", description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variant", action="append", choices=sorted(DESIGNS), help="one core (repeatable); default all")
     ap.add_argument("--task", action="append", choices=list(TASKS), help="one task (repeatable); default all")
     ap.add_argument("--spec", default=DEFAULT_NAME, choices=sorted(NAMED), help=f"format set (default: {DEFAULT_NAME})")

@@ -487,6 +487,13 @@ def family_design(family: str) -> Design:
     raise ValueError(f"accuracy family {family!r}: expected one of {sorted({d.family for d in DESIGNS.values()})}")
 
 
+def variant_help(default: str | None = None, *, include_synth_only: bool = False) -> str:
+    """A command's --variant (make's VARIANT=) help: the cores it takes and the default
+    (None: every one of them)."""
+    names = DESIGNS if include_synth_only else CORES
+    return f"a core: {', '.join(names)} (default {default or 'all, each in turn'})"
+
+
 def get_design(name: str, *, include_synth_only: bool = False) -> Design:
     """The registry entry ``name``; ValueError naming the choices otherwise."""
     d = DESIGNS.get(name)

@@ -28,8 +28,10 @@ def test_the_makefile_runs_verbs_not_modules():
 
 
 def test_a_verbs_options_go_to_its_tool(capsys):
-    assert main(["lint", "--bogus"]) == 2
-    assert "lint: error: no options expected, got --bogus" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as stop:
+        main(["lint", "--bogus"])
+    assert stop.value.code == 2
+    assert "tanspace lint: error: unrecognized arguments: --bogus" in capsys.readouterr().err
 
 
 def test_coverage_merge_of_nothing_is_one_line(tmp_path, capsys):
@@ -60,7 +62,7 @@ def test_make_passes_every_variable_its_verb_takes(target, verb, capsys):
     try:
         main([verb, "--help"])
     except SystemExit:
-        pass  # argparse's --help; a verb without options refuses it in a line instead
+        pass  # argparse's --help
     options = set(re.findall(r"--[\w-]+", capsys.readouterr().out))
     wanted = {var: opt for var, opt in _MAKE_VARS.items() if opt[0] in options}
     if not wanted:
@@ -81,3 +83,34 @@ def test_the_help_lists_every_exit_code(capsys):
     codes = {v for k, v in vars(exits).items() if k.isupper() and isinstance(v, int)}
     listed = {int(m) for m in re.findall(r"^  (\d+) ", out.split("exit codes:")[1], re.M)}
     assert listed == codes, (listed, codes)
+
+
+def test_every_option_of_every_verb_says_what_it_is():
+    import argparse
+
+    from tanspace.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    silent = [
+        f"{verb} {action.option_strings[0] if action.option_strings else action.dest}"
+        for verb, parser in sub.choices.items()
+        if verb not in TOOLS  # the tools' own parsers are checked by their --help
+        for action in parser._actions
+        if not isinstance(action, argparse._HelpAction) and not action.help
+    ]
+    assert not silent, silent
+
+
+@pytest.mark.parametrize("verb", list(TOOLS))
+def test_every_option_of_each_tool_says_what_it_is(verb, capsys):
+    """The tools' own parsers, read from their --help: an option line with no text after
+    it and no indented line below it has no help."""
+    with pytest.raises(SystemExit):
+        main([verb, "--help"])
+    lines = capsys.readouterr().out.split("options:")[1].splitlines()
+    silent = [
+        line.split()[0]
+        for line, below in zip(lines, [*lines[1:], ""], strict=True)
+        if line.startswith("  -") and len(re.split(r"\s{2,}", line.strip())) < 2 and not below.startswith(" " * 8)
+    ]
+    assert not silent, silent

@@ -210,9 +210,9 @@ def bounds_block() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--renders", type=Path, default=ROOT / "renders")
-    ap.add_argument("--docs", type=Path, default=ROOT / "docs")
-    ap.add_argument("--readme", type=Path, default=ROOT / "README.md")
+    ap.add_argument("--renders", type=Path, default=ROOT / "renders", help="where the renders are (default renders/)")
+    ap.add_argument("--docs", type=Path, default=ROOT / "docs", help="the docs folder to refresh (default docs/)")
+    ap.add_argument("--readme", type=Path, default=ROOT / "README.md", help="the README to refresh")
     ap.add_argument("--names", nargs="+", default=[r.name for r in map_renders()], help="the map renders to show")
     ap.add_argument("--mesh-name", default=mesh_render(Path()).name, help="the mesh render `make render` writes")
     args = ap.parse_args(argv)

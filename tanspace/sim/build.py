@@ -23,8 +23,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
-from tanspace.registry import Design, get_design, role
+from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
+from tanspace.registry import Design, get_design, role, variant_help
 from tanspace.sim.generated import BUILD, HDL, ROOT, generated
 from tanspace.sim.toolchain import VERILATOR_BUILD_ARGS, VERILATOR_COVERAGE_ARGS, ToolchainError, use
 
@@ -221,12 +221,32 @@ def run_testbench(
 def main(argv: list[str] | None = None) -> int:
     """``make sim``: build one core for one simulator and run its cocotb tests."""
     ap = argparse.ArgumentParser(description="Run the cocotb testbench of one datapath")
-    ap.add_argument("--sim", default=os.environ.get("SIM", "icarus"), choices=("icarus", "verilator"))
-    ap.add_argument("--variant", default=os.environ.get("VARIANT") or role("as_drawn").name)
-    ap.add_argument("--spec", default=os.environ.get("SPEC") or DEFAULT_NAME)
-    ap.add_argument("--seed", default=os.environ.get("SEED") or None)
-    ap.add_argument("--waves", action="store_true", default=os.environ.get("WAVES", "0") not in ("", "0"))
-    ap.add_argument("--testcase", default=os.environ.get("TESTCASE") or None)
+    ap.add_argument(
+        "--sim",
+        default=os.environ.get("SIM", "icarus"),
+        choices=("icarus", "verilator"),
+        help="the simulator (SIM=; default icarus)",
+    )
+    ap.add_argument(
+        "--variant",
+        default=os.environ.get("VARIANT") or role("as_drawn").name,
+        help=variant_help(role("as_drawn").name),
+    )
+    ap.add_argument("--spec", default=os.environ.get("SPEC") or DEFAULT_NAME, help=SPEC_HELP)
+    ap.add_argument(
+        "--seed",
+        default=os.environ.get("SEED") or None,
+        help="cocotb's seed (SEED=; default fixed per core and format set)",
+    )
+    ap.add_argument(
+        "--waves",
+        action="store_true",
+        default=os.environ.get("WAVES", "0") not in ("", "0"),
+        help="dump waves (WAVES=1): an FST in the build folder, its path printed",
+    )
+    ap.add_argument(
+        "--testcase", default=os.environ.get("TESTCASE") or None, help="run only the cocotb tests of this name"
+    )
     args = ap.parse_args(argv)
     try:
         variant = get_design(args.variant)

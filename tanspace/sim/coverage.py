@@ -25,8 +25,8 @@ import xml.etree.ElementTree as ET
 from collections import defaultdict
 from pathlib import Path
 
-from tanspace.model.spec import DEFAULT_NAME, parse_spec
-from tanspace.registry import get_design, role
+from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, parse_spec
+from tanspace.registry import get_design, role, variant_help
 from tanspace.sim.build import BUILD, FUNCOV, FUNCOV_XML, TestbenchFailed, build_dir, count_results, run_testbench
 from tanspace.sim.toolchain import ToolchainError
 
@@ -43,7 +43,7 @@ def merge_main(argv: list[str] | None = None) -> int:
     of the regression (each DIR a shard's ``build/sim``, or one folder they all wrote
     into), merged into one summary; exit 1 on a bin no build hit."""
     ap = argparse.ArgumentParser(prog="tanspace coverage-merge", description=merge_main.__doc__.splitlines()[0])
-    ap.add_argument("merge", nargs="+", type=Path, metavar="DIR")
+    ap.add_argument("merge", nargs="+", type=Path, metavar="DIR", help="a shard's build/sim (or any folder of builds)")
     ap.add_argument("--since", type=float, default=0.0, help="only files written at or after this time.time()")
     args = ap.parse_args(argv)
     files = [f for d in args.merge for f in functional_files(args.since, d)]
@@ -188,8 +188,12 @@ def summarise(points: list[dict[str, str]]) -> tuple[str, dict[str, tuple[int, i
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="Verilator line, branch, toggle and expression coverage of one core")
-    ap.add_argument("--variant", default=os.environ.get("VARIANT") or role("as_drawn").name)
-    ap.add_argument("--spec", default=os.environ.get("SPEC") or DEFAULT_NAME)
+    ap.add_argument(
+        "--variant",
+        default=os.environ.get("VARIANT") or role("as_drawn").name,
+        help=variant_help(role("as_drawn").name),
+    )
+    ap.add_argument("--spec", default=os.environ.get("SPEC") or DEFAULT_NAME, help=SPEC_HELP)
     args = ap.parse_args(argv)
     try:
         variant, spec = get_design(args.variant), parse_spec(args.spec)

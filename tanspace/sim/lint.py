@@ -9,6 +9,7 @@ few (the primitives' models, and the ROM port B outputs ts_rom leaves open) in t
 
 from __future__ import annotations
 
+import argparse
 import os
 import subprocess
 import sys
@@ -83,9 +84,7 @@ def lint_rtl() -> int:
 
 def main(argv: list[str] | None = None) -> int:
     """Verilator --lint-only -Wall over every core and format, then ruff (no options)."""
-    if argv:
-        print(f"lint: error: no options expected, got {' '.join(argv)}", file=sys.stderr)
-        return 2
+    argparse.ArgumentParser(description=main.__doc__.splitlines()[0]).parse_args(argv)
     try:
         use_verilator()
     except ToolchainError as exc:

@@ -42,8 +42,8 @@ from importlib import metadata
 from pathlib import Path
 from typing import TypeVar
 
-from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
-from tanspace.registry import CORES, DESIGNS, Design, get_design
+from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
+from tanspace.registry import CORES, DESIGNS, Design, get_design, variant_help
 from tanspace.sim.build import BUILD, HDL, generated, hdl_params, rom_files
 from tanspace.sim.toolchain import ToolchainError, pinned_tool
 
@@ -456,11 +456,11 @@ def synth_verb(
     the block RAM mapping does not hold too), 1 when a tool fails, each with a one-line
     error on stderr."""
     ap = argparse.ArgumentParser(description=description)
-    ap.add_argument("--variant", action="append", help="a core (default: every core with RTL)")
-    ap.add_argument("--spec", default=DEFAULT_NAME)
+    ap.add_argument("--variant", action="append", help=variant_help(include_synth_only=synth_only) + "; repeatable")
+    ap.add_argument("--spec", default=DEFAULT_NAME, help=SPEC_HELP)
     ap.add_argument("--force", action="store_true", help="ignore the cache")
     if jobs:
-        ap.add_argument("--jobs", type=int, default=2)
+        ap.add_argument("--jobs", type=int, default=2, help="place-and-route runs at once (default 2)")
     args = ap.parse_args(argv)
     try:
         names = args.variant or (list(DESIGNS) if synth_only else CORES)

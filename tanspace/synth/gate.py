@@ -21,9 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from tanspace.model.spec import DEFAULT_NAME, Spec, parse_spec
+from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
-from tanspace.registry import CORES, Design, Vectors, get_design
+from tanspace.registry import CORES, Design, Vectors, get_design, variant_help
 from tanspace.sim.batch import BatchSim, Netlist, RtlCheckFailed, Traffic
 from tanspace.synth.ecp5 import SynthError, check_fits_block_ram, netlist
 
@@ -98,10 +98,10 @@ def check_gate(variant: Design, spec: Spec, m: int, seed: int = 1, log=print, jo
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="Gate-level simulation of the synthesised cores against the model")
-    ap.add_argument("--variant", action="append", help="a core (default: every core with RTL)")
-    ap.add_argument("--spec", default=DEFAULT_NAME)
-    ap.add_argument("--vectors", type=int, default=100_000)
-    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--variant", action="append", help=variant_help() + "; repeatable")
+    ap.add_argument("--spec", default=DEFAULT_NAME, help=SPEC_HELP)
+    ap.add_argument("--vectors", type=int, default=100_000, help="random vectors per core (default 100000)")
+    ap.add_argument("--seed", type=int, default=1, help="their seed (default 1)")
     args = ap.parse_args(argv)
     try:
         names = args.variant or CORES
