@@ -180,6 +180,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--depth", type=int, default=None, help="induction depth (default: per task)")
     ap.add_argument("--latency", type=int, default=None, help="prove this latency instead of the registry's")
     args = ap.parse_args(argv)
+    for option, value in (("--depth", args.depth), ("--latency", args.latency)):
+        if value is not None and value < 1:
+            print(f"formal: error: {option} {value}: expected at least 1", file=sys.stderr)
+            return 2
     try:
         _tool("yowasp-sby")
     except FormalError as exc:
@@ -192,7 +196,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.latency is not None:
             d = replace(d, latency=args.latency)
         for task in args.task or list(TASKS):
-            p = run_proof(d, spec, task, args.depth or depth_for(task, d))
+            p = run_proof(d, spec, task, args.depth if args.depth is not None else depth_for(task, d))
             _say(p)
             proofs.append(p)
     bad = [p for p in proofs if p.status != "PASS"]

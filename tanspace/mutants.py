@@ -411,6 +411,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--list", action="store_true", help="list the mutants and stop")
     args = ap.parse_args(argv)
     mutants = [m for m in MUTANTS if not args.only or args.only in m.name]
+    if not mutants:
+        print(
+            f"mutants: error: --only {args.only!r}: no mutant's name contains it (--list lists them)", file=sys.stderr
+        )
+        return 2
     if args.list:
         for m in mutants:
             print(f"{m.name:60s} {m.path:22s} {', '.join(m.checks)}{'  (equivalent)' if m.equivalent else ''}")

@@ -266,3 +266,28 @@ def test_a_table_deeper_than_block_ram_is_refused_before_synthesis(capsys, monke
     code, err = run(capsys, verb, "--variant", variant, "--spec", f"{field}={ecp5.ROM_MAX_ADDR_BITS + 1}")
     assert code == 2 and f"{variant} would read" in err and f"a table of {depth} words" in err
     assert len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    "argv, line",
+    [
+        (["synth", "--jobs", "0", "--variant", "pipe"], "synth: error: --jobs 0: expected at least 1"),
+        (["gate", "--seed", "-1", "--variant", "pipe"], "gate: error: --seed -1: expected a non-negative integer"),
+        (["gate", "--vectors", "0", "--variant", "pipe"], "gate: error: --vectors 0: expected at least 1"),
+        (["formal", "--depth", "0", "--variant", "pipe"], "formal: error: --depth 0: expected at least 1"),
+        # a latency below 1 once made a proof that passed: the shell's watch window had no bits
+        (["formal", "--latency", "-1", "--variant", "pipe"], "formal: error: --latency -1: expected at least 1"),
+        (["mutants", "--only", "no such mutant"], "mutants: error: --only 'no such mutant': no mutant's name"),
+    ],
+)
+def test_a_tools_bad_number_is_one_line_before_any_work(capsys, argv, line):
+    code, err = run(capsys, *argv)
+    assert code == 2 and err.strip().splitlines() == [err.strip()] and line in err, err
+
+
+def test_docs_without_renders_is_one_line(tmp_path, capsys):
+    readme = tmp_path / "README.md"
+    readme.write_text("unchanged")
+    code, err = run(capsys, "docs", "--renders", tmp_path / "none", "--docs", tmp_path / "docs", "--readme", readme)
+    assert code == 1 and "missing; run `make render` first" in err and len(err.strip().splitlines()) == 1, err
+    assert readme.read_text() == "unchanged"

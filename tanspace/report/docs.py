@@ -66,9 +66,9 @@ def _stats(renders: Path, name: str, scene: str) -> dict:
 
 def side_by_side(renders: Path, scene: str, names: list[str], out: Path) -> None:
     """rtl.png of each name beside the float TBN reference, with |diff| heat maps."""
+    stats = [_stats(renders, n, scene) for n in names]  # first: a missing render says so in one line
     ref = np.asarray(Image.open(renders / names[0] / scene / "tbn_float.png"))
     imgs = [np.asarray(Image.open(renders / n / scene / "rtl.png")) for n in names]
-    stats = [_stats(renders, n, scene) for n in names]
     k = len(names)
     fig, axes = plt.subplots(2, k + 1, figsize=(3.3 * (k + 1), 6.8), dpi=110)
     axes[0, 0].imshow(ref)
@@ -226,6 +226,9 @@ def main(argv: list[str] | None = None) -> int:
         text = replace_block(text, "cycles", cycles_block())
     except DocsError as exc:
         print(f"docs: error: {exc}", file=sys.stderr)
+        return 1
+    except FileNotFoundError as exc:  # a render folder with its stats but not its images
+        print(f"docs: error: {exc.filename}: missing; run `make render` first", file=sys.stderr)
         return 1
     args.readme.write_text(text)
     print(f"docs: {args.readme} and {args.docs} refreshed")

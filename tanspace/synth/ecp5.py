@@ -463,6 +463,8 @@ def synth_verb(
         ap.add_argument("--jobs", type=int, default=2, help="place-and-route runs at once (default 2)")
     args = ap.parse_args(argv)
     try:
+        if jobs and args.jobs < 1:
+            raise ValueError(f"--jobs {args.jobs}: expected at least 1")
         names = args.variant or (list(DESIGNS) if synth_only else CORES)
         designs = [get_design(n, include_synth_only=synth_only) for n in names]
         spec = parse_spec(args.spec)

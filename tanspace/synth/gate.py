@@ -115,6 +115,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.vectors < 1:
         print(f"gate: error: --vectors {args.vectors}: expected at least 1", file=sys.stderr)
         return 2
+    if args.seed < 0:
+        print(f"gate: error: --seed {args.seed}: expected a non-negative integer", file=sys.stderr)
+        return 2
     t0 = time.perf_counter()
     failed = 0
     for v in variants:
