@@ -65,8 +65,12 @@ def test_make_passes_every_variable_its_verb_takes(target, verb, capsys):
         pass  # argparse's --help
     options = set(re.findall(r"--[\w-]+", capsys.readouterr().out))
     wanted = {var: opt for var, opt in _MAKE_VARS.items() if opt[0] in options}
+    for var, (_opt, value) in _MAKE_VARS.items():
+        if var not in wanted:  # refused, not ignored
+            refused = subprocess.run(["make", "-n", target, f"{var}={value}"], cwd=ROOT, capture_output=True, text=True)
+            assert refused.returncode == 2 and f"{var}={value} is not used here" in refused.stderr, refused.stderr
     if not wanted:
-        pytest.skip(f"{verb} takes none of {', '.join(_MAKE_VARS)}")
+        return  # a verb that takes none of them: each was refused above
     args = [f"{var}={value}" for var, (_opt, value) in wanted.items()]
     out = subprocess.run(["make", "-n", target, *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout
     line = next(ln for ln in out.splitlines() if f"tanspace.cli {verb}" in ln)
@@ -114,3 +118,10 @@ def test_every_option_of_each_tool_says_what_it_is(verb, capsys):
         if line.startswith("  -") and len(re.split(r"\s{2,}", line.strip())) < 2 and not below.startswith(" " * 8)
     ]
     assert not silent, silent
+
+
+@pytest.mark.parametrize("var", ["SPEC=narrow", "VARIANT=tbn", "SEED=3"])
+def test_make_render_refuses_a_variable_it_would_ignore(var):
+    out = subprocess.run(["make", "-n", "render", var], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 2 and f"make render: {var} is not used here" in out.stderr, out.stderr
+    assert "tanspace render --variant V --spec S" in out.stderr
