@@ -18,6 +18,17 @@ def test_sim_with_waves(sim, capsys):
     assert Path(wave).stat().st_size > 1000
 
 
+@pytest.mark.sim
+def test_a_testcase_that_matches_nothing_is_an_error_not_a_pass(capsys):
+    from tanspace.registry import role
+
+    core = role("as_drawn")
+    code = main(["--sim", "icarus", "--variant", core.name, "--testcase", "no_such_test"])
+    captured = capsys.readouterr()
+    assert code == 2 and "0/0 tests passed" not in captured.out
+    assert f"TESTCASE='no_such_test' matched none of {core.testbench}'s cocotb tests" in captured.err
+
+
 def test_unknown_variant_is_a_clear_error(capsys):
     assert main(["--variant", "nope"]) == 2
     assert "variant 'nope': expected one of" in capsys.readouterr().err

@@ -268,6 +268,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"make sim: error: {exc}", file=sys.stderr)
         return 2
     total, failed = count_results(results) if results.exists() else (0, 0)
+    if args.testcase and total == 0 and not failed_msg:
+        print(
+            f"make sim: error: TESTCASE={args.testcase!r} matched none of {variant.testbench}'s cocotb tests "
+            "(a pattern on their names, e.g. TESTCASE=test_random)",
+            file=sys.stderr,
+        )
+        return 2
     if args.waves:
         wave = wave_file(args.sim, variant, results.parent)
         print(f"waves: {wave}" if wave.exists() else f"make sim: error: no wave file at {wave}")
