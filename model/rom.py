@@ -17,8 +17,9 @@ S-1 mantissa bits after the leading one) holds 1/sqrt(m) for the mantissa
 interval ``m in (1 + p) * [1 + k/2**(S-1), 1 + (k+1)/2**(S-1))``, as uQ1.(W+1),
 sampled likewise (minimax over the continuous interval).
 
-Run as ``python -m tanspace.model.rom --spec default --out build/rom`` (``make``
-does) to write the ``$readmemh`` images and the generated Verilog include.
+``tanspace rom --spec default --out build/rom`` writes the ``$readmemh`` images
+(``python -m tanspace.model.rom`` too); the builds get theirs, and the generated
+Verilog include, from ``tanspace.sim.generated``.
 """
 
 from __future__ import annotations

@@ -291,3 +291,15 @@ def test_docs_without_renders_is_one_line(tmp_path, capsys):
     code, err = run(capsys, "docs", "--renders", tmp_path / "none", "--docs", tmp_path / "docs", "--readme", readme)
     assert code == 1 and "missing; run `make render` first" in err and len(err.strip().splitlines()) == 1, err
     assert readme.read_text() == "unchanged"
+
+
+def test_rom_with_a_bad_spec_or_folder_is_one_line(tmp_path, capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["rom", "--spec", "bogus", "--out", str(tmp_path / "r")])
+    assert stop.value.code == 2 and "format item 'bogus'" in capsys.readouterr().err
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    code, err = run(capsys, "rom", "--out", blocker)
+    assert code == 2 and f"--out {blocker}: exists and is not a folder" in err
+    code, _ = run(capsys, "rom", "--out", tmp_path / "r")
+    assert code == 0 and any((tmp_path / "r").glob("*.hex"))

@@ -9,7 +9,7 @@ from pathlib import Path
 from tanspace import exits
 from tanspace.inputs import InputError, writable_target
 from tanspace.mesh.camera import View
-from tanspace.model.spec import DEFAULT, DEFAULT_NAME, SPEC_HELP, SpecError, parse_spec
+from tanspace.model.spec import DEFAULT, SPEC_HELP, SpecError, parse_spec
 from tanspace.registry import CORES, get_design, role, variant_help
 from tanspace.render.scenes import MAP_SCENES
 
@@ -298,9 +298,12 @@ def cmd_bounds(args: argparse.Namespace) -> int:
 
 
 def cmd_rom(args: argparse.Namespace) -> int:
-    from tanspace.model.rom import main as rom_main
+    from tanspace.model.rom import write_roms
 
-    return rom_main(["--spec", args.spec_text, "--out", str(args.out)])
+    writable_target(args.out, "--out", folder=True)
+    for path in write_roms(args.spec, args.out).values():
+        print(path)
+    return 0
 
 
 #: the make targets' tools, each behind a verb of its own: verb -> (module, its entry point,
@@ -424,7 +427,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_bounds)
 
     p = sub.add_parser("rom", help="write the ROM images of a format set")
-    p.add_argument("--spec", dest="spec_text", default=DEFAULT_NAME, help=SPEC_HELP)
+    p.add_argument("--spec", type=_spec_arg, default=DEFAULT, help=SPEC_HELP)
     p.add_argument("--out", type=Path, default=Path("build/rom"), help="folder (default build/rom)")
     p.set_defaults(func=cmd_rom)
 
