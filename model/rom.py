@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .spec import Spec, parse_spec
+from .spec import DEFAULT_NAME, SPEC_HELP, Spec, SpecError, parse_spec
 
 
 def a_r(y: np.ndarray) -> np.ndarray:
@@ -260,10 +260,13 @@ def write_atomic(path: Path, text: str) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--spec", default="default", help="format set (name or key=value,...)")
-    ap.add_argument("--out", type=Path, default=Path("build/rom"))
+    ap.add_argument("--spec", default=DEFAULT_NAME, help=SPEC_HELP)
+    ap.add_argument("--out", type=Path, default=Path("build/rom"), help="folder (default build/rom)")
     args = ap.parse_args(argv)
-    spec = parse_spec(args.spec)
+    try:
+        spec = parse_spec(args.spec)
+    except (SpecError, ValueError) as exc:
+        ap.error(f"--spec: {exc}")
     paths = write_roms(spec, args.out)
     print("\n".join(str(p) for p in paths.values()))
     return 0
