@@ -27,7 +27,7 @@ JOBS    ?= 2
 # `make synth VARIANT=pipe`, `make gate VARIANT=tbn`: one design instead of all
 ONE_VARIANT = $(if $(filter command line,$(origin VARIANT)),--variant $(VARIANT),)
 
-# The variables each target takes: one given on the command line that none of the goals
+# The variables each target takes (with its prerequisites'): one given on the command line that none of the goals
 # takes stops make at once (`make render SPEC=narrow` would otherwise draw the default)
 TAKES_sim      := SIM VARIANT SPEC SEED WAVES
 TAKES_cov      := VARIANT SPEC
@@ -37,8 +37,9 @@ TAKES_formal   := VARIANT SPEC
 TAKES_test     := SPLITS GROUP PYTEST_ARGS JOBS
 TAKES_test-rtl := JOBS
 TAKES_report   := LONG
+TAKES_docs     := $(TAKES_report)
 GOALS := $(or $(MAKECMDGOALS),$(.DEFAULT_GOAL))
-users_of = $(strip $(foreach g,sim cov synth gate formal test test-rtl report,$(if $(filter $(1),$(TAKES_$(g))),$(g))))
+users_of = $(strip $(foreach g,sim cov synth gate formal test test-rtl report docs,$(if $(filter $(1),$(TAKES_$(g))),$(g))))
 $(foreach v,SIM VARIANT SPEC SEED WAVES SPLITS GROUP PYTEST_ARGS JOBS LONG,$(if $(filter command line,$(origin $(v))),\
   $(if $(filter $(v),$(foreach g,$(GOALS),$(TAKES_$(g)))),,\
     $(error make $(GOALS): $(v)=$($(v)) is not used here, only by make $(call users_of,$(v))$(if \
