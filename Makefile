@@ -27,8 +27,9 @@ JOBS    ?= 2
 # `make synth VARIANT=pipe`, `make gate VARIANT=tbn`: one design instead of all
 ONE_VARIANT = $(if $(filter command line,$(origin VARIANT)),--variant $(VARIANT),)
 
-# The variables each target takes (with its prerequisites'): one given on the command line that none of the goals
-# takes stops make at once (`make render SPEC=narrow` would otherwise draw the default)
+# The variables each target takes, its prerequisites' included: one given on the command
+# line that none of the goals takes stops make at once (`make render SPEC=narrow` would
+# otherwise draw the default format)
 TAKES_sim      := SIM VARIANT SPEC SEED WAVES
 TAKES_cov      := VARIANT SPEC
 TAKES_synth    := VARIANT SPEC

@@ -245,7 +245,9 @@ def main(argv: list[str] | None = None) -> int:
         help="dump waves (WAVES=1): an FST in the build folder, its path printed",
     )
     ap.add_argument(
-        "--testcase", default=os.environ.get("TESTCASE") or None, help="run only the cocotb tests of this name"
+        "--testcase",
+        default=os.environ.get("TESTCASE") or None,
+        help="run only the cocotb tests whose names match this pattern (TESTCASE=)",
     )
     args = ap.parse_args(argv)
     try:
