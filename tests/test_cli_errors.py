@@ -303,3 +303,10 @@ def test_rom_with_a_bad_spec_or_folder_is_one_line(tmp_path, capsys):
     assert code == 2 and f"--out {blocker}: exists and is not a folder" in err
     code, _ = run(capsys, "rom", "--out", tmp_path / "r")
     assert code == 0 and any((tmp_path / "r").glob("*.hex"))
+
+
+def test_a_sweep_into_a_folder_it_cannot_write_stops_before_it_starts(tmp_path, capsys):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    code, err = run(capsys, "sweep", "--quick", "--out", blocker)
+    assert code == 2 and f"--out {blocker}: exists and is not a folder" in err

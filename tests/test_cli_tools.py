@@ -37,7 +37,11 @@ def test_a_verbs_options_go_to_its_tool(capsys):
 def test_coverage_merge_of_nothing_is_one_line(tmp_path, capsys):
     assert main(["coverage-merge", str(tmp_path / "none")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "none" in err[0], err
+    assert err == [f"coverage: error: {tmp_path / 'none'}: no such folder"], err
+    (tmp_path / "empty").mkdir()
+    assert main(["coverage-merge", str(tmp_path / "empty")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no funcov.json under" in err[0], err
 
 
 # make's variables and the verb options they stand for

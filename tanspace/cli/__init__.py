@@ -277,6 +277,7 @@ def cmd_quickstart(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     from tanspace.report.build import rewrite, run
 
+    writable_target(args.out, "--out", folder=True)  # before a sweep of an hour
     if args.from_data is not None:
         if not args.from_data.is_file():
             raise InputError(f"--from-data {args.from_data}: no such file (run `make report` first)")

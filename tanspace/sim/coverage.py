@@ -48,8 +48,11 @@ def merge_main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     files = [f for d in args.merge for f in functional_files(args.since, d)]
     missing = [d for d in args.merge if not d.is_dir()]
-    if missing or not files:
-        print(f"coverage: error: no {FUNCOV} under {', '.join(map(str, missing or args.merge))}", file=sys.stderr)
+    if missing:
+        print(f"coverage: error: {', '.join(map(str, missing))}: no such folder", file=sys.stderr)
+        return 2
+    if not files:
+        print(f"coverage: error: no {FUNCOV} under {', '.join(map(str, args.merge))}", file=sys.stderr)
         return 2
     text, empty = merge_functional(files)
     out = BUILD / "cov" / "functional.txt"
