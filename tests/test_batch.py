@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from tanspace.model.spec import DEFAULT, Spec
-from tanspace.registry import BLOCK_COMPONENTS, DESIGNS
+from tanspace.registry import BLOCK_COMPONENTS, DESIGNS, role
 from tanspace.sim.batch import BatchSim, Traffic
 from tanspace.sim.toolchain import verilator_env
 from tanspace.sim.words import WordError, decode_hex, input_bytes, input_words
@@ -71,3 +71,40 @@ def test_short_stimulus_is_a_clear_error(tmp_path, sim):
     nbytes = (design.in_width(DEFAULT) + 7) // 8
     assert f"BATCH error: the stimulus holds {5 * nbytes} bytes, expected 6 vectors" in res.stdout.decode()
     assert b"BATCH in=" not in res.stdout
+
+
+class _Interrupt(KeyboardInterrupt):
+    """What a Ctrl-C or SIGTERM raises in the main thread, sent here by SIGUSR1."""
+
+
+def test_an_interrupted_batch_stops_its_running_simulators_at_once(monkeypatch):
+    """The batch's pool used to wait for every simulator run it had started (minutes on a
+    large batch) before the interrupt got through; now it kills them. Each run here is a
+    60 s sleep standing in for the simulator."""
+    import signal
+    import sys
+    import threading
+    import time
+
+    design, spec = DESIGNS[role("as_drawn").name], DEFAULT
+    sim = BatchSim.__new__(BatchSim)  # no build: the "simulator" is sleep
+    sim.variant, sim.spec, sim.sim, sim.env = design, spec, "icarus", None
+    sim.run_cmd = [sys.executable, "-c", "import time; time.sleep(60)"]  # the plusargs go to its argv
+    vectors = _vectors(design, spec, 40, np.random.default_rng(2))
+
+    def interrupt(signum, frame):
+        raise _Interrupt
+
+    previous = signal.signal(signal.SIGUSR1, interrupt)
+    # to the main thread, as a terminal's Ctrl-C reaches it (raise_signal in the timer's
+    # thread would not wake a main thread blocked on a lock)
+    timer = threading.Timer(1.0, signal.pthread_kill, (threading.main_thread().ident, signal.SIGUSR1))
+    t0 = time.monotonic()
+    try:
+        timer.start()
+        with pytest.raises(_Interrupt):
+            sim.run(vectors, chunk=10, jobs=2)  # 4 runs, 2 at a time
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGUSR1, previous)
+    assert time.monotonic() - t0 < 30, "the batch waited for its runs"
