@@ -46,8 +46,38 @@ class Terminated(KeyboardInterrupt):
     (temporary folders, half-written scene folders) runs for it too."""
 
 
+#: what an interrupt stops before it unwinds (tanspace.procs: the children that worker
+#: threads wait for, which would otherwise hold the exit until they end)
+_ON_INTERRUPT: list[Callable[[], None]] = []
+_INTERRUPTED = threading.Event()  # from the signal until guarded returns
+
+
+def interrupted() -> bool:
+    """Whether Ctrl-C or SIGTERM arrived and :func:`guarded` has not yet returned."""
+    return _INTERRUPTED.is_set()
+
+
+def on_interrupt(stop: Callable[[], None]) -> None:
+    """Have ``stop()`` run, in the main thread, when Ctrl-C or SIGTERM arrives under
+    :func:`guarded`, before the exception unwinds."""
+    if stop not in _ON_INTERRUPT:
+        _ON_INTERRUPT.append(stop)
+
+
+def _stop_all() -> None:
+    _INTERRUPTED.set()
+    for stop in _ON_INTERRUPT:
+        stop()
+
+
 def _terminated(signum: int, frame: object) -> None:
+    _stop_all()
     raise Terminated
+
+
+def _interrupted(signum: int, frame: object) -> None:
+    _stop_all()
+    raise KeyboardInterrupt
 
 
 def guarded(name: str, main: Callable[[], int]) -> int:
@@ -55,6 +85,10 @@ def guarded(name: str, main: Callable[[], int]) -> int:
     exception a bug (3). ``SystemExit`` (argparse's usage errors: 2) passes through."""
     in_main = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminated) if in_main else None
+    # Ctrl-C keeps Python's meaning, with the stops first (not where SIGINT is ignored)
+    own_sigint = in_main and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    if own_sigint:
+        signal.signal(signal.SIGINT, _interrupted)
     try:
         return main()
     except KeyboardInterrupt as exc:
@@ -63,5 +97,8 @@ def guarded(name: str, main: Callable[[], int]) -> int:
     except Exception as exc:  # the last handler: what no command catches is a bug
         return internal_error(name, exc)
     finally:
+        _INTERRUPTED.clear()
         if in_main:
             signal.signal(signal.SIGTERM, previous)
+        if own_sigint:
+            signal.signal(signal.SIGINT, signal.default_int_handler)

@@ -73,38 +73,67 @@ def test_short_stimulus_is_a_clear_error(tmp_path, sim):
     assert b"BATCH in=" not in res.stdout
 
 
-class _Interrupt(KeyboardInterrupt):
-    """What a Ctrl-C or SIGTERM raises in the main thread, sent here by SIGUSR1."""
-
-
-def test_an_interrupted_batch_stops_its_running_simulators_at_once(monkeypatch):
-    """The batch's pool used to wait for every simulator run it had started (minutes on a
-    large batch) before the interrupt got through; now it kills them. Each run here is a
-    60 s sleep standing in for the simulator."""
-    import signal
+def _sleeping_batch(design, spec):
+    """A BatchSim whose "simulator" is a 60 s sleep (no build); the plusargs go to its argv."""
     import sys
+
+    sim = BatchSim.__new__(BatchSim)
+    sim.variant, sim.spec, sim.sim, sim.env = design, spec, "icarus", None
+    sim.run_cmd = [sys.executable, "-c", "import time; time.sleep(60)"]
+    return sim
+
+
+def _signal_main_thread_in(seconds, signum):
+    """A timer that sends ``signum`` to the main thread, as a terminal's Ctrl-C reaches it
+    (raise_signal in the timer's thread would not wake a main thread blocked on a lock)."""
+    import signal
     import threading
+
+    return threading.Timer(seconds, signal.pthread_kill, (threading.main_thread().ident, signum))
+
+
+@pytest.mark.parametrize("where", ["main thread", "worker thread"])
+def test_sigterm_stops_a_batch_and_its_running_simulators_at_once(where):
+    """The batch's pool used to wait for every simulator run it had started (minutes on a
+    large batch) before SIGTERM got through, and so did the render, whose bands run
+    batches in a pool's threads. Under tanspace.exits.guarded it is 130 at once."""
+    import signal
     import time
+    from concurrent.futures import ThreadPoolExecutor
+
+    from tanspace import exits
 
     design, spec = DESIGNS[role("as_drawn").name], DEFAULT
-    sim = BatchSim.__new__(BatchSim)  # no build: the "simulator" is sleep
-    sim.variant, sim.spec, sim.sim, sim.env = design, spec, "icarus", None
-    sim.run_cmd = [sys.executable, "-c", "import time; time.sleep(60)"]  # the plusargs go to its argv
     vectors = _vectors(design, spec, 40, np.random.default_rng(2))
+    batch = _sleeping_batch(design, spec)
 
-    def interrupt(signum, frame):
-        raise _Interrupt
+    def command() -> int:
+        if where == "main thread":
+            batch.run(vectors, chunk=10, jobs=2)  # 4 runs, 2 at a time
+        else:
+            with ThreadPoolExecutor(max_workers=1) as pool:
+                pool.submit(batch.run, vectors, chunk=10, jobs=2).result()
+        return 0
 
-    previous = signal.signal(signal.SIGUSR1, interrupt)
-    # to the main thread, as a terminal's Ctrl-C reaches it (raise_signal in the timer's
-    # thread would not wake a main thread blocked on a lock)
-    timer = threading.Timer(1.0, signal.pthread_kill, (threading.main_thread().ident, signal.SIGUSR1))
+    timer = _signal_main_thread_in(1.0, signal.SIGTERM)
     t0 = time.monotonic()
     try:
         timer.start()
-        with pytest.raises(_Interrupt):
-            sim.run(vectors, chunk=10, jobs=2)  # 4 runs, 2 at a time
+        code = exits.guarded("test", command)
     finally:
         timer.cancel()
-        signal.signal(signal.SIGUSR1, previous)
-    assert time.monotonic() - t0 < 30, "the batch waited for its runs"
+    assert code == exits.INTERRUPTED
+    assert time.monotonic() - t0 < 30, "the interrupt waited for the simulator runs"
+    assert not exits.interrupted()  # the next command in this process starts children again
+
+
+def test_no_child_starts_while_an_interrupt_is_under_way(monkeypatch):
+    """A pool's next task, run after the interrupt killed the running children, must not
+    start a child of its own that the exit would wait for."""
+    import sys
+
+    from tanspace import exits, procs
+
+    monkeypatch.setattr(exits, "interrupted", lambda: True)
+    with pytest.raises(procs.Stopped):
+        procs.run([sys.executable, "-c", "pass"])

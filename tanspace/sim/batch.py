@@ -14,13 +14,13 @@ import hashlib
 import re
 import subprocess
 import tempfile
-import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from tanspace import procs
 from tanspace.model.rom import write_atomic
 from tanspace.model.spec import Spec
 from tanspace.registry import Design, Vectors
@@ -256,41 +256,6 @@ class Traffic:
         return [f"+gap={self.gap}", f"+bp={self.backpressure}", f"+seed={self.seed}"]
 
 
-class _Processes:
-    """The simulator runs of one batch, so that whatever ends the batch early (Ctrl-C,
-    SIGTERM, a chunk that failed) stops the others at once: the pool's threads would
-    otherwise wait for every run already started, minutes on a large batch."""
-
-    def __init__(self) -> None:
-        self._lock = threading.Lock()
-        self._running: set[subprocess.Popen] = set()
-        self._stopped = False
-
-    def run(self, cmd: list[str], env) -> tuple[int, bytes, bytes]:
-        """``cmd``'s exit code, stdout and stderr; :class:`_Stopped` once :meth:`stop` ran."""
-        with self._lock:
-            if self._stopped:
-                raise _Stopped()
-            proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
-            self._running.add(proc)
-        try:
-            out, err = proc.communicate()
-        finally:
-            with self._lock:
-                self._running.discard(proc)
-        return proc.returncode, out, err
-
-    def stop(self) -> None:
-        with self._lock:
-            self._stopped = True
-            for proc in self._running:
-                proc.kill()
-
-
-class _Stopped(Exception):
-    """A chunk not started because its batch ended early (never seen by a caller)."""
-
-
 class BatchSim:
     """One core at one format set on one simulator (its RTL, or with ``netlist`` that
     gate-level netlist): built once when made (cached across processes under
@@ -343,26 +308,26 @@ class BatchSim:
         # the stimulus and output files live in a temporary folder, outside the checkout,
         # removed however the run ends (short of SIGKILL, which leaves them to the system's
         # temporary-file cleanup)
-        processes = _Processes()
         with (
             tempfile.TemporaryDirectory(prefix="tanspace-batch-") as tmp,
             ThreadPoolExecutor(max_workers=max(1, jobs)) as pool,
         ):
             work = Path(tmp)
-            futures, runs = [], []
-            try:
-                for start in range(0, m, chunk):
-                    part = {k: v[start : start + chunk] for k, v in vectors.items()}
-                    futures.append(
-                        pool.submit(self._run_chunk, work / f"{tag}_{start}", start, part, traffic, processes)
-                    )
-                for fut in futures:
-                    runs.append(fut.result())
-                    if progress:
-                        progress(len(runs[-1].outputs))
-            except BaseException:
-                processes.stop()
-                raise
+            futures = [
+                pool.submit(
+                    self._run_chunk,
+                    work / f"{tag}_{start}",
+                    start,
+                    {k: v[start : start + chunk] for k, v in vectors.items()},
+                    traffic,
+                )
+                for start in range(0, m, chunk)
+            ]
+            runs = []
+            for fut in futures:
+                runs.append(fut.result())
+                if progress:
+                    progress(len(runs[-1].outputs))
         wall = time.perf_counter() - t0
         outputs = np.concatenate([r.outputs for r in runs]) if runs else np.zeros((0, 3), np.int64)
         cycles = sum(r.cycles for r in runs)
@@ -381,21 +346,21 @@ class BatchSim:
             log(f"RTL {variant.name} on {sim}: {m} vectors, {cycles} cycles, {wall:.2f} s on the batch path")
         return BatchResult(outputs, cycles, wall, latency)
 
-    def _run_chunk(self, base: Path, start: int, part: Vectors, traffic: Traffic, processes: _Processes) -> _Run:
-        """One simulator run on ``part`` (rows ``start``...), through files named from ``base``,
-        started and stopped through ``processes``."""
+    def _run_chunk(self, base: Path, start: int, part: Vectors, traffic: Traffic) -> _Run:
+        """One simulator run on ``part`` (rows ``start``...), through files named from ``base``;
+        an interrupt kills it (tanspace.procs)."""
         variant, spec, sim = self.variant, self.spec, self.sim
         n = len(part["A"])
         stim, out = Path(f"{base}.in.bin"), Path(f"{base}.out.hex")
         stim.write_bytes(input_bytes(part, variant, spec))
         t0 = time.perf_counter()
         cmd = [*self.run_cmd, f"+stim={stim}", f"+out={out}", f"+n={n}", *traffic.plusargs()]
-        _code, stdout, stderr = processes.run(cmd, self.env)
+        res = procs.run(cmd, env=self.env)
         seconds = time.perf_counter() - t0
-        found = _LINE.search(stdout)
+        found = _LINE.search(res.stdout)
         try:
             if not found:
-                tail = (stdout + stderr).decode(errors="replace").strip().splitlines()[-10:]
+                tail = (res.stdout + res.stderr).decode(errors="replace").strip().splitlines()[-10:]
                 what = f"{sim} batch run of {variant.name} ended without a result line"
                 raise RtlCheckFailed(f"{what}:\n" + "\n".join(tail))
             n_in, n_out, extra, n_cyc, f_in, f_out = (int(x) for x in found.groups())

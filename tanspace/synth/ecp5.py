@@ -31,7 +31,6 @@ import hashlib
 import json
 import os
 import statistics
-import subprocess
 import sys
 import threading
 import time
@@ -42,6 +41,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import TypeVar
 
+from tanspace import procs
 from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
 from tanspace.registry import CORES, DESIGNS, Design, get_design, variant_help
 from tanspace.sim.build import BUILD, HDL, generated, hdl_params, rom_files
@@ -219,7 +219,7 @@ def critical_path(report: dict) -> CriticalPath:
 
 
 def _run(cmd: list[str], work: Path, what: str) -> None:
-    res = subprocess.run(cmd, capture_output=True, text=True, cwd=work)
+    res = procs.run(cmd, cwd=work, text=True)  # an interrupt kills it: the seeds run in a pool
     if res.returncode != 0:
         raise SynthError(f"{what} failed (log in {work}): {(res.stdout + res.stderr)[-2000:]}")
 
