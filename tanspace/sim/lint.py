@@ -15,6 +15,7 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
+from tanspace import procs
 from tanspace.model.spec import DEFAULT, NAMED, WIDE
 from tanspace.registry import DESIGNS
 from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
@@ -68,7 +69,7 @@ def lint_rtl() -> int:
     env = verilator_env()
 
     def run(lint: Lint) -> tuple[Lint, list[str], bool]:
-        res = subprocess.run(lint[0], capture_output=True, text=True, env=env)
+        res = procs.run(lint[0], text=True, env=env)  # in a pool: an interrupt kills it
         out = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.startswith("%")]
         return lint, out, res.returncode == 0 and not out
 
