@@ -32,6 +32,7 @@ import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from tanspace.inputs import int_at_least
 from tanspace.model.spec import DEFAULT_NAME, NAMED, Spec
 from tanspace.registry import DESIGNS, Design
 from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
@@ -177,13 +178,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variant", action="append", choices=sorted(DESIGNS), help="one core (repeatable); default all")
     ap.add_argument("--task", action="append", choices=list(TASKS), help="one task (repeatable); default all")
     ap.add_argument("--spec", default=DEFAULT_NAME, choices=sorted(NAMED), help=f"format set (default: {DEFAULT_NAME})")
-    ap.add_argument("--depth", type=int, default=None, help="induction depth (default: per task)")
-    ap.add_argument("--latency", type=int, default=None, help="prove this latency instead of the registry's")
+    ap.add_argument("--depth", type=int_at_least(1), default=None, help="induction depth (default: per task)")
+    ap.add_argument(
+        "--latency", type=int_at_least(1), default=None, help="prove this latency instead of the registry's"
+    )
     args = ap.parse_args(argv)
-    for option, value in (("--depth", args.depth), ("--latency", args.latency)):
-        if value is not None and value < 1:
-            print(f"formal: error: {option} {value}: expected at least 1", file=sys.stderr)
-            return 2
     try:
         _tool("yowasp-sby")
     except FormalError as exc:

@@ -1,14 +1,33 @@
-"""The user-input errors every command shares: :class:`InputError` (exit 2, one line)
-and the check that an output path can be written, before any work."""
+"""The user-input errors every command shares: :class:`InputError` (exit 2, one line),
+the check that an output path can be written, before any work, and the integer options'
+lower bounds (:func:`int_at_least`, refused by argparse: one line, exit 2)."""
 
 from __future__ import annotations
 
+import argparse
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 
 class InputError(ValueError):
     """Bad user input: the message is one line naming the file, row or value."""
+
+
+def int_at_least(low: int) -> Callable[[str], int]:
+    """An argparse ``type``: an integer of at least ``low``."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            value = None
+        if value is None or value < low:
+            want = "a non-negative integer" if low == 0 else f"an integer of at least {low}"
+            raise argparse.ArgumentTypeError(f"{text}: expected {want}")
+        return value
+
+    return parse
 
 
 def writable_target(path: Path, what: str, folder: bool = False) -> None:

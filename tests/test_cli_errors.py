@@ -271,18 +271,30 @@ def test_a_table_deeper_than_block_ram_is_refused_before_synthesis(capsys, monke
 @pytest.mark.parametrize(
     "argv, line",
     [
-        (["synth", "--jobs", "0", "--variant", "pipe"], "synth: error: --jobs 0: expected at least 1"),
-        (["gate", "--seed", "-1", "--variant", "pipe"], "gate: error: --seed -1: expected a non-negative integer"),
-        (["gate", "--vectors", "0", "--variant", "pipe"], "gate: error: --vectors 0: expected at least 1"),
-        (["formal", "--depth", "0", "--variant", "pipe"], "formal: error: --depth 0: expected at least 1"),
+        (["synth", "--jobs", "0", "--variant", "pipe"], "argument --jobs: 0: expected an integer of at least 1"),
+        (["gate", "--seed", "-1", "--variant", "pipe"], "argument --seed: -1: expected a non-negative integer"),
+        (["gate", "--vectors", "0", "--variant", "pipe"], "argument --vectors: 0: expected an integer of at least 1"),
+        (["formal", "--depth", "0", "--variant", "pipe"], "argument --depth: 0: expected an integer of at least 1"),
         # a latency below 1 once made a proof that passed: the shell's watch window had no bits
-        (["formal", "--latency", "-1", "--variant", "pipe"], "formal: error: --latency -1: expected at least 1"),
-        (["mutants", "--only", "no such mutant"], "mutants: error: --only 'no such mutant': no mutant's name"),
+        (
+            ["formal", "--latency", "-1", "--variant", "pipe"],
+            "argument --latency: -1: expected an integer of at least 1",
+        ),
     ],
 )
-def test_a_tools_bad_number_is_one_line_before_any_work(capsys, argv, line):
-    code, err = run(capsys, *argv)
-    assert code == 2 and err.strip().splitlines() == [err.strip()] and line in err, err
+def test_a_tools_bad_number_is_a_usage_error_before_any_work(capsys, argv, line):
+    """argparse's refusal (tanspace.inputs.int_at_least), as for --size and --spec: the
+    usage, then one error line."""
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert stop.value.code == 2 and line in err[-1] and sum("error:" in ln for ln in err) == 1, err
+
+
+def test_a_mutant_filter_that_matches_nothing_is_one_line(capsys):
+    code, err = run(capsys, "mutants", "--only", "no such mutant")
+    assert code == 2 and err.strip().splitlines() == [err.strip()], err
+    assert "mutants: error: --only 'no such mutant': no mutant's name" in err
 
 
 def test_docs_without_renders_is_one_line(tmp_path, capsys):

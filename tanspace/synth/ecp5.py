@@ -42,6 +42,7 @@ from pathlib import Path
 from typing import TypeVar
 
 from tanspace import procs
+from tanspace.inputs import int_at_least
 from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
 from tanspace.registry import CORES, DESIGNS, Design, get_design, variant_help
 from tanspace.sim.build import BUILD, HDL, generated, hdl_params, rom_files
@@ -460,11 +461,9 @@ def synth_verb(
     ap.add_argument("--spec", default=DEFAULT_NAME, help=SPEC_HELP)
     ap.add_argument("--force", action="store_true", help="ignore the cache")
     if jobs:
-        ap.add_argument("--jobs", type=int, default=2, help="place-and-route runs at once (default 2)")
+        ap.add_argument("--jobs", type=int_at_least(1), default=2, help="place-and-route runs at once (default 2)")
     args = ap.parse_args(argv)
     try:
-        if jobs and args.jobs < 1:
-            raise ValueError(f"--jobs {args.jobs}: expected at least 1")
         names = args.variant or (list(DESIGNS) if synth_only else CORES)
         designs = [get_design(n, include_synth_only=synth_only) for n in names]
         spec = parse_spec(args.spec)

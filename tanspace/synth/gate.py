@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tanspace.inputs import int_at_least
 from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
 from tanspace.registry import CORES, Design, Vectors, get_design, variant_help
@@ -100,8 +101,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="Gate-level simulation of the synthesised cores against the model")
     ap.add_argument("--variant", action="append", help=variant_help() + "; repeatable")
     ap.add_argument("--spec", default=DEFAULT_NAME, help=SPEC_HELP)
-    ap.add_argument("--vectors", type=int, default=100_000, help="random vectors per core (default 100000)")
-    ap.add_argument("--seed", type=int, default=1, help="their seed (default 1)")
+    ap.add_argument("--vectors", type=int_at_least(1), default=100_000, help="random vectors per core (default 100000)")
+    ap.add_argument("--seed", type=int_at_least(0), default=1, help="their seed (default 1)")
     args = ap.parse_args(argv)
     try:
         names = args.variant or CORES
@@ -111,12 +112,6 @@ def main(argv: list[str] | None = None) -> int:
             check_fits_block_ram(v, spec)
     except ValueError as exc:
         print(f"gate: error: {exc}", file=sys.stderr)
-        return 2
-    if args.vectors < 1:
-        print(f"gate: error: --vectors {args.vectors}: expected at least 1", file=sys.stderr)
-        return 2
-    if args.seed < 0:
-        print(f"gate: error: --seed {args.seed}: expected a non-negative integer", file=sys.stderr)
         return 2
     t0 = time.perf_counter()
     failed = 0
