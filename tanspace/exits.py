@@ -13,7 +13,8 @@ import signal
 import sys
 import threading
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 
 OK = 0
 CHECK_FAILED = 1
@@ -50,6 +51,8 @@ class Terminated(KeyboardInterrupt):
 #: threads wait for, which would otherwise hold the exit until they end)
 _ON_INTERRUPT: list[Callable[[], None]] = []
 _INTERRUPTED = threading.Event()  # from the signal until guarded returns
+_DEFERRING = [0]  # the main thread's depth in interrupts_deferred
+_PENDING: list[type[KeyboardInterrupt]] = []  # what arrived there, raised at its end
 
 
 def interrupted() -> bool:
@@ -70,14 +73,40 @@ def _stop_all() -> None:
         stop()
 
 
-def _terminated(signum: int, frame: object) -> None:
+@contextmanager
+def interrupts_deferred() -> Iterator[None]:
+    """In the main thread, an interrupt that arrives inside the block runs its stops at
+    once and raises at the block's end (tanspace.procs: raised inside Popen, it would lose
+    the child it had just started). Elsewhere it does nothing: handlers run in the main
+    thread."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    _DEFERRING[0] += 1
+    try:
+        yield
+    finally:
+        _DEFERRING[0] -= 1
+        if not _DEFERRING[0] and _PENDING:
+            kind = _PENDING[0]
+            _PENDING.clear()
+            raise kind
+
+
+def _raise_or_defer(kind: type[KeyboardInterrupt]) -> None:
     _stop_all()
-    raise Terminated
+    if _DEFERRING[0]:
+        _PENDING.append(kind)
+        return
+    raise kind
+
+
+def _terminated(signum: int, frame: object) -> None:
+    _raise_or_defer(Terminated)
 
 
 def _interrupted(signum: int, frame: object) -> None:
-    _stop_all()
-    raise KeyboardInterrupt
+    _raise_or_defer(KeyboardInterrupt)
 
 
 def guarded(name: str, main: Callable[[], int]) -> int:
@@ -98,6 +127,7 @@ def guarded(name: str, main: Callable[[], int]) -> int:
         return internal_error(name, exc)
     finally:
         _INTERRUPTED.clear()
+        _PENDING.clear()
         if in_main:
             signal.signal(signal.SIGTERM, previous)
         if own_sigint:

@@ -29,8 +29,14 @@ def run(cmd: list[str], *, cwd: Path | None = None, env=None, text: bool = False
     with _LOCK:  # checked and started under the lock the stop takes: none slips past it
         if exits.interrupted():
             raise Stopped(f"{cmd[0]}: not started, interrupted")
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=cwd, env=env, text=text)
-        _RUNNING.add(proc)
+        with exits.interrupts_deferred():  # a child started is a child the stop sees
+            proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=cwd, env=env, text=text)
+            _RUNNING.add(proc)
+            if exits.interrupted():  # the stop ran while Popen started it, before it was added
+                _RUNNING.discard(proc)
+                proc.kill()
+                proc.communicate()
+                raise Stopped(f"{cmd[0]}: killed as it started, interrupted")
     try:
         out, err = proc.communicate()
     finally:

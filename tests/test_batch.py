@@ -137,3 +137,41 @@ def test_no_child_starts_while_an_interrupt_is_under_way(monkeypatch):
     monkeypatch.setattr(exits, "interrupted", lambda: True)
     with pytest.raises(procs.Stopped):
         procs.run([sys.executable, "-c", "pass"])
+
+
+def test_an_interrupt_while_a_child_starts_kills_that_child(monkeypatch):
+    """A signal handled in the main thread while Popen is starting a child used to raise
+    out of Popen before the child was registered: the stop missed it and it ran on, an
+    orphan, for as long as its run takes."""
+    import signal
+    import subprocess
+    import sys
+
+    from tanspace import exits, procs
+
+    started = []
+    real_popen = subprocess.Popen
+
+    def popen_then_signal(*args, **kwargs):
+        proc = real_popen(*args, **kwargs)
+        started.append(proc)
+        signal.raise_signal(signal.SIGTERM)  # its handler runs here, before Popen returns
+        return proc
+
+    monkeypatch.setattr(procs.subprocess, "Popen", popen_then_signal)
+
+    def command() -> int:
+        procs.run([sys.executable, "-c", "import time; time.sleep(60)"])
+        return 0
+
+    try:
+        assert exits.guarded("test", command) == exits.INTERRUPTED
+        (child,) = started
+        try:
+            child.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            pytest.fail("the child started during the interrupt still runs")
+    finally:
+        for proc in started:
+            proc.kill()
+            proc.wait()
