@@ -1,21 +1,32 @@
 """Child processes that an interrupt stops at once: a simulator, a synthesis or a
-place-and-route run started from a pool's worker thread.
+place-and-route run started from a pool's worker thread, and a simulator's build.
 
 Ctrl-C or SIGTERM raises in the main thread, but the pool it unwinds through waits for
 its workers, and they for their children: a batch of vectors or a seed of nextpnr held
-the exit for minutes. :func:`run` starts children that :mod:`tanspace.exits` kills
-before the exception unwinds, and starts none while an interrupt is under way."""
+the exit for minutes. A SIGTERM sent to tanspace alone reaches none of its children,
+and a build's make and compilers ran on after the exit, into the folder the next run
+builds in. :func:`started` and :func:`run` start children that :mod:`tanspace.exits`
+stops, with every process below them, before the exception unwinds, and start none
+while an interrupt is under way."""
 
 from __future__ import annotations
 
+import os
+import signal
 import subprocess
 import threading
+from collections import defaultdict
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 from tanspace import exits
 
 _LOCK = threading.RLock()  # re-entrant: the interrupt's stop runs in the main thread, wherever it is
-_RUNNING: set[subprocess.Popen] = set()
+_RUNNING: dict[subprocess.Popen, signal.Signals] = {}  # each child, and the signal that stops it
+
+#: how long a child stopped by a signal it handles (make: SIGTERM) may take to clean up (seconds)
+STOP_WAIT_S = 10.0
 
 
 class Stopped(Exception):
@@ -23,33 +34,86 @@ class Stopped(Exception):
     caller sees: this one ends a worker thread)."""
 
 
-def run(cmd: list[str], *, cwd: Path | None = None, env=None, text: bool = False) -> subprocess.CompletedProcess:
-    """``subprocess.run(cmd, capture_output=True)``, killed by an interrupt under
-    :func:`tanspace.exits.guarded`."""
+def _descendants(pid: int) -> list[int]:
+    """The processes below ``pid`` (Linux's /proc; elsewhere none)."""
+    children: dict[int, list[int]] = defaultdict(list)
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:  # the name, in parentheses, may hold spaces: the parent's pid follows the last ")"
+            parent = int(stat.read_text().rsplit(")", 1)[1].split()[1])
+        except (OSError, IndexError, ValueError):
+            continue  # ended while listed
+        children[parent].append(int(stat.parent.name))
+    found, todo = [], [pid]
+    while todo:
+        below = children.get(todo.pop(), [])
+        found += below
+        todo += below
+    return found
+
+
+def _stop(proc: subprocess.Popen, sig: signal.Signals) -> None:
+    """Send ``sig`` to ``proc`` and to every process below it (make's compilers too)."""
+    if proc.poll() is not None:
+        return
+    for pid in [*_descendants(proc.pid), proc.pid]:  # listed first: signalled, they are reparented
+        try:
+            os.kill(pid, sig)
+        except ProcessLookupError:
+            pass
+
+
+@contextmanager
+def started(
+    cmd: list[str],
+    *,
+    cwd: Path | None = None,
+    env=None,
+    text: bool = False,
+    stop_with: signal.Signals = signal.SIGKILL,
+) -> Iterator[subprocess.Popen]:
+    """``subprocess.Popen(cmd)``, its output piped, for the block's caller to read; an
+    interrupt under :func:`tanspace.exits.guarded`, or an exception that leaves the
+    block while it runs, sends ``stop_with`` to it and to every process below it.
+    SIGTERM for one that cleans up after itself (make deletes what it had half
+    written), waited for up to ``STOP_WAIT_S``; SIGKILL for the rest."""
     with _LOCK:  # checked and started under the lock the stop takes: none slips past it
         if exits.interrupted():
             raise Stopped(f"{cmd[0]}: not started, interrupted")
         with exits.interrupts_deferred():  # a child started is a child the stop sees
             proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=cwd, env=env, text=text)
-            _RUNNING.add(proc)
+            _RUNNING[proc] = stop_with
             if exits.interrupted():  # the stop ran while Popen started it, before it was added
-                _RUNNING.discard(proc)
-                proc.kill()
+                del _RUNNING[proc]
+                _stop(proc, stop_with)
                 proc.communicate()
-                raise Stopped(f"{cmd[0]}: killed as it started, interrupted")
+                raise Stopped(f"{cmd[0]}: stopped as it started, interrupted")
     try:
-        out, err = proc.communicate()
+        yield proc
+    except BaseException:
+        _stop(proc, stop_with)
+        try:
+            proc.communicate(timeout=STOP_WAIT_S)
+        except subprocess.TimeoutExpired:
+            pass
+        raise
     finally:
         with _LOCK:
-            _RUNNING.discard(proc)
+            _RUNNING.pop(proc, None)
+
+
+def run(cmd: list[str], *, cwd: Path | None = None, env=None, text: bool = False) -> subprocess.CompletedProcess:
+    """``subprocess.run(cmd, capture_output=True)``, killed by an interrupt under
+    :func:`tanspace.exits.guarded`."""
+    with started(cmd, cwd=cwd, env=env, text=text) as proc:
+        out, err = proc.communicate()
     return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
 
 
 def stop_running() -> None:
-    """Kill every child :func:`run` started that is still running."""
+    """Stop every child :func:`started` started that is still running, and what runs below it."""
     with _LOCK:
-        for proc in _RUNNING:
-            proc.kill()
+        for proc, sig in list(_RUNNING.items()):
+            _stop(proc, sig)
 
 
 exits.on_interrupt(stop_running)

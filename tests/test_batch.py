@@ -175,3 +175,37 @@ def test_an_interrupt_while_a_child_starts_kills_that_child(monkeypatch):
         for proc in started:
             proc.kill()
             proc.wait()
+
+
+def test_sigterm_stops_a_build_and_what_runs_below_it(tmp_path):
+    """A build is make and its compilers, below the simulator's build command: SIGTERM
+    to tanspace alone reached none of them, the exit waited for the build to end, and
+    had it not waited they would have run on, into the folder the next run builds in.
+    Each process below the build gets SIGTERM (make's cue to delete what it had half
+    written) within seconds."""
+    import signal
+    import sys
+    import time
+
+    from tanspace import exits
+    from tanspace.sim import batch
+
+    marker = tmp_path / "compiler stopped"
+    on_term = f"lambda *a: (pathlib.Path({str(marker)!r}).touch(), sys.exit(1))"
+    compiler = f"import pathlib, signal, sys, time; signal.signal(signal.SIGTERM, {on_term}); time.sleep(30)"
+    build = f"import subprocess, sys; subprocess.run([sys.executable, '-c', {compiler!r}])"
+
+    def command() -> int:
+        batch._run_saying([sys.executable, "-c", build], None, tmp_path, None, "building")
+        return 0
+
+    timer = _signal_main_thread_in(1.5, signal.SIGTERM)
+    t0 = time.monotonic()
+    try:
+        timer.start()
+        code = exits.guarded("test", command)
+    finally:
+        timer.cancel()
+    assert code == exits.INTERRUPTED
+    assert time.monotonic() - t0 < 20, "the interrupt waited for the build"
+    assert marker.exists(), "the process below the build command got no SIGTERM"

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import re
+import signal
 import subprocess
 import tempfile
 import time
@@ -100,7 +101,8 @@ def _run_saying(cmd: list[str], env, cwd: Path, log, what: str) -> subprocess.Co
     """``subprocess.run(cmd)``, its output captured; with ``log``, a line every
     BUILD_HEARTBEAT_S seconds while it runs ("<what> (20 s)")."""
     t0 = time.perf_counter()
-    with subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=cwd) as proc:
+    # SIGTERM on an interrupt: make deletes what it had half built, then stops its compilers
+    with procs.started(cmd, env=env, cwd=cwd, text=True, stop_with=signal.SIGTERM) as proc:
         while True:
             try:
                 out, err = proc.communicate(timeout=BUILD_HEARTBEAT_S)
