@@ -92,13 +92,29 @@ def _signal_main_thread_in(seconds, signum):
     return threading.Timer(seconds, signal.pthread_kill, (threading.main_thread().ident, signum))
 
 
+def _terminated_after(seconds, command):
+    """``exits.guarded(command)`` with SIGTERM to the main thread after ``seconds``:
+    (its code, the seconds it took)."""
+    import signal
+    import time
+
+    from tanspace import exits
+
+    timer = _signal_main_thread_in(seconds, signal.SIGTERM)
+    t0 = time.monotonic()
+    try:
+        timer.start()
+        code = exits.guarded("test", command)
+    finally:
+        timer.cancel()
+    return code, time.monotonic() - t0
+
+
 @pytest.mark.parametrize("where", ["main thread", "worker thread"])
 def test_sigterm_stops_a_batch_and_its_running_simulators_at_once(where):
     """The batch's pool used to wait for every simulator run it had started (minutes on a
     large batch) before SIGTERM got through, and so did the render, whose bands run
     batches in a pool's threads. Under tanspace.exits.guarded it is 130 at once."""
-    import signal
-    import time
     from concurrent.futures import ThreadPoolExecutor
 
     from tanspace import exits
@@ -115,15 +131,9 @@ def test_sigterm_stops_a_batch_and_its_running_simulators_at_once(where):
                 pool.submit(batch.run, vectors, chunk=10, jobs=2).result()
         return 0
 
-    timer = _signal_main_thread_in(1.0, signal.SIGTERM)
-    t0 = time.monotonic()
-    try:
-        timer.start()
-        code = exits.guarded("test", command)
-    finally:
-        timer.cancel()
+    code, seconds = _terminated_after(1.0, command)
     assert code == exits.INTERRUPTED
-    assert time.monotonic() - t0 < 30, "the interrupt waited for the simulator runs"
+    assert seconds < 30, "the interrupt waited for the simulator runs"
     assert not exits.interrupted()  # the next command in this process starts children again
 
 
@@ -183,9 +193,7 @@ def test_sigterm_stops_a_build_and_what_runs_below_it(tmp_path):
     had it not waited they would have run on, into the folder the next run builds in.
     Each process below the build gets SIGTERM (make's cue to delete what it had half
     written) within seconds."""
-    import signal
     import sys
-    import time
 
     from tanspace import exits
     from tanspace.sim import batch
@@ -199,13 +207,7 @@ def test_sigterm_stops_a_build_and_what_runs_below_it(tmp_path):
         batch._run_saying([sys.executable, "-c", build], None, tmp_path, None, "building")
         return 0
 
-    timer = _signal_main_thread_in(1.5, signal.SIGTERM)
-    t0 = time.monotonic()
-    try:
-        timer.start()
-        code = exits.guarded("test", command)
-    finally:
-        timer.cancel()
+    code, seconds = _terminated_after(1.5, command)
     assert code == exits.INTERRUPTED
-    assert time.monotonic() - t0 < 20, "the interrupt waited for the build"
+    assert seconds < 20, "the interrupt waited for the build"
     assert marker.exists(), "the process below the build command got no SIGTERM"
