@@ -62,6 +62,15 @@ def _stop(proc: subprocess.Popen, sig: signal.Signals) -> None:
             pass
 
 
+def _stop_and_reap(proc: subprocess.Popen, sig: signal.Signals) -> None:
+    """:func:`_stop`, then wait for ``proc`` (reading its pipes) up to ``STOP_WAIT_S``."""
+    _stop(proc, sig)
+    try:
+        proc.communicate(timeout=STOP_WAIT_S)
+    except subprocess.TimeoutExpired:
+        pass
+
+
 @contextmanager
 def started(
     cmd: list[str],
@@ -84,17 +93,12 @@ def started(
             _RUNNING[proc] = stop_with
             if exits.interrupted():  # the stop ran while Popen started it, before it was added
                 del _RUNNING[proc]
-                _stop(proc, stop_with)
-                proc.communicate()
+                _stop_and_reap(proc, stop_with)
                 raise Stopped(f"{cmd[0]}: stopped as it started, interrupted")
     try:
         yield proc
     except BaseException:
-        _stop(proc, stop_with)
-        try:
-            proc.communicate(timeout=STOP_WAIT_S)
-        except subprocess.TimeoutExpired:
-            pass
+        _stop_and_reap(proc, stop_with)
         raise
     finally:
         with _LOCK:
