@@ -7,7 +7,7 @@ the exit for minutes. A SIGTERM sent to tanspace alone reaches none of its child
 and a build's make and compilers ran on after the exit, into the folder the next run
 builds in. :func:`started` and :func:`run` start children that :mod:`tanspace.exits`
 stops, with every process below them, before the exception unwinds, and start none
-while an interrupt is under way."""
+while an interrupt is under way; the stop ends every other process below tanspace too."""
 
 from __future__ import annotations
 
@@ -51,15 +51,18 @@ def _descendants(pid: int) -> list[int]:
     return found
 
 
-def _stop(proc: subprocess.Popen, sig: signal.Signals) -> None:
-    """Send ``sig`` to ``proc`` and to every process below it (make's compilers too)."""
-    if proc.poll() is not None:
-        return
-    for pid in [*_descendants(proc.pid), proc.pid]:  # listed first: signalled, they are reparented
+def _signal(pids: list[int], sig: signal.Signals) -> None:
+    for pid in pids:
         try:
             os.kill(pid, sig)
         except ProcessLookupError:
-            pass
+            pass  # ended since it was listed
+
+
+def _stop(proc: subprocess.Popen, sig: signal.Signals) -> None:
+    """Send ``sig`` to ``proc`` and to every process below it (make's compilers too)."""
+    if proc.poll() is None:
+        _signal([*_descendants(proc.pid), proc.pid], sig)  # listed first: signalled, they are reparented
 
 
 def _stop_and_reap(proc: subprocess.Popen, sig: signal.Signals) -> None:
@@ -114,10 +117,13 @@ def run(cmd: list[str], *, cwd: Path | None = None, env=None, text: bool = False
 
 
 def stop_running() -> None:
-    """Stop every child :func:`started` started that is still running, and what runs below it."""
+    """Stop every child :func:`started` started that is still running, and what runs below
+    it; then send SIGTERM to every other process below this one (the compilers and
+    simulators cocotb-test starts, which no handle here reaches)."""
     with _LOCK:
         for proc, sig in list(_RUNNING.items()):
             _stop(proc, sig)
+        _signal(_descendants(os.getpid()), signal.SIGTERM)
 
 
 exits.on_interrupt(stop_running)

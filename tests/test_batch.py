@@ -187,13 +187,16 @@ def test_an_interrupt_while_a_child_starts_kills_that_child(monkeypatch):
             proc.wait()
 
 
-def test_sigterm_stops_a_build_and_what_runs_below_it(tmp_path):
+@pytest.mark.parametrize("started_by", ["the batch build", "another library"])
+def test_sigterm_stops_a_build_and_what_runs_below_it(tmp_path, started_by):
     """A build is make and its compilers, below the simulator's build command: SIGTERM
-    to tanspace alone reached none of them, the exit waited for the build to end, and
-    had it not waited they would have run on, into the folder the next run builds in.
-    Each process below the build gets SIGTERM (make's cue to delete what it had half
-    written) within seconds."""
+    to tanspace alone reached none of them, the exit waited for the batch build to end,
+    and cocotb-test's builds (started by cocotb-test, not by tanspace.procs) ran on after
+    it, into the folder the next run builds in. Each process below tanspace gets SIGTERM
+    (make's cue to delete what it had half written) within seconds."""
+    import subprocess
     import sys
+    import time
 
     from tanspace import exits
     from tanspace.sim import batch
@@ -201,13 +204,19 @@ def test_sigterm_stops_a_build_and_what_runs_below_it(tmp_path):
     marker = tmp_path / "compiler stopped"
     on_term = f"lambda *a: (pathlib.Path({str(marker)!r}).touch(), sys.exit(1))"
     compiler = f"import pathlib, signal, sys, time; signal.signal(signal.SIGTERM, {on_term}); time.sleep(30)"
-    build = f"import subprocess, sys; subprocess.run([sys.executable, '-c', {compiler!r}])"
+    build = [sys.executable, "-c", f"import subprocess, sys; subprocess.run([sys.executable, '-c', {compiler!r}])"]
 
     def command() -> int:
-        batch._run_saying([sys.executable, "-c", build], None, tmp_path, None, "building")
+        if started_by == "the batch build":
+            batch._run_saying(build, None, tmp_path, None, "building")
+        else:
+            subprocess.run(build, capture_output=True)
         return 0
 
     code, seconds = _terminated_after(1.5, command)
     assert code == exits.INTERRUPTED
     assert seconds < 20, "the interrupt waited for the build"
+    deadline = time.monotonic() + 10
+    while not marker.exists() and time.monotonic() < deadline:
+        time.sleep(0.1)
     assert marker.exists(), "the process below the build command got no SIGTERM"
