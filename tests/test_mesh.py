@@ -10,9 +10,10 @@ from PIL import Image
 
 from tanspace.cli import main
 from tanspace.mesh.camera import View
-from tanspace.mesh.frames import mesh_frames
+from tanspace.mesh.frames import mesh_frames, point_frames, uv_winding
 from tanspace.mesh.load import MeshError, load_mesh
-from tanspace.mesh.rebake import D, footprint_bound
+from tanspace.mesh.rebake import footprint_bound
+from tanspace.mesh.rulemeshes import RULE_MESHES
 from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
 from tanspace.model import rows
 from tanspace.model.bounds import f9_bound_lsb, f9_unsaturated
@@ -49,7 +50,7 @@ def test_obj_and_gltf_give_the_same_mesh_and_frames(assets, name):
         np.testing.assert_allclose(m.uv, ref.uv, atol=1e-6)
         np.testing.assert_allclose(f.normals, fref.normals, atol=1e-6)
         np.testing.assert_allclose(f.tangents, fref.tangents, atol=1e-5)
-        np.testing.assert_equal(f.handedness, fref.handedness)
+        np.testing.assert_equal(f.signs, fref.signs)
     assert meshes["glb"].materials[0].map_data is not None  # embedded, not a file
     assert meshes["gltf"].materials[0].map_path == assets[name]["map"]
 
@@ -79,13 +80,63 @@ def test_uv_conventions(tmp_path):
     np.testing.assert_allclose(top[0], [0.6, 0.0, 0.8])
 
 
-def test_degenerate_uv_triangle_inherits_a_frame(assets):
+def test_seam_meshs_zero_uv_triangle_has_its_neighbours_handedness(assets):
+    """The seam mesh's zero-UV-area triangle shares no welded edge with its neighbours
+    (its three UVs sit on one corner's), so no MikkTSpace group reaches it: its corners
+    keep the default frame, T = (1, 0, 0) with sign -1, as Blender leaves them
+    (tests/test_mikktspace.py). That sign is its neighbours' (the cylinder's UVs wind
+    the other way round every triangle): the handedness does not flip on that triangle
+    (the old inheritance gave it +1 against their -1, mirroring the map's x there)."""
     mesh = load_mesh(assets["seam"]["obj"])
     f = mesh_frames(mesh)
-    assert f.degenerate_uv == 1
-    assert f.inherited >= 1
-    np.testing.assert_allclose(rows.norm(f.tangents), 1.0)
-    np.testing.assert_allclose(rows.dot(f.tangents, f.normals), 0.0, atol=1e-12)
+    assert f.degenerate_uv == 1 and f.inherited == 3
+    tri = int(np.flatnonzero(uv_winding(mesh) == 0)[0])
+    own = mesh.face_corner[tri]
+    np.testing.assert_equal(f.tangents[own], np.tile([1.0, 0.0, 0.0], (3, 1)))
+    np.testing.assert_equal(f.signs[own], -1.0)
+    others = np.setdiff1d(np.arange(len(mesh.corners)), own)
+    np.testing.assert_equal(f.signs[others], -1.0)
+
+
+def test_bitangent_follows_dp_dv(assets):
+    """B (sign N x T, as the decode builds it at each triangle's centre) points along the
+    triangle's own dP/dv, from its positions and UVs alone, on every triangle with a UV
+    area of its own: a handedness reversed everywhere would point it the other way."""
+    for name in TEST_MESHES:
+        mesh = load_mesh(assets[name]["obj"])
+        f = mesh_frames(mesh)
+        good = np.flatnonzero(f.uv_winding != 0)
+        t, b, n = point_frames(mesh, f, good, np.full((good.size, 3), 1.0 / 3.0))
+        p, uv = mesh.positions[mesh.faces[good]], mesh.uv[mesh.faces[good]]
+        e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+        d1, d2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+        det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+        dp_dv = (e2 * d1[:, :1] - e1 * d2[:, :1]) / det[:, None]
+        cos = rows.dot(b, dp_dv) / (rows.norm(b) * rows.norm(dp_dv))
+        assert (cos > 0.5).all(), f"{name}: B against dP/dv down to cos {cos.min():.3f}"
+
+
+def test_zero_uv_triangle_reached_takes_its_neighbours_tangent():
+    """A zero-UV-area triangle that shares a welded edge with good neighbours (the rule
+    mesh ``degenerate``: collinear UVs) has no tangent of its own: its two corners on
+    that edge take exactly the tangent and sign of the neighbour's corners at the same
+    vertices (their group's), not some direction perpendicular to N."""
+    mesh = RULE_MESHES["degenerate"].build()
+    f = mesh_frames(mesh)
+    zero = np.flatnonzero(uv_winding(mesh) == 0)
+    checked = 0
+    for tri in zero:
+        for i in range(3):
+            a, b = mesh.faces[tri, i], mesh.faces[tri, (i + 1) % 3]
+            across = [k for k in range(mesh.triangles) if k != tri and {a, b} <= set(mesh.faces[k].tolist())]
+            for k in across:
+                for vert in (a, b):
+                    mine = mesh.face_corner[tri, list(mesh.faces[tri]).index(vert)]
+                    theirs = mesh.face_corner[k, list(mesh.faces[k]).index(vert)]
+                    np.testing.assert_array_equal(f.tangents[mine], f.tangents[theirs])
+                    assert f.signs[mine] == f.signs[theirs]
+                    checked += 1
+    assert checked == 4, "the rule mesh's two collinear-UV triangles each share one edge"
 
 
 def test_computed_tangents_follow_the_uvs(assets):
@@ -93,10 +144,10 @@ def test_computed_tangents_follow_the_uvs(assets):
     B around the tube), the computed tangents are it, up to the mesh's facets."""
     mesh = load_mesh(assets["torus"]["obj"])
     f = mesh_frames(mesh)
-    phi = mesh.uv[:, 0] * 2 * np.pi
+    phi = mesh.uv[mesh.corners, 0] * 2 * np.pi
     t_exact = np.stack([-np.sin(phi), np.cos(phi), 0 * phi], axis=1)
     assert np.degrees(np.arccos(np.clip(rows.dot(f.tangents, t_exact), -1, 1))).max() < 3.0
-    assert (f.handedness == f.handedness[0]).all()
+    assert (f.signs == f.signs[0]).all()
 
 
 # ---- the re-bake ------------------------------------------------------------------------------------------
@@ -109,18 +160,19 @@ def _scene(path: Path, mirror_x: bool, view=(30.0, 20.0), size=(160, 160)):
 
 def test_mirror_flip_removes_the_mirrored_meshs_conflicts(assets):
     """Every covered texel of the mirrored mesh serves both halves; without the flip
-    each conflicts, with it none does (the halves are exact mirror images across x = 0)."""
+    nearly each conflicts (all but those whose n'x is within a quarter degree of 0), with
+    it none does (the halves are exact mirror images across x = 0)."""
     plain = _scene(assets["mirrored"]["obj"], False).baked[0].counts
     flipped = _scene(assets["mirrored"]["obj"], True).baked[0].counts
     assert plain["shared"] == plain["covered"] > 40_000
-    assert plain["conflicting"] == plain["shared"]
+    assert plain["conflicting"] > 0.95 * plain["shared"]
     assert flipped["conflicting"] == 0 and flipped["conflicting_without_flip"] == plain["conflicting"]
 
 
 def _dot_errors(scene):
     """Per shaded dot product (L then H per pixel) with pipe's bit-exact model: the
-    error against float TBN shading with the mesh's frame, its derived bound, and the
-    error with the original map; with each pixel's cause."""
+    error against the truth (the map's MikkTSpace decode, shaded in object space), its
+    derived bound, and the error with the original map; with each pixel's cause."""
     spec, pipe = DEFAULT, get_design("pipe")
     band = scene.band((0, scene.height), pipe.blocks)
     geo = band.geo
@@ -138,20 +190,11 @@ def _dot_errors(scene):
     # the map: the re-bake's derived footprint bound
     frames, mesh = scene.asset.frames, scene.asset.mesh
     tri = scene.rig.cast((0, scene.height))[1]
-    q_pix = np.einsum("mij,mkj->mik", rot, np.stack([geo.t, geo.b, geo.n], axis=1))
-    if scene.mirror_x:
-        flip = frames.uv_winding[tri] < 0
-        q_pix[flip] = D[None, :, None] * q_pix[flip]
-    cmap = scene.asset.maps[0]
-    (ys, xs), (fx, fy) = bilinear_taps(cmap.shape, geo.u, geo.v)
-    s = sum(
-        cmap[y, x] * (wy * wx)[:, None]
-        for y, wy in ((ys[0], 1 - fy), (ys[1], fy))
-        for x, wx in ((xs[0], 1 - fx), (xs[1], fx))
+    flip = scene.mirror_x & (frames.uv_winding[tri] < 0)
+    e_map = footprint_bound(
+        scene.baked[0], mesh, frames, scene.asset.maps[0], geo.u, geo.v, (geo.t, geo.b, geo.n_frame), flip
     )
-    e_map = footprint_bound(scene.baked[0], frames, mesh.faces, geo.u, geo.v, q_pix, rows.norm(s))
-    n_obj = geo.t * band.n_map[:, :1] + geo.b * band.n_map[:, 1:2] + geo.n * band.n_map[:, 2:]
-    truth = rows.dot(np.repeat(n_obj, 2, 0), inp.a)
+    truth = rows.dot(np.repeat(band.n_obj, 2, 0), inp.a)
     err = np.abs(rows.dot(np.repeat(band.core_map, 2, 0), out) - truth)
     bound = np.repeat(e_map, 2) * rows.norm(out) + e_transform
     err_original = np.abs(rows.dot(np.repeat(band.n_map, 2, 0), out) - truth)
@@ -162,7 +205,7 @@ def _dot_errors(scene):
 def test_rebaked_map_shades_within_the_derived_bounds(assets, name, mirror_x, view):
     """Formula (9) (pipe's bit-exact model) with the re-baked map shades every pixel
     whose texels are unshared, inside an island and away from the pole within the
-    derived bounds of float TBN with the mesh's frame: |n' . L' - n_obj . L| <=
+    derived bounds of the truth (the map's MikkTSpace decode): |n' . L' - n_obj . L| <=
     (footprint bound) |L'| + (the model's bound) + (input quantisation), for L and H.
     The original map, fed to the same core, is off by far more."""
     scene = _scene(assets[name]["obj"], mirror_x, view)

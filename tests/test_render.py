@@ -43,7 +43,9 @@ def test_small_render_through_rtl(tmp_path, sim):
         d = tmp_path / "t" / scene
         stats = json.loads((d / "stats.json").read_text())
         rtl = np.asarray(Image.open(d / "rtl.png"))
-        ref = np.asarray(Image.open(d / "tbn_float.png"))
+        ref = np.asarray(Image.open(d / "truth.png"))
+        # the map scenes' frames are orthonormal and exact: float TBN is the truth there
+        np.testing.assert_equal(np.asarray(Image.open(d / "tbn_float.png")), ref)
         mask = np.asarray(Image.open(d / "mask.png")).astype(bool)
         assert stats["mismatches"] == 0
         assert stats["pixels"] == int(mask.sum()) and stats["vectors"] == 2 * stats["pixels"]

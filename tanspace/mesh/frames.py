@@ -1,30 +1,29 @@
-"""Tangent frames of a mesh: per-vertex normals and tangents, and the orthonormal frame
-at any point of a triangle.
+"""Tangent frames of a mesh, per face corner, and the decode a MikkTSpace renderer does
+at any point of a triangle: the frame a tangent-space map was baked against.
 
 Normals: the file's, normalised; a file without them gets area-weighted face normals
-summed over every vertex at the same position (smooth across UV seams, as a user
-expects of a mesh without normals).
+summed over every vertex at the same position (smooth across UV seams). A baker given
+such a file makes normals of its own (Blender: flat, unless the OBJ's smoothing groups
+say otherwise), so a map baked against it means what its baker's normals meant.
 
-Tangents, when the file has none (glTF's TANGENT is used as it is): per triangle, T
-and B from the UV derivatives (dP/du, dP/dv, v up); at each corner, T projected onto
-the vertex's tangent plane, normalised and weighted by the corner's angle; summed over
-the corners of every vertex with the same position, normal and UV (so a file that
-repeats such vertices gets one tangent, as MikkTSpace welds them); T normalised; the
-handedness w = sign((N x T) . sum of B). This is MikkTSpace's accumulation without its
-vertex splitting: MikkTSpace also splits a vertex whose triangles disagree in
-handedness and treats planar quads as one face; here a vertex keeps one frame (its
-triangles' sum), and quads are the two triangles trimesh makes. Where they differ,
-the result differs from a MikkTSpace baker's frame, which is what a map baked with
-MikkTSpace assumes. Triangles whose UV area is zero give no tangent (counted); a vertex
-left without one inherits it from a vertex at the same position, else from its
-neighbours along the edges, else takes any direction perpendicular to N.
+Tangents: glTF's TANGENT is used as the file gives it (xyz as stored, w's sign the
+handedness). Otherwise MikkTSpace (tanspace.mesh.mikktspace), fed each polygon's
+corners: triangles and quads as they are, n-gons as the triangle fan the mesh is drawn
+with (MikkTSpace takes 3 or 4 corners; Blender triangulates n-gons too). A corner that
+several of an n-gon's triangles share takes the last one's tangent, as Blender writes
+it; on a planar n-gon with affine UVs they agree whatever the triangulation, because
+the corner weights of a vertex's triangles add up to the polygon's angle there.
 
-At a point (barycentrics b): N = normalize(sum b_i n_i); T = sum b_i t_i made
-perpendicular to N and normalised (Gram-Schmidt); B = w N x T, w the triangle's
-handedness (the sign of its vertices' summed w). This frame is orthonormal, so the
-TBN transform of L equals shading with n_obj = nx T + ny B + nz N: the truth here.
-(MikkTSpace decodes with the unnormalised interpolated vectors; the two agree to first
-order where the vertex frames vary slowly.)
+The decode at a point of a triangle (barycentrics b), MikkTSpace's pixel rule as the
+glTF 2.0 specification, Blender's Cycles and the reference's own shader have it: T and
+N interpolated from the three corners and *not* normalised, the sign interpolated too
+(as Cycles does; one value on any triangle MikkTSpace made whole), B = sign N x T per
+pixel, and the tangent-space normal n_ts decoded as
+
+    n_obj = normalize(n_ts.x T + n_ts.y B + n_ts.z N).
+
+That is the truth of a render: what the map's baker meant. The unit normal a formula
+(9) core takes is normalize(N).
 """
 
 from __future__ import annotations
@@ -34,24 +33,27 @@ from dataclasses import dataclass
 import numpy as np
 
 from tanspace.mesh.load import Mesh
+from tanspace.mesh.mikktspace import mikktspace
 from tanspace.model import rows
 
-#: a triangle whose UV area is below this fraction of its UV edge lengths squared has no tangent
+#: a triangle whose UV area is below this fraction of its UV edge lengths squared winds neither way
 DEGENERATE_UV = 1e-9
 
 
 @dataclass
 class Frames:
-    """Per-vertex unit normals and tangents with handedness, and what it took."""
+    """Per face corner (the mesh's ``corners``): the normal, tangent and sign a
+    MikkTSpace renderer interpolates; per triangle: its UV winding."""
 
-    normals: np.ndarray  # float64 (V, 3)
-    tangents: np.ndarray  # float64 (V, 3), unit, perpendicular to the normals
-    handedness: np.ndarray  # float64 (V,), +1 or -1
+    normals: np.ndarray  # float64 (C, 3), unit
+    tangents: np.ndarray  # float64 (C, 3): MikkTSpace's (unit), or the file's as stored
+    signs: np.ndarray  # float64 (C,), +1 or -1: B = sign N x T
     uv_winding: np.ndarray  # float64 (F,): sign of each triangle's UV area (+1, -1; 0 degenerate)
     normals_from_file: bool
     tangents_from_file: bool
-    degenerate_uv: int  # triangles with zero UV area
-    inherited: int  # vertices whose tangent came from a neighbour
+    degenerate_uv: int  # triangles with zero UV area (MikkTSpace's group-with-any)
+    degenerate: int  # triangles with two equal positions
+    inherited: int  # corners whose tangent is not their own group's: copied from a neighbour, or the default
 
 
 def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -60,12 +62,6 @@ def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     out = np.zeros_like(v)
     out[ok] = v[ok] / n[ok, None]
     return out, ok
-
-
-def any_perpendicular(n: np.ndarray) -> np.ndarray:
-    """A unit vector perpendicular to each unit row of ``n``."""
-    axis = np.where(np.abs(n[:, 0:1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
-    return _unit(rows.cross(n, axis))[0]
 
 
 def _groups(*columns: np.ndarray) -> np.ndarray:
@@ -115,107 +111,77 @@ def uv_winding(mesh: Mesh) -> np.ndarray:
     return np.where(np.abs(r) > DEGENERATE_UV * scale, np.sign(r), 0.0)
 
 
+def mikk_faces(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
+    """The faces MikkTSpace is given, in polygon order: (their sizes (M,), 3 or 4; the mesh
+    corner of each of their corners, face after face): triangles and quads as they are,
+    an n-gon as the triangles of its fan."""
+    poly = mesh.face_poly
+    size = mesh.poly_size[poly]  # per triangle: its polygon's size
+    fc = mesh.face_corner
+    quad = size == 4
+    first = fc[:, 1] == fc[:, 0] + 1  # a fan's first triangle
+    emit = ~quad | first  # a quad is one face, given with its first triangle
+    sizes = np.where(quad, 4, 3)[emit]
+    rows4 = np.concatenate([fc, (fc[:, 0] + 3)[:, None]], axis=1)  # a quad's corners 0..3
+    per = np.where(quad[emit][:, None], rows4[emit], np.concatenate([fc[emit], np.full((int(emit.sum()), 1), -1)], 1))
+    src = per.ravel()
+    return sizes, src[src >= 0]
+
+
 def mesh_frames(mesh: Mesh) -> Frames:
-    """Per-vertex frames (the file's tangents when it has them, else from the UVs)."""
-    normals, n_file = vertex_normals(mesh)
+    """Per-corner frames: the file's tangents when it has them, else MikkTSpace's."""
+    vn, n_file = vertex_normals(mesh)
+    normals = vn[mesh.corners]
     winding = uv_winding(mesh)
-    degenerate = int(np.count_nonzero(winding == 0))
     if mesh.tangents is not None:
-        t = mesh.tangents[:, :3] - normals * rows.dot(mesh.tangents[:, :3], normals)[:, None]
-        t, ok = _unit(t)
-        t[~ok] = any_perpendicular(normals[~ok])
-        w = np.where(mesh.tangents[:, 3] < 0, -1.0, 1.0)
-        return Frames(normals, t, w, winding, n_file, True, degenerate, int(np.count_nonzero(~ok)))
-    t, w, inherited = _uv_tangents(mesh, normals, winding)
-    return Frames(normals, t, w, winding, n_file, False, degenerate, inherited)
-
-
-def _corner_angles(p: np.ndarray, f: np.ndarray) -> np.ndarray:
-    out = np.empty(f.shape)
-    for k in range(3):
-        a, b = p[f[:, (k + 1) % 3]] - p[f[:, k]], p[f[:, (k + 2) % 3]] - p[f[:, k]]
-        cos = rows.dot(a, b) / np.maximum(rows.norm(a) * rows.norm(b), 1e-300)
-        out[:, k] = np.arccos(np.clip(cos, -1.0, 1.0))
-    return out
-
-
-def _uv_tangents(mesh: Mesh, normals: np.ndarray, winding: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
-    p, uv, f = mesh.positions, mesh.uv, mesh.faces
-    e1, e2 = p[f[:, 1]] - p[f[:, 0]], p[f[:, 2]] - p[f[:, 0]]
-    d1, d2 = uv[f[:, 1]] - uv[f[:, 0]], uv[f[:, 2]] - uv[f[:, 0]]
-    r = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
-    good = winding != 0
-    inv = np.where(good, 1.0 / np.where(good, r, 1.0), 0.0)[:, None]
-    tf = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) * inv  # dP/du
-    bf = (e2 * d1[:, 0:1] - e1 * d2[:, 0:1]) * inv  # dP/dv
-    ang = _corner_angles(p, f) * good[:, None]
-    t_acc = np.zeros_like(p)
-    b_acc = np.zeros_like(p)
-    for k in range(3):
-        v = f[:, k]
-        n = normals[v]
-        tk = tf - n * rows.dot(tf, n)[:, None]
-        tk = _unit(tk)[0] * ang[:, k : k + 1]
-        np.add.at(t_acc, v, tk)
-        np.add.at(b_acc, v, _unit(bf)[0] * ang[:, k : k + 1])
-    weld = _groups(p, normals, uv)  # MikkTSpace's weld: same position, normal and UV
-    t_acc, b_acc = _sum_groups(t_acc, weld), _sum_groups(b_acc, weld)
-    t = t_acc - normals * rows.dot(t_acc, normals)[:, None]
-    t, ok = _unit(t)
-    w = np.where(rows.dot(rows.cross(normals, t), b_acc) < 0, -1.0, 1.0)
-    inherited = int(np.count_nonzero(~ok))
-    if not ok.all():
-        t, w, ok = _inherit(mesh, normals, t, w, ok)
-        t[~ok] = any_perpendicular(normals[~ok])
-    return t, w, inherited
-
-
-def _inherit(mesh: Mesh, normals: np.ndarray, t: np.ndarray, w: np.ndarray, ok: np.ndarray):
-    """Vertices without a tangent take one from a vertex at the same position, then
-    from their neighbours along edges (repeated while any is gained), projected onto
-    their own tangent plane."""
-    t, w, ok = t.copy(), w.copy(), ok.copy()
-    pos_group = _groups(mesh.positions)
-    sums = np.zeros((pos_group.max() + 1, 3))
-    np.add.at(sums, pos_group[ok], t[ok] * w[ok, None])
-    cand = sums[pos_group]
-    f = mesh.faces
-    edges = np.concatenate([f[:, [0, 1]], f[:, [1, 2]], f[:, [2, 0]]])
-    edges = np.concatenate([edges, edges[:, ::-1]])
-    for _ in range(64):
-        miss = ~ok
-        if not miss.any():
-            break
-        c = cand[miss] - normals[miss] * rows.dot(cand[miss], normals[miss])[:, None]
-        c, good = _unit(c)
-        idx = np.flatnonzero(miss)[good]
-        if idx.size:
-            hand = np.where(rows.dot(cand[idx], c[good]) < 0, -1.0, 1.0)
-            t[idx], w[idx], ok[idx] = c[good] * hand[:, None], hand, True
-        # next: the neighbours' tangents
-        src = edges[ok[edges[:, 0]] & ~ok[edges[:, 1]]]
-        if not src.size:
-            break
-        cand = np.zeros_like(t)
-        np.add.at(cand, src[:, 1], t[src[:, 0]] * w[src[:, 0], None])
-    return t, w, ok
+        tan = mesh.tangents[mesh.corners]
+        signs = np.where(tan[:, 3] < 0, -1.0, 1.0)
+        return Frames(
+            normals, tan[:, :3].copy(), signs, winding, n_file, True, int(np.count_nonzero(winding == 0)), 0, 0
+        )
+    sizes, src = mikk_faces(mesh)
+    ts = mikktspace(mesh.positions[mesh.corners[src]], normals[src], mesh.uv[mesh.corners[src]], sizes)
+    # a corner shared by several of an n-gon's triangles: the last one's, as Blender writes it
+    last = len(src) - 1 - np.unique(src[::-1], return_index=True)[1]
+    tangents = np.zeros((len(mesh.corners), 3))
+    signs = np.ones(len(mesh.corners))
+    own = np.zeros(len(mesh.corners), dtype=bool)
+    tangents[src[last]] = ts.tangent[last]
+    signs[src[last]] = ts.sign[last]
+    own[src[last]] = ts.grouped[last]
+    # the normals as MikkTSpace had them (float32): the decode interpolates the same vectors
+    normals = normals.astype(np.float32).astype(np.float64)
+    return Frames(normals, tangents, signs, winding, n_file, False, ts.group_with_any, ts.degenerate, int((~own).sum()))
 
 
 def point_frames(
-    frames: Frames, faces: np.ndarray, face: np.ndarray, bary: np.ndarray
+    mesh: Mesh, frames: Frames, face: np.ndarray, bary: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The orthonormal (T, B, N) at points of triangles ``face`` (M,) with
-    barycentrics ``bary`` (M, 3)."""
-    vi = faces[face]
-    n = sum(bary[:, k : k + 1] * frames.normals[vi[:, k]] for k in range(3))
-    n, ok = _unit(n)
-    if not ok.all():  # opposite normals cancelled: fall back to the first vertex's
-        n[~ok] = frames.normals[vi[~ok, 0]]
-    t = sum(bary[:, k : k + 1] * frames.tangents[vi[:, k]] for k in range(3))
-    hand = np.where(frames.handedness[vi].sum(1) < 0, -1.0, 1.0)
-    t = t - n * rows.dot(t, n)[:, None]
-    t, ok = _unit(t)
+    """MikkTSpace's (T, B, N) at points of triangles ``face`` (M,) with barycentrics
+    ``bary`` (M, 3): T and N interpolated, not normalised; B = sign N x T."""
+    c = mesh.face_corner[face]
+    w = [bary[:, k : k + 1] for k in range(3)]
+    t = w[0] * frames.tangents[c[:, 0]] + w[1] * frames.tangents[c[:, 1]] + w[2] * frames.tangents[c[:, 2]]
+    n = w[0] * frames.normals[c[:, 0]] + w[1] * frames.normals[c[:, 1]] + w[2] * frames.normals[c[:, 2]]
+    sign = (w[0] * frames.signs[c[:, 0], None] + w[1] * frames.signs[c[:, 1], None]) + w[2] * frames.signs[
+        c[:, 2], None
+    ]
+    return t, sign * rows.cross(n, t), n
+
+
+def decode(t: np.ndarray, b: np.ndarray, n: np.ndarray, n_ts: np.ndarray) -> np.ndarray:
+    """The object-space unit normal of tangent-space normals ``n_ts`` (M, 3) in the
+    frames (T, B, N) of :func:`point_frames`: normalize(x T + y B + z N). Where that sum
+    vanishes, normalize(N)."""
+    v = n_ts[:, 0:1] * t + n_ts[:, 1:2] * b + n_ts[:, 2:3] * n
+    out, ok = _unit(v)
     if not ok.all():
-        t[~ok] = any_perpendicular(n[~ok])
-    b = rows.cross(n, t) * hand[:, None]
-    return t, b, n
+        out[~ok] = unit_normal(n[~ok])
+    return out
+
+
+def unit_normal(n: np.ndarray) -> np.ndarray:
+    """normalize(N): the unit normal a formula (9) core is given ((0, 0, 1) where N vanishes)."""
+    out, ok = _unit(n)
+    out[~ok] = [0.0, 0.0, 1.0]
+    return out

@@ -1,15 +1,18 @@
 """Meshes from Wavefront OBJ (with its MTL) and glTF 2.0 (.gltf, .glb), flattened to
-one triangle list in object space, with each material's normal map.
+one triangle list in object space, with each material's normal map and the polygons
+the triangles came from.
 
-* OBJ: trimesh (``process=False``: vertices stay split where their UVs or normals
-  differ, as the file has them; quads and n-gons become triangle fans). The normal
-  maps come from the MTL's ``map_Bump``, ``bump`` or ``norm`` lines (``-bm`` is the
-  normal scale), paths relative to the MTL file. OBJ's V grows upwards: taken as is.
+* OBJ: read here (tanspace's own parser: the polygons whole, in the file's order).
+  A vertex is a distinct (v, vt, vn) triple, so vertices stay split where their UVs or
+  normals differ, as the file has them. Polygons are kept (MikkTSpace treats a quad
+  as one face) and drawn as triangle fans from their first corner. The normal maps
+  come from the MTL's ``map_Bump``, ``bump`` or ``norm`` lines (``-bm`` is the normal
+  scale), paths relative to the MTL file. OBJ's V grows upwards: taken as is.
 * glTF: pygltflib, read here primitive by primitive (trimesh 5.2 drops TANGENT and
   decodes normal textures to 8 bits): the default scene's node transforms applied,
   triangles, strips and fans; points and lines skipped. glTF's V grows downwards from
   the image's top row: v = 1 - V here. The normal map is ``normalTexture`` with its
-  ``scale`` and ``texCoord`` set.
+  ``scale`` and ``texCoord`` set. Every triangle is a polygon of its own.
 
 UVs are in units of one map (1 = its width or height), v upwards, as
 tanspace.render.maps.sample_bilinear takes them; outside [0, 1] they wrap (repeat,
@@ -66,10 +69,37 @@ class Mesh:
     face_material: np.ndarray  # int64 (F,), index into materials
     materials: list[Material]
     notes: list[str] = field(default_factory=list)  # what the loader skipped or assumed, for the log
+    # The polygons the triangles came from (default: each triangle its own): the vertex of
+    # every polygon corner, polygon after polygon in the file's order; each polygon's
+    # corner count; and each triangle's corners as indices into ``corners``
+    # (faces == corners[face_corner]).
+    corners: np.ndarray | None = None  # int64 (C,)
+    poly_size: np.ndarray | None = None  # int64 (P,)
+    face_corner: np.ndarray | None = None  # int64 (F, 3)
+
+    def __post_init__(self) -> None:
+        if self.corners is None:
+            self.corners = np.asarray(self.faces, dtype=np.int64).reshape(-1)
+            self.poly_size = np.full(len(self.faces), 3, dtype=np.int64)
+            self.face_corner = np.arange(3 * len(self.faces), dtype=np.int64).reshape(-1, 3)
 
     @property
     def triangles(self) -> int:
         return len(self.faces)
+
+    @property
+    def polygons(self) -> int:
+        return len(self.poly_size)
+
+    @property
+    def poly_start(self) -> np.ndarray:
+        """Each polygon's first corner (P,), an index into ``corners``."""
+        return np.cumsum(self.poly_size) - self.poly_size
+
+    @property
+    def face_poly(self) -> np.ndarray:
+        """The polygon each triangle came from (F,)."""
+        return np.searchsorted(self.poly_start, self.face_corner[:, 0], side="right") - 1
 
     @property
     def vertices(self) -> int:
@@ -180,9 +210,22 @@ def _obj_mtl_files(path: Path, text: str) -> list[Path]:
     return out
 
 
-def _load_obj(path: Path) -> Mesh:
-    import trimesh
+def _obj_index(token: str, count: int, path: Path, line: int, what: str) -> int:
+    """A 1-based (or negative, relative) OBJ index as 0-based, checked against ``count``."""
+    try:
+        i = int(token)
+    except ValueError:
+        raise MeshError(f"{path}: line {line}: {what} index {token!r}: expected an integer") from None
+    k = i - 1 if i > 0 else count + i
+    if i == 0 or not 0 <= k < count:
+        raise MeshError(f"{path}: line {line}: {what} {i} is referred to, but {count} are defined before it")
+    return k
 
+
+def _load_obj(path: Path) -> Mesh:
+    """Wavefront OBJ, read here: v, vt, vn, f (v, v/vt, v//vn, v/vt/vn; negative indices
+    relative), usemtl and mtllib; polygons kept whole in the file's order (o, g, s, l, p
+    and the rest skipped). A vertex is a distinct (v, vt, vn) triple."""
     try:
         text = path.read_text(errors="strict")
     except UnicodeDecodeError:
@@ -198,37 +241,124 @@ def _load_obj(path: Path) -> Mesh:
             normal_maps.update(parse_mtl_normal_maps(mtl))
         else:
             notes.append(f"its material library {mtl} is missing: no normal maps from it")
-    try:
-        scene = trimesh.load(str(path), process=False, force="scene")
-    except Exception as exc:  # trimesh raises many kinds on a malformed file
-        raise MeshError(f"{path}: trimesh could not read it as OBJ ({type(exc).__name__}: {exc})") from None
-    parts = []
+    text = text.replace("\\\r\n", " ").replace("\\\n", " ")  # continued lines
+    v: list[list[str]] = []
+    vt: list[list[str]] = []
+    vn: list[list[str]] = []
+    corner_v: list[int] = []
+    corner_t: list[int] = []
+    corner_n: list[int] = []
+    sizes: list[int] = []
+    poly_mat: list[int] = []
     materials: list[Material] = []
     by_name: dict[str, int] = {}
-    for node in scene.graph.nodes_geometry:
-        transform, geom_name = scene.graph[node]
-        geom = scene.geometry[geom_name]
-        if not hasattr(geom, "faces") or len(geom.faces) == 0:
+    current = -1
+    short = 0
+    for lineno, raw in enumerate(text.splitlines(), 1):
+        tokens = raw.split("#", 1)[0].split()
+        if not tokens:
             continue
-        uv = getattr(geom.visual, "uv", None)
-        if uv is None or len(uv) != len(geom.vertices):
-            raise MeshError(
-                f"{path}: no texture coordinates ('vt' lines referenced by the faces); a normal map needs UVs"
-            )
-        mat = getattr(geom.visual, "material", None)
-        mat_name = getattr(mat, "name", None) or "(none)"
-        if mat_name not in by_name:
-            by_name[mat_name] = len(materials)
-            mp, scale = normal_maps.get(mat_name, (None, 1.0))
-            materials.append(Material(mat_name, mp, None, scale))
-        has_normals = "vertex_normals" in getattr(getattr(geom, "_cache", None), "cache", {})
-        pos = np.asarray(geom.vertices, dtype=np.float64)
-        nrm = np.asarray(geom.vertex_normals, dtype=np.float64) if has_normals else None
-        pos, nrm, _ = _apply(transform, pos, nrm, None)
-        parts.append((pos, nrm, np.asarray(uv, dtype=np.float64), None, np.asarray(geom.faces), by_name[mat_name]))
-    if not parts:
-        raise MeshError(f"{path}: no faces trimesh could read; expected a mesh with faces")
-    return _join(path, "obj", parts, materials, notes)
+        key = tokens[0]
+        if key == "v":
+            v.append(tokens[1:4])
+            if len(tokens) < 4:
+                raise MeshError(f"{path}: line {lineno}: {raw.strip()!r}: expected 'v x y z'")
+        elif key == "vt":
+            vt.append([*tokens[1:3], "0"][:2])
+        elif key == "vn":
+            vn.append(tokens[1:4])
+            if len(tokens) < 4:
+                raise MeshError(f"{path}: line {lineno}: {raw.strip()!r}: expected 'vn x y z'")
+        elif key == "f":
+            corners = tokens[1:]
+            if len(corners) < 3:
+                short += 1
+                continue
+            if current < 0:
+                current = by_name.setdefault("(none)", len(by_name))
+            for c in corners:
+                parts = c.split("/")
+                corner_v.append(_obj_index(parts[0], len(v), path, lineno, "vertex"))
+                if len(parts) < 2 or not parts[1]:
+                    raise MeshError(
+                        f"{path}: line {lineno}: no texture coordinates ('vt' lines referenced by the faces); "
+                        "a normal map needs UVs"
+                    )
+                corner_t.append(_obj_index(parts[1], len(vt), path, lineno, "texture coordinate"))
+                corner_n.append(
+                    _obj_index(parts[2], len(vn), path, lineno, "normal") if len(parts) > 2 and parts[2] else -1
+                )
+            sizes.append(len(corners))
+            poly_mat.append(current)
+        elif key == "usemtl":
+            name = " ".join(tokens[1:]) or "(none)"
+            current = by_name.setdefault(name, len(by_name))
+    if short:
+        notes.append(f"{short} face line(s) with fewer than 3 corners skipped")
+    if not sizes:
+        raise MeshError(f"{path}: no faces with 3 or more corners; expected a mesh with faces")
+    for name in by_name:  # in order of first use
+        mp, scale = normal_maps.get(name, (None, 1.0))
+        materials.append(Material(name, mp, None, scale))
+
+    def numbers(rows_: list[list[str]], what: str) -> np.ndarray:
+        try:
+            return np.array(rows_, dtype=np.float64).reshape(len(rows_), -1)
+        except ValueError:
+            bad = next(r for r in rows_ if not _all_numbers(r))
+            raise MeshError(f"{path}: a {what} line holds {' '.join(bad)!r}: expected numbers") from None
+
+    pos_all, uv_all = numbers(v, "'v'"), numbers(vt, "'vt'")
+    nrm_all = numbers(vn, "'vn'") if vn else np.zeros((0, 3))
+    cn = np.asarray(corner_n, dtype=np.int64)
+    with_normals = cn >= 0
+    if with_normals.any() and not with_normals.all():
+        notes.append("some faces have no normals ('vn'): normals computed for the whole mesh")
+    if not with_normals.all():
+        cn = np.zeros_like(cn)
+    triple = np.stack([np.asarray(corner_v), np.asarray(corner_t), cn], axis=1)
+    uniq, corner_vertex = np.unique(triple, axis=0, return_inverse=True)
+    corner_vertex = corner_vertex.reshape(-1)
+    size = np.asarray(sizes, dtype=np.int64)
+    mats = np.asarray(poly_mat, dtype=np.int64)
+    faces, face_corner, face_poly = fan_triangles(corner_vertex, size)
+    return Mesh(
+        path,
+        "obj",
+        pos_all[uniq[:, 0]],
+        nrm_all[uniq[:, 2]] if with_normals.all() else None,
+        uv_all[uniq[:, 1]],
+        None,
+        faces,
+        mats[face_poly],
+        materials,
+        notes,
+        corners=corner_vertex,
+        poly_size=size,
+        face_corner=face_corner,
+    )
+
+
+def _all_numbers(tokens: list[str]) -> bool:
+    try:
+        [float(t) for t in tokens]
+    except ValueError:
+        return False
+    return True
+
+
+def fan_triangles(corners: np.ndarray, size: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Polygons (``size`` (P,) corners each, their vertices ``corners`` (C,) one polygon
+    after another) as triangle fans from each polygon's first corner, in order:
+    (faces (F, 3) of vertex indices, their corners (F, 3) as indices into ``corners``,
+    the polygon of each triangle (F,))."""
+    start = np.cumsum(size) - size
+    per = size - 2
+    poly = np.repeat(np.arange(size.size), per)
+    k = np.arange(int(per.sum())) - np.repeat(np.cumsum(per) - per, per)  # 0.. within the polygon
+    first = start[poly]
+    face_corner = np.stack([first, first + k + 1, first + k + 2], axis=1)
+    return corners[face_corner], face_corner, poly
 
 
 # ---- glTF ------------------------------------------------------------------------------------------

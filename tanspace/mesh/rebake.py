@@ -1,19 +1,20 @@
 """Re-baking a UV-tangent normal map into the frame formula (9) implies.
 
-A map baked against the mesh's UV frame stores n_ts with n_obj = nx T + ny B + nz N
-(the orthonormal frame at the point, tanspace.mesh.frames). Formula (9) hands the
-shader A' = R(N) A, R its rotation (tanspace.model.f9.implied_rotation), so the map it
-needs is n' = R(N) n_obj = Q n_ts, Q = R(N) [T B N]: per texel, from the texel's own
-point on the mesh. Per material map:
+A map baked against the mesh's MikkTSpace frame stores n_ts with n_obj =
+normalize(nx T + ny B + nz N) (T, B, N interpolated at the point:
+tanspace.mesh.frames.decode). Formula (9) hands the shader A' = R(N) A, R its rotation
+(tanspace.model.f9.implied_rotation) for the unit normal N, so the map it needs is
+n' = R(N) n_obj: per texel, from the texel's own point on the mesh and its own value.
+Per material map:
 
 1. Rasterise the mesh's triangles in UV space (texel centres, UVs wrapping: repeat):
    every (texel, triangle) pair that covers it, with barycentrics.
-2. Per pair, the frame at that point and Q. One pair per texel is stored: with
+2. Per pair, the value n' that point needs. One pair per texel is stored: with
    ``mirror_x``, a positive-UV-winding one first (the renderer flips n'x on
-   negative-winding triangles, so a negative-winding pair stores D Q n_ts,
+   negative-winding triangles, so a negative-winding pair stores D n',
    D = diag(-1, 1, 1)); otherwise the first triangle in file order.
 3. A texel is *shared* when several triangles cover it and *conflicting* when one of
-   them needs a different Q (rotation angle above CONFLICT_DEG): no single value
+   them needs a value more than CONFLICT_DEG from the stored one's: no single value
    serves them all. Counted with and without the mirror flip.
 4. Two maps: ``f9`` in formula (9)'s frame (polar axis y: fig2, fig2_ii2, pipe), and
    ``robust`` with a polar axis per texel (z where |Ny| > |Nz|, the one farther from
@@ -43,14 +44,14 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from tanspace.mesh.frames import Frames, point_frames
+from tanspace.mesh.frames import Frames, decode, point_frames, unit_normal
 from tanspace.mesh.load import Mesh
 from tanspace.model import rows
 from tanspace.model.f9 import implied_rotation
 from tanspace.progress import Progress
 from tanspace.render.maps import CodedMap, decode_normals, encode_normals16, write_png16
 
-#: pairs whose Q differ by more than this rotation (degrees) need different map values
+#: pairs whose needed values differ by more than this angle (degrees) conflict
 CONFLICT_DEG = 0.5
 #: rings of uncovered texels filled from their neighbours
 GUTTER = 4
@@ -91,17 +92,20 @@ class Baked:
         return CodedMap(self.robust if robust else self.f9, 65535, False)
 
 
-def stored_q(frames: Frames, faces: np.ndarray, face: np.ndarray, bary: np.ndarray, axis_z=None) -> np.ndarray:
-    """Q = R(N) [T B N] (M, 3, 3) at points of triangles ``face`` with ``bary``."""
-    t, b, n = point_frames(frames, faces, face, bary)
-    r = implied_rotation(n, axis_z)
-    f = np.stack([t, b, n], axis=1)  # rows T, B, N: object -> tangent
-    return np.einsum("mij,mkj->mik", r, f)  # R F^T
+def texel_values(
+    mesh: Mesh, frames: Frames, face: np.ndarray, bary: np.ndarray, n_ts: np.ndarray, axis_z=None
+) -> np.ndarray:
+    """n' = R(N) n_obj (M, 3): the tangent-space normals ``n_ts`` at points of triangles
+    ``face`` with ``bary`` decoded (MikkTSpace) and put in formula (9)'s frame (polar
+    axis y, or z where ``axis_z``); NaN where that frame is undefined (the exact pole)."""
+    t, b, n = point_frames(mesh, frames, face, bary)
+    rot = implied_rotation(unit_normal(n), axis_z)
+    return np.einsum("mij,mj->mi", rot, decode(t, b, n, n_ts))
 
 
-def _rotation_cos(qa: np.ndarray, qb: np.ndarray) -> np.ndarray:
-    """cos of the rotation angle of qa qb^T, per row (NaN-safe: NaN compares False)."""
-    return (np.einsum("mij,mij->m", qa, qb) - 1.0) / 2.0
+def _cos(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """cos of the angle between rows of unit a and b (NaN where either is)."""
+    return (a * b).sum(1)
 
 
 def _texel_coords(mesh: Mesh, shape: tuple[int, int]) -> np.ndarray:
@@ -246,12 +250,13 @@ def rebake_map(
     for s in range(0, others.size, CHUNK):
         k = others[s : s + CHUNK]
         tt, ff = texel[k], face[k]
-        q = stored_q(frames, mesh.faces, ff, bary[k].astype(np.float64))
-        qs = stored_q(frames, mesh.faces, src_face[tt], src_bary[tt].astype(np.float64))
-        bad_raw[tt[~(_rotation_cos(q, qs) >= cos_max)]] = True
-        qf = np.where((winding[ff] < 0)[:, None, None], D[None, :, None] * q, q)
-        qsf = np.where((winding[src_face[tt]] < 0)[:, None, None], D[None, :, None] * qs, qs)
-        bad_flip[tt[~(_rotation_cos(qf, qsf) >= cos_max)]] = True
+        n_ts = nmap[tt // w, tt % w]
+        va = texel_values(mesh, frames, ff, bary[k].astype(np.float64), n_ts)
+        vs = texel_values(mesh, frames, src_face[tt], src_bary[tt].astype(np.float64), n_ts)
+        bad_raw[tt[~(_cos(va, vs) >= cos_max)]] = True
+        va[winding[ff] < 0, 0] *= -1.0
+        vs[winding[src_face[tt]] < 0, 0] *= -1.0
+        bad_flip[tt[~(_cos(va, vs) >= cos_max)]] = True
         bar.advance(len(k), "conflicts")
     del texel, face, bary
     bad = bad_flip if mirror_x else bad_raw
@@ -267,9 +272,9 @@ def rebake_map(
         iy, ix = np.divmod(ti, w)
         n_ts = nmap[iy, ix]
         face = src_face[ti]
-        t, b, n = point_frames(frames, mesh.faces, face, src_bary[ti].astype(np.float64))
-        n_obj = t * n_ts[:, 0:1] + b * n_ts[:, 1:2] + n * n_ts[:, 2:3]
-        n_obj /= rows.norm(n_obj)[:, None]
+        t, b, n_frame = point_frames(mesh, frames, face, src_bary[ti].astype(np.float64))
+        n_obj = decode(t, b, n_frame, n_ts)
+        n = unit_normal(n_frame)
         flip = (winding[face] < 0) if mirror_x else np.zeros(len(ti), dtype=bool)
         az = polar_axis_z(n)
         for out, sel in ((f9, None), (robust, az)):
@@ -354,43 +359,66 @@ CODE_ERR = 2.0 * np.sqrt(3.0) / 65535.0
 
 
 def footprint_bound(
-    baked: Baked, frames: Frames, faces: np.ndarray, u: np.ndarray, v: np.ndarray, q_pixel: np.ndarray, s_norm
+    baked: Baked,
+    mesh: Mesh,
+    frames: Frames,
+    nmap: CodedMap,
+    u: np.ndarray,
+    v: np.ndarray,
+    pixel_frame: tuple[np.ndarray, np.ndarray, np.ndarray],
+    pixel_flip: np.ndarray,
 ) -> np.ndarray:
-    """Per pixel, a bound on |bilinear(stored n') - Q_p n_map| (chord length) for the
-    ``f9`` map (polar axis y), where
-    n_map is the original map's bilinear sample (renormalised) and Q_p the pixel's own
-    rotation (with the renderer's mirror flip applied, as the stored values have it).
+    """Per pixel, a bound on |r - tau| (chord length) for the ``f9`` map (polar axis y):
+    r the value the renderer shades with (the stored map's bilinear sample, renormalised,
+    n'x flipped where ``pixel_flip``), tau = R_p decode_p(s) the truth's in the pixel's
+    formula (9) frame, s the original map's bilinear sample, decode_p the MikkTSpace decode
+    in the pixel's ``pixel_frame`` (T, B, N of tanspace.mesh.frames.point_frames).
 
-    Derivation: with n_i the four original texels, w_i their weights and s = sum w_i n_i,
-    the truth is Q_p s / |s|; the stored texels are m_i, within CODE_ERR of Q_i n_i (Q_i
-    the rotation at the texel's own point, with its flip), so
-    |sum w_i m_i - Q_p s| <= CODE_ERR + max_i |Q_i - Q_p|_2, and |Q_i - Q_p|_2 =
-    2 sin(theta_i / 2), theta_i the angle of Q_i Q_p^T; renormalising at most doubles
-    the error relative to |s| (``s_norm``). Infinite where a texel has no stored pair
-    (gutter, uncovered) or no frame (the exact pole). Needs the re-bake's own
-    ``face``/``bary`` (an in-memory re-bake)."""
+    Derivation: with w_i, n_i the four original texels' weights and values, u_i the value
+    texel i needs at its own point (its stored pair's frame, and flip D_i) and v_i =
+    D_p R_p decode_p(n_i) what it would need at the pixel, the stored texels m_i are
+    within CODE_ERR of u_i, so with q = sum w_i v_i
+    |sum w_i m_i - q| <= E = CODE_ERR + max_i |u_i - v_i|, renormalising moves that at
+    most 2 E / |q|, and |normalize(q) - D_p tau| (decoding each texel before filtering
+    instead of after: zero for an orthonormal frame) is computed as it is:
+    |r - tau| <= 2 E / |q| + |normalize(q) - D_p tau|. Infinite where a tap has no stored
+    pair (gutter, uncovered) or a frame is undefined (the exact pole). Needs the
+    re-bake's own ``face``/``bary`` (an in-memory re-bake)."""
     from tanspace.render.maps import bilinear_taps
 
     if baked.face is None:
         raise ValueError("footprint_bound needs a re-bake made in this process (face and bary)")
-    (ys, xs), _ = bilinear_taps(baked.f9.shape, u, v)
-    worst = np.zeros(len(u))
-    for y in ys:
-        for x in xs:
+    t_p, b_p, n_p = pixel_frame
+    rot_p = implied_rotation(unit_normal(n_p))
+    flip_p = np.where(pixel_flip, -1.0, 1.0)
+    (ys, xs), (fx, fy) = bilinear_taps(baked.f9.shape, u, v)
+    m = len(u)
+    q = np.zeros((m, 3))
+    s_sum = np.zeros((m, 3))
+    worst = np.zeros(m)
+    for y, wy in ((ys[0], 1 - fy), (ys[1], fy)):
+        for x, wx in ((xs[0], 1 - fx), (xs[1], fx)):
+            wt = (wy * wx)[:, None]
+            n_i = nmap[y, x]
+            s_sum += wt * n_i
+            v_i = np.einsum("mij,mj->mi", rot_p, decode(t_p, b_p, n_p, n_i))
+            v_i[:, 0] *= flip_p
+            q += wt * v_i
             face = baked.face[y, x].astype(np.int64)
             ok = face >= 0
-            q = np.full((len(u), 3, 3), np.nan)
+            u_i = np.full((m, 3), np.nan)
             if ok.any():
-                q[ok] = stored_q(frames, faces, face[ok], baked.bary[y, x][ok].astype(np.float64))
-                flip = np.zeros(len(u), dtype=bool)
-                flip[ok] = frames.uv_winding[face[ok]] < 0
-                q[flip] *= D[None, :, None] if baked.mirror_x else 1.0
-            cos = np.clip(_rotation_cos(q, q_pixel), -1.0, 1.0)
-            chord = 2.0 * np.sin(np.arccos(cos) / 2.0)
-            worst = np.maximum(worst, np.where(np.isfinite(chord), chord, np.inf))
-    return 2.0 * (worst + CODE_ERR) / np.asarray(s_norm)
-
-
-def decode(codes: np.ndarray) -> np.ndarray:
-    """A re-baked map's codes as unit vectors (float64)."""
-    return decode_normals(codes, 65535)
+                u_i[ok] = texel_values(mesh, frames, face[ok], baked.bary[y, x][ok].astype(np.float64), n_i[ok])
+                if baked.mirror_x:
+                    flip = np.zeros(m, dtype=bool)
+                    flip[ok] = frames.uv_winding[face[ok]] < 0
+                    u_i[flip, 0] *= -1.0
+            gap = rows.norm(u_i - v_i)
+            worst = np.maximum(worst, np.where(np.isfinite(gap), gap, np.inf))
+    tau = np.einsum("mij,mj->mi", rot_p, decode(t_p, b_p, n_p, s_sum))
+    tau[:, 0] *= flip_p
+    q_norm = rows.norm(q)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        filtering = rows.norm(q / q_norm[:, None] - tau)
+        bound = 2.0 * (worst + CODE_ERR) / q_norm + filtering
+    return np.where(np.isfinite(bound), bound, np.inf)

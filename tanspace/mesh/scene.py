@@ -1,10 +1,12 @@
 """The mesh scene: a mesh file ray cast through a camera, each pixel with its triangle,
 its frame and its maps.
 
-Per rendered pixel: the triangle and barycentrics Embree finds; N, T, B there
-(tanspace.mesh.frames.point_frames; the truth's frame); the UV, and the material's
-map sampled bilinearly (n_map, in that frame). A core that takes T and B (tbn) is
-shaded with n_map. A formula (9) core is shaded with the re-baked map of its material
+Per rendered pixel: the triangle and barycentrics Embree finds; MikkTSpace's T, B, N
+there (tanspace.mesh.frames.point_frames: interpolated, not normalised); the UV, and
+the material's map sampled bilinearly (n_map). The truth is n_map decoded as a
+MikkTSpace renderer decodes it (tanspace.mesh.frames.decode): what the map's baker
+meant. A core that takes T and B (tbn) is given T, B, N as a renderer has them and is
+shaded with n_map. A formula (9) core is given normalize(N) and is shaded with the re-baked map of its material
 (tanspace.mesh.rebake): the ``f9`` map, or for a core with the polar-axis select the
 ``robust`` map and, per pixel, the axis bit of the nearest texel; with the mirror flip,
 n'x changes sign on negative-UV-winding triangles. ``rtl_original`` shades the same RTL
@@ -23,7 +25,7 @@ import numpy as np
 
 from tanspace.mesh.asset import Asset, load_asset, manifest, read_baked, rebake_asset
 from tanspace.mesh.camera import Rig, View
-from tanspace.mesh.frames import point_frames
+from tanspace.mesh.frames import decode, point_frames, unit_normal
 from tanspace.mesh.rebake import Baked
 from tanspace.model.f9 import implied_rotation
 from tanspace.render.bands import CAUSES, Band, Geometry, Prepared, Request
@@ -72,14 +74,18 @@ class MeshScene(Prepared):
         vi = mesh.faces[tri]
         p = sum(bary[:, k : k + 1] * mesh.positions[vi[:, k]] for k in range(3))
         uv = sum(bary[:, k : k + 1] * mesh.uv[vi[:, k]] for k in range(3))
-        t, b, n = point_frames(frames, mesh.faces, tri, bary)
+        t, b, n_frame = point_frames(mesh, frames, tri, bary)
+        n = unit_normal(n_frame)
         u, v = uv[:, 0], uv[:, 1]
         mat = mesh.face_material[tri]
-        geo = Geometry("mesh", self.width, self.height, mask, p, n, t, b, u, v, to_eye, self.rig.light, False, "y")
+        geo = Geometry(
+            "mesh", self.width, self.height, mask, p, n, t, b, u, v, to_eye, self.rig.light, False, "y", n_frame
+        )
         n_map = self._sample(self.asset.maps, mat, u, v)
+        n_obj = decode(t, b, n_frame, n_map)
         axis = np.zeros(len(p), dtype=np.int64)
         if "T" in blocks:
-            return Band(geo, n_map, n_map, axis)
+            return Band(geo, n_map, n_map, axis, n_obj=n_obj)
         robust = "axis" in blocks
         cause = np.zeros(len(p), dtype=np.uint8)
         shared, edge, seam = (np.zeros(len(p), dtype=bool) for _ in range(3))
@@ -112,7 +118,7 @@ class MeshScene(Prepared):
         polar = along > np.sqrt(1.0 - POLE_C**2)
         for name, sel in (("axis seam", seam), ("pole", polar), ("island edge", edge), ("shared texel", shared)):
             cause[sel] = CAUSES.index(name)  # later causes win: the order of the module docstring
-        return Band(geo, n_map, core_map, axis, cause, implied_rotation(n, axis.astype(bool)), f9_map)
+        return Band(geo, n_map, core_map, axis, cause, implied_rotation(n, axis.astype(bool)), f9_map, n_obj)
 
     def images(self, blocks: tuple[str, ...]) -> tuple[str, ...]:
         return () if "T" in blocks else ("rtl_original",)

@@ -12,7 +12,7 @@ from tanspace.mesh.load import Mesh
 
 def write_obj(path: Path, mesh: Mesh, mtl_maps: dict[str, str] | None = None) -> None:
     """Write ``mesh`` as OBJ (+ MTL when ``mtl_maps`` names each material's normal map
-    file): v, vt, vn, one usemtl group per material (the test assets' writer)."""
+    file): v, vt, vn, its polygons in order (a usemtl line where the material changes)."""
     path = Path(path)
     lines = []
     if mtl_maps is not None:
@@ -30,13 +30,16 @@ def write_obj(path: Path, mesh: Mesh, mtl_maps: dict[str, str] | None = None) ->
     lines += fmt("vt", mesh.uv)
     if mesh.normals is not None:
         lines += fmt("vn", mesh.normals)
-    for mi, m in enumerate(mesh.materials):
-        lines.append(f"usemtl {m.name}")
-        for f in mesh.faces[mesh.face_material == mi] + 1:
-            if mesh.normals is not None:
-                lines.append("f " + " ".join(f"{i}/{i}/{i}" for i in f))
-            else:
-                lines.append("f " + " ".join(f"{i}/{i}" for i in f))
+    poly_mat = np.zeros(mesh.polygons, dtype=np.int64)
+    poly_mat[mesh.face_poly] = mesh.face_material
+    corner = (mesh.corners + 1).tolist()
+    ref = "{0}/{0}/{0}" if mesh.normals is not None else "{0}/{0}"
+    current = -1
+    for p, (start, size) in enumerate(zip(mesh.poly_start.tolist(), mesh.poly_size.tolist(), strict=True)):
+        if poly_mat[p] != current:
+            current = int(poly_mat[p])
+            lines.append(f"usemtl {mesh.materials[current].name}")
+        lines.append("f " + " ".join(ref.format(i) for i in corner[start : start + size]))
     path.write_text("\n".join(lines) + "\n")
 
 

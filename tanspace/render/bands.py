@@ -20,15 +20,16 @@ class Geometry:
     height: int
     mask: np.ndarray  # (H, W) bool: the pixels rendered (and sent through the RTL)
     p: np.ndarray  # (M, 3) object-space positions of the rendered pixels, row-major
-    n: np.ndarray  # (M, 3) unit geometric normals
-    t: np.ndarray  # (M, 3) unit tangents (dP/du)
-    b: np.ndarray  # (M, 3) unit bitangents (dP/dv)
+    n: np.ndarray  # (M, 3) unit normals (what a formula (9) core is given)
+    t: np.ndarray  # (M, 3) tangents (dP/du) as the TBN core is given them: unit on the map scenes,
+    b: np.ndarray  # (M, 3) bitangents (dP/dv)  a mesh's interpolated MikkTSpace T and B = sign N x T
     u: np.ndarray  # (M,) texture coordinates, 1 = one map width
     v: np.ndarray  # (M,) 1 = one map height, upwards
     view: np.ndarray  # (3,) unit vector to the (orthographic) camera, or (M, 3) per pixel
     light: np.ndarray  # (3,) point light position
     texel_exact: bool  # True: one texel per pixel, sample without filtering
     pole: str  # the polar axis the scene asks for: "y" (the paper's), "z" for the floor (axis select)
+    n_frame: np.ndarray | None = None  # (M, 3) the N of the TBN core's frame, if not n (a mesh's, not normalised)
 
     @property
     def pixels(self) -> int:
@@ -54,6 +55,9 @@ class Band:
     cause: np.ndarray | None = None  # (M,) uint8 index into CAUSES, where the scene tells causes apart
     core_frame: np.ndarray | None = None  # (M, 3, 3) rows of the frame the core's A' is in (float), if not t, b, n
     f9_map: np.ndarray | None = None  # (M, 3) the map in formula (9)'s frame, polar axis y, if not core_map
+    # (M, 3) the truth's shading normal in object space, where the frame (t, b, n) is not
+    # orthonormal (a mesh's MikkTSpace decode); None: the truth is float TBN shaded with n_map
+    n_obj: np.ndarray | None = None
 
 
 #: what a pixel's error is put down to, where a scene tells them apart (mesh scenes)

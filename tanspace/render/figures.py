@@ -1,4 +1,4 @@
-"""diff.png (the heat map of |rtl - tbn_float| with its colour bar) and
+"""diff.png (the heat map of |rtl - truth| with its colour bar) and
 compare.png (the renders side by side, captioned), drawn with matplotlib."""
 
 from __future__ import annotations
@@ -47,7 +47,7 @@ def write_diff(path: Path, heat: np.ndarray, title: str) -> None:
         fontsize=9,
     )
     bar = fig.colorbar(im, ax=ax, fraction=0.046, pad=0.03)
-    bar.set_label("|rtl - tbn_float|, 8-bit LSB (max over R, G, B)")
+    bar.set_label("|rtl - truth|, 8-bit LSB (max over R, G, B)")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -80,7 +80,7 @@ def write_compare(path: Path, panels: list[tuple[str, np.ndarray]], diff: np.nda
         ax.set_title(name, fontsize=9)
         ax.set_axis_off()
     im = axes[-1].imshow(diff, cmap="inferno", vmin=0, vmax=DIFF_RANGE, interpolation="nearest")
-    axes[-1].set_title(f"|rtl - tbn_float| (0..{DIFF_RANGE} LSB)", fontsize=9)
+    axes[-1].set_title(f"|rtl - truth| (0..{DIFF_RANGE} LSB)", fontsize=9)
     axes[-1].set_axis_off()
     fig.colorbar(im, ax=axes[-1], fraction=0.046, pad=0.03)
     fig.suptitle(caption, fontsize=9)

@@ -4,10 +4,14 @@ reference renders beside them.
 Per scene, every rendered pixel's L and H (in this order, interleaved) go
 through the RTL of the chosen variant on the batch path; each output is
 compared bit for bit with the model. Written to ``<out>/<name>/<scene>/``:
-rtl.png, tbn_float.png (the reference), tbn_fixed.png, f9_float.png, diff.png,
-compare.png, mask.png (the rendered pixels), stats.json and stats.md; a mesh
-scene adds rtl_original.png (the RTL's output shaded with the original map: the
-frame mismatch) and causes.png (each pixel's error coloured by its cause).
+rtl.png, truth.png (the reference: the map shaded as its baker meant it),
+tbn_float.png and tbn_fixed.png (the TBN baseline on the frame a renderer has),
+f9_float.png, diff.png, compare.png, mask.png (the rendered pixels), stats.json and
+stats.md; a mesh scene adds rtl_original.png (the RTL's output shaded with the
+original map: the frame mismatch) and causes.png (each pixel's error coloured by its
+cause). On the map scenes the frame is orthonormal and exact, so truth.png is float
+TBN shaded with the map; on a mesh it is the MikkTSpace decode of the map in object
+space, and float TBN on the interpolated frame is an approximation of it.
 """
 
 from __future__ import annotations
@@ -66,13 +70,19 @@ class RenderFailed(RuntimeError):
 
 @dataclass
 class Inputs:
-    """What the engines transform: A = L and H interleaved per pixel, with N, T, B."""
+    """What the engines transform: A = L and H interleaved per pixel, with N (unit: a
+    formula (9) core's) and the TBN frame T, B, N_frame (a mesh's: not normalised)."""
 
     a: np.ndarray
     n: np.ndarray
     t: np.ndarray
     b: np.ndarray
     extra: dict = field(default_factory=dict)
+    n_frame: np.ndarray | None = None  # the TBN frame's N, if not n
+
+    @property
+    def n_tbn(self) -> np.ndarray:
+        return self.n if self.n_frame is None else self.n_frame
 
 
 def scene_inputs(geo: sc.Geometry, axis: np.ndarray) -> Inputs:
@@ -80,20 +90,24 @@ def scene_inputs(geo: sc.Geometry, axis: np.ndarray) -> Inputs:
     lvec, hvec = geo.light_half()
     a = np.stack([lvec, hvec], axis=1).reshape(-1, 3)
     rep = lambda x: np.repeat(x, 2, axis=0)  # noqa: E731
-    return Inputs(a, rep(geo.n), rep(geo.t), rep(geo.b), {"axis": rep(axis)})
+    n_frame = None if geo.n_frame is None else rep(geo.n_frame)
+    return Inputs(a, rep(geo.n), rep(geo.t), rep(geo.b), {"axis": rep(axis)}, n_frame)
 
 
-def quantized(inp: Inputs, spec: Spec, names: tuple[str, ...] = ("A", "T", "B", "N")) -> Vectors:
-    """The blocks ``names`` of ``inp``, quantised to sQ1.FI."""
-    have = {"A": inp.a, "T": inp.t, "B": inp.b, "N": inp.n}
-    return {name: quantize(have[name], spec, name) for name in names}
+def quantized(inp: Inputs, spec: Spec, names: tuple[str, ...] = ("A", "T", "B", "N", "NT")) -> Vectors:
+    """The blocks ``names`` of ``inp``, quantised to sQ1.FI (NT: the TBN frame's N)."""
+    have = {"A": inp.a, "T": inp.t, "B": inp.b, "N": inp.n, "NT": inp.n_tbn}
+    label = {"NT": "N"}  # the error messages name the vector, not the block
+    return {name: quantize(have[name], spec, label.get(name, name)) for name in names}
 
 
 def rtl_vectors(inp: Inputs, variant: Design, spec: Spec, q: Vectors | None = None) -> Vectors:
     """The blocks ``variant`` takes (from ``q``, the :func:`quantized` blocks, when
-    given, else quantised here); an axis block gets the scene's polar axis."""
+    given, else quantised here): a core that takes T and B gets the TBN frame's N, a
+    formula (9) core the unit N; an axis block gets the scene's polar axis."""
     q = q if q is not None else quantized(inp, spec)
-    return variant.blocks_of(spec, A=q["A"], N=q["N"], T=q["T"], B=q["B"], axis=inp.extra["axis"])
+    n = q["NT"] if "T" in variant.blocks else q["N"]
+    return variant.blocks_of(spec, A=q["A"], N=n, T=q["T"], B=q["B"], axis=inp.extra["axis"])
 
 
 def split_lh(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -109,7 +123,8 @@ BAND_PIXELS = 1 << 17
 BAND_WORKERS = 2
 #: renders above this many pixels say when they start drawing their figures (seconds)
 LOG_WRITES_ABOVE = 1 << 21
-IMAGES = ("rtl", "tbn_float", "tbn_fixed", "f9_float")
+IMAGES = ("rtl", "truth", "tbn_float", "tbn_fixed", "f9_float")
+REFERENCE = "truth"  # what every image is compared with
 
 
 #: normal-error histogram: 0, then log-spaced bin edges in degrees (quantiles are read
@@ -232,7 +247,7 @@ class _Scene:
     images: tuple[str, ...]
     batch: BatchSim | None  # built once for the render; None: the model stands in
     rtl_pool: ThreadPoolExecutor | None  # where the bands' RTL runs go
-    heat: np.ndarray  # uint8 (H, W): largest channel |rtl - tbn_float|, filled band by band
+    heat: np.ndarray  # uint8 (H, W): largest channel |rtl - truth|, filled band by band
 
 
 def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
@@ -247,8 +262,8 @@ def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
     run = None
     if job.batch is not None:
         run = job.rtl_pool.submit(job.batch.run, rtl_in, check=False, chunk=1 << 18, jobs=1)
-    refs = {"tbn_float": tbn_float(inp.a, inp.t, inp.b, inp.n)}
-    refs["tbn_fixed"] = dequantize(tbn_fixed(q["A"], q["T"], q["B"], q["N"], spec), spec.frac_bits)
+    refs = {"tbn_float": tbn_float(inp.a, inp.t, inp.b, inp.n_tbn)}
+    refs["tbn_fixed"] = dequantize(tbn_fixed(q["A"], q["T"], q["B"], q["NT"], spec), spec.frac_bits)
     with np.errstate(invalid="ignore", over="ignore"):
         refs["f9_float"] = f9_float(inp.a, inp.n)
     expect = variant.outputs(rtl_in, spec)
@@ -267,16 +282,25 @@ def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
     rtl = dequantize(res.outputs, spec.frac_bits)
     shaded = {
         "rtl": (band.core_map, rtl),
+        # the truth: the map in the exact orthonormal frame (map scenes), or its MikkTSpace
+        # decode in object space, shaded with the object-space L and H (meshes)
+        "truth": (band.n_map, refs["tbn_float"]) if band.n_obj is None else (band.n_obj, inp.a),
         "tbn_float": (band.n_map, refs["tbn_float"]),
         "tbn_fixed": (band.n_map, refs["tbn_fixed"]),
         "f9_float": (band.f9_map if band.f9_map is not None else band.core_map, refs["f9_float"]),
         "rtl_original": (band.n_map, rtl),
     }
-    images = {name: to_image(geo.mask, shade(shaded[name][0], *split_lh(shaded[name][1]))) for name in job.images}
-    diffs = {name: ImageDiff() for name in job.images if name != "tbn_float"}
+    images = {}
+    for name in job.images:
+        if name == REFERENCE and band.n_obj is None and "tbn_float" in job.images:
+            continue  # the same shading as tbn_float's: drawn once, below
+        images[name] = to_image(geo.mask, shade(shaded[name][0], *split_lh(shaded[name][1])))
+    if REFERENCE not in images:
+        images[REFERENCE] = images["tbn_float"]
+    diffs = {name: ImageDiff() for name in job.images if name != REFERENCE}
     for name, diff in diffs.items():
-        diff.add(images[name], images["tbn_float"], geo.mask)
-    job.heat[r0:r1] = diff_map(images["rtl"], images["tbn_float"])
+        diff.add(images[name], images[REFERENCE], geo.mask)
+    job.heat[r0:r1] = diff_map(images["rtl"], images[REFERENCE])
     if band.core_frame is None:
         exact = refs["tbn_float"]
     else:  # A' against the exact transform of the float inputs into the core's own frame
@@ -288,7 +312,10 @@ def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
     cause_img = None
     if band.core_frame is not None:
         # the object-space normal each image is shaded with, against the truth's
-        n_obj = geo.t * band.n_map[:, 0:1] + geo.b * band.n_map[:, 1:2] + geo.n * band.n_map[:, 2:3]
+        if band.n_obj is not None:
+            n_obj = band.n_obj
+        else:
+            n_obj = geo.t * band.n_map[:, 0:1] + geo.b * band.n_map[:, 1:2] + geo.n * band.n_map[:, 2:3]
         to_obj = np.transpose(band.core_frame, (0, 2, 1))
         # where the core's frame is undefined (formula (9) exactly on its pole) A' is
         # (0, 0, A_N): the map is lost and the pixel is shaded with N itself
@@ -303,7 +330,7 @@ def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
         for name, e in (("rtl", err), ("rtl_original", _angle(shading_normal(band.n_map), n_obj))):
             normal_err[name] = ErrorStats()
             normal_err[name].add(e)
-        flat_rtl, flat_ref = images["rtl"][geo.mask], images["tbn_float"][geo.mask]
+        flat_rtl, flat_ref = images["rtl"][geo.mask], images[REFERENCE][geo.mask]
         for k, name in enumerate(sc.CAUSES):
             sel = band.cause == k
             es, diff = ErrorStats(), ImageDiff()
@@ -340,7 +367,7 @@ class _Totals:
     def __init__(self, images: tuple[str, ...], thumb_k: int) -> None:
         self.k = thumb_k
         self.thumbs: dict[str, list[np.ndarray]] = {name: [] for name in images}
-        self.diffs = {name: ImageDiff() for name in images if name != "tbn_float"}
+        self.diffs = {name: ImageDiff() for name in images if name != REFERENCE}
         self.normal_err: dict[str, ErrorStats] = {}
         self.causes: dict[str, tuple[ErrorStats, ImageDiff]] = {}
         self.pixels = self.count = self.mismatches = self.cycles = self.ang_n = 0
@@ -538,7 +565,8 @@ def render_scene(
 #: compare.png's panel titles
 PANEL_TITLES = {
     "rtl": "rtl ({variant})",
-    "tbn_float": "tbn_float (reference)",
+    "truth": "truth (reference)",
+    "tbn_float": "tbn_float",
     "tbn_fixed": "tbn_fixed",
     "f9_float": "f9_float",
     "rtl_original": "rtl, original map",
@@ -548,7 +576,7 @@ PANEL_TITLES = {
 def _write_figures(work: Path, stats: dict, totals: _Totals, heat: np.ndarray, images, title: str) -> None:
     write_diff(work / "diff.png", heat, title)
     caption = (
-        f"{title}: PSNR {psnr_text(stats['psnr_db'])} dB against float TBN, max {stats['max_abs_lsb']} LSB, "
+        f"{title}: PSNR {psnr_text(stats['psnr_db'])} dB against the truth, max {stats['max_abs_lsb']} LSB, "
         f"A' angle mean {stats['mean_ang_deg']:.3g} / max {stats['max_ang_deg']:.3g} deg, "
         f"{stats['mismatches']} RTL/model mismatches"
     )

@@ -65,21 +65,21 @@ def _stats(renders: Path, name: str, scene: str) -> dict:
 
 
 def side_by_side(renders: Path, scene: str, names: list[str], out: Path) -> None:
-    """rtl.png of each name beside the float TBN reference, with |diff| heat maps."""
+    """rtl.png of each name beside the truth (truth.png), with |diff| heat maps."""
     stats = [_stats(renders, n, scene) for n in names]  # first: a missing render says so in one line
-    ref = np.asarray(Image.open(renders / names[0] / scene / "tbn_float.png"))
+    ref = np.asarray(Image.open(renders / names[0] / scene / "truth.png"))
     imgs = [np.asarray(Image.open(renders / n / scene / "rtl.png")) for n in names]
     k = len(names)
     fig, axes = plt.subplots(2, k + 1, figsize=(3.3 * (k + 1), 6.8), dpi=110)
     axes[0, 0].imshow(ref)
-    axes[0, 0].set_title("tbn_float (reference)", fontsize=9)
+    axes[0, 0].set_title("truth (reference)", fontsize=9)
     axes[1, 0].axis("off")
     for i, (img, st) in enumerate(zip(imgs, stats, strict=True), start=1):
         psnr = psnr_text(st["psnr_db"])
         axes[0, i].imshow(img)
         axes[0, i].set_title(f"{st['variant']} RTL ({st['sim']}): PSNR {psnr} dB", fontsize=9)
         im = axes[1, i].imshow(diff_map(img, ref), cmap="inferno", vmin=0, vmax=DIFF_RANGE)
-        axes[1, i].set_title(f"|{st['variant']} - tbn_float|: max {st['max_abs_lsb']} LSB", fontsize=9)
+        axes[1, i].set_title(f"|{st['variant']} - truth|: max {st['max_abs_lsb']} LSB", fontsize=9)
         fig.colorbar(im, ax=axes[1, i], fraction=0.046, pad=0.03)
     for ax in axes.ravel():
         ax.set_xticks([])
@@ -105,7 +105,7 @@ def renders_block(renders: Path, docs: Path, names: list[str]) -> str:
             dst = docs / "img" / f"{n}-{scene}-compare.png"
             shutil.copyfile(src, dst)
             lines.append(f"![{scene}, {n}](docs/img/{dst.name})\n")
-    lines.append("Figures from each run's `stats.md` (`renders/<name>/<scene>/stats.md`), against `tbn_float.png`:\n")
+    lines.append("Figures from each run's `stats.md` (`renders/<name>/<scene>/stats.md`), against `truth.png`:\n")
     header = "| key | " + " | ".join(f"{n} {s}" for s in MAP_SCENES for n in names) + " |"
     lines.append(header)
     lines.append("|" + "---|" * (1 + len(MAP_SCENES) * len(names)))
