@@ -29,6 +29,10 @@ vector moves by at most ``2 |v - d| / |v|``, the rsqrt is off by a relative
 ``delta`` (:func:`rsqrt_newton_delta`, exhaustive over the mantissas)::
 
     |A'k - ref k| <= 1/2 + mv + (|ref k| + mv LSB) delta / LSB,   mv = 2 sqrt(3) h / |v|
+
+TBN on a mesh (reference: the MikkTSpace decode the map was baked against): the TBN
+frame a renderer has there is interpolated, not orthonormal, and TBN's shading then
+differs from the decode's by a factor of two lengths (:func:`tbn_decode_gap`).
 """
 
 from __future__ import annotations
@@ -226,3 +230,19 @@ def f9_tbn_float_gap(a: np.ndarray, n: np.ndarray) -> np.ndarray:
         g = np.where(ok, nu / (2 * c2) * (1 + nu / c2), np.inf)
         gy = np.where(ok, (nu + 5 * _U) / c, np.inf)
     return a_len[:, None] * np.stack([g + r, g + gy + r, np.where(ok, r, np.inf)], axis=1)
+
+
+def tbn_decode_gap(t: np.ndarray, b: np.ndarray, n: np.ndarray, truth: np.ndarray) -> np.ndarray:
+    """Bound (M,) on ``|s . tbn_float(A, T, B, N) - truth|``, the TBN baseline's shading
+    against the MikkTSpace decode's, ``truth = normalize(M^T s) . A``, M the matrix of
+    rows T, B, N (a mesh's interpolated frame: not orthonormal), s and A unit (the map's
+    sample and L or H). Both shade with M^T s . A: TBN divides it by |M A|, the decode by
+    |M^T s|, so the gap is exactly ``truth (|M^T s| / |M A| - 1)``, and both lengths lie
+    between M's least and largest singular values: |gap| <= |truth| (kappa - 1),
+    kappa = sigma_max / sigma_min (infinite for a singular M). Zero for an orthonormal
+    frame (the map scenes)."""
+    m = np.stack([np.asarray(t, np.float64), np.asarray(b, np.float64), np.asarray(n, np.float64)], axis=1)
+    sv = np.linalg.svd(m, compute_uv=False)
+    with np.errstate(divide="ignore"):
+        kappa = np.where(sv[:, 2] > 0, sv[:, 0] / sv[:, 2], np.inf)
+    return np.abs(np.asarray(truth, np.float64)) * (kappa - 1.0)

@@ -11,7 +11,8 @@ JOBS.json is a list of jobs, each a dict:
   hundredths of a degree off), n-gons triangulated (``calc_tangents`` takes only
   triangles and quads), then ``Mesh.calc_tangents()``: MikkTSpace. OUT.npz holds per
   Blender face corner: ``corner`` (the file's face corner it came from, in file order),
-  ``tangent``, ``sign``, ``normal``, ``position``, ``uv``; and ``import_normal``, the
+  ``tangent``, ``sign``, ``normal``, ``position``, ``uv``; ``face_size``, the corners
+  of each of Blender's faces (its corners face after face); and ``import_normal``, the
   importer's own normal of each file corner (before the float normals replace it).
 * ``{"kind": "bake", "obj": PATH, "map": PNG, "size": N, "out": OUT.npz}``: Cycles
   (CPU, one sample) bakes the object-space NORMAL pass of the mesh, shaded by a
@@ -98,6 +99,10 @@ def tangents(job):
         bm.free()
         me.update()
     me.calc_tangents()
+    start = _get(me.polygons, "loop_start", 1, np.int32)
+    size = _get(me.polygons, "loop_total", 1, np.int32)
+    if not np.array_equal(start, np.cumsum(size) - size):
+        raise RuntimeError("Blender's face corners are not face after face")
     corner = _get(me.attributes["tanspace_corner"].data, "value", 1, np.int32)
     vert = _get(me.loops, "vertex_index", 1, np.int32)
     co = _get(me.vertices, "co", 3)
@@ -110,6 +115,7 @@ def tangents(job):
         position=co[vert],
         uv=_get(me.uv_layers.active.data, "uv", 2),
         import_normal=import_normal,
+        face_size=size,
     )
     return f"{len(me.polygons)} faces, {len(me.loops)} corners"
 

@@ -16,13 +16,13 @@ from tanspace.mesh.rebake import footprint_bound
 from tanspace.mesh.rulemeshes import RULE_MESHES
 from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
 from tanspace.model import rows
-from tanspace.model.bounds import f9_bound_lsb, f9_unsaturated
+from tanspace.model.bounds import f9_bound_lsb, f9_unsaturated, rsqrt_newton_delta, tbn_bound_lsb, tbn_decode_gap
 from tanspace.model.f9 import f9_float, implied_rotation
 from tanspace.model.f9_fixed import f9_fixed
 from tanspace.model.fixed import dequantize
 from tanspace.model.spec import DEFAULT
+from tanspace.model.tbn import tbn_fixed, tbn_float
 from tanspace.registry import get_design
-from tanspace.render.maps import bilinear_taps
 from tanspace.render.run import quantized, rtl_vectors, scene_inputs
 from tanspace.render.scenes import CAUSES, SCENES, Request
 
@@ -106,7 +106,7 @@ def test_bitangent_follows_dp_dv(assets):
         mesh = load_mesh(assets[name]["obj"])
         f = mesh_frames(mesh)
         good = np.flatnonzero(f.uv_winding != 0)
-        t, b, n = point_frames(mesh, f, good, np.full((good.size, 3), 1.0 / 3.0))
+        _, b, _ = point_frames(mesh, f, good, np.full((good.size, 3), 1.0 / 3.0))
         p, uv = mesh.positions[mesh.faces[good]], mesh.uv[mesh.faces[good]]
         e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
         d1, d2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
@@ -223,6 +223,36 @@ def test_rebaked_map_shades_within_the_derived_bounds(assets, name, mirror_x, vi
     assert err_original[other].max() > 0.3
 
 
+@pytest.mark.parametrize("name, view", [("torus", (20, 50)), ("mirrored", (30, 20))])
+def test_tbn_on_the_mikktspace_frame_within_its_derived_bound(assets, name, view):
+    """The TBN core (its bit-exact model), given the frame a renderer has (interpolated T,
+    B = sign N x T, N: not orthonormal) and shaded with the original map, against the
+    truth (the map's MikkTSpace decode): within the fixed model's bound against float
+    TBN on the quantised inputs, what quantising the inputs moves (computed exactly), and
+    the derived gap of TBN's shading from the decode's (model/bounds.py, tbn_decode_gap)."""
+    spec, tbn = DEFAULT, get_design("tbn")
+    scene = _scene(assets[name]["obj"], False, view)
+    band = scene.band((0, scene.height), tbn.blocks)
+    inp = scene_inputs(band.geo, band.axis)
+    q = quantized(inp, spec)
+    vec = rtl_vectors(inp, tbn, spec, q)
+    out_q, det = tbn_fixed(vec["A"], vec["T"], vec["B"], vec["N"], spec, detail=True)
+    out = dequantize(out_q, spec.frac_bits)
+    d = lambda x: dequantize(x, spec.frac_bits)  # noqa: E731
+    ref_q = tbn_float(d(vec["A"]), d(vec["T"]), d(vec["B"]), d(vec["N"]))
+    s = np.repeat(band.n_map, 2, 0)
+    truth = rows.dot(np.repeat(band.n_obj, 2, 0), inp.a)
+    e_fixed = np.linalg.norm(tbn_bound_lsb(det["v"], ref_q, spec, rsqrt_newton_delta(spec)), axis=1) * spec.lsb
+    e_input = np.abs(rows.dot(s, ref_q - tbn_float(inp.a, inp.t, inp.b, inp.n_tbn)))
+    gap = tbn_decode_gap(inp.t, inp.b, inp.n_tbn, truth)
+    err = np.abs(rows.dot(s, out) - truth)
+    bound = e_fixed + e_input + gap
+    worst = int(np.argmax(err - bound))
+    assert (err <= bound).all(), f"error {err[worst]:.3g} above its bound {bound[worst]:.3g}"
+    # the gap is real on a mesh (the frame is not orthonormal) and the bound not vacuous
+    assert gap.max() > 1e-4 and np.median(bound) < 0.01
+
+
 def test_rebake_cli_and_render_with_maps(assets, tmp_path, capsys):
     """`tanspace rebake` writes the maps and rebake.json; `render --maps` reads them and
     renders what an in-memory re-bake renders."""
@@ -258,8 +288,8 @@ def test_mesh_render_through_rtl(assets, tmp_path, sim, variant):
     assert stats["mismatches"] == 0
     assert stats["pixels"] == int(mask.sum()) > 300 and stats["vectors"] == 2 * stats["pixels"]
     assert stats["triangles"] == 4096 and not stats["tangents_from_file"]
-    if variant == "tbn":  # fed the mesh's own frame: TBN is the reference up to its rounding
-        assert stats["max_abs_lsb"] <= 2 and not (d / "rtl_original.png").exists()
+    if variant == "tbn":  # the RTL is its model; how far that is from the truth: the test above
+        assert stats["tbn_fixed_max_abs_lsb"] == stats["max_abs_lsb"] and not (d / "rtl_original.png").exists()
     else:
         assert (d / "rtl_original.png").is_file() and (d / "causes.png").is_file()
         assert stats["rtl_normal_err"]["median_deg"] < 0.05 < stats["rtl_original_normal_err"]["median_deg"]

@@ -217,11 +217,44 @@ def _prepare(kind, req):
         raise InputError(str(exc)) from None
 
 
+def cmd_frames(args: argparse.Namespace) -> int:
+    from tanspace.mesh.corners import SUFFIXES, corner_table, write_corner_table
+    from tanspace.mesh.frames import mesh_frames
+    from tanspace.mesh.load import MeshError, load_mesh
+
+    if args.out.suffix.lower() not in SUFFIXES:
+        raise InputError(f"--out {args.out}: expected a .npz or .json file name")
+    writable_target(args.out, "--out")
+    try:
+        mesh = load_mesh(args.mesh)
+    except MeshError as exc:
+        raise InputError(str(exc)) from None
+    for note in mesh.notes:
+        _log(f"{args.mesh.name}: {note}")
+    frames = mesh_frames(mesh)
+    table = corner_table(mesh, frames)
+    try:
+        write_corner_table(args.out, table)
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    _log(
+        f"frames {args.mesh.name}: {int(table['corners']):,} face corners of {int(table['faces']):,} faces; tangents "
+        + ("from the file" if frames.tangents_from_file else "MikkTSpace's")
+        + (f"; {frames.degenerate_uv} triangle(s) with zero UV area" if frames.degenerate_uv else "")
+        + (f", {frames.degenerate} with two equal positions" if frames.degenerate else "")
+        + (f"; {frames.inherited} corner(s) without a tangent of their own" if frames.inherited else "")
+        + f" -> {args.out}"
+    )
+    return 0
+
+
 def cmd_rebake(args: argparse.Namespace) -> int:
     from tanspace.mesh.asset import load_asset, manifest, rebake_asset
     from tanspace.mesh.load import MeshError
     from tanspace.mesh.rebake import write_baked
 
+    if args.object_space and args.mirror_x:
+        raise InputError("--mirror-x with --object-space: an object-space map has no mirror flip")
     writable_target(args.out, "--out", folder=True)
     try:
         asset = load_asset(args.mesh, args.normal_map, args.directx, _log)
@@ -229,10 +262,10 @@ def cmd_rebake(args: argparse.Namespace) -> int:
         _log(
             f"rebake {mesh.path.name}: {mesh.triangles:,} triangles, {mesh.vertices:,} vertices, "
             f"{len(mesh.materials)} material(s); tangents "
-            + ("from the file" if asset.frames.tangents_from_file else "computed from the UVs")
+            + ("from the file" if asset.frames.tangents_from_file else "MikkTSpace's")
             + (f"; {asset.frames.degenerate_uv} triangle(s) with zero UV area" if asset.frames.degenerate_uv else "")
         )
-        baked = rebake_asset(asset, args.mirror_x, _log)
+        baked = rebake_asset(asset, args.mirror_x, _log, object_space=args.object_space)
     except MeshError as exc:
         raise InputError(str(exc)) from None
     write_baked(args.out, [b for b in baked if b is not None], manifest(asset, baked, args.mirror_x))
@@ -244,7 +277,9 @@ def cmd_rebake(args: argparse.Namespace) -> int:
             f"{b.stem}: {c['covered']:,} texels covered, {c['shared']:,} shared, {c['conflicting']:,} conflicting "
             f"({100 * c['conflicting'] / max(c['covered'], 1):.1f}%)"
             + (f"; without the flip {c['conflicting_without_flip']:,}" if args.mirror_x else "")
-            + f", {c['pole']} on the pole, {c['gutter']:,} gutter"
+            + ("" if args.object_space else f", {c['pole']} on the pole")
+            + f", {c['gutter']:,} gutter"
+            + (" (object-space normals)" if args.object_space else "")
         )
     _log(f"-> {args.out}")
     return 0
@@ -401,8 +436,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--normal-map", type=Path, help="a map in place of the file's own (a one-material mesh)")
     p.add_argument("--directx", action="store_true", help="the map is DirectX convention (-Y): flip green")
     p.add_argument("--mirror-x", action="store_true", help="bake one side of an x-mirrored mesh; flip n'x on the other")
+    p.add_argument(
+        "--object-space",
+        action="store_true",
+        help="write the decoded object-space normals instead (<stem>.object.png: (n + 1) / 2, as Blender bakes them)",
+    )
     p.add_argument("--out", type=Path, required=True, help="folder for the maps and rebake.json")
     p.set_defaults(func=cmd_rebake)
+
+    p = sub.add_parser("frames", help="write a mesh's tangent frames per face corner (MikkTSpace) to .npz or .json")
+    p.add_argument("--mesh", type=Path, required=True, help="the mesh (OBJ, glTF .gltf/.glb)")
+    p.add_argument(
+        "--out", type=Path, required=True, help="OUT.npz, or OUT.json for a small mesh (tanspace/mesh/corners.py)"
+    )
+    p.set_defaults(func=cmd_frames)
 
     p = sub.add_parser("meshes", help="write the project's generated test meshes (OBJ, glTF) and their maps")
     p.add_argument("--out", type=Path, default=Path("build/meshes"), help="folder (default build/meshes)")

@@ -113,15 +113,22 @@ def load_asset(
     return Asset(mesh, frames, maps, sources, invalid, digest)
 
 
-def rebake_asset(asset: Asset, mirror_x: bool, log: Callable[[str], None] = print) -> list[Baked | None]:
-    """Every material map re-baked into formula (9)'s frame (None where a material has no map)."""
+def rebake_asset(
+    asset: Asset, mirror_x: bool, log: Callable[[str], None] = print, object_space: bool = False
+) -> list[Baked | None]:
+    """Every material map re-baked into formula (9)'s frame, or with ``object_space`` into
+    object-space normals (None where a material has no map)."""
     out: list[Baked | None] = []
     for i, cmap in enumerate(asset.maps):
         if cmap is None:
             out.append(None)
             continue
         try:
-            out.append(rebake_map(asset.mesh, asset.frames, i, cmap, mirror_x, asset.stem(i), asset.sources[i], log))
+            out.append(
+                rebake_map(
+                    asset.mesh, asset.frames, i, cmap, mirror_x, asset.stem(i), asset.sources[i], log, object_space
+                )
+            )
         except RebakeError as exc:
             raise MeshError(f"{asset.mesh.path}: material {asset.mesh.materials[i].name}: {exc}") from None
     return out
@@ -129,8 +136,10 @@ def rebake_asset(asset: Asset, mirror_x: bool, log: Callable[[str], None] = prin
 
 def manifest(asset: Asset, baked: list[Baked | None], mirror_x: bool) -> dict:
     mesh = asset.mesh
+    object_space = any(b is not None and b.obj is not None for b in baked)
     return {
         "format": FORMAT_VERSION,
+        "kind": "object-space" if object_space else "formula9",
         "mesh": mesh.path.name,
         "mesh_sha1": asset.digest,
         "mirror_x": mirror_x,
@@ -145,8 +154,8 @@ def manifest(asset: Asset, baked: list[Baked | None], mirror_x: bool) -> dict:
                 "material": b.material,
                 "source": b.source,
                 "stem": b.stem,
-                "width": int(b.f9.shape[1]),
-                "height": int(b.f9.shape[0]),
+                "width": int(b.coverage.shape[1]),
+                "height": int(b.coverage.shape[0]),
                 "counts": b.counts,
             }
             for b in baked
@@ -170,6 +179,11 @@ def read_baked(folder: Path, asset: Asset, robust: bool = True) -> tuple[list[Ba
         raise MeshError(f"{path}: not a {MANIFEST} that `tanspace rebake` writes") from None
     if man.get("format") != FORMAT_VERSION:
         raise MeshError(f"{path}: format {man.get('format')}, expected {FORMAT_VERSION}: re-bake it")
+    if man.get("kind") != "formula9":
+        raise MeshError(
+            f"--maps {folder}: {man.get('kind')} maps (`tanspace rebake --object-space`), not formula (9)'s: "
+            "re-bake it without --object-space"
+        )
     if man.get("mesh_sha1") != asset.digest:
         raise MeshError(
             f"--maps {folder}: baked for {man.get('mesh')} (sha1 {str(man.get('mesh_sha1'))[:12]}), "

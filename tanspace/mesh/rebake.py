@@ -29,6 +29,13 @@ where the robust map's polar axis is z), ``<stem>.coverage.png`` (8-bit RGB: bla
 uncovered, blue gutter, grey covered once, green shared without conflict, red
 conflicting) and ``rebake.json`` (the counts, the source and settings; what
 ``tanspace render --maps`` reads).
+
+``rebake --object-space`` writes instead ``<stem>.object.png``: n_obj of every covered
+texel, (n + 1) / 2 in the mesh's axes as 16-bit RGB (what Blender's object-space
+normal bake writes; gutters as above, texels beyond them (0, 0, 0)), with the coverage
+image: the map a renderer without tangents stores, and the one to hold against another
+tool's bake. Its texels shared by several triangles hold the first one's value (file
+order), and its conflicts are between the n_obj the triangles need.
 """
 
 from __future__ import annotations
@@ -61,7 +68,7 @@ CHUNK = 1 << 18
 #: refused: its UVs repeat the map many times over (a tiled map cannot be re-baked)
 MAX_COVER = 64
 MANIFEST = "rebake.json"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2  # 2: MikkTSpace frames, the manifest's kind
 D = np.array([-1.0, 1.0, 1.0])  # the mirror flip of n'x
 
 
@@ -76,7 +83,7 @@ class Baked:
     material: str
     source: str
     stem: str
-    f9: np.ndarray  # uint16 (H, W, 3)
+    f9: np.ndarray | None  # uint16 (H, W, 3); None for an object-space re-bake
     robust: np.ndarray | None  # uint16 (H, W, 3); None when read for a core without the axis select
     axis: np.ndarray | None  # uint8 (H, W): 1 where the robust map's polar axis is z; None likewise
     coverage: np.ndarray  # uint8 (H, W): 0 uncovered, 1 gutter, 2 once, 3 shared, 4 conflicting
@@ -84,6 +91,7 @@ class Baked:
     bary: np.ndarray  # float32 (H, W, 3): its barycentrics
     counts: dict[str, int] = field(default_factory=dict)
     mirror_x: bool = False  # baked with the mirror flip (the renderer flips n'x on negative winding)
+    obj: np.ndarray | None = None  # uint16 (H, W, 3): the object-space normals (rebake --object-space)
 
     def coded(self, robust: bool) -> CodedMap:
         """The map a core reads, as a :class:`CodedMap` (decoded where sampled)."""
@@ -101,6 +109,11 @@ def texel_values(
     t, b, n = point_frames(mesh, frames, face, bary)
     rot = implied_rotation(unit_normal(n), axis_z)
     return np.einsum("mij,mj->mi", rot, decode(t, b, n, n_ts))
+
+
+def _object_values(mesh: Mesh, frames: Frames, face: np.ndarray, bary: np.ndarray, n_ts: np.ndarray) -> np.ndarray:
+    """n_obj (M, 3): ``n_ts`` decoded (MikkTSpace) at points of triangles ``face``."""
+    return decode(*point_frames(mesh, frames, face, bary), n_ts)
 
 
 def _cos(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -216,8 +229,13 @@ def rebake_map(
     stem: str,
     source: str,
     log: Callable[[str], None] = lambda _m: None,
+    object_space: bool = False,
 ) -> Baked:
-    """Re-bake material ``material``'s map ``nmap`` (see the module docstring)."""
+    """Re-bake material ``material``'s map ``nmap`` (see the module docstring); with
+    ``object_space``, into the object-space normals n_obj instead (what a renderer
+    without tangents stores; its conflicts are n_obj's), and no formula (9) maps."""
+    if object_space and mirror_x:
+        raise RebakeError("an object-space map has no mirror flip (its values are the mesh's own normals)")
     h, w = nmap.shape[:2]
     faces_sel = np.flatnonzero(mesh.face_material == material)
     winding = frames.uv_winding
@@ -251,8 +269,9 @@ def rebake_map(
         k = others[s : s + CHUNK]
         tt, ff = texel[k], face[k]
         n_ts = nmap[tt // w, tt % w]
-        va = texel_values(mesh, frames, ff, bary[k].astype(np.float64), n_ts)
-        vs = texel_values(mesh, frames, src_face[tt], src_bary[tt].astype(np.float64), n_ts)
+        need = _object_values if object_space else texel_values
+        va = need(mesh, frames, ff, bary[k].astype(np.float64), n_ts)
+        vs = need(mesh, frames, src_face[tt], src_bary[tt].astype(np.float64), n_ts)
         bad_raw[tt[~(_cos(va, vs) >= cos_max)]] = True
         va[winding[ff] < 0, 0] *= -1.0
         vs[winding[src_face[tt]] < 0, 0] *= -1.0
@@ -265,6 +284,7 @@ def rebake_map(
     flat = encode_normals16(np.array([0.0, 0.0, 1.0]))
     f9 = np.tile(flat, (h * w, 1))
     robust = f9.copy()
+    obj = np.tile(encode_normals16(np.zeros(3)), (h * w, 1)) if object_space else None
     axis = np.zeros(h * w, dtype=bool)
     pole = 0
     for s in range(0, tex_idx.size, CHUNK):
@@ -274,6 +294,10 @@ def rebake_map(
         face = src_face[ti]
         t, b, n_frame = point_frames(mesh, frames, face, src_bary[ti].astype(np.float64))
         n_obj = decode(t, b, n_frame, n_ts)
+        if obj is not None:
+            obj[ti] = encode_normals16(n_obj)
+            bar.advance(len(ti), "values")
+            continue
         n = unit_normal(n_frame)
         flip = (winding[face] < 0) if mirror_x else np.zeros(len(ti), dtype=bool)
         az = polar_axis_z(n)
@@ -289,8 +313,11 @@ def rebake_map(
         bar.advance(len(ti), "values")
     bar.close()
     cov2 = covered.reshape(h, w)
-    gutter = _fill_gutter([f9, robust], axis, cov2, GUTTER)
+    gutter = _fill_gutter([obj] if obj is not None else [f9, robust], axis, cov2, GUTTER)
     f9, robust, axis2 = f9.reshape(h, w, 3), robust.reshape(h, w, 3), axis.reshape(h, w)
+    if obj is not None:
+        f9 = robust = None
+        obj = obj.reshape(h, w, 3)
     coverage = np.zeros((h, w), dtype=np.uint8)
     coverage[gutter] = 1
     coverage[cov2] = 2
@@ -305,7 +332,7 @@ def rebake_map(
         "conflicting_with_flip": int(bad_flip.sum()),
         "pole": pole,
         "gutter": int(gutter.sum()),
-        "axis_z": int(axis2[cov2].sum()),
+        "axis_z": 0 if object_space else int(axis2[cov2].sum()),
         "triangles": int(faces_sel.size),
         "degenerate_uv_triangles": int(np.count_nonzero(winding[faces_sel] == 0)),
     }
@@ -315,12 +342,13 @@ def rebake_map(
         stem,
         f9,
         robust,
-        axis2.astype(np.uint8),
+        None if object_space else axis2.astype(np.uint8),
         coverage,
         src_face.reshape(h, w),
         src_bary.reshape(h, w, 3),
         counts,
         mirror_x,
+        obj,
     )
 
 
@@ -336,9 +364,12 @@ def write_baked(out_dir: Path, baked: list[Baked], manifest: dict) -> None:
     work = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.{os.getpid()}.", dir=out_dir.parent))
     try:
         for b in baked:
-            write_png16(work / f"{b.stem}.f9.png", b.f9)
-            write_png16(work / f"{b.stem}.robust.png", b.robust)
-            Image.fromarray(b.axis * 255).save(work / f"{b.stem}.axis.png")
+            if b.obj is not None:
+                write_png16(work / f"{b.stem}.object.png", b.obj)
+            else:
+                write_png16(work / f"{b.stem}.f9.png", b.f9)
+                write_png16(work / f"{b.stem}.robust.png", b.robust)
+                Image.fromarray(b.axis * 255).save(work / f"{b.stem}.axis.png")
             Image.fromarray(COVERAGE_COLOURS[b.coverage]).save(work / f"{b.stem}.coverage.png")
         (work / MANIFEST).write_text(json.dumps(manifest, indent=2) + "\n")
         if out_dir.exists():

@@ -6,8 +6,8 @@ own (``vn``), not the faces':
 * ``mirror_seam``: a bumpy sheet mirrored across x = 0 whose seam vertices are
   shared (one vertex, one UV, one normal): the UV orientation flips across them, so
   MikkTSpace splits each seam vertex in two, one group a side.
-* ``irregular``: a jittered, randomly split sphere cap with the sphere's normals and
-  curved UVs: corner angles projected onto the normal's plane differ from the raw ones.
+* ``irregular``: a jittered, randomly split sphere cap with tilted normals and curved
+  UVs: corner angles projected onto the normal's plane differ from the raw ones.
 * ``welds``: a bow tie (two fans that share a vertex, its position, normal and UV, but
   no edge: two groups), and a strip whose shared edges use distinct vertices with
   equal values (welded: one group) beside one with a UV seam (not welded).
@@ -100,7 +100,10 @@ def irregular(n: int = 9, seed: int = 5) -> Mesh:
     uv = np.stack([0.5 + 0.4 * x + 0.15 * y * y, 0.5 + 0.4 * y + 0.1 * x * y], axis=1)
     flips = rng.random((n, n)) < 0.5
     polys = _grid(n, n, flip=lambda r, c: bool(flips[r, c]))
-    return poly_mesh("irregular", pos, pos, uv, polys)
+    # normals tilted from the sphere's by a smooth field (up to about 30 degrees), as a
+    # low-poly mesh's authored or baked-down normals are: far from the faces' own
+    tilt = 0.6 * np.stack([np.sin(4 * y), np.cos(3 * x), 0 * x], axis=1)
+    return poly_mesh("irregular", pos, pos + tilt, uv, polys)
 
 
 def welds() -> Mesh:
@@ -228,8 +231,10 @@ def quads(n: int = 6, seed: int = 3) -> Mesh:
     uv = np.stack([u, v], 1) * 0.8 + 0.1
     # two quads whose triangles disagree in UV orientation (a folded UV cell): their own vertices
     extra_pos, extra_uv = [], []
-    for k, (ox, fold) in enumerate(((1.3, 0.6), (1.3, 0.25))):
-        for px, py, tu, tv in ((0, 0, 0.0, 0.0), (1, 0, 1.0, 0.0), (1, 1, fold, 0.4), (0, 1, 0.0, 1.0)):
+    # (corner 2's UV off the square's, so that the shorter UV diagonal 0-2 splits the quad
+    # into triangles of opposite UV winding)
+    for k, (ox, fold) in enumerate(((1.3, (-0.3, 0.5)), (1.3, (0.4, -0.3)))):
+        for px, py, tu, tv in ((0, 0, 0.0, 0.0), (1, 0, 1.0, 0.0), (1, 1, *fold), (0, 1, 0.0, 1.0)):
             extra_pos.append((ox + 0.4 * px, 0.5 * k + 0.4 * py, 0.05 * px * py))
             extra_uv.append((0.1 + 0.3 * tu, 0.1 + 0.3 * tv))
         polys.append([len(pos) + 4 * k + i for i in range(4)])
