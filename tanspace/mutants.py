@@ -347,6 +347,42 @@ MUTANTS: tuple[Mutant, ...] = (
         "c = np.sqrt(1 - ny * ny)",
         ("pytest:tests/test_f9_float.py",),
     ),
+    # ---- the mesh frames and the camera (the truth of every mesh figure rests on them) ----
+    Mutant(
+        "mikktspace: the handedness reversed everywhere",
+        "tanspace/mesh/mikktspace.py",
+        "sign = np.where(orient_out, F32(1.0), F32(-1.0))",
+        "sign = np.where(orient_out, F32(-1.0), F32(1.0))",
+        ("pytest:tests/test_mesh.py::test_bitangent_follows_dp_dv",),
+    ),
+    Mutant(
+        "frames: the decode's bitangent reversed (B = -sign N x T)",
+        "tanspace/mesh/frames.py",
+        "return t, sign * rows.cross(n, t), n",
+        "return t, -sign * rows.cross(n, t), n",
+        ("pytest:tests/test_mesh.py::test_bitangent_follows_dp_dv",),
+    ),
+    Mutant(
+        "mikktspace: a zero-UV-area triangle's corners keep no group (a default frame, not their neighbours')",
+        "tanspace/mesh/mikktspace.py",
+        "            group[cu] = c\n",
+        "            group[cu] = -1 if gwa[u] else c\n",
+        ("pytest:tests/test_mesh.py::test_zero_uv_triangle_reached_takes_its_neighbours_tangent",),
+    ),
+    Mutant(
+        "mikktspace: corners weighted by their raw angle, not the one in the normal's plane",
+        "tanspace/mesh/mikktspace.py",
+        "e1 = _project(n_i, gp[ts, (cs + 1) % 3] - p_i)",
+        "e1 = _normalize(gp[ts, (cs + 1) % 3] - p_i)",
+        ("pytest:tests/test_mikktspace.py::test_frames_match_blender_corner_by_corner",),
+    ),
+    Mutant(
+        "camera: the ray's barycentrics handed to the wrong vertices",
+        "tanspace/mesh/camera.py",
+        "bary = np.stack([1.0 - b1 - b2, b1, b2], axis=1)",
+        "bary = np.stack([b1, b2, 1.0 - b1 - b2], axis=1)",
+        ("pytest:tests/test_mesh.py::test_shaded_points_lie_on_their_pixels_rays",),
+    ),
     Mutant(
         "rom: quantiser truncates",
         "model/rom.py",
@@ -387,6 +423,10 @@ def run_check(check: str, tree: Path, log) -> bool:
     """True when the check passes (the mutant survives it)."""
     kind, _, rest = check.partition(":")
     env = dict(os.environ, PYTHONDONTWRITEBYTECODE="1")
+    blender = ROOT / ".venv-blender" / "bin" / "python"  # not in the scratch copy (untracked)
+    if "TS_BLENDER_PYTHON" not in env and blender.is_file():
+        env["TS_BLENDER_PYTHON"] = str(blender)
+    env["TS_REQUIRE_BLENDER"] = "1"  # a Blender comparison that skips would let its mutant live
     if kind == "sim":
         variant, _, spec = rest.partition(":")
         env.update(SIM="icarus", VARIANT=variant, SPEC=spec or DEFAULT_NAME, SEED="")

@@ -150,6 +150,25 @@ def test_computed_tangents_follow_the_uvs(assets):
     assert (f.signs == f.signs[0]).all()
 
 
+def test_shaded_points_lie_on_their_pixels_rays(assets):
+    """The point each pixel is shaded at (its triangle's vertices weighted by the
+    barycentrics the camera hands the scene) lies on that pixel's ray, in front of the
+    camera, for both cameras: barycentrics given to the wrong vertices move it off."""
+    from tanspace.mesh.camera import Rig
+
+    mesh = load_mesh(assets["torus"]["obj"])
+    for camera in ("perspective", "ortho"):
+        rig = Rig(View(camera, 20.0, 50.0), mesh.positions, mesh.faces, 64, 48)
+        mask, tri, bary, _ = rig.cast((0, 48))
+        o, d = rig.rays((0, 48))
+        o, d = o[mask.ravel()], d[mask.ravel()]
+        vi = mesh.faces[tri]
+        p = sum(bary[:, k : k + 1] * mesh.positions[vi[:, k]] for k in range(3))
+        off = rows.norm(rows.cross(p - o, d))
+        assert tri.size > 500 and off.max() < 1e-9 * rig.radius, f"{camera}: a shaded point {off.max():.3g} off its ray"
+        assert (rows.dot(p - o, d) > 0).all()
+
+
 # ---- the re-bake ------------------------------------------------------------------------------------------
 
 

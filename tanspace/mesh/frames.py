@@ -140,7 +140,8 @@ def mesh_frames(mesh: Mesh) -> Frames:
             normals, tan[:, :3].copy(), signs, winding, n_file, True, int(np.count_nonzero(winding == 0)), 0, 0
         )
     sizes, src = mikk_faces(mesh)
-    ts = mikktspace(mesh.positions[mesh.corners[src]], normals[src], mesh.uv[mesh.corners[src]], sizes)
+    vert = mesh.corners[src]
+    ts = mikktspace(mesh.positions[vert], normals[src], mesh.uv[vert], sizes, vertex=vert)
     # a corner shared by several of an n-gon's triangles: the last one's, as Blender writes it
     last = len(src) - 1 - np.unique(src[::-1], return_index=True)[1]
     tangents = np.zeros((len(mesh.corners), 3))

@@ -23,7 +23,6 @@ glTF's default sampler and what OBJ viewers do). Every problem with a file is a
 from __future__ import annotations
 
 import base64
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from urllib.parse import unquote
@@ -203,13 +202,6 @@ def parse_mtl_normal_maps(mtl: Path) -> dict[str, tuple[Path, float]]:
     return out
 
 
-def _obj_mtl_files(path: Path, text: str) -> list[Path]:
-    out = []
-    for m in re.finditer(r"^\s*mtllib\s+(.+?)\s*$", text, flags=re.MULTILINE):
-        out.append(path.parent / m.group(1).replace("\\", "/"))
-    return out
-
-
 def _obj_index(token: str, count: int, path: Path, line: int, what: str) -> int:
     """A 1-based (or negative, relative) OBJ index as 0-based, checked against ``count``."""
     try:
@@ -222,6 +214,76 @@ def _obj_index(token: str, count: int, path: Path, line: int, what: str) -> int:
     return k
 
 
+_NO_UVS = "no texture coordinates ('vt' lines referenced by the faces); a normal map needs UVs"
+
+
+def _obj_faces_fast(path: Path, rows_: list[str], lines: np.ndarray, base: np.ndarray, sizes: np.ndarray):
+    """The corners of face lines ``rows_`` (their text after ``f``, ``sizes`` corners each)
+    whose every corner has one format (v/vt, v/vt/vn, v//vn or v): (v, vt, vn indices (C,),
+    -1 where none), 0-based and checked; None where the formats are mixed (the caller goes
+    corner by corner). ``base`` (F, 3): the v, vt, vn lines defined before each face."""
+    joined = " ".join(rows_)
+    n_tok = int(sizes.sum())
+    first = rows_[0].split()[0]
+    slashes = first.count("/")
+    double = "//" in first
+    # one format: each line's slashes and the whole text's "//" as the first corner has them
+    row_slashes = np.fromiter((r.count("/") for r in rows_), dtype=np.int64, count=len(rows_))
+    if not np.array_equal(row_slashes, slashes * sizes) or joined.count("//") != (n_tok if double else 0):
+        return None
+    per = 1 + slashes - double
+    try:
+        ints = np.fromstring(joined.replace("//", " ").replace("/", " "), dtype=np.int64, sep=" ")
+    except ValueError:
+        return None  # a token that is not an integer: the slow path names it
+    if ints.size != per * n_tok:
+        return None
+    ints = ints.reshape(n_tok, per)
+    cols = {"v": ints[:, 0]}
+    if slashes == 0:
+        cols["vt"] = None
+    elif double:
+        cols["vt"], cols["vn"] = None, ints[:, 1]
+    else:
+        cols["vt"] = ints[:, 1]
+        cols["vn"] = ints[:, 2] if slashes == 2 else None
+    face_of = np.repeat(np.arange(len(rows_)), sizes)
+    if cols["vt"] is None:
+        raise MeshError(f"{path}: line {int(lines[0])}: {_NO_UVS}")
+    out = []
+    for k, (name, what) in enumerate((("v", "vertex"), ("vt", "texture coordinate"), ("vn", "normal"))):
+        col = cols.get(name)
+        if col is None:
+            out.append(np.full(n_tok, -1, dtype=np.int64))
+            continue
+        count = base[face_of, k]
+        idx = np.where(col > 0, col - 1, count + col)
+        bad = (col == 0) | (idx < 0) | (idx >= count)
+        if bad.any():
+            c = int(np.flatnonzero(bad)[0])
+            raise MeshError(
+                f"{path}: line {int(lines[face_of[c]])}: {what} {int(col[c])} is referred to, "
+                f"but {int(count[c])} are defined before it"
+            )
+        out.append(idx)
+    return out[0], out[1], out[2]
+
+
+def _obj_line_of(text: str, key: str, k: int) -> int:
+    """The line number of the ``k``-th (0-based) ``key`` line of ``text`` (for an error)."""
+    seen = 0
+    for lineno, raw in enumerate(text.splitlines(), 1):
+        if raw.split("#", 1)[0].split()[:1] == [key]:
+            if seen == k:
+                return lineno
+            seen += 1
+    return 0
+
+
+#: the kinds of OBJ line read, as kept in order (their running counts locate relative indices)
+_V, _VT, _VN, _F = 0, 1, 2, 3
+
+
 def _load_obj(path: Path) -> Mesh:
     """Wavefront OBJ, read here: v, vt, vn, f (v, v/vt, v//vn, v/vt/vn; negative indices
     relative), usemtl and mtllib; polygons kept whole in the file's order (o, g, s, l, p
@@ -230,104 +292,151 @@ def _load_obj(path: Path) -> Mesh:
         text = path.read_text(errors="strict")
     except UnicodeDecodeError:
         raise MeshError(f"{path}: not a text file, so not a Wavefront OBJ") from None
-    if not re.search(r"^\s*v\s", text, flags=re.MULTILINE):
+    text = text.replace("\\\r\n", " ").replace("\\\n", " ")  # continued lines
+    if "\t" in text:
+        text = text.replace("\t", " ")
+    rows_: dict[str, list[str]] = {"v": [], "vt": [], "vn": [], "f": []}
+    v, vt, vn, f = rows_["v"], rows_["vt"], rows_["vn"], rows_["f"]
+    kinds: list[int] = []  # per v, vt, vn or f line, in file order
+    f_lines: list[int] = []
+    poly_mat: list[int] = []
+    mtllibs: list[str] = []
+    by_name: dict[str, int] = {}
+    current = -1
+    comments = "#" in text
+    for lineno, raw in enumerate(text.splitlines(), 1):
+        head = raw[:2]
+        if comments and "#" in raw:
+            raw = raw.split("#", 1)[0]
+            head = raw[:2]
+        if head == "v ":
+            v.append(raw[2:])
+            kinds.append(_V)
+        elif head == "f ":
+            f.append(raw[2:])
+            kinds.append(_F)
+            f_lines.append(lineno)
+            if current < 0:
+                current = by_name.setdefault("(none)", len(by_name))
+            poly_mat.append(current)
+        elif head == "vt" and raw[2:3] == " ":
+            vt.append(raw[3:])
+            kinds.append(_VT)
+        elif head == "vn" and raw[2:3] == " ":
+            vn.append(raw[3:])
+            kinds.append(_VN)
+        else:
+            key, _, rest = raw.strip().partition(" ")
+            if key in ("v", "f", "vt", "vn"):  # indented: as above
+                rows_[key].append(rest)
+                kinds.append({"v": _V, "vt": _VT, "vn": _VN, "f": _F}[key])
+                if key == "f":
+                    f_lines.append(lineno)
+                    if current < 0:
+                        current = by_name.setdefault("(none)", len(by_name))
+                    poly_mat.append(current)
+            elif key == "usemtl":
+                current = by_name.setdefault(rest.strip() or "(none)", len(by_name))
+            elif key == "mtllib":
+                mtllibs.append(rest.strip())
+    if not v:
         raise MeshError(f"{path}: no vertex lines ('v x y z'): not a Wavefront OBJ mesh")
-    if not re.search(r"^\s*f\s", text, flags=re.MULTILINE):
+    if not f:
         raise MeshError(f"{path}: no faces ('f ...' lines); expected a mesh with faces")
     normal_maps: dict[str, tuple[Path, float]] = {}
     notes = []
-    for mtl in _obj_mtl_files(path, text):
+    for name in mtllibs:
+        mtl = path.parent / name.replace("\\", "/")
         if mtl.is_file():
             normal_maps.update(parse_mtl_normal_maps(mtl))
         else:
             notes.append(f"its material library {mtl} is missing: no normal maps from it")
-    text = text.replace("\\\r\n", " ").replace("\\\n", " ")  # continued lines
-    v: list[list[str]] = []
-    vt: list[list[str]] = []
-    vn: list[list[str]] = []
-    corner_v: list[int] = []
-    corner_t: list[int] = []
-    corner_n: list[int] = []
-    sizes: list[int] = []
-    poly_mat: list[int] = []
-    materials: list[Material] = []
-    by_name: dict[str, int] = {}
-    current = -1
-    short = 0
-    for lineno, raw in enumerate(text.splitlines(), 1):
-        tokens = raw.split("#", 1)[0].split()
-        if not tokens:
-            continue
-        key = tokens[0]
-        if key == "v":
-            v.append(tokens[1:4])
-            if len(tokens) < 4:
-                raise MeshError(f"{path}: line {lineno}: {raw.strip()!r}: expected 'v x y z'")
-        elif key == "vt":
-            vt.append([*tokens[1:3], "0"][:2])
-        elif key == "vn":
-            vn.append(tokens[1:4])
-            if len(tokens) < 4:
-                raise MeshError(f"{path}: line {lineno}: {raw.strip()!r}: expected 'vn x y z'")
-        elif key == "f":
-            corners = tokens[1:]
-            if len(corners) < 3:
-                short += 1
-                continue
-            if current < 0:
-                current = by_name.setdefault("(none)", len(by_name))
-            for c in corners:
-                parts = c.split("/")
-                corner_v.append(_obj_index(parts[0], len(v), path, lineno, "vertex"))
-                if len(parts) < 2 or not parts[1]:
-                    raise MeshError(
-                        f"{path}: line {lineno}: no texture coordinates ('vt' lines referenced by the faces); "
-                        "a normal map needs UVs"
-                    )
-                corner_t.append(_obj_index(parts[1], len(vt), path, lineno, "texture coordinate"))
-                corner_n.append(
-                    _obj_index(parts[2], len(vn), path, lineno, "normal") if len(parts) > 2 and parts[2] else -1
-                )
-            sizes.append(len(corners))
-            poly_mat.append(current)
-        elif key == "usemtl":
-            name = " ".join(tokens[1:]) or "(none)"
-            current = by_name.setdefault(name, len(by_name))
-    if short:
-        notes.append(f"{short} face line(s) with fewer than 3 corners skipped")
-    if not sizes:
-        raise MeshError(f"{path}: no faces with 3 or more corners; expected a mesh with faces")
+    sizes = np.fromiter((len(r.split()) for r in f), dtype=np.int64, count=len(f))
+    kind = np.asarray(kinds, dtype=np.int8)
+    counts = np.stack([np.cumsum(kind == k) for k in (_V, _VT, _VN)], axis=1)
+    base = counts[kind == _F]  # the v, vt, vn lines before each face line
+    keep = sizes >= 3
+    if not keep.all():
+        notes.append(f"{int((~keep).sum())} face line(s) with fewer than 3 corners skipped")
+        if not keep.any():
+            raise MeshError(f"{path}: no faces with 3 or more corners; expected a mesh with faces")
+        f = [r for r, k in zip(f, keep.tolist(), strict=True) if k]
+        f_lines = [n for n, k in zip(f_lines, keep.tolist(), strict=True) if k]
+        poly_mat = [m for m, k in zip(poly_mat, keep.tolist(), strict=True) if k]
+        base, sizes = base[keep], sizes[keep]
+    materials = []
     for name in by_name:  # in order of first use
         mp, scale = normal_maps.get(name, (None, 1.0))
         materials.append(Material(name, mp, None, scale))
 
-    def numbers(rows_: list[list[str]], what: str) -> np.ndarray:
+    def numbers(key: str, width: int) -> np.ndarray:
+        """The values of the ``key`` lines, ``width`` each (vt: u, v; v missing is 0)."""
+        found = rows_[key]
+        if not found:
+            return np.zeros((0, width))
         try:
-            return np.array(rows_, dtype=np.float64).reshape(len(rows_), -1)
+            flat = np.array(" ".join(found).split(), dtype=np.float64)
+            if flat.size == width * len(found):
+                return flat.reshape(len(found), width)
         except ValueError:
-            bad = next(r for r in rows_ if not _all_numbers(r))
-            raise MeshError(f"{path}: a {what} line holds {' '.join(bad)!r}: expected numbers") from None
+            pass
+        out = np.zeros((len(found), width))
+        for i, row in enumerate(found):  # uneven lines (v with w or colours, vt with w, short vt)
+            tokens = row.split()[:width]
+            if key != "vt" and len(tokens) < width:
+                line = _obj_line_of(text, key, i)
+                raise MeshError(f"{path}: line {line}: '{key} {row.strip()}': expected '{key} x y z'")
+            try:
+                out[i, : len(tokens)] = [float(t) for t in tokens]
+            except ValueError:
+                line = _obj_line_of(text, key, i)
+                raise MeshError(
+                    f"{path}: line {line}: a '{key}' line holds {row.strip()!r}: expected numbers"
+                ) from None
+        return out
 
-    pos_all, uv_all = numbers(v, "'v'"), numbers(vt, "'vt'")
-    nrm_all = numbers(vn, "'vn'") if vn else np.zeros((0, 3))
-    cn = np.asarray(corner_n, dtype=np.int64)
+    pos_all, uv_all, nrm_all = numbers("v", 3), numbers("vt", 2), numbers("vn", 3)
+    lines = np.asarray(f_lines, dtype=np.int64)
+    fast = _obj_faces_fast(path, f, lines, base, sizes)
+    if fast is not None:
+        cv, ct, cn = fast
+    else:
+        cv_l: list[int] = []
+        ct_l: list[int] = []
+        cn_l: list[int] = []
+        for row, lineno, (nv, nt, nn) in zip(f, f_lines, base.tolist(), strict=True):
+            for c in row.split():
+                parts = c.split("/")
+                cv_l.append(_obj_index(parts[0], nv, path, lineno, "vertex"))
+                if len(parts) < 2 or not parts[1]:
+                    raise MeshError(f"{path}: line {lineno}: {_NO_UVS}")
+                ct_l.append(_obj_index(parts[1], nt, path, lineno, "texture coordinate"))
+                cn_l.append(_obj_index(parts[2], nn, path, lineno, "normal") if len(parts) > 2 and parts[2] else -1)
+        cv, ct, cn = (np.asarray(x, dtype=np.int64) for x in (cv_l, ct_l, cn_l))
+    size = sizes
     with_normals = cn >= 0
     if with_normals.any() and not with_normals.all():
         notes.append("some faces have no normals ('vn'): normals computed for the whole mesh")
     if not with_normals.all():
         cn = np.zeros_like(cn)
-    triple = np.stack([np.asarray(corner_v), np.asarray(corner_t), cn], axis=1)
-    uniq, corner_vertex = np.unique(triple, axis=0, return_inverse=True)
+    # a vertex per distinct (v, vt, vn): one int64 key each where the counts allow it
+    nt_all, nn_all = max(len(uv_all), 1), max(len(nrm_all), 1)
+    if max(len(pos_all), 1) * nt_all * nn_all < 2**62:
+        key = (cv * nt_all + ct) * nn_all + cn
+        uniq, corner_vertex = np.unique(key, return_inverse=True)
+        uv_v, uv_i, un_i = uniq // (nn_all * nt_all), (uniq // nn_all) % nt_all, uniq % nn_all
+    else:
+        triple, corner_vertex = np.unique(np.stack([cv, ct, cn], axis=1), axis=0, return_inverse=True)
+        uv_v, uv_i, un_i = triple[:, 0], triple[:, 1], triple[:, 2]
     corner_vertex = corner_vertex.reshape(-1)
-    size = np.asarray(sizes, dtype=np.int64)
     mats = np.asarray(poly_mat, dtype=np.int64)
     faces, face_corner, face_poly = fan_triangles(corner_vertex, size)
     return Mesh(
         path,
         "obj",
-        pos_all[uniq[:, 0]],
-        nrm_all[uniq[:, 2]] if with_normals.all() else None,
-        uv_all[uniq[:, 1]],
+        pos_all[uv_v],
+        nrm_all[un_i] if with_normals.all() else None,
+        uv_all[uv_i],
         None,
         faces,
         mats[face_poly],
@@ -337,14 +446,6 @@ def _load_obj(path: Path) -> Mesh:
         poly_size=size,
         face_corner=face_corner,
     )
-
-
-def _all_numbers(tokens: list[str]) -> bool:
-    try:
-        [float(t) for t in tokens]
-    except ValueError:
-        return False
-    return True
 
 
 def fan_triangles(corners: np.ndarray, size: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -145,10 +145,18 @@ def _split_quads(pos: np.ndarray, uv: np.ndarray, start: np.ndarray, size: np.nd
     return face, start[face][:, None] + local, local
 
 
-def mikktspace(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray, face_sizes: np.ndarray) -> TangentSpace:
+def mikktspace(
+    positions: np.ndarray,
+    normals: np.ndarray,
+    uvs: np.ndarray,
+    face_sizes: np.ndarray,
+    vertex: np.ndarray | None = None,
+) -> TangentSpace:
     """MikkTSpace (see the module docstring) of faces of ``face_sizes`` (F,) corners (3 or
     4 each), whose corners' positions (C, 3), unit normals (C, 3) and UVs (C, 2, v up)
-    are given face after face, C = sum of the sizes."""
+    are given face after face, C = sum of the sizes. ``vertex`` (C,), optional: an id per
+    corner, equal only where the corners' three values are (a mesh's vertex index): the
+    weld then compares vertices, not corners."""
     size = np.asarray(face_sizes, dtype=np.int64)
     if size.size and not np.isin(size, (3, 4)).all():
         raise ValueError("mikktspace: faces must have 3 or 4 corners (triangulate n-gons first)")
@@ -168,10 +176,13 @@ def mikktspace(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray, face
     n_all = len(face)
 
     # 2. the weld: equal position, normal and UV (+0.0 makes -0.0 and 0.0 one key)
-    key = np.concatenate([pos + F32(0.0), nrm + F32(0.0), uv + F32(0.0)], axis=1)
+    rep, back = np.arange(n_corner), None
+    if vertex is not None:
+        _, rep, back = np.unique(np.asarray(vertex), return_index=True, return_inverse=True)
+    key = np.concatenate([pos[rep] + F32(0.0), nrm[rep] + F32(0.0), uv[rep] + F32(0.0)], axis=1)
     key = np.ascontiguousarray(key).view(np.dtype((np.void, key.itemsize * key.shape[1]))).ravel()
     _, weld = np.unique(key, return_inverse=True)
-    weld = weld.reshape(-1)
+    weld = weld.reshape(-1) if back is None else weld.reshape(-1)[back.reshape(-1)]
     vert = weld[corner]  # (T, 3) welded vertex per triangle corner
 
     # 3. degenerate triangles (two equal positions), and quads with one of them
@@ -209,47 +220,37 @@ def mikktspace(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray, face
         first_wins = gwa[q + 1] | (np.abs(area[q]) >= np.abs(area[q + 1]))
         orient[np.where(first_wins, q + 1, q)] = orient[np.where(first_wins, q, q + 1)]
 
-        # 5. neighbours: the k-th use of an edge one way meets its k-th use the other way
-        a_v, b_v = g_vert, np.roll(g_vert, -1, axis=1)  # edge i runs from corner i to corner i + 1
-        lo, hi = np.minimum(a_v, b_v).ravel(), np.maximum(a_v, b_v).ravel()
-        forward = (a_v < b_v).ravel()
-        half = np.arange(3 * n_good)
-        order = np.lexsort((half, forward, hi, lo))
-        lo_s, hi_s, fw_s = lo[order], hi[order], forward[order]
-        head = np.ones(order.size, dtype=bool)
-        head[1:] = (lo_s[1:] != lo_s[:-1]) | (hi_s[1:] != hi_s[:-1]) | (fw_s[1:] != fw_s[:-1])
-        run_start = np.maximum.accumulate(np.where(head, np.arange(order.size), 0))
-        rank = np.arange(order.size) - run_start
-        edge_key = np.stack([lo_s, hi_s, rank], axis=1)
-        fwd, rev = np.flatnonzero(fw_s), np.flatnonzero(~fw_s)
-        neighbor = np.full(3 * n_good, -1, dtype=np.int64)
-        if fwd.size and rev.size:
-            kf = edge_key[fwd]
-            kr = edge_key[rev]
-            both = np.concatenate([kf, kr])
-            src = np.concatenate([order[fwd], order[rev]])
-            o2 = np.lexsort((both[:, 2], both[:, 1], both[:, 0]))
-            k2, s2 = both[o2], src[o2]
-            match = np.flatnonzero((k2[1:] == k2[:-1]).all(1))
-            neighbor[s2[match]] = s2[match + 1] // 3
-            neighbor[s2[match + 1]] = s2[match] // 3
-        neighbor = neighbor.reshape(n_good, 3)
+        # 5. neighbours: the k-th use of an edge one way meets its k-th use the other way.
+        # Half-edge h = 3 t + i runs from corner i to corner i + 1; sorted (stably) by its
+        # edge and direction, an edge's reverse uses come first, then its forward ones.
+        n_half = 3 * n_good
+        a_v, b_v = g_vert.ravel(), np.roll(g_vert, -1, axis=1).ravel()
+        n_w = int(weld.max()) + 1
+        code = (np.minimum(a_v, b_v) * n_w + np.maximum(a_v, b_v)) * 2 + (a_v < b_v)
+        order = np.argsort(code, kind="stable")
+        cs = code[order]
+        idx = np.arange(n_half)
+        new_edge = np.ones(n_half, dtype=bool)
+        new_edge[1:] = (cs[1:] >> 1) != (cs[:-1] >> 1)
+        new_run = np.ones(n_half, dtype=bool)
+        new_run[1:] = cs[1:] != cs[:-1]
+        edge_start = np.maximum.accumulate(np.where(new_edge, idx, 0))
+        run_start = np.maximum.accumulate(np.where(new_run, idx, 0))
+        rank = idx - run_start
+        fw = (cs & 1).astype(bool)
+        pairs = np.flatnonzero(fw & (rank < run_start - edge_start))  # a forward use with a reverse partner
+        other = edge_start[pairs] + rank[pairs]
+        partner = np.full(n_half, -1, dtype=np.int64)  # the half-edge across each one
+        partner[order[pairs]] = order[other]
+        partner[order[other]] = order[pairs]
+        neighbor = np.where(partner >= 0, partner // 3, -1).reshape(n_good, 3)
 
-        # 6. groups: corner (t, i) meets the corner at the same vertex of the triangles across
-        # its two edges (edge i and edge i - 1)
-        cid = np.arange(3 * n_good).reshape(n_good, 3)
-        links = []
-        for side in (0, 2):
-            nb = neighbor[:, [(i + side) % 3 for i in range(3)]] if side else neighbor
-            has = nb >= 0
-            t_src, i_src = np.nonzero(has)
-            t_dst = nb[has]
-            j_dst = np.argmax(g_vert[t_dst] == g_vert[t_src, i_src][:, None], axis=1)
-            links.append((cid[t_src, i_src], cid[t_dst, j_dst]))
-        la = np.concatenate([x[0] for x in links])
-        lb = np.concatenate([x[1] for x in links])
-        keep = la < lb  # each link appears from both ends
-        la, lb = la[keep], lb[keep]
+        # 6. groups: corner (t, i) meets, across its edge i, the corner of the partner half-edge
+        # (t', j) that is at the same vertex: (t', j + 1) (the other links are the same ones
+        # seen from their other end)
+        la = np.flatnonzero(partner >= 0)
+        p = partner[la]
+        lb = p - p % 3 + (p % 3 + 1) % 3
         gwa_c = np.repeat(gwa, 3)
         orient_c = np.repeat(orient, 3)
         fan = _components(3 * n_good, la, lb)  # ignoring orientation: a vertex's whole fans
