@@ -313,6 +313,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from tanspace.report.build import rewrite, run
 
     writable_target(args.out, "--out", folder=True)  # before a sweep of an hour
+    if args.update_meshes is not None:
+        from tanspace.report.build import update_meshes
+
+        if not args.update_meshes.is_file():
+            raise InputError(f"--update-meshes {args.update_meshes}: no such file (a report's data.json)")
+        try:
+            update_meshes(args.out, args.update_meshes, log=_log)
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
+        return 0
     if args.from_data is not None:
         if not args.from_data.is_file():
             raise InputError(f"--from-data {args.from_data}: no such file (run `make report` first)")
@@ -467,6 +477,12 @@ def build_parser() -> argparse.ArgumentParser:
     form.add_argument("--long", action="store_true", help="every width in synthesis, ROMs up to 8192 (LONG=1)")
     form.add_argument(
         "--from-data", type=Path, metavar="DATA.json", help="rewrite report.md and its plots from a saved data file"
+    )
+    form.add_argument(
+        "--update-meshes",
+        type=Path,
+        metavar="DATA.json",
+        help="measure the mesh part again into a saved data file (the rest as it was), then rewrite the report",
     )
     p.set_defaults(func=cmd_sweep)
 

@@ -9,6 +9,7 @@ redoes the last step on a saved file). Nothing in the report is typed by hand.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from pathlib import Path
 
@@ -38,6 +39,25 @@ def run(out_dir: Path, form: str = "default", log: Callable[[str], None] = print
     data.save(out_dir / DATA)
     path = write(data, out_dir)
     log(f"report: {path} ({data.seconds:.0f} s)")
+    return path
+
+
+def update_meshes(out_dir: Path, data_file: Path, log: Callable[[str], None] = print) -> Path:
+    """The mesh part measured again (the test meshes through every core's model, the
+    showcase mesh through the RTL) into the data of ``data_file``, the rest kept as it
+    was measured; its data saved under ``out_dir`` and report.md written from it."""
+    import datetime as _dt
+
+    from tanspace.report.measure import measure_mesh_part
+
+    data = ReportData.load(data_file)
+    t0 = time.perf_counter()
+    data.meshes, renders = measure_mesh_part(out_dir / "report", data.plan, log)
+    data.renders.update(renders)
+    data.meshes_written = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    data.save(out_dir / DATA)
+    path = write(data, out_dir)
+    log(f"report: {path}, its mesh part measured again ({time.perf_counter() - t0:.0f} s)")
     return path
 
 

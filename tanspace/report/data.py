@@ -76,6 +76,7 @@ class ReportData:
     ny_profiles: dict[str, list[float]]  # label -> max angle per bin (NaN: empty bin)
     meshes: list[dict] = field(default_factory=list)  # per test mesh: tanspace.report.meshes.measure_meshes
     gates: dict[str, GateCount] = field(default_factory=dict)  # core -> generic CMOS gates at the default formats
+    meshes_written: str = ""  # when the mesh part was measured, if after the rest (sweep --update-meshes)
 
     # ---- lookups ----------------------------------------------------------------------------------
     def find(self, design: str, **kw) -> Accuracy | None:
@@ -123,6 +124,7 @@ class ReportData:
             "ny_profiles": self.ny_profiles,
             "meshes": self.meshes,
             "gates": {k: g.to_json() for k, g in self.gates.items()},
+            "meshes_written": self.meshes_written,
         }
 
     @classmethod
@@ -148,6 +150,7 @@ class ReportData:
             ny_profiles=d["ny_profiles"],
             meshes=d.get("meshes", []),  # absent from data written before the mesh section
             gates={k: GateCount.from_json(g) for k, g in d.get("gates", {}).items()},
+            meshes_written=d.get("meshes_written", ""),
         )
 
     def save(self, path: Path) -> None:

@@ -129,6 +129,20 @@ def quantisation_only(vs: VectorSet) -> float:
     return float(np.nanmax(angle_deg(ref_q[ok], vs.ref[ok])))
 
 
+def measure_mesh_part(img_dir: Path, p: Plan, log: Callable[[str], None] = print) -> tuple[list[dict], dict]:
+    """The report's mesh part: the generated test meshes through every core's model, and
+    the showcase mesh through the RTL of the mesh render cores: (meshes, renders)."""
+    meshes = measure_meshes(img_dir / "meshes", p.render_size, log=log)
+    mirrored, _ = mesh_scene(SHOWCASE, img_dir / "meshes", p.render_size)
+    renders = {}
+    for variant in mesh_render_cores():
+        d = img_dir / "renders" / f"{variant}_{MESH_SCENE}"
+        renders[(variant, MESH_SCENE)] = render_scene(
+            mirrored, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None
+        )
+    return meshes, renders
+
+
 def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = print) -> ReportData:
     """Run every measurement of ``form``; the RTL renders' images go under
     ``out_dir/report/renders``."""
@@ -187,13 +201,8 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
                 prepared, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None
             )
     # ---- meshes: the generated test meshes through every core's model, and one through the RTL ------
-    meshes = measure_meshes(img_dir / "meshes", p.render_size, log=log)
-    mirrored, _ = mesh_scene(SHOWCASE, img_dir / "meshes", p.render_size)
-    for variant in mesh_render_cores():
-        d = img_dir / "renders" / f"{variant}_{MESH_SCENE}"
-        renders[(variant, MESH_SCENE)] = render_scene(
-            mirrored, get_design(variant), p.sim, DEFAULT, d, log=lambda *_: None
-        )
+    meshes, mesh_renders = measure_mesh_part(img_dir, p, log)
+    renders.update(mesh_renders)
     log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- simulation speed ---------------------------------------------------------------------

@@ -1,6 +1,6 @@
 """The report's mesh section: every core on the project's generated test meshes
 (tanspace.mesh.testmeshes), with each mesh's own map and with the map re-baked into
-formula (9)'s frame, against float TBN with the mesh's frame.
+formula (9)'s frame, against the truth: the map's MikkTSpace decode.
 
 Measured with the bit-exact models (the RTL equals them: the regression, and the RTL
 mesh renders of the report); per pixel, the error is the angle between the
@@ -74,20 +74,24 @@ def _psnr(x) -> str:
     return "inf" if x is None else f"{x:.1f}"
 
 
-def mesh_section(meshes: list[dict], size: tuple[int, int]) -> list[str]:
+def mesh_section(meshes: list[dict], size: tuple[int, int], measured: str = "") -> list[str]:
     if not meshes:
         return []
     L = ["## Meshes: formula (9) on content with its own UV frames\n"]
     L.append(
         f"The project's generated test meshes (`tanspace meshes` writes them; none is a surface of revolution "
         f"about y with u its longitude, so none has formula (9)'s frame), each with a normal map baked from a "
-        f"height field against its UV frame, rendered at {size[0]}x{size[1]} through every core's bit-exact model. "
-        "The truth is float TBN with the mesh's own frame (per pixel: interpolated N, the vertex tangent made "
-        "orthonormal to it, B = w N x T). *Original*: a formula (9) core fed the mesh's map as it is; "
-        "*re-baked*: fed the map re-baked into its frame (`tanspace rebake`). Error: the angle between the "
-        "object-space normal each pixel is shaded with and the truth's (median, p99 and max over the rendered "
-        "pixels); PSNR of the 8-bit image against the truth's. tbn is fed the mesh's frame: its error is its "
-        "rounding only.\n"
+        f"height field against its MikkTSpace frame, rendered at {size[0]}x{size[1]} through every core's "
+        "bit-exact model. The truth is the map decoded as a MikkTSpace renderer decodes it (per pixel: T and N "
+        "interpolated from the corners' MikkTSpace tangents and normals, not normalised, B = sign N x T, "
+        "n = normalize(x T + y B + z N)), shaded in object space. *Original*: a formula (9) core fed the mesh's "
+        "map as it is; *re-baked*: fed the map re-baked into its frame (`tanspace rebake`). Error: the angle "
+        "between the object-space normal each pixel is shaded with and the truth's (median, p99 and max over the "
+        "rendered pixels); PSNR of the 8-bit image against the truth's. tbn is fed the frame a renderer has (the "
+        "interpolated T, B, N) and the original map: its error is its rounding and the gap between TBN's "
+        "shading and the decode's on a frame that is not orthonormal."
+        + (f" (This part measured again on {measured}, after the rest of the report.)" if measured else "")
+        + "\n"
     )
     L.append(
         "| mesh | triangles | vertices | texels covered | shared | conflicting, no flip | conflicting, mirror flip "
@@ -111,7 +115,7 @@ def mesh_section(meshes: list[dict], size: tuple[int, int]) -> list[str]:
     for m in meshes:
         for core, s in m["cores"].items():
             if "rtl_normal_err" not in s:
-                L.append(f"| {m['name']} | {core} | - | - | - | {_psnr(s['psnr_db'])} (own frame) |")
+                L.append(f"| {m['name']} | {core} | - | - | - | {_psnr(s['psnr_db'])} (interpolated frame) |")
                 continue
             o, r = s["rtl_original_normal_err"], s["rtl_normal_err"]
             L.append(

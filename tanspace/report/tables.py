@@ -399,7 +399,7 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
     L.extend(robust_section(data))
     L.extend(sweep_section(data, plots))
     L.extend(cost_section(data, plots))
-    L.extend(mesh_section(data.meshes, data.plan.render_size))
+    L.extend(mesh_section(data.meshes, data.plan.render_size, data.meshes_written))
     L.extend(speed_section(data))
     L.append("## What the data support\n")
     L.append(conclusions(data))
