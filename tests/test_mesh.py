@@ -210,14 +210,27 @@ def _dot_errors(scene):
     frames, mesh = scene.asset.frames, scene.asset.mesh
     tri = scene.rig.cast((0, scene.height))[1]
     flip = scene.mirror_x & (frames.uv_winding[tri] < 0)
+    cmap = scene.asset.maps[0]
+    w = cmap.shape[1]
     e_map = footprint_bound(
-        scene.baked[0], mesh, frames, scene.asset.maps[0], geo.u, geo.v, (geo.t, geo.b, geo.n_frame), flip
+        scene.baked[0],
+        mesh,
+        frames,
+        lambda texel, _f, _b: cmap[texel // w, texel % w],
+        geo.u,
+        geo.v,
+        (geo.t, geo.b, geo.n_frame),
+        flip,
+        band.n_map,
     )
     truth = rows.dot(np.repeat(band.n_obj, 2, 0), inp.a)
     err = np.abs(rows.dot(np.repeat(band.core_map, 2, 0), out) - truth)
     bound = np.repeat(e_map, 2) * rows.norm(out) + e_transform
     err_original = np.abs(rows.dot(np.repeat(band.n_map, 2, 0), out) - truth)
-    return err, bound, err_original, np.repeat(band.cause, 2)
+    # the map's own error: the value shaded with (n'x flipped where the renderer flips it)
+    # against the truth's, in formula (9)'s frame
+    map_err = rows.norm(band.core_map - np.einsum("mij,mj->mi", rot, band.n_obj))
+    return err, bound, err_original, np.repeat(band.cause, 2), map_err, e_map
 
 
 @pytest.mark.parametrize("name, mirror_x, view", [("mirrored", True, (30, 20)), ("torus", False, (20, 50))])
@@ -228,8 +241,14 @@ def test_rebaked_map_shades_within_the_derived_bounds(assets, name, mirror_x, vi
     (footprint bound) |L'| + (the model's bound) + (input quantisation), for L and H.
     The original map, fed to the same core, is off by far more."""
     scene = _scene(assets[name]["obj"], mirror_x, view)
-    err, bound, err_original, cause = _dot_errors(scene)
+    err, bound, err_original, cause, map_err, e_map = _dot_errors(scene)
     other = cause == CAUSES.index("other")
+    # the footprint bound on the map's value itself holds, and is near tight: the error
+    # reaches most of it somewhere (a bound of half its size would fail)
+    ordinary = cause[::2] == CAUSES.index("other")
+    ratio = map_err[ordinary] / e_map[ordinary]
+    assert (ratio <= 1.0).all(), f"the map's error reaches {ratio.max():.3f} of its footprint bound"
+    assert ratio.max() > 0.6, f"the footprint bound is loose: the error reaches {ratio.max():.3f} of it at most"
     assert other.mean() > 0.8, "the test mesh's view must be mostly of ordinary pixels"
     worst = np.argmax(err[other] - bound[other])
     assert (err[other] <= bound[other]).all(), (
@@ -437,3 +456,42 @@ def test_rebake_interrupted_leaves_nothing(tmp_path, assets, monkeypatch):
     assert list(tmp_path.iterdir()) == []
     with pytest.raises(MeshError):
         load_mesh(tmp_path / "none.glb")
+
+
+def test_frames_and_object_space_rebake_bad_input_is_one_line(tmp_path, capsys, assets):
+    """`tanspace frames` and `rebake --object-space`: a bad mesh, a wrong output name, a
+    .json too large, --mirror-x with --object-space: one line each, exit 2, nothing written."""
+
+    def refused(*argv) -> str:
+        code = main([str(a) for a in argv])
+        err = capsys.readouterr().err.strip().splitlines()
+        assert code == 2 and err[-1].startswith("tanspace: error:"), err
+        assert not any("Traceback" in line for line in err) and sum("error" in line for line in err) == 1, err
+        return err[-1]
+
+    mesh = assets["torus"]["obj"]
+    (tmp_path / "bad.obj").write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 4/1\n")
+    assert "bad.obj: line 5: vertex 4 is referred to" in refused(
+        "frames", "--mesh", tmp_path / "bad.obj", "--out", tmp_path / "f.npz"
+    )
+    assert "expected a .npz or .json" in refused("frames", "--mesh", mesh, "--out", tmp_path / "f.csv")
+    import tanspace.mesh.corners as corners
+
+    small = corners.JSON_MAX_CORNERS
+    try:
+        corners.JSON_MAX_CORNERS = 100
+        assert "write .npz instead" in refused("frames", "--mesh", mesh, "--out", tmp_path / "f.json")
+    finally:
+        corners.JSON_MAX_CORNERS = small
+    assert "no such file" in refused(
+        "rebake", "--object-space", "--mesh", tmp_path / "none.obj", "--out", tmp_path / "o"
+    )
+    assert "no mirror flip" in refused(
+        "rebake", "--object-space", "--mirror-x", "--mesh", mesh, "--out", tmp_path / "o"
+    )
+    assert not any(p.name != "bad.obj" for p in tmp_path.iterdir())
+    # and an object-space re-bake is not a formula (9) map to render with
+    assert main(["rebake", "--object-space", "--mesh", str(mesh), "--out", str(tmp_path / "obj")]) == 0
+    capsys.readouterr()
+    msg = refused("render", "--mesh", mesh, "--maps", tmp_path / "obj", "--out", tmp_path / "r")
+    assert "object-space" in msg and "without --object-space" in msg

@@ -121,19 +121,14 @@ def _cos(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return (a * b).sum(1)
 
 
-def _texel_coords(mesh: Mesh, shape: tuple[int, int]) -> np.ndarray:
-    """Vertex UVs in texel units (x right, y down from the top row), unwrapped."""
-    h, w = shape
-    return np.stack([mesh.uv[:, 0] * w, (1.0 - mesh.uv[:, 1]) * h], axis=1)
-
-
-def rasterize(mesh: Mesh, faces_sel: np.ndarray, shape: tuple[int, int]):
+def rasterize(mesh: Mesh, faces_sel: np.ndarray, shape: tuple[int, int], corner_uv: np.ndarray | None = None):
     """Yield, chunk by chunk, (texel index (K,), triangle (K,), barycentrics (K, 3)) of
-    every texel centre inside a triangle of ``faces_sel``, UVs wrapping."""
+    every texel centre inside a triangle of ``faces_sel``, UVs wrapping: the mesh's UVs,
+    or ``corner_uv`` (F, 3, 2) per triangle corner (an atlas's)."""
     h, w = shape
-    xy = _texel_coords(mesh, shape)
-    tri = mesh.faces[faces_sel]
-    p0, p1, p2 = xy[tri[:, 0]], xy[tri[:, 1]], xy[tri[:, 2]]
+    uv = mesh.uv[mesh.faces] if corner_uv is None else corner_uv
+    xy = np.stack([uv[..., 0] * w, (1.0 - uv[..., 1]) * h], axis=-1)[faces_sel]  # texels, y down from the top
+    p0, p1, p2 = xy[:, 0], xy[:, 1], xy[:, 2]
     det = (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p2[:, 0] - p0[:, 0]) * (p1[:, 1] - p0[:, 1])
     span = np.maximum(np.abs(p1 - p0).max(1), np.abs(p2 - p0).max(1))
     ok = np.abs(det) > 1e-12 * np.maximum(span * span, 1e-300)  # degenerate UV triangles cover nothing
@@ -238,8 +233,43 @@ def rebake_map(
         raise RebakeError("an object-space map has no mirror flip (its values are the mesh's own normals)")
     h, w = nmap.shape[:2]
     faces_sel = np.flatnonzero(mesh.face_material == material)
+    return bake(
+        mesh,
+        frames,
+        faces_sel,
+        (h, w),
+        lambda texel, _face, _bary: nmap[texel // w, texel % w],
+        mirror_x,
+        mesh.materials[material].name,
+        stem,
+        source,
+        log,
+        object_space,
+    )
+
+
+def bake(
+    mesh: Mesh,
+    frames: Frames,
+    faces_sel: np.ndarray,
+    shape: tuple[int, int],
+    content: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray],
+    mirror_x: bool,
+    name: str,
+    stem: str,
+    source: str,
+    log: Callable[[str], None] = lambda _m: None,
+    object_space: bool = False,
+    corner_uv: np.ndarray | None = None,
+) -> Baked:
+    """The re-bake of the module docstring over a map of ``shape`` (H, W) texels laid on
+    the triangles ``faces_sel`` by the mesh's UVs (or ``corner_uv``, an atlas's);
+    ``content(texel, face, bary)`` is the tangent-space normal (K, 3) each (texel,
+    triangle, barycentrics) pair decodes: the original map's texel, or for an atlas the
+    original map sampled at that point."""
+    h, w = shape
     winding = frames.uv_winding
-    parts = list(rasterize(mesh, faces_sel, (h, w)))
+    parts = list(rasterize(mesh, faces_sel, (h, w), corner_uv))
     texel = np.concatenate([p[0] for p in parts]).astype(np.int32) if parts else np.zeros(0, dtype=np.int32)
     face = np.concatenate([p[1] for p in parts]).astype(np.int32) if parts else np.zeros(0, dtype=np.int32)
     bary = np.concatenate([p[2] for p in parts]).astype(np.float32) if parts else np.zeros((0, 3), np.float32)
@@ -268,10 +298,10 @@ def rebake_map(
     for s in range(0, others.size, CHUNK):
         k = others[s : s + CHUNK]
         tt, ff = texel[k], face[k]
-        n_ts = nmap[tt // w, tt % w]
+        b_other, b_stored = bary[k].astype(np.float64), src_bary[tt].astype(np.float64)
         need = _object_values if object_space else texel_values
-        va = need(mesh, frames, ff, bary[k].astype(np.float64), n_ts)
-        vs = need(mesh, frames, src_face[tt], src_bary[tt].astype(np.float64), n_ts)
+        va = need(mesh, frames, ff, b_other, content(tt, ff, b_other))
+        vs = need(mesh, frames, src_face[tt], b_stored, content(tt, src_face[tt], b_stored))
         bad_raw[tt[~(_cos(va, vs) >= cos_max)]] = True
         va[winding[ff] < 0, 0] *= -1.0
         vs[winding[src_face[tt]] < 0, 0] *= -1.0
@@ -289,10 +319,10 @@ def rebake_map(
     pole = 0
     for s in range(0, tex_idx.size, CHUNK):
         ti = tex_idx[s : s + CHUNK]
-        iy, ix = np.divmod(ti, w)
-        n_ts = nmap[iy, ix]
         face = src_face[ti]
-        t, b, n_frame = point_frames(mesh, frames, face, src_bary[ti].astype(np.float64))
+        b_ti = src_bary[ti].astype(np.float64)
+        n_ts = content(ti, face, b_ti)
+        t, b, n_frame = point_frames(mesh, frames, face, b_ti)
         n_obj = decode(t, b, n_frame, n_ts)
         if obj is not None:
             obj[ti] = encode_normals16(n_obj)
@@ -337,7 +367,7 @@ def rebake_map(
         "degenerate_uv_triangles": int(np.count_nonzero(winding[faces_sel] == 0)),
     }
     return Baked(
-        mesh.materials[material].name,
+        name,
         source,
         stem,
         f9,
@@ -384,37 +414,37 @@ def write_baked(out_dir: Path, baked: list[Baked], manifest: dict) -> None:
         raise
 
 
-#: a stored 16-bit texel is within this of the unit vector it codes: half a code (1/65535)
-#: on each component, then the decoder's renormalisation at most doubles it
-CODE_ERR = 2.0 * np.sqrt(3.0) / 65535.0
-
-
 def footprint_bound(
     baked: Baked,
     mesh: Mesh,
     frames: Frames,
-    nmap: CodedMap,
+    content: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray],
     u: np.ndarray,
     v: np.ndarray,
     pixel_frame: tuple[np.ndarray, np.ndarray, np.ndarray],
     pixel_flip: np.ndarray,
+    n_map: np.ndarray,
 ) -> np.ndarray:
     """Per pixel, a bound on |r - tau| (chord length) for the ``f9`` map (polar axis y):
-    r the value the renderer shades with (the stored map's bilinear sample, renormalised,
-    n'x flipped where ``pixel_flip``), tau = R_p decode_p(s) the truth's in the pixel's
-    formula (9) frame, s the original map's bilinear sample, decode_p the MikkTSpace decode
-    in the pixel's ``pixel_frame`` (T, B, N of tanspace.mesh.frames.point_frames).
+    r the value the renderer shades with (the stored map's bilinear sample at the pixel's
+    (``u``, ``v``) in that map, renormalised, n'x flipped where ``pixel_flip``), tau =
+    R_p decode_p(n_map) the truth's in the pixel's formula (9) frame: ``n_map`` the
+    original map's bilinear sample at the pixel, decode_p the MikkTSpace decode in its
+    ``pixel_frame`` (T, B, N of tanspace.mesh.frames.point_frames). ``content(texel,
+    face, bary)`` is what :func:`bake` was given: the tangent-space normal each stored
+    texel was baked from.
 
-    Derivation: with w_i, n_i the four original texels' weights and values, u_i the value
-    texel i needs at its own point (its stored pair's frame, and flip D_i) and v_i =
-    D_p R_p decode_p(n_i) what it would need at the pixel, the stored texels m_i are
-    within CODE_ERR of u_i, so with q = sum w_i v_i
-    |sum w_i m_i - q| <= E = CODE_ERR + max_i |u_i - v_i|, renormalising moves that at
-    most 2 E / |q|, and |normalize(q) - D_p tau| (decoding each texel before filtering
-    instead of after: zero for an orthonormal frame) is computed as it is:
-    |r - tau| <= 2 E / |q| + |normalize(q) - D_p tau|. Infinite where a tap has no stored
-    pair (gutter, uncovered) or a frame is undefined (the exact pole). Needs the
-    re-bake's own ``face``/``bary`` (an in-memory re-bake)."""
+    Derivation: with w_i the four texels' weights, m_i their stored values (decoded) and
+    v_i = D_p R_p decode_p(c_i) the value texel i, baked from c_i, would need at the
+    pixel, r = normalize(sum w_i m_i) and q = sum w_i v_i:
+    |sum w_i m_i - q| <= E = sum w_i |m_i - v_i| (which holds the 16-bit coding, and
+    the texels' frames against the pixel's); normalising moves two vectors apart by at
+    most 2 |a - b| / (|a| + |b|); and |normalize(q) - D_p tau| (decoding each texel
+    before filtering instead of after, and for an atlas the resampling of the original
+    map) is computed as it is:
+    |r - tau| <= 2 E / (|sum w_i m_i| + |q|) + |normalize(q) - D_p tau|.
+    Infinite where a tap has no stored pair (gutter, uncovered) or a frame is undefined
+    (the exact pole). Needs the re-bake's own ``face``/``bary`` (an in-memory re-bake)."""
     from tanspace.render.maps import bilinear_taps
 
     if baked.face is None:
@@ -424,32 +454,26 @@ def footprint_bound(
     flip_p = np.where(pixel_flip, -1.0, 1.0)
     (ys, xs), (fx, fy) = bilinear_taps(baked.f9.shape, u, v)
     m = len(u)
-    q = np.zeros((m, 3))
-    s_sum = np.zeros((m, 3))
-    worst = np.zeros(m)
+    w = baked.f9.shape[1]
+    q, r, e = np.zeros((m, 3)), np.zeros((m, 3)), np.zeros(m)
     for y, wy in ((ys[0], 1 - fy), (ys[1], fy)):
         for x, wx in ((xs[0], 1 - fx), (xs[1], fx)):
             wt = (wy * wx)[:, None]
-            n_i = nmap[y, x]
-            s_sum += wt * n_i
-            v_i = np.einsum("mij,mj->mi", rot_p, decode(t_p, b_p, n_p, n_i))
-            v_i[:, 0] *= flip_p
-            q += wt * v_i
             face = baked.face[y, x].astype(np.int64)
             ok = face >= 0
-            u_i = np.full((m, 3), np.nan)
+            c_i = np.full((m, 3), np.nan)
             if ok.any():
-                u_i[ok] = texel_values(mesh, frames, face[ok], baked.bary[y, x][ok].astype(np.float64), n_i[ok])
-                if baked.mirror_x:
-                    flip = np.zeros(m, dtype=bool)
-                    flip[ok] = frames.uv_winding[face[ok]] < 0
-                    u_i[flip, 0] *= -1.0
-            gap = rows.norm(u_i - v_i)
-            worst = np.maximum(worst, np.where(np.isfinite(gap), gap, np.inf))
-    tau = np.einsum("mij,mj->mi", rot_p, decode(t_p, b_p, n_p, s_sum))
+                c_i[ok] = content((y * w + x)[ok], face[ok], baked.bary[y, x][ok].astype(np.float64))
+            v_i = np.einsum("mij,mj->mi", rot_p, decode(t_p, b_p, n_p, c_i))
+            v_i[:, 0] *= flip_p
+            m_i = decode_normals(baked.f9[y, x], 65535)
+            q += wt * v_i
+            r += wt * m_i
+            e += wt[:, 0] * np.where(ok, rows.norm(m_i - v_i), np.inf)
+    tau = np.einsum("mij,mj->mi", rot_p, decode(t_p, b_p, n_p, n_map))
     tau[:, 0] *= flip_p
     q_norm = rows.norm(q)
     with np.errstate(invalid="ignore", divide="ignore"):
         filtering = rows.norm(q / q_norm[:, None] - tau)
-        bound = 2.0 * (worst + CODE_ERR) / q_norm + filtering
+        bound = 2.0 * e / (rows.norm(r) + q_norm) + filtering
     return np.where(np.isfinite(bound), bound, np.inf)
