@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from tanspace import exits
-from tanspace.inputs import InputError, writable_target
+from tanspace.inputs import InputError, int_at_least, writable_target
 from tanspace.mesh.camera import View
 from tanspace.model.spec import DEFAULT, SPEC_HELP, SpecError, parse_spec
 from tanspace.registry import CORES, get_design, role, variant_help
@@ -140,6 +140,7 @@ def _mesh_request(args: argparse.Namespace):
         raise InputError(f"--view: {exc}") from None
     if args.maps is not None and not args.maps.is_dir():
         raise InputError(f"--maps {args.maps}: no such folder (expected the --out folder of `tanspace rebake`)")
+    chart = _chart_request(args)
     return Request(
         size=args.size,
         mesh=args.mesh,
@@ -149,6 +150,7 @@ def _mesh_request(args: argparse.Namespace):
         mirror_x=args.mirror_x,
         view=View(args.camera or default.camera, az, el),
         log=_log,
+        extra={} if chart is None else {"unique_uv": chart},
     )
 
 
@@ -162,7 +164,7 @@ def _first_given(args: argparse.Namespace, *dests: str) -> str | None:
 
 def _refuse_unused(args: argparse.Namespace) -> None:
     """A map render's options that would do nothing: refused, not ignored."""
-    if flag := _first_given(args, "maps", "mirror_x", "view", "camera"):
+    if flag := _first_given(args, "maps", "mirror_x", "view", "camera", "unique_uv"):
         raise InputError(f"{flag} needs --mesh")
     if args.strength is not None and args.height is None:
         raise InputError("--strength needs --height (it scales a height map's slopes)")
@@ -255,7 +257,10 @@ def cmd_rebake(args: argparse.Namespace) -> int:
 
     if args.object_space and args.mirror_x:
         raise InputError("--mirror-x with --object-space: an object-space map has no mirror flip")
+    chart = _chart_request(args)
     writable_target(args.out, "--out", folder=True)
+    if chart is not None:
+        return _rebake_unique(args, chart)
     try:
         asset = load_asset(args.mesh, args.normal_map, args.directx, _log)
         mesh = asset.mesh
@@ -282,6 +287,72 @@ def cmd_rebake(args: argparse.Namespace) -> int:
             + (" (object-space normals)" if args.object_space else "")
         )
     _log(f"-> {args.out}")
+    return 0
+
+
+def _chart_request(args: argparse.Namespace):
+    """The unique-UV options checked (None without --unique-uv); a combination that means
+    nothing is refused."""
+    from tanspace.mesh.asset import ChartRequest
+
+    size = getattr(args, "atlas_size", None)
+    given = [f for f, v in (("--texels-per-unit", args.texels_per_unit), ("--atlas-size", size)) if v is not None]
+    given += [f for f, v in (("--padding", args.padding), ("--max-chart-area", args.max_chart_area)) if v is not None]
+    if not args.unique_uv:
+        if given:
+            raise InputError(f"{given[0]} needs --unique-uv (it charts the unique UV set)")
+        return None
+    if args.mirror_x:
+        raise InputError("--mirror-x with --unique-uv: no texel of a unique UV set is shared, so nothing is flipped")
+    if getattr(args, "object_space", False):
+        raise InputError("--object-space with --unique-uv: choose one (a unique-UV file holds formula (9)'s maps)")
+    if getattr(args, "maps", None) is not None:
+        raise InputError("--maps with --unique-uv: the unique-UV maps are made here (or read from its .glb)")
+    if args.texels_per_unit is not None and size is not None:
+        raise InputError("--texels-per-unit with --atlas-size: give one (the other follows from it)")
+    if args.texels_per_unit is not None and not args.texels_per_unit > 0:
+        raise InputError(f"--texels-per-unit {args.texels_per_unit}: expected a positive number")
+    if args.max_chart_area is not None and not args.max_chart_area >= 0:
+        raise InputError(f"--max-chart-area {args.max_chart_area}: expected 0 (no limit) or more")
+    return ChartRequest(
+        size=size,
+        texels_per_unit=args.texels_per_unit,
+        padding=4 if args.padding is None else args.padding,
+        max_chart_area=args.max_chart_area or 0.0,
+    )
+
+
+def _rebake_unique(args: argparse.Namespace, chart) -> int:
+    """`rebake --unique-uv`: the unique-UV file <out>/<mesh>.glb, its coverage image and rebake.json."""
+    import json
+
+    from PIL import Image
+
+    from tanspace.mesh.asset import load_asset, unique_asset
+    from tanspace.mesh.load import MeshError
+    from tanspace.mesh.rebake import COVERAGE_COLOURS
+    from tanspace.mesh.unique import write_unique_glb
+
+    try:
+        source = load_asset(args.mesh, args.normal_map, args.directx, _log)
+        asset, stored = unique_asset(source, chart, _log)
+    except MeshError as exc:
+        raise InputError(str(exc)) from None
+    args.out.mkdir(parents=True, exist_ok=True)
+    glb = args.out / f"{args.mesh.stem}.glb"
+    write_unique_glb(glb, source.mesh, stored, asset.unique)
+    b = asset.unique.baked
+    Image.fromarray(COVERAGE_COLOURS[b.coverage]).save(args.out / f"{args.mesh.stem}.coverage.png")
+    man = {"format": 2, "kind": "unique-uv", "mesh": args.mesh.name, "mesh_sha1": source.digest, "glb": glb.name}
+    man["counts"] = b.counts
+    (args.out / "rebake.json").write_text(json.dumps(man, indent=2) + "\n")
+    c = b.counts
+    _log(
+        f"{glb.name}: atlas {b.f9.shape[1]} x {b.f9.shape[0]}, {c['covered']:,} texels covered, {c['shared']:,} "
+        f"by several triangles, {c['conflicting']} conflicting, {c['pole']} on the pole, {c['gutter']:,} gutter; "
+        f"{c['atlas_texels'] / max(c['original_texels'], 1):.2f}x the original maps' texels"
+    )
+    _log(f"-> {glb}")
     return 0
 
 
@@ -418,6 +489,23 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--camera", choices=("perspective", "ortho"), help=f"with --mesh (default {view.camera})")
     p.add_argument(
+        "--unique-uv",
+        action="store_true",
+        help="chart a unique UV set (xatlas) and re-bake formula (9)'s map into it (no texel shared)",
+    )
+    p.add_argument(
+        "--texels-per-unit",
+        type=float,
+        help="with --unique-uv: the atlas's texels per unit of surface length (default: the original maps' densest)",
+    )
+    p.add_argument("--padding", type=int_at_least(0), help="with --unique-uv: texels between charts (default 4)")
+    p.add_argument(
+        "--max-chart-area",
+        type=float,
+        help="with --unique-uv: xatlas's largest chart, in surface units (default 0: no limit)",
+    )
+    p.add_argument("--atlas-size", type=int_at_least(8), help="with --unique-uv: an atlas of N x N texels")
+    p.add_argument(
         "--strength", type=float, help=f"with --height: slope scale, height units per texel (default {HEIGHT_STRENGTH})"
     )
     p.add_argument("--directx", action="store_true", help="the map is DirectX convention (-Y): flip green")
@@ -451,7 +539,32 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="write the decoded object-space normals instead (<stem>.object.png: (n + 1) / 2, as Blender bakes them)",
     )
-    p.add_argument("--out", type=Path, required=True, help="folder for the maps and rebake.json")
+    p.add_argument(
+        "--unique-uv",
+        action="store_true",
+        help="chart a unique UV set (xatlas) and re-bake formula (9)'s map into it (no texel shared)",
+    )
+    p.add_argument(
+        "--texels-per-unit",
+        type=float,
+        help="with --unique-uv: the atlas's texels per unit of surface length (default: the original maps' densest)",
+    )
+    p.add_argument("--padding", type=int_at_least(0), help="with --unique-uv: texels between charts (default 4)")
+    p.add_argument(
+        "--max-chart-area",
+        type=float,
+        help="with --unique-uv: xatlas's largest chart, in surface units (default 0: no limit)",
+    )
+    p.add_argument(
+        "--size",
+        "--atlas-size",
+        dest="atlas_size",
+        type=int_at_least(8),
+        help="with --unique-uv: an atlas of N x N texels",
+    )
+    p.add_argument(
+        "--out", type=Path, required=True, help="folder for the maps and rebake.json (with --unique-uv: <mesh>.glb)"
+    )
     p.set_defaults(func=cmd_rebake)
 
     p = sub.add_parser("frames", help="write a mesh's tangent frames per face corner (MikkTSpace) to .npz or .json")

@@ -17,6 +17,7 @@ from PIL import Image
 from tanspace.mesh.frames import Frames, mesh_frames
 from tanspace.mesh.load import Mesh, MeshError, load_mesh
 from tanspace.mesh.rebake import COVERAGE_COLOURS, FORMAT_VERSION, MANIFEST, Baked, RebakeError, rebake_map
+from tanspace.mesh.unique import UniqueMaps, as_stored, read_unique, unique_rebake
 from tanspace.render.maps import CodedMap, MapError, load_normal_map_checked
 
 #: maps above this many bytes say so before they are decoded
@@ -31,6 +32,7 @@ class Asset:
     sources: list[str | None]  # per material: where its map came from
     invalid: list[int]  # per material: texels that are not unit tangent-space normals
     digest: str  # sha1 of the mesh file: a re-bake is for this file only
+    unique: UniqueMaps | None = None  # formula (9)'s maps on a unique UV set (the mesh's uv1)
 
     def stem(self, material: int) -> str:
         """A file-name stem for a material's re-baked map (after its source), unique
@@ -110,7 +112,61 @@ def load_asset(
             maps.append(cmap)
             invalid.append(bad)
     sources = [None if j is None else str(j[0]) for j in jobs]
-    return Asset(mesh, frames, maps, sources, invalid, digest)
+    unique = read_unique(mesh)
+    if unique is not None:
+        log(
+            f"{path.name}: formula (9)'s maps from {unique.source}; tbn and the truth read the original map"
+            + ("s" if len(mesh.materials) > 1 else "")
+            + " on TEXCOORD_0"
+        )
+    return Asset(mesh, frames, maps, sources, invalid, digest, unique)
+
+
+@dataclass(frozen=True)
+class ChartRequest:
+    """How to chart a unique UV set (tanspace.mesh.atlas.chart's options)."""
+
+    size: int | None = None
+    texels_per_unit: float | None = None
+    padding: int = 4
+    max_chart_area: float = 0.0
+
+
+def unique_asset(asset: Asset, req: ChartRequest, log: Callable[[str], None] = print) -> tuple[Asset, object]:
+    """The asset with formula (9)'s maps on a unique UV set made here: charted and packed
+    (xatlas), re-baked from the original maps, and the mesh as the unique-UV file holds
+    it (tanspace.mesh.unique.as_stored): (that asset, the Stored geometry)."""
+    from tanspace.mesh.atlas import chart
+    from tanspace.mesh.frames import mesh_frames
+
+    mesh = asset.mesh
+    if asset.unique is not None:
+        raise MeshError(f"{mesh.path}: already has unique-UV maps (its {len(mesh.materials)} material(s)' extras)")
+    sizes = [None if m is None else (m.shape[1], m.shape[0]) for m in asset.maps]
+    atlas = chart(
+        mesh,
+        sizes,
+        size=req.size,
+        texels_per_unit=req.texels_per_unit,
+        padding=req.padding,
+        max_chart_area=req.max_chart_area,
+        log=log,
+    )
+    try:
+        unique = unique_rebake(mesh, asset.frames, asset.maps, atlas, f"{mesh.path.stem}.unique", log)
+    except RebakeError as exc:
+        raise MeshError(f"{mesh.path}: {exc}") from None
+    stored = as_stored(mesh, asset.frames, atlas)
+    unique.order = stored.order
+    smesh = stored.mesh(mesh.path, mesh.materials)
+    out = Asset(smesh, mesh_frames(smesh), asset.maps, asset.sources, asset.invalid, asset.digest, unique)
+    c = unique.baked.counts
+    log(
+        f"{mesh.path.name}: unique UVs: {c['covered']:,} of {c['texels']:,} atlas texels covered, "
+        f"{c['conflicting']:,} conflicting, {c['gutter']:,} gutter; formula (9)'s maps on TEXCOORD_1, "
+        "the original on TEXCOORD_0"
+    )
+    return out, stored
 
 
 def rebake_asset(
@@ -179,6 +235,10 @@ def read_baked(folder: Path, asset: Asset, robust: bool = True) -> tuple[list[Ba
         raise MeshError(f"{path}: not a {MANIFEST} that `tanspace rebake` writes") from None
     if man.get("format") != FORMAT_VERSION:
         raise MeshError(f"{path}: format {man.get('format')}, expected {FORMAT_VERSION}: re-bake it")
+    if man.get("kind") == "unique-uv":
+        raise MeshError(
+            f"--maps {folder}: a unique-UV re-bake; render its file instead: --mesh {folder / str(man.get('glb'))}"
+        )
     if man.get("kind") != "formula9":
         raise MeshError(
             f"--maps {folder}: {man.get('kind')} maps (`tanspace rebake --object-space`), not formula (9)'s: "

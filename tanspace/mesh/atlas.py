@@ -11,9 +11,10 @@ K (texels per unit of length on the surface, xatlas's ``texels_per_unit``) is th
 largest any triangle had in its material's original map, sqrt(A_texels / A_surface),
 A_texels its UV area in that map's texels and A_surface its area (zero-area triangles
 left out). xatlas flattens each chart with little stretch, so every surface point
-gets about K texels per unit of length: no fewer than it had (the log prints the
-atlas's texels against the original maps', and the least ratio over triangles of the
-atlas's density to the original's). ``--texels-per-unit K`` sets K; ``--size N`` packs
+gets about K texels per unit of length; where it stretches a triangle below its
+original density, the atlas is packed again at K / (the least ratio), so that none
+gets fewer than it had (the log prints the atlas's texels against the original maps',
+and that least ratio). ``--texels-per-unit K`` sets K; ``--size N`` packs
 at xatlas's own density for an N-texel atlas and scales the layout into N x N.
 """
 
@@ -82,6 +83,7 @@ def chart(
     padding: int = PADDING,
     max_chart_area: float = 0.0,
     log=lambda _m: None,
+    _second: bool = False,
 ) -> Atlas:
     """Chart and pack ``mesh`` into one atlas (see the module docstring); ``map_sizes``:
     per material, its map's (width, height), None without a map. MeshError naming the
@@ -92,6 +94,7 @@ def chart(
     if not (surface > 0).any():
         raise MeshError(f"{mesh.path}: every triangle has zero area: xatlas cannot chart it into a unique UV set")
     density = original_density(mesh, map_sizes)
+    texels_per_unit_given = None if _second else texels_per_unit
     if size is None and texels_per_unit is None:
         if not np.isfinite(density).any():
             raise MeshError(f"{mesh.path}: no triangle has both an area and a normal map to take a density from")
@@ -115,10 +118,7 @@ def chart(
                 f"{total:,.0f} texels, more than an atlas of {MAX_SIZE} x {MAX_SIZE}: give --size or --texels-per-unit"
             )
         po.texels_per_unit = float(texels_per_unit)
-    try:
-        atlas.generate(co, po)
-    except Exception as exc:  # xatlas raises RuntimeError and others on input it cannot chart
-        raise MeshError(f"{mesh.path}: xatlas could not chart it ({type(exc).__name__}: {exc})") from None
+    _generate(mesh, atlas, co, po)
     if atlas.atlas_count != 1:
         raise MeshError(
             f"{mesh.path}: xatlas packed it into {atlas.atlas_count} atlases, expected one: give a larger --size "
@@ -139,12 +139,18 @@ def chart(
     uv[..., 1] = 1.0 - uv[..., 1]  # v up, as every UV here
     if max(w, h) > MAX_SIZE:
         raise MeshError(f"{mesh.path}: the atlas would be {w} x {h}, more than {MAX_SIZE} a side: give --size")
-    # the atlas's density per triangle against the original's
-    d1, d2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
-    atlas_texels = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]) * w * h
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.sqrt(atlas_texels / surface) / density
-    least = float(np.nanmin(ratio)) if np.isfinite(ratio).any() else float("nan")
+    least = _least_ratio(uv, w, h, surface, density)
+    if size is None and texels_per_unit_given is None and least < 1.0 and not _second:
+        # xatlas's charts stretch a little: pack again at the density that makes up for it
+        return chart(
+            mesh,
+            map_sizes,
+            texels_per_unit=tpu / least * (1 + 1e-6),
+            padding=padding,
+            max_chart_area=max_chart_area,
+            log=log,
+            _second=True,
+        )
     seen = {s for s in map_sizes if s is not None}
     original = int(sum(a * b for a, b in seen))
     log(
@@ -153,3 +159,19 @@ def chart(
         f"least density against the original, over the triangles: {least:.2f}x"
     )
     return Atlas(uv, w, h, int(atlas.chart_count), tpu, np.asarray(indices, dtype=np.int64), original, least)
+
+
+def _generate(mesh: Mesh, atlas, co, po) -> None:
+    try:
+        atlas.generate(co, po)
+    except Exception as exc:  # xatlas raises RuntimeError and others on input it cannot chart
+        raise MeshError(f"{mesh.path}: xatlas could not chart it ({type(exc).__name__}: {exc})") from None
+
+
+def _least_ratio(uv: np.ndarray, w: int, h: int, surface: np.ndarray, density: np.ndarray) -> float:
+    """The smallest, over triangles, of the atlas's texel density over the original's."""
+    d1, d2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    atlas_texels = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]) * w * h
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.sqrt(atlas_texels / surface) / density
+    return float(np.nanmin(ratio)) if np.isfinite(ratio).any() else float("nan")

@@ -47,6 +47,10 @@ class Material:
     map_path: Path | None = None  # the map's file, or for embedded bytes a label naming it
     map_data: bytes | None = None  # an image embedded in a .glb or a data URI
     scale: float = 1.0  # normal scale: X and Y of the decoded map are multiplied by it
+    # a unique-UV file's (tanspace rebake --unique-uv) formula (9) maps, named by the
+    # material's extras: kind ("f9", "robust", "axis", "coverage") -> (label, bytes)
+    unique: dict[str, tuple[Path, bytes | None]] | None = None
+    source_index: int | None = None  # its index among the glTF file's materials
 
     @property
     def has_map(self) -> bool:
@@ -75,6 +79,7 @@ class Mesh:
     corners: np.ndarray | None = None  # int64 (C,)
     poly_size: np.ndarray | None = None  # int64 (P,)
     face_corner: np.ndarray | None = None  # int64 (F, 3)
+    uv1: np.ndarray | None = None  # float64 (V, 2): a unique-UV file's atlas (its maps' UV set), v up
 
     def __post_init__(self) -> None:
         if self.corners is None:
@@ -665,6 +670,13 @@ def _load_gltf(path: Path) -> Mesh:
             else:
                 uv = g.accessor(coord, what + f" TEXCOORD_{material[1]}")[:, :2].copy()
                 uv[:, 1] = 1.0 - uv[:, 1]  # glTF's V runs down from the image's top row
+            uv1 = None
+            if material[0].unique is not None:
+                set1 = getattr(attrs, f"TEXCOORD_{material[2]}", None)
+                if set1 is None:
+                    raise MeshError(f"{path}: {what} has no TEXCOORD_{material[2]}: its unique-UV maps need it")
+                uv1 = g.accessor(set1, what + f" TEXCOORD_{material[2]}")[:, :2].copy()
+                uv1[:, 1] = 1.0 - uv1[:, 1]
             if prim.indices is not None:
                 idx = g.accessor(prim.indices, what + " indices")[:, 0].astype(np.int64)
             else:
@@ -679,7 +691,7 @@ def _load_gltf(path: Path) -> Mesh:
             pos, nrm, tan = _apply(world, pos, nrm, tan)
             if np.linalg.det(world[:3, :3]) < 0:  # a mirroring node flips the front face's winding
                 faces = faces[:, [0, 2, 1]]
-            parts.append((pos, nrm, uv, tan, faces, mat_index[key]))
+            parts.append((pos, nrm, uv, tan, faces, mat_index[key], uv1))
     if skipped_modes:
         notes.append(f"{skipped_modes} primitive(s) of points or lines skipped")
     if skinned:
@@ -689,21 +701,52 @@ def _load_gltf(path: Path) -> Mesh:
     return _join(path, "gltf", parts, materials, notes)
 
 
-def _gltf_material(g: _Gltf, index: int | None, what: str) -> tuple[Material, int]:
-    """(the material, the TEXCOORD set its normal map uses)."""
+def _gltf_material(g: _Gltf, index: int | None, what: str) -> tuple[Material, int, int]:
+    """(the material, the TEXCOORD set its normal map uses, the set of its unique-UV maps)."""
     if index is None:
-        return Material("(default)"), 0
+        return Material("(default)"), 0, 0
     try:
         mat = g.doc.materials[index]
     except (IndexError, TypeError):
         raise MeshError(f"{g.path}: {what}: material {index} is not defined") from None
     name = mat.name or f"material{index}"
+    ours = (mat.extras or {}).get(UNIQUE_EXTRAS) if isinstance(mat.extras, dict) else None
+    if ours is not None:
+        return _unique_material(g, name, index, ours, what)
     nt = mat.normalTexture
     if nt is None or nt.index is None:
-        return Material(name), 0
+        return Material(name, source_index=index), 0, 0
     path, data = g.image(nt.index, what + " normalTexture")
     scale = 1.0 if nt.scale is None else float(nt.scale)
-    return Material(name, path, data, scale), int(nt.texCoord or 0)
+    return Material(name, path, data, scale, source_index=index), int(nt.texCoord or 0), 0
+
+
+#: the material extras key of a unique-UV file (tanspace rebake --unique-uv writes it)
+UNIQUE_EXTRAS = "tanspace"
+UNIQUE_KINDS = ("f9", "robust", "axis", "coverage")
+
+
+def _unique_material(g: _Gltf, name: str, index: int, ours, what: str) -> tuple[Material, int, int]:
+    """A unique-UV file's material: its original map (and UV set) as the material's own,
+    its formula (9) maps beside it. (The material, the original map's TEXCOORD set.)"""
+    where = f"{g.path}: {what}: material {name}'s {UNIQUE_EXTRAS} extras"
+    if (
+        not isinstance(ours, dict)
+        or ours.get("format") != 1
+        or not all(isinstance(ours.get(k), int) for k in UNIQUE_KINDS)
+    ):
+        raise MeshError(f"{where}: not the format `tanspace rebake --unique-uv` writes (format 1)")
+    unique = {k: g.image(ours[k], f"{what} {UNIQUE_EXTRAS} {k}") for k in UNIQUE_KINDS}
+    own_set = int(ours.get("texCoord", 1))
+    original = ours.get("original")
+    if original is None:
+        return Material(name, unique=unique, source_index=index), 0, own_set
+    if not isinstance(original, dict) or not isinstance(original.get("index"), int):
+        raise MeshError(f"{where}: 'original' is not a texture reference")
+    path, data = g.image(original["index"], f"{what} {UNIQUE_EXTRAS} original")
+    scale = float(original.get("scale", 1.0))
+    texcoord = int(original.get("texCoord", 0))
+    return Material(name, path, data, scale, unique=unique, source_index=index), texcoord, own_set
 
 
 # ---- shared ------------------------------------------------------------------------------------------
@@ -724,7 +767,7 @@ def _apply(m: np.ndarray, pos, nrm, tan):
 
 
 def _join(path: Path, kind: str, parts, materials: list[Material], notes: list[str]) -> Mesh:
-    pos, nrm, uv, tan, faces, fmat = [], [], [], [], [], []
+    pos, nrm, uv, tan, faces, fmat, uv1 = [], [], [], [], [], [], []
     base = 0
     have_normals = all(p[1] is not None for p in parts)
     have_tangents = all(p[3] is not None for p in parts)
@@ -732,13 +775,19 @@ def _join(path: Path, kind: str, parts, materials: list[Material], notes: list[s
         notes.append("some parts have no normals: normals computed for the whole mesh")
     if not have_tangents and any(p[3] is not None for p in parts):
         notes.append("some parts have no tangents: tangents computed from the UVs for the whole mesh")
-    for p, n, t, tg, f, m in parts:
+    unique = [len(p) > 6 and p[6] is not None for p in parts]
+    if any(unique) and not all(unique):
+        raise MeshError(f"{path}: some primitives have unique-UV maps and some do not; expected all or none")
+    for part in parts:
+        p, n, t, tg, f, m = part[:6]
         pos.append(p)
         nrm.append(n)
         uv.append(t)
         tan.append(tg)
         faces.append(np.asarray(f, dtype=np.int64) + base)
         fmat.append(np.full(len(f), m, dtype=np.int64))
+        if all(unique):
+            uv1.append(part[6])
         base += len(p)
     return Mesh(
         path,
@@ -751,4 +800,5 @@ def _join(path: Path, kind: str, parts, materials: list[Material], notes: list[s
         np.concatenate(fmat),
         materials,
         notes,
+        uv1=np.concatenate(uv1) if uv1 else None,
     )

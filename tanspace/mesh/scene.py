@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tanspace.mesh.asset import Asset, load_asset, manifest, read_baked, rebake_asset
+from tanspace.mesh.asset import Asset, load_asset, manifest, read_baked, rebake_asset, unique_asset
 from tanspace.mesh.camera import Rig, View
 from tanspace.mesh.frames import decode, point_frames, unit_normal
 from tanspace.mesh.rebake import Baked
@@ -41,8 +41,16 @@ class MeshScene(Prepared):
         self.kind = kind
         log = req.log
         self.asset: Asset = load_asset(req.mesh, req.normal_map, req.directx, log)
+        self.stored = None  # the unique-UV file's geometry, where --unique-uv made it here
+        unique_opts = req.extra.get("unique_uv")
+        if unique_opts is not None:
+            self.asset, self.stored = unique_asset(self.asset, unique_opts, log)
         mesh = self.asset.mesh
-        if req.maps is not None:
+        self.unique = self.asset.unique
+        if self.unique is not None:
+            self.baked, self.mirror_x = [], False
+            self.baked_from = self.unique.source
+        elif req.maps is not None:
             self.baked, self.mirror_x = read_baked(req.maps, self.asset, robust=not req.blocks or "axis" in req.blocks)
             self.baked_from = str(req.maps)
         else:
@@ -91,14 +99,18 @@ class MeshScene(Prepared):
         shared, edge, seam = (np.zeros(len(p), dtype=bool) for _ in range(3))
         core_map = np.tile(FLAT, (len(p), 1))
         f9_map = core_map.copy() if robust else core_map
-        for i, baked in enumerate(self.baked):
-            sel = np.flatnonzero(mat == i)
+        if self.unique is not None:  # one map for every material, on the unique UV set
+            uv1 = sum(bary[:, k : k + 1] * mesh.uv1[vi[:, k]] for k in range(3))
+            layers = [(np.arange(len(p)), self.unique.baked, uv1[:, 0], uv1[:, 1])]
+        else:
+            layers = [(np.flatnonzero(mat == i), b, u[mat == i], v[mat == i]) for i, b in enumerate(self.baked)]
+        for sel, baked, su, sv in layers:
             if baked is None or not sel.size:
                 continue
-            core_map[sel] = sample_bilinear(baked.coded(robust), u[sel], v[sel])
+            core_map[sel] = sample_bilinear(baked.coded(robust), su, sv)
             if robust:
-                f9_map[sel] = sample_bilinear(baked.coded(False), u[sel], v[sel])
-            (ys, xs), (fx, fy) = bilinear_taps(baked.f9.shape, u[sel], v[sel])
+                f9_map[sel] = sample_bilinear(baked.coded(False), su, sv)
+            (ys, xs), (fx, fy) = bilinear_taps(baked.f9.shape, su, sv)
             taps = [(y, x) for y in ys for x in xs]
             cov = np.stack([baked.coverage[y, x] for y, x in taps], axis=1)
             shared[sel] = (cov == 4).any(1)
@@ -125,10 +137,11 @@ class MeshScene(Prepared):
 
     def stats(self) -> dict[str, object]:
         mesh, frames = self.asset.mesh, self.asset.frames
-        man = manifest(self.asset, self.baked, self.mirror_x)
-        texels = sum(b.counts.get("covered", 0) for b in self.baked if isinstance(b, Baked))
-        conflicting = sum(b.counts.get("conflicting", 0) for b in self.baked if isinstance(b, Baked))
-        shared = sum(b.counts.get("shared", 0) for b in self.baked if isinstance(b, Baked))
+        baked_all = self.baked if self.unique is None else [self.unique.baked]
+        man = manifest(self.asset, baked_all, self.mirror_x)
+        texels = sum(b.counts.get("covered", 0) for b in baked_all if isinstance(b, Baked))
+        conflicting = sum(b.counts.get("conflicting", 0) for b in baked_all if isinstance(b, Baked))
+        shared = sum(b.counts.get("shared", 0) for b in baked_all if isinstance(b, Baked))
         return {
             "mesh": mesh.path.name,
             "mesh_kind": mesh.kind,
@@ -147,4 +160,8 @@ class MeshScene(Prepared):
             "shared_texel_frac": shared / texels if texels else 0.0,
             "conflicting_texel_frac": conflicting / texels if texels else 0.0,
             "rebake": man["maps"],
+            "unique_uv": self.unique is not None,
+            "atlas": None
+            if self.unique is None
+            else {"width": int(self.unique.baked.f9.shape[1]), "height": int(self.unique.baked.f9.shape[0])},
         }

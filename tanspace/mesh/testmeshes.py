@@ -7,7 +7,13 @@
   side's triangles wind the other way in UV); its UV poles on the z axis, formula (9)'s
   poles (N = +-y) on the mirror plane.
 * ``seam``: an open cylinder about x, a UV seam where u wraps, and one triangle whose
-  UVs are collinear (zero UV area: it has no tangent and must inherit one).
+  UVs are collinear (zero UV area: MikkTSpace gives it no tangent of its own).
+* ``overlap``: a sphere cap and a wavy sheet with UVs over the same square: two
+  unrelated parts on every texel.
+* ``lopsided``: the mirrored ellipsoid with its x < 0 half bulged: the halves share
+  their UVs but are not mirror images, so the mirror flip leaves conflicts.
+* ``tiled``: a cylinder about x whose UVs span [0, 4]: its map repeats 4 x 4.
+* ``two_materials``: two sphere caps, each its own material and map.
 
 None is a surface of revolution about y with u its longitude (the sphere scene's
 case, where the UV frame is formula (9)'s): the original maps do not fit formula (9).
@@ -42,6 +48,8 @@ class TestMesh:
     height: Callable[[np.ndarray, np.ndarray], np.ndarray]  # its height field over (u, v)
     view: tuple[float, float]  # the camera's azimuth, elevation (degrees) that shows it best
     mirror_x: bool = False  # re-baked with the mirror flip (its halves mirror across x = 0)
+    # the second material's height field, for a mesh with two (the first takes ``height``)
+    height2: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
 
 
 def _grid_faces(rows_: int, cols: int, start: int = 0) -> np.ndarray:
@@ -134,6 +142,89 @@ def seam(n_around: int = 48, n_up: int = 8) -> Mesh:
     return _mesh("seam", pos, nrm, uv, faces)
 
 
+def _sphere_cap(n: int, center, radius: float, uv_box, flip: bool = False):
+    """A sphere cap (about 80 degrees across, facing +z from ``center``) as a grid whose
+    UVs fill ``uv_box`` = (u0, v0, u1, v1): (positions, normals, uvs, faces)."""
+    t = np.linspace(-0.7, 0.7, n + 1)
+    yy, xx = np.meshgrid(t, t, indexing="ij")
+    d = np.stack([xx, yy, np.ones_like(xx)], -1).reshape(-1, 3)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    pos = np.asarray(center) + radius * d
+    u0, v0, u1, v1 = uv_box
+    uv = np.stack([u0 + (u1 - u0) * (xx.ravel() + 0.7) / 1.4, v0 + (v1 - v0) * (yy.ravel() + 0.7) / 1.4], 1)
+    faces = _grid_faces(n, n)
+    if flip:
+        faces = faces[:, [0, 2, 1]]
+    return pos, d, uv, faces
+
+
+def overlap(n: int = 24) -> Mesh:
+    """Two unrelated parts on the same texels: a sphere cap and a wavy sheet beside it,
+    both with UVs over the same square."""
+    pos_a, nrm_a, uv_a, f_a = _sphere_cap(n, (0.0, 0.0, 0.0), 1.0, (0.1, 0.1, 0.9, 0.9))
+    t = np.linspace(-1.0, 1.0, n + 1)
+    yy, xx = np.meshgrid(t, t, indexing="ij")
+    x, y = xx.ravel() + 2.6, yy.ravel()
+    z = 0.15 * np.sin(3 * y) + 0.1 * np.cos(2 * xx.ravel())
+    pos_b = np.stack([x, y, z], 1)
+    nrm_b = np.stack([0.2 * np.sin(2 * xx.ravel()), -0.45 * np.cos(3 * y), np.ones_like(x)], 1)
+    nrm_b /= np.linalg.norm(nrm_b, axis=1, keepdims=True)
+    uv_b = np.stack([0.1 + 0.8 * (yy.ravel() + 1) / 2, 0.1 + 0.8 * (1 - xx.ravel()) / 2], 1)  # rotated: other frames
+    f_b = _grid_faces(n, n)[:, [0, 2, 1]] + len(pos_a)
+    return _mesh(
+        "overlap",
+        np.concatenate([pos_a, pos_b]),
+        np.concatenate([nrm_a, nrm_b]),
+        np.concatenate([uv_a, uv_b]),
+        np.concatenate([f_a, f_b]),
+    )
+
+
+def lopsided(n_phi: int = 24, n_theta: int = 32) -> Mesh:
+    """The mirrored ellipsoid with its x < 0 half bulged (x scaled by 1 + 0.25 sin(theta)^2,
+    its normals following): the halves share their UVs but are no longer mirror images,
+    so the mirror flip leaves conflicts of a few degrees."""
+    m = mirrored(n_phi, n_theta)
+    pos, nrm = m.positions.copy(), m.normals.copy()
+    left = pos[:, 0] < 0
+    a, b, c = 0.8, 1.0, 0.6
+    r2 = np.clip((pos[:, 1] / b) ** 2 + (pos[:, 2] / c) ** 2, 0.0, 1.0)  # 0 on the x axis, 1 on the mirror plane
+    k = 1.0 + 0.25 * r2
+    pos[left, 0] *= k[left]
+    # the bulged half's normals: the gradient of x^2 / (k a)^2 + y^2 / b^2 + z^2 / c^2, k held per point
+    grad = pos / np.stack([(k * a) ** 2, np.full_like(k, b * b), np.full_like(k, c * c)], 1)
+    nrm[left] = grad[left] / np.linalg.norm(grad[left], axis=1, keepdims=True)
+    return _mesh("lopsided", pos, nrm, m.uv, m.faces)
+
+
+def tiled(n_around: int = 64, n_up: int = 16) -> Mesh:
+    """A cylinder about x whose UVs span [0, 4] both ways: its map repeats 16 times, each
+    tile on a part of the surface with a frame of its own."""
+    phi = np.linspace(0.0, 2 * np.pi, n_around + 1)
+    x = np.linspace(-1.0, 1.0, n_up + 1)
+    xx, ph = np.meshgrid(x, phi, indexing="ij")
+    pos = np.stack([xx, np.sin(ph), np.cos(ph)], -1).reshape(-1, 3)
+    nrm = np.stack([0 * xx, np.sin(ph), np.cos(ph)], -1).reshape(-1, 3)
+    uv = np.stack([4 * ph / (2 * np.pi), 4 * (xx + 1) / 2], -1).reshape(-1, 2)
+    return _mesh("tiled", pos, nrm, uv, _grid_faces(n_up, n_around))
+
+
+def two_materials(n: int = 24) -> Mesh:
+    """Two sphere caps, each its own material and map, their UVs over one square each."""
+    pos_a, nrm_a, uv_a, f_a = _sphere_cap(n, (0.0, 0.0, 0.0), 1.0, (0.05, 0.05, 0.95, 0.95))
+    pos_b, nrm_b, uv_b, f_b = _sphere_cap(n, (2.2, 0.0, -0.3), 0.8, (0.05, 0.05, 0.95, 0.95))
+    mesh = _mesh(
+        "two_materials",
+        np.concatenate([pos_a, pos_b]),
+        np.concatenate([nrm_a, nrm_b]),
+        np.concatenate([uv_a, uv_b]),
+        np.concatenate([f_a, f_b + len(pos_a)]),
+    )
+    mesh.face_material[len(f_a) :] = 1
+    mesh.materials.append(Material("two_materials_second", scale=1.0))
+    return mesh
+
+
 TEST_MESHES: dict[str, TestMesh] = by_name(
     TestMesh(
         "torus",
@@ -157,6 +248,36 @@ TEST_MESHES: dict[str, TestMesh] = by_name(
         lambda u, v: _bumps(u, v, 8, 2),
         (40.0, 30.0),
     ),
+    TestMesh(
+        "overlap",
+        "a sphere cap and a wavy sheet on the same texels: two unrelated parts share every texel",
+        overlap,
+        lambda u, v: _bumps(u, v, 4, 3),
+        (10.0, 25.0),
+    ),
+    TestMesh(
+        "lopsided",
+        "the mirrored ellipsoid with one half bulged: shared UVs, halves no longer mirror images",
+        lopsided,
+        lambda u, v: _bumps(u, v, 5, 4),
+        (30.0, 20.0),
+        True,
+    ),
+    TestMesh(
+        "tiled",
+        "a cylinder about x whose UVs span [0, 4]: its map tiles 4 x 4",
+        tiled,
+        lambda u, v: _bumps(u, v, 2, 1),
+        (25.0, 15.0),
+    ),
+    TestMesh(
+        "two_materials",
+        "two sphere caps, two materials, two maps",
+        two_materials,
+        lambda u, v: _bumps(u, v, 3, 2),
+        (0.0, 20.0),
+        height2=lambda u, v: _bumps(v, u, 4, 1),
+    ),
 )
 STRENGTH = 6.0  # height units per texel of the maps' slopes
 #: the test mesh `make render` and the report draw through the RTL: its mirrored halves
@@ -173,10 +294,13 @@ def write_test_mesh(name: str, folder: Path, map_size: int = MAP_SIZE, **resolut
     folder.mkdir(parents=True, exist_ok=True)
     t = TEST_MESHES[name]
     mesh = t.build(**resolution)
-    nmap = normals_from_height(height_grid(t.height, map_size), STRENGTH * map_size / MAP_SIZE)
+    maps = {}
+    for i, height in enumerate((t.height, t.height2)[: len(mesh.materials)]):
+        nmap = normals_from_height(height_grid(height, map_size), STRENGTH * map_size / MAP_SIZE)
+        map_path = folder / f"{name}_normal{'' if i == 0 else i + 1}.png"
+        write_png16(map_path, encode_normals16(nmap))
+        maps[mesh.materials[i].name] = map_path.name
     map_path = folder / f"{name}_normal.png"
-    write_png16(map_path, encode_normals16(nmap))
-    maps = {mesh.materials[0].name: map_path.name}
     out = {
         "map": map_path,
         "obj": folder / f"{name}.obj",

@@ -105,6 +105,11 @@ def read_png16(path: Path, data: bytes) -> np.ndarray:
 
 def write_png16(path: Path, rgb16: np.ndarray) -> None:
     """Write uint16 (H, W, 3) as a 16-bit RGB PNG (filter 0), for tests and exports."""
+    Path(path).write_bytes(png16_bytes(rgb16))
+
+
+def png16_bytes(rgb16: np.ndarray) -> bytes:
+    """uint16 (H, W, 3) as the bytes of a 16-bit RGB PNG (filter 0)."""
     h, w, _ = rgb16.shape
     body = np.asarray(rgb16, dtype=">u2").reshape(h, w * 3)
     raw = b"".join(b"\x00" + body[y].tobytes() for y in range(h))
@@ -114,8 +119,7 @@ def write_png16(path: Path, rgb16: np.ndarray) -> None:
         return struct.pack(">I", len(payload)) + kind + payload + struct.pack(">I", crc)
 
     ihdr = struct.pack(">IIBBBBB", w, h, 16, 2, 0, 0, 0)
-    png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b"")
-    Path(path).write_bytes(png)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b"")
 
 
 # ---- loading ----------------------------------------------------------------------
