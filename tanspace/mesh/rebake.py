@@ -424,8 +424,11 @@ def footprint_bound(
     pixel_frame: tuple[np.ndarray, np.ndarray, np.ndarray],
     pixel_flip: np.ndarray,
     n_map: np.ndarray,
+    axis_z: np.ndarray | None = None,
 ) -> np.ndarray:
-    """Per pixel, a bound on |r - tau| (chord length) for the ``f9`` map (polar axis y):
+    """Per pixel, a bound on |r - tau| (chord length) for the ``f9`` map (polar axis y),
+    or with ``axis_z`` (per pixel: its polar axis is z) for the ``robust`` map, where the
+    four texels' axes are the pixel's (an axis seam mixes two frames: not bounded here):
     r the value the renderer shades with (the stored map's bilinear sample at the pixel's
     (``u``, ``v``) in that map, renormalised, n'x flipped where ``pixel_flip``), tau =
     R_p decode_p(n_map) the truth's in the pixel's formula (9) frame: ``n_map`` the
@@ -450,7 +453,8 @@ def footprint_bound(
     if baked.face is None:
         raise ValueError("footprint_bound needs a re-bake made in this process (face and bary)")
     t_p, b_p, n_p = pixel_frame
-    rot_p = implied_rotation(unit_normal(n_p))
+    rot_p = implied_rotation(unit_normal(n_p), axis_z)
+    stored = baked.f9 if axis_z is None else baked.robust
     flip_p = np.where(pixel_flip, -1.0, 1.0)
     (ys, xs), (fx, fy) = bilinear_taps(baked.f9.shape, u, v)
     m = len(u)
@@ -466,7 +470,7 @@ def footprint_bound(
                 c_i[ok] = content((y * w + x)[ok], face[ok], baked.bary[y, x][ok].astype(np.float64))
             v_i = np.einsum("mij,mj->mi", rot_p, decode(t_p, b_p, n_p, c_i))
             v_i[:, 0] *= flip_p
-            m_i = decode_normals(baked.f9[y, x], 65535)
+            m_i = decode_normals(stored[y, x], 65535)
             q += wt * v_i
             r += wt * m_i
             e += wt[:, 0] * np.where(ok, rows.norm(m_i - v_i), np.inf)

@@ -152,7 +152,7 @@ def _sphere_cap(n: int, center, radius: float, uv_box, flip: bool = False):
     pos = np.asarray(center) + radius * d
     u0, v0, u1, v1 = uv_box
     uv = np.stack([u0 + (u1 - u0) * (xx.ravel() + 0.7) / 1.4, v0 + (v1 - v0) * (yy.ravel() + 0.7) / 1.4], 1)
-    faces = _grid_faces(n, n)
+    faces = _grid_faces(n, n)[:, [0, 2, 1]]  # counter-clockwise seen from +z: outwards
     if flip:
         faces = faces[:, [0, 2, 1]]
     return pos, d, uv, faces

@@ -8,11 +8,11 @@ mesh's MikkTSpace frame and put in formula (9)'s frame: the ``f9`` map, and the
 ``robust`` map with its axis bits, gutters as the re-bake's. No texel serves two
 points, so none conflicts (the count is still made, and reported).
 
-The file (:func:`write_unique_glb`, ``tanspace rebake --unique-uv``): one node, its
-mesh's vertices split where a face corner's UV, atlas UV, normal or MikkTSpace
-tangent differ; POSITION, NORMAL, TANGENT (MikkTSpace's, from the original UVs: a
-reader need not compute it), TEXCOORD_0 (the original UVs) and TEXCOORD_1 (the atlas);
-one primitive per material. Each material is the original's (a glTF's own, its
+The file (:func:`write_unique_glb`, ``tanspace rebake --unique-uv``): one node, one
+primitive per material, each with its own vertices, split where a face corner's UV,
+atlas UV, normal or MikkTSpace tangent differ: POSITION, NORMAL, TANGENT (MikkTSpace's,
+from the original UVs: a reader need not compute it), TEXCOORD_0 (the original UVs)
+and TEXCOORD_1 (the atlas). Each material is the original's (a glTF's own, its
 textures carried over; an OBJ's, by name), its ``normalTexture`` the ``robust`` map on
 TEXCOORD_1, and its extras say what that means::
 
@@ -149,29 +149,39 @@ class Stored:
 
 
 def as_stored(mesh: Mesh, frames: Frames, atlas: Atlas) -> Stored:
-    """The unique-UV file's geometry (see the module docstring): a vertex per distinct
-    (atlas vertex, tangent, sign) over the face corners, triangles grouped by material."""
+    """The unique-UV file's geometry (see the module docstring): per material (one
+    primitive each, in material order), a vertex per distinct (atlas vertex, tangent,
+    sign) over its face corners, in the order they first come."""
     order = np.argsort(mesh.face_material, kind="stable")
-    corner = mesh.face_corner[order].reshape(-1)  # the source corners, triangle by triangle
-    tan = np.concatenate([frames.tangents[corner], frames.signs[corner, None]], axis=1).astype(np.float32)
-    key = np.concatenate([atlas.vertex[order].reshape(-1, 1).astype(np.float64), tan.astype(np.float64)], axis=1)
-    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    keep = np.sort(first)  # vertices in the order their first corner comes
-    rank = np.empty(len(first), dtype=np.int64)
-    rank[np.argsort(first)] = np.arange(len(first))
-    faces = rank[inverse.reshape(-1)].reshape(-1, 3)
-    src = corner[keep]
-    vert = mesh.corners[src]
-    return Stored(
-        positions=mesh.positions[vert].astype(np.float32),
-        normals=frames.normals[src].astype(np.float32),
-        tangents=tan[keep],
-        uv0=_v_flip(mesh.uv[vert]),
-        uv1=_v_flip(atlas.uv[order].reshape(-1, 2)[keep]),
-        faces=faces,
-        face_material=mesh.face_material[order],
-        order=order,
-    )
+    parts = []
+    base = 0
+    for mi in range(len(mesh.materials)):
+        tris = order[mesh.face_material[order] == mi]
+        if not tris.size:
+            continue
+        corner = mesh.face_corner[tris].reshape(-1)  # the source corners, triangle by triangle
+        tan = np.concatenate([frames.tangents[corner], frames.signs[corner, None]], axis=1).astype(np.float32)
+        key = np.concatenate([atlas.vertex[tris].reshape(-1, 1).astype(np.float64), tan.astype(np.float64)], axis=1)
+        _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+        rank = np.empty(len(first), dtype=np.int64)
+        rank[np.argsort(first)] = np.arange(len(first))
+        keep = np.sort(first)
+        src = corner[keep]
+        vert = mesh.corners[src]
+        parts.append(
+            (
+                mesh.positions[vert].astype(np.float32),
+                frames.normals[src].astype(np.float32),
+                tan[keep],
+                _v_flip(mesh.uv[vert]),
+                _v_flip(atlas.uv[tris].reshape(-1, 2)[keep]),
+                base + rank[inverse.reshape(-1)].reshape(-1, 3),
+                np.full(len(tris), mi, dtype=np.int64),
+            )
+        )
+        base += len(keep)
+    cat = [np.concatenate([part[k] for part in parts]) for k in range(7)]
+    return Stored(*cat, order=order)
 
 
 def _coverage_png(coverage: np.ndarray) -> bytes:
@@ -223,13 +233,6 @@ def write_unique_glb(path: Path, mesh: Mesh, stored: Stored, maps: UniqueMaps) -
         textures.append(gl.Texture(source=len(images) - 1, sampler=sampler))
         return len(textures) - 1
 
-    attrs = gl.Attributes(
-        POSITION=add(stored.positions, "VEC3", gl.FLOAT, gl.ARRAY_BUFFER),
-        NORMAL=add(stored.normals, "VEC3", gl.FLOAT, gl.ARRAY_BUFFER),
-        TANGENT=add(stored.tangents, "VEC4", gl.FLOAT, gl.ARRAY_BUFFER),
-        TEXCOORD_0=add(stored.uv0, "VEC2", gl.FLOAT, gl.ARRAY_BUFFER),
-        TEXCOORD_1=add(stored.uv1, "VEC2", gl.FLOAT, gl.ARRAY_BUFFER),
-    )
     b = maps.baked
     samplers = [gl.Sampler(magFilter=gl.LINEAR, minFilter=gl.LINEAR, wrapS=gl.REPEAT, wrapT=gl.REPEAT)]
     nearest = len(samplers)
@@ -254,7 +257,15 @@ def write_unique_glb(path: Path, mesh: Mesh, stored: Stored, maps: UniqueMaps) -
         out.normalTexture = gl.NormalMaterialTexture(index=ours["robust"], texCoord=1, scale=1.0)
         out.extras = {**(out.extras if isinstance(out.extras, dict) else {}), UNIQUE_EXTRAS: extras}
         materials.append(out)
-        idx = add(faces.reshape(-1), "SCALAR", gl.UNSIGNED_INT, gl.ELEMENT_ARRAY_BUFFER)
+        lo, hi = int(faces.min()), int(faces.max()) + 1  # this primitive's own vertices (as_stored's order)
+        attrs = gl.Attributes(
+            POSITION=add(stored.positions[lo:hi], "VEC3", gl.FLOAT, gl.ARRAY_BUFFER),
+            NORMAL=add(stored.normals[lo:hi], "VEC3", gl.FLOAT, gl.ARRAY_BUFFER),
+            TANGENT=add(stored.tangents[lo:hi], "VEC4", gl.FLOAT, gl.ARRAY_BUFFER),
+            TEXCOORD_0=add(stored.uv0[lo:hi], "VEC2", gl.FLOAT, gl.ARRAY_BUFFER),
+            TEXCOORD_1=add(stored.uv1[lo:hi], "VEC2", gl.FLOAT, gl.ARRAY_BUFFER),
+        )
+        idx = add((faces - lo).reshape(-1), "SCALAR", gl.UNSIGNED_INT, gl.ELEMENT_ARRAY_BUFFER)
         prims.append(gl.Primitive(attributes=attrs, indices=idx, material=len(materials) - 1))
     doc = gl.GLTF2(
         asset=gl.Asset(version="2.0", generator="tanspace rebake --unique-uv"),
