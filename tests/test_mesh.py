@@ -26,20 +26,35 @@ from tanspace.registry import get_design
 from tanspace.render.run import quantized, rtl_vectors, scene_inputs
 from tanspace.render.scenes import CAUSES, SCENES, Request
 
+#: the render test meshes most of this file works on (the others: assets_more)
+BASIC = ("torus", "mirrored", "seam")
+
 
 @pytest.fixture(scope="session")
 def assets(tmp_path_factory):
     folder = tmp_path_factory.mktemp("meshes")
-    return {name: write_test_mesh(name, folder) for name in TEST_MESHES}
+    return {name: write_test_mesh(name, folder) for name in BASIC}
+
+
+@pytest.fixture(scope="session")
+def assets_more(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("meshes_more")
+    return {name: write_test_mesh(name, folder) for name in TEST_MESHES if name not in BASIC}
+
+
+@pytest.fixture(scope="session")
+def all_assets(assets, assets_more):
+    return {**assets, **assets_more}
 
 
 # ---- loaders and frames ------------------------------------------------------------------------------
 
 
 @pytest.mark.parametrize("name", list(TEST_MESHES))
-def test_obj_and_gltf_give_the_same_mesh_and_frames(assets, name):
+def test_obj_and_gltf_give_the_same_mesh_and_frames(all_assets, name):
     """The three files of one mesh load to the same vertices, UVs (glTF's V flipped
     back) and normals (glTF stores float32), and so the same tangent frames."""
+    assets = all_assets
     meshes = {kind: load_mesh(assets[name][kind]) for kind in ("obj", "gltf", "glb")}
     frames = {kind: mesh_frames(m) for kind, m in meshes.items()}
     ref, fref = meshes["obj"], frames["obj"]
@@ -98,12 +113,12 @@ def test_seam_meshs_zero_uv_triangle_has_its_neighbours_handedness(assets):
     np.testing.assert_equal(f.signs[others], -1.0)
 
 
-def test_bitangent_follows_dp_dv(assets):
+def test_bitangent_follows_dp_dv(all_assets):
     """B (sign N x T, as the decode builds it at each triangle's centre) points along the
     triangle's own dP/dv, from its positions and UVs alone, on every triangle with a UV
     area of its own: a handedness reversed everywhere would point it the other way."""
     for name in TEST_MESHES:
-        mesh = load_mesh(assets[name]["obj"])
+        mesh = load_mesh(all_assets[name]["obj"])
         f = mesh_frames(mesh)
         good = np.flatnonzero(f.uv_winding != 0)
         _, b, _ = point_frames(mesh, f, good, np.full((good.size, 3), 1.0 / 3.0))
@@ -495,3 +510,129 @@ def test_frames_and_object_space_rebake_bad_input_is_one_line(tmp_path, capsys, 
     capsys.readouterr()
     msg = refused("render", "--mesh", mesh, "--maps", tmp_path / "obj", "--out", tmp_path / "r")
     assert "object-space" in msg and "without --object-space" in msg
+
+
+# ---- the loaders' and the re-bake's rarer paths (each with an asset that has the feature) ----------------
+
+
+def test_a_normal_map_on_texcoord_1_reads_that_set(assets, tmp_path):
+    """A glTF whose normalTexture reads ``texCoord: 1`` is sampled with TEXCOORD_1, not
+    with the decoy TEXCOORD_0 beside it."""
+    from tanspace.mesh.write import write_gltf
+
+    ref = load_mesh(assets["torus"]["obj"])
+    write_gltf(tmp_path / "set1.gltf", ref, {ref.materials[0].name: str(assets["torus"]["map"])}, texcoord=1)
+    mesh = load_mesh(tmp_path / "set1.gltf")
+    np.testing.assert_allclose(mesh.uv, ref.uv, atol=1e-6)
+    assert np.abs(mesh.uv - ref.uv).max() < 1e-6 < np.abs(ref.uv - (1.0 - (1.0 - ref.uv)[:, ::-1])).max()
+
+
+def test_a_mirroring_parent_node_flips_the_winding(assets, tmp_path):
+    """A mesh whose node sits under a parent with a mirroring matrix (x -> -x): the loader
+    follows the world matrix, not the node's own, so the mirrored triangles still wind
+    outwards (their normals from the winding agree with the transformed file normals)."""
+    from tanspace.mesh.write import write_gltf
+
+    ref = load_mesh(assets["torus"]["obj"])
+    write_gltf(tmp_path / "parent.gltf", ref, {}, parent=np.diag([-1.0, 1.0, 1.0, 1.0]))
+    mesh = load_mesh(tmp_path / "parent.gltf")
+    np.testing.assert_allclose(mesh.positions, ref.positions * [-1.0, 1.0, 1.0], atol=1e-6)
+    p = mesh.positions[mesh.faces]
+    winding_normal = rows.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    file_normal = mesh.normals[mesh.faces].sum(1)
+    assert (rows.dot(winding_normal, file_normal) > 0).all(), "a triangle winds inwards"
+
+
+def test_the_lopsided_meshs_conflicts_are_a_few_degrees(assets_more):
+    """The lopsided mesh's halves share their UVs but are not mirror images: with the
+    mirror flip, a large share of its texels still conflict by more than CONFLICT_DEG
+    (0.5 degrees) and most of them by less than 0.5 radians, where a threshold taken in
+    the wrong unit would count none."""
+    scene = _scene(assets_more["lopsided"]["obj"], True)
+    c = scene.baked[0].counts
+    assert c["shared"] == c["covered"] and c["conflicting_with_flip"] > 0.2 * c["shared"]
+
+
+def test_the_gutter_is_gutter_rings_deep(assets):
+    """Uncovered texels next to an island are filled GUTTER rings deep: every gutter
+    texel is within GUTTER texels (chessboard) of a covered one, and some are that far."""
+    from tanspace.mesh.rebake import GUTTER
+
+    cov = _scene(assets["seam"]["obj"], False).baked[0].coverage
+    covered, gutter = cov >= 2, cov == 1
+    dist = np.where(covered, 0, 10**6)
+    for ring in range(1, GUTTER + 2):
+        near = np.zeros_like(covered)
+        for dy in (-1, 0, 1):
+            for dx in (-1, 0, 1):
+                near |= np.roll(np.roll(dist == ring - 1, dy, 0), dx, 1)
+        dist = np.where((dist > ring) & near, ring, dist)
+    assert gutter.any() and dist[gutter].max() == GUTTER and (dist[gutter] >= 1).all()
+    assert not (gutter & (dist > GUTTER)).any() and not ((dist <= GUTTER) & (dist > 0) & ~gutter).any()
+
+
+def test_a_texel_only_mirrored_triangles_cover_stores_the_flipped_value(assets, tmp_path):
+    """With the mirror flip, a texel that only negative-UV-winding triangles cover stores
+    D n' (n'x flipped), which the renderer flips back on those triangles: the mirrored
+    mesh with a band of its positive half removed has such texels."""
+    from tanspace.mesh.rebake import texel_values
+    from tanspace.mesh.write import write_obj
+    from tanspace.render.maps import decode_normals
+
+    mesh = load_mesh(assets["mirrored"]["obj"])
+    centre = mesh.positions[mesh.faces].mean(1)
+    keep = ~((uv_winding(mesh) > 0) & (np.abs(centre[:, 2]) < 0.25))  # a band of the positive-winding half
+    mesh.faces, mesh.face_material = mesh.faces[keep], mesh.face_material[keep]
+    mesh.corners, mesh.poly_size, mesh.face_corner = mesh.faces.reshape(-1), mesh.poly_size[keep], None
+    mesh.face_corner = np.arange(len(mesh.corners)).reshape(-1, 3)
+    path = tmp_path / "holed.obj"
+    write_obj(path, mesh, {mesh.materials[0].name: str(assets["mirrored"]["map"])})
+    scene = _scene(path, True)
+    baked, frames = scene.baked[0], scene.asset.frames
+    lone = np.flatnonzero((baked.face.reshape(-1) >= 0) & (baked.coverage.reshape(-1) == 2))
+    neg = lone[frames.uv_winding[baked.face.reshape(-1)[lone]] < 0]
+    assert neg.size > 200, "the asset must have texels only the mirrored half covers"
+    w = baked.coverage.shape[1]
+    cmap = scene.asset.maps[0]
+    need = texel_values(
+        scene.asset.mesh,
+        frames,
+        baked.face.reshape(-1)[neg],
+        baked.bary.reshape(-1, 3)[neg].astype(float),
+        cmap[neg // w, neg % w],
+    )
+    stored = decode_normals(baked.f9.reshape(-1, 3)[neg], 65535)
+    assert np.abs(stored - need * [-1.0, 1.0, 1.0]).max() < 1e-4
+
+
+def test_the_axis_bit_is_the_nearest_texels(assets_more):
+    """A robust core's polar-axis bit at a pixel is that of the texel nearest the pixel's
+    UV (the axis image read without filtering), recomputed here from the UV alone."""
+    scene = _scene(assets_more["tiled"]["obj"], False, view=(25, 15))
+    band = scene.band((0, scene.height), get_design("robust").blocks)
+    baked = scene.baked[0]
+    h, w = baked.axis.shape
+    x = np.floor(np.mod(band.geo.u, 1.0) * w).astype(int) % w
+    y = np.floor(np.mod(1.0 - band.geo.v, 1.0) * h).astype(int) % h
+    np.testing.assert_array_equal(band.axis, baked.axis[y, x])
+    assert 0.01 < band.axis.mean() < 0.99, "the view must show both polar axes"
+
+
+def test_a_rebake_is_for_the_file_whose_content_it_was_made_from(assets, tmp_path, capsys):
+    """`render --maps` refuses a re-bake of a file with the same name whose content has
+    changed since (the manifest holds the file's sha1, not its name)."""
+    src = assets["torus"]["obj"]
+    work = tmp_path / "m"
+    work.mkdir()
+    for f in (src, src.with_suffix(".mtl"), assets["torus"]["map"]):
+        (work / f.name).write_bytes(f.read_bytes())
+    mesh = work / src.name
+    assert main(["rebake", "--mesh", str(mesh), "--out", str(tmp_path / "baked")]) == 0
+    lines = mesh.read_text().splitlines()
+    i = next(k for k, ln in enumerate(lines) if ln.startswith("v "))
+    x, y, z = (float(t) for t in lines[i].split()[1:4])
+    lines[i] = f"v {x + 0.001!r} {y!r} {z!r}"  # one vertex moved; the same file name
+    mesh.write_text("\n".join(lines) + "\n")
+    capsys.readouterr()
+    msg = _render_error(tmp_path, capsys, "--mesh", str(mesh), "--maps", str(tmp_path / "baked"))
+    assert "re-bake it" in msg and "sha1" in msg

@@ -43,11 +43,22 @@ def write_obj(path: Path, mesh: Mesh, mtl_maps: dict[str, str] | None = None) ->
     path.write_text("\n".join(lines) + "\n")
 
 
-def write_gltf(path: Path, mesh: Mesh, map_files: dict[str, str], tangents: bool = False, embed: bool = False) -> None:
+def write_gltf(
+    path: Path,
+    mesh: Mesh,
+    map_files: dict[str, str],
+    tangents: bool = False,
+    embed: bool = False,
+    texcoord: int = 0,
+    parent: np.ndarray | None = None,
+) -> None:
     """Write ``mesh`` as glTF 2.0 (.gltf with a .bin beside it, or .glb when the suffix
     says so): one primitive per material, its normal map by uri relative to ``path``,
     or with ``embed`` its bytes in the buffer. glTF's V is 1 - v; ``tangents`` writes
-    TANGENT too."""
+    TANGENT too. Test assets for the loader's rarer paths: ``texcoord`` 1 puts the UVs
+    (and the normal map's ``texCoord``) on TEXCOORD_1 with a decoy TEXCOORD_0 (the UVs
+    turned about (0.5, 0.5)); ``parent`` (a 4x4 matrix) puts the mesh's node under a
+    parent node with that matrix."""
     import pygltflib as gl
 
     path = Path(path)
@@ -74,10 +85,10 @@ def write_gltf(path: Path, mesh: Mesh, map_files: dict[str, str], tangents: bool
         remap[used] = np.arange(len(used))
         uv = mesh.uv[used].copy()
         uv[:, 1] = 1.0 - uv[:, 1]
-        attrs = gl.Attributes(
-            POSITION=add(mesh.positions[used], "VEC3", gl.FLOAT, gl.ARRAY_BUFFER),
-            TEXCOORD_0=add(uv, "VEC2", gl.FLOAT, gl.ARRAY_BUFFER),
-        )
+        attrs = gl.Attributes(POSITION=add(mesh.positions[used], "VEC3", gl.FLOAT, gl.ARRAY_BUFFER))
+        setattr(attrs, f"TEXCOORD_{texcoord}", add(uv, "VEC2", gl.FLOAT, gl.ARRAY_BUFFER))
+        if texcoord:
+            attrs.TEXCOORD_0 = add(1.0 - uv[:, ::-1], "VEC2", gl.FLOAT, gl.ARRAY_BUFFER)
         if mesh.normals is not None:
             attrs.NORMAL = add(mesh.normals[used], "VEC3", gl.FLOAT, gl.ARRAY_BUFFER)
         if tangents and mesh.tangents is not None:
@@ -95,14 +106,19 @@ def write_gltf(path: Path, mesh: Mesh, map_files: dict[str, str], tangents: bool
             else:
                 images.append(gl.Image(uri=map_files[m.name]))
             textures.append(gl.Texture(source=len(images) - 1))
-            mat.normalTexture = gl.NormalMaterialTexture(index=len(textures) - 1, scale=m.scale)
+            mat.normalTexture = gl.NormalMaterialTexture(index=len(textures) - 1, scale=m.scale, texCoord=texcoord)
         materials.append(mat)
         prims.append(gl.Primitive(attributes=attrs, indices=idx, material=mi))
     doc = gl.GLTF2(
         asset=gl.Asset(version="2.0", generator="tanspace test assets"),
         scene=0,
         scenes=[gl.Scene(nodes=[0])],
-        nodes=[gl.Node(mesh=0)],
+        nodes=[gl.Node(mesh=0)]
+        if parent is None
+        else [
+            gl.Node(children=[1], matrix=np.asarray(parent, dtype=np.float64).T.reshape(-1).tolist()),
+            gl.Node(mesh=0),
+        ],
         meshes=[gl.Mesh(primitives=prims)],
         accessors=accessors,
         bufferViews=views,
