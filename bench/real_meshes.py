@@ -12,10 +12,12 @@ lines (and its faces' normal indices) removed, written into a scratch folder.
 DamagedHelmet is mirrored across x = 0: it is rendered with and without ``--mirror-x``.
 
 Each row is `tanspace render --mesh FILE --size N x N` through pipe, then robust, on
-Verilator (every output checked against the model), with the map re-baked in memory;
-the figures are the renders' stats.json: the share of covered texels that several
+Verilator (every output checked against the model), with the map re-baked in memory,
+and again with ``--unique-uv`` (a unique UV set; not for the ``--mirror-x`` row); the
+figures are the renders' stats.json: the share of covered texels that several
 triangles share and that conflict, the shading normal's error against the truth
-(degrees, median / max) with the original map and re-baked, and the PSNRs.
+(degrees, median / max) with the original map and re-baked, the PSNRs, and the unique
+UV set's atlas texels.
 """
 
 from __future__ import annotations
@@ -91,29 +93,40 @@ def main() -> int:
                 flags += ["--normal-map", str(helmet_map)]
             stats = {}
             for core in ("pipe", "robust"):
-                name = f"{len(rows)}-{core}"
-                cmd = [sys.executable, "-m", "tanspace.cli", "render", "--mesh", str(path), *flags]
-                cmd += ["--variant", core, "--sim", "verilator", "--size", f"{args.size}x{args.size}"]
-                cmd += ["--out", str(work), "--name", name]
-                stats[core] = _render(cmd, work, name)
-                print(f"real_meshes: {label}: {core} rendered", file=sys.stderr, flush=True)
+                for unique in (False, True):
+                    if unique and "--mirror-x" in flags:
+                        continue  # no texel of a unique UV set is shared: the row without the flip has it
+                    name = f"{len(rows)}-{core}-{'u' if unique else 'r'}"
+                    cmd = [sys.executable, "-m", "tanspace.cli", "render", "--mesh", str(path), *flags]
+                    cmd += ["--variant", core, "--sim", "verilator", "--size", f"{args.size}x{args.size}"]
+                    cmd += ["--out", str(work), "--name", name, *(["--unique-uv"] if unique else [])]
+                    stats[(core, unique)] = _render(cmd, work, name)
+                    print(
+                        f"real_meshes: {label}: {core} rendered{' (unique UVs)' if unique else ''}",
+                        file=sys.stderr,
+                        flush=True,
+                    )
             rows.append((label, stats))
     print(f"{args.size}x{args.size} renders through the RTL (Verilator); errors in degrees, median / max")
     print(
         "| mesh | triangles | tangents | normals | texels shared | texels conflicting | original map: error "
-        "| re-baked: error | PSNR dB, original | PSNR dB, re-baked (pipe) | PSNR dB, re-baked (robust) |"
+        "| re-baked: error | PSNR dB, original | PSNR dB, re-baked (pipe) | PSNR dB, re-baked (robust) "
+        "| atlas texels | PSNR dB, unique UVs (pipe) | PSNR dB, unique UVs (robust) |"
     )
-    print("|" + "---|" * 11)
+    print("|" + "---|" * 14)
     for label, st in rows:
-        p, r = st["pipe"], st["robust"]
+        p, r = st[("pipe", False)], st[("robust", False)]
+        pu, ru = st.get(("pipe", True)), st.get(("robust", True))
         o, b = p["rtl_original_normal_err"], p["rtl_normal_err"]
         psnr = lambda x: "inf" if x is None else f"{x:.1f}"  # noqa: E731
+        atlas = "-" if pu is None else f"{pu['atlas']['width'] * pu['atlas']['height']:,}"
         print(
             f"| {label} | {p['triangles']:,} | {'file' if p['tangents_from_file'] else 'MikkTSpace'} "
             f"| {'file' if p['normals_from_file'] else 'computed'} | {100 * p['shared_texel_frac']:.1f}% "
             f"| {100 * p['conflicting_texel_frac']:.1f}% | {o['median_deg']:.3g} / {o['max_deg']:.3g} "
             f"| {b['median_deg']:.3g} / {b['max_deg']:.3g} | {psnr(p['rtl_original_psnr_db'])} "
-            f"| {psnr(p['psnr_db'])} | {psnr(r['psnr_db'])} |"
+            f"| {psnr(p['psnr_db'])} | {psnr(r['psnr_db'])} | {atlas} "
+            f"| {'-' if pu is None else psnr(pu['psnr_db'])} | {'-' if ru is None else psnr(ru['psnr_db'])} |"
         )
     return 0
 

@@ -8,13 +8,16 @@ re-baked map (tanspace.mesh.unique).
 
 **Resolution.** By default the atlas keeps the original map's detail: its texel density
 K (texels per unit of length on the surface, xatlas's ``texels_per_unit``) is the
-largest any triangle had in its material's original map, sqrt(A_texels / A_surface),
-A_texels its UV area in that map's texels and A_surface its area (zero-area triangles
-left out). xatlas flattens each chart with little stretch, so every surface point
-gets about K texels per unit of length; where it stretches a triangle below its
-original density, the atlas is packed again at K / (the least ratio), so that none
+largest any triangle had in its material's original map, in the direction where it
+had the most (the largest singular value of the map from the triangle's plane to its
+texels; zero-area triangles left out). xatlas flattens each chart with little stretch,
+so every surface point gets about K texels per unit of length in every direction;
+where it stretches a triangle below that (in its sparsest direction, against the
+original's densest), the atlas is packed again at K / (the least ratio), so that none
 gets fewer than it had (the log prints the atlas's texels against the original maps',
-and that least ratio). ``--texels-per-unit K`` sets K; ``--size N`` packs
+and that least ratio). Where that density needs an atlas of more than 8192 texels a
+side, the atlas is 4096 x 4096 at the density xatlas gives it, and the log says so.
+``--texels-per-unit K`` sets K; ``--size N`` packs
 at xatlas's own density for an N-texel atlas and scales the layout into N x N.
 """
 
@@ -29,6 +32,8 @@ from tanspace.model import rows
 
 #: the largest atlas side (the maps' own limit)
 MAX_SIZE = 8192
+#: the default atlas's side where the densest triangle's density would need more than MAX_SIZE
+DEFAULT_CAP = 4096
 PADDING = 4  # texels between charts (bilinear filtering at a chart's edge reads its own gutter)
 
 
@@ -66,12 +71,41 @@ def _areas(mesh: Mesh, sizes: list[tuple[int, int] | None]) -> tuple[np.ndarray,
     return surface, texel
 
 
+def texel_sigmas(p: np.ndarray, uv: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """Per triangle (corners ``p`` (F, 3, 3), UVs ``uv`` (F, 3, 2), a map of ``scale`` (F, 2)
+    texels): the singular values (F, 2), largest first, of the map from the triangle's
+    plane to its texels, in texels per unit of length (NaN for a triangle of zero area
+    either way)."""
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    len1 = rows.norm(e1)
+    x = e1 / np.maximum(len1, 1e-300)[:, None]
+    y = rows.cross(rows.cross(e1, e2), x)
+    y /= np.maximum(rows.norm(y), 1e-300)[:, None]
+    a = np.zeros((len(p), 2, 2))  # the edges (columns) in the plane's (x, y)
+    a[:, 0, 0], a[:, 0, 1], a[:, 1, 1] = len1, rows.dot(e2, x), rows.dot(e2, y)
+    t = np.stack([uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]], 2) * scale[:, :, None]  # the edges in texels
+    det = a[:, 0, 0] * a[:, 1, 1] - a[:, 0, 1] * a[:, 1, 0]
+    ok = np.abs(det) > 1e-300
+    safe = np.where(ok, det, 1.0)
+    inv = np.empty_like(a)
+    inv[:, 0, 0], inv[:, 1, 1] = a[:, 1, 1] / safe, a[:, 0, 0] / safe
+    inv[:, 0, 1], inv[:, 1, 0] = -a[:, 0, 1] / safe, -a[:, 1, 0] / safe
+    jac = np.einsum("fij,fjk->fik", t, inv)
+    ok &= np.isfinite(jac).all((1, 2))
+    sv = np.full((len(p), 2), np.nan)
+    if ok.any():
+        sv[ok] = np.linalg.svd(jac[ok], compute_uv=False)
+    return np.where((ok & (sv[:, 1] > 0))[:, None], sv, np.nan)
+
+
 def original_density(mesh: Mesh, sizes: list[tuple[int, int] | None]) -> np.ndarray:
-    """Each triangle's texels per unit of length in its material's map, sqrt(A_texels /
-    A_surface) (NaN for a zero-area triangle or one without a map)."""
-    surface, texel = _areas(mesh, sizes)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where((surface > 0) & (texel > 0), np.sqrt(texel / surface), np.nan)
+    """Each triangle's texels per unit of length in its material's map along the direction
+    where it has the most (NaN for a zero-area triangle, or one without a map)."""
+    scale = np.full((mesh.triangles, 2), np.nan)
+    for m, size in enumerate(sizes):
+        if size is not None:
+            scale[mesh.face_material == m] = size
+    return texel_sigmas(mesh.positions[mesh.faces], mesh.uv[mesh.faces], scale)[:, 0]
 
 
 def chart(
@@ -113,10 +147,17 @@ def chart(
         # one atlas, as large as the density needs (xatlas's resolution 0)
         total = float((surface * texels_per_unit**2).sum())
         if total > MAX_SIZE * MAX_SIZE:
-            raise MeshError(
-                f"{mesh.path}: {texels_per_unit:.4g} texels per unit over {surface.sum():.4g} units of area is about "
-                f"{total:,.0f} texels, more than an atlas of {MAX_SIZE} x {MAX_SIZE}: give --size or --texels-per-unit"
+            if texels_per_unit_given is not None:
+                raise MeshError(
+                    f"{mesh.path}: {texels_per_unit:.4g} texels per unit over {surface.sum():.4g} units of area is "
+                    f"about {total:,.0f} texels, more than an atlas of {MAX_SIZE} x {MAX_SIZE}: give a smaller one"
+                )
+            log(
+                f"{mesh.path.name}: its densest triangle's {texels_per_unit:.4g} texels per unit would need about "
+                f"{total:,.0f} texels; the atlas is {DEFAULT_CAP} x {DEFAULT_CAP} instead, so some points get fewer "
+                "texels than in the original map (--texels-per-unit or --atlas-size choose otherwise)"
             )
+            return chart(mesh, map_sizes, size=DEFAULT_CAP, padding=padding, max_chart_area=max_chart_area, log=log)
         po.texels_per_unit = float(texels_per_unit)
     _generate(mesh, atlas, co, po)
     if atlas.atlas_count != 1:
@@ -139,7 +180,7 @@ def chart(
     uv[..., 1] = 1.0 - uv[..., 1]  # v up, as every UV here
     if max(w, h) > MAX_SIZE:
         raise MeshError(f"{mesh.path}: the atlas would be {w} x {h}, more than {MAX_SIZE} a side: give --size")
-    least = _least_ratio(uv, w, h, surface, density)
+    least = _least_ratio(mesh, uv, w, h, density)
     if size is None and texels_per_unit_given is None and least < 1.0 and not _second:
         # xatlas's charts stretch a little: pack again at the density that makes up for it
         return chart(
@@ -168,10 +209,11 @@ def _generate(mesh: Mesh, atlas, co, po) -> None:
         raise MeshError(f"{mesh.path}: xatlas could not chart it ({type(exc).__name__}: {exc})") from None
 
 
-def _least_ratio(uv: np.ndarray, w: int, h: int, surface: np.ndarray, density: np.ndarray) -> float:
-    """The smallest, over triangles, of the atlas's texel density over the original's."""
-    d1, d2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
-    atlas_texels = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]) * w * h
+def _least_ratio(mesh: Mesh, uv: np.ndarray, w: int, h: int, density: np.ndarray) -> float:
+    """The smallest, over triangles, of the atlas's density in its sparsest direction
+    over the original's in its densest."""
+    scale = np.tile([float(w), float(h)], (mesh.triangles, 1))
+    least = texel_sigmas(mesh.positions[mesh.faces], uv, scale)[:, 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.sqrt(atlas_texels / surface) / density
+        ratio = least / density
     return float(np.nanmin(ratio)) if np.isfinite(ratio).any() else float("nan")

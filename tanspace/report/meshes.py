@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
+from tanspace.mesh.asset import ChartRequest
 from tanspace.mesh.camera import View
 from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
 from tanspace.model.spec import DEFAULT
@@ -23,11 +24,21 @@ from tanspace.render.scenes import CAUSES, MESH_SCENE, SCENES, Request
 VERTEX_BYTES = {"position": 12, "normal": 12, "uv": 8, "tangent": 16}
 
 
-def mesh_scene(name: str, folder: Path, size: tuple[int, int], log: Callable[[str], None] = lambda _m: None):
-    """Test mesh ``name`` written into ``folder`` and made ready as a scene (re-baked)."""
+def mesh_scene(
+    name: str, folder: Path, size: tuple[int, int], log: Callable[[str], None] = lambda _m: None, unique: bool = False
+):
+    """Test mesh ``name`` written into ``folder`` and made ready as a scene: re-baked, or
+    with ``unique`` on a unique UV set (tanspace.mesh.unique)."""
     t = TEST_MESHES[name]
     paths = write_test_mesh(name, folder)
-    req = Request(size=size, mesh=paths["obj"], mirror_x=t.mirror_x, view=View("perspective", *t.view), log=log)
+    req = Request(
+        size=size,
+        mesh=paths["obj"],
+        mirror_x=t.mirror_x and not unique,
+        view=View("perspective", *t.view),
+        log=log,
+        extra={"unique_uv": ChartRequest()} if unique else {},
+    )
     return SCENES[MESH_SCENE].ready(req), paths
 
 
@@ -36,13 +47,17 @@ def measure_meshes(folder: Path, size: tuple[int, int], log: Callable[[str], Non
     out = []
     for name, t in TEST_MESHES.items():
         scene, _ = mesh_scene(name, folder, size)
+        unique, _ = mesh_scene(name, folder, size, unique=True)
         stats = scene.stats()
         cores = {}
         for core in CORES:
             s = model_render(scene, get_design(core), DEFAULT)
             keep = ("psnr_db", "max_abs_lsb", "rtl_original_psnr_db", "rtl_normal_err", "rtl_original_normal_err")
             cores[core] = {k: s[k] for k in (*keep, "causes") if k in s}
+            u = model_render(unique, get_design(core), DEFAULT)
+            cores[core]["unique"] = {k: u[k] for k in ("psnr_db", "max_abs_lsb", "rtl_normal_err") if k in u}
         counts = stats["rebake"][0]["counts"]
+        atlas = unique.unique.baked.counts
         out.append(
             {
                 "name": name,
@@ -53,6 +68,7 @@ def measure_meshes(folder: Path, size: tuple[int, int], log: Callable[[str], Non
                 "vertices": stats["vertices"],
                 "degenerate_uv_triangles": stats["degenerate_uv_triangles"],
                 "counts": counts,
+                "atlas": {k: atlas[k] for k in ("atlas_texels", "original_texels", "covered", "conflicting", "charts")},
                 "pixels": scene.width * scene.height,
                 "cores": cores,
             }
@@ -94,34 +110,49 @@ def mesh_section(meshes: list[dict], size: tuple[int, int], measured: str = "") 
         + "\n"
     )
     L.append(
-        "| mesh | triangles | vertices | texels covered | shared | conflicting, no flip | conflicting, mirror flip "
-        "| texels on the pole | zero-area UV triangles |"
+        "*Unique UVs*: fed the map re-baked into a second, unique UV set instead (`tanspace rebake --unique-uv`: "
+        "an xatlas atlas in which no texel serves two surface points, at the density of the densest triangle of "
+        "the original map; the original UVs keep the original map). Today's re-bake cannot serve overlapping "
+        "islands, halves that are not exact mirror images, or a tiled map; the unique UV set can.\n"
     )
-    L.append("|" + "---|" * 9)
+    L.append(
+        "| mesh | triangles | vertices | texels covered | shared | conflicting, no flip | conflicting, mirror flip "
+        "| texels on the pole | zero-area UV triangles | unique UVs: atlas texels (x the original's) | conflicting |"
+    )
+    L.append("|" + "---|" * 11)
     for m in meshes:
         c = m["counts"]
         cov = max(c["covered"], 1)
+        a = m.get("atlas")
+        atlas = "-" if a is None else f"{a['atlas_texels']:,} ({a['atlas_texels'] / max(a['original_texels'], 1):.1f}x)"
         L.append(
             f"| {m['name']} | {m['triangles']:,} | {m['vertices']:,} | {c['covered']:,} "
             f"| {100 * c['shared'] / cov:.1f}% | {100 * c['conflicting_without_flip'] / cov:.1f}% "
-            f"| {100 * c['conflicting_with_flip'] / cov:.1f}% | {c['pole']} | {m['degenerate_uv_triangles']} |"
+            f"| {100 * c['conflicting_with_flip'] / cov:.1f}% | {c['pole']} | {m['degenerate_uv_triangles']} "
+            f"| {atlas} | {'-' if a is None else a['conflicting']} |"
         )
     L.append("")
     L.append(
         "| mesh | core | original: median / p99 / max deg | re-baked: median / p99 / max deg "
-        "| PSNR dB, original | PSNR dB, re-baked |"
+        "| unique UVs: median / p99 / max deg | PSNR dB, original | PSNR dB, re-baked | PSNR dB, unique UVs |"
     )
-    L.append("|" + "---|" * 6)
+    L.append("|" + "---|" * 8)
     for m in meshes:
         for core, s in m["cores"].items():
+            u = s.get("unique", {})
             if "rtl_normal_err" not in s:
-                L.append(f"| {m['name']} | {core} | - | - | - | {_psnr(s['psnr_db'])} (interpolated frame) |")
+                L.append(
+                    f"| {m['name']} | {core} | - | - | - | - | {_psnr(s['psnr_db'])} (interpolated frame) "
+                    f"| {_psnr(u['psnr_db']) + ' (interpolated frame)' if u else '-'} |"
+                )
                 continue
             o, r = s["rtl_original_normal_err"], s["rtl_normal_err"]
+            q = u.get("rtl_normal_err", {"median_deg": None, "p99_deg": None, "max_deg": None})
             L.append(
                 f"| {m['name']} | {core} | {_deg(o['median_deg'])} / {_deg(o['p99_deg'])} / {_deg(o['max_deg'])} "
                 f"| {_deg(r['median_deg'])} / {_deg(r['p99_deg'])} / {_deg(r['max_deg'])} "
-                f"| {_psnr(s['rtl_original_psnr_db'])} | {_psnr(s['psnr_db'])} |"
+                f"| {_deg(q['median_deg'])} / {_deg(q['p99_deg'])} / {_deg(q['max_deg'])} "
+                f"| {_psnr(s['rtl_original_psnr_db'])} | {_psnr(s['psnr_db'])} | {_psnr(u['psnr_db']) if u else '-'} |"
             )
     L.append("")
     L.append(
