@@ -29,6 +29,9 @@ from tanspace.mesh.rulemeshes import RULE_MESHES, write_rule_mesh
 from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
 from tanspace.render.maps import read_png16
 
+#: the meshes baked (one material, most texels covered by one triangle: the others share every texel)
+BAKED = ("torus", "seam")
+
 
 def _angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
@@ -48,9 +51,10 @@ def main() -> int:
         assets = {name: write_test_mesh(name, work / "assets") for name in TEST_MESHES}
         meshes.update({name: p["obj"] for name, p in assets.items()})
         jobs = [{"kind": "tangents", "obj": str(p), "out": str(work / f"{n}.b.npz")} for n, p in meshes.items()]
+        baked = {n: p for n, p in assets.items() if n in BAKED}
         jobs += [
             {"kind": "bake", "obj": str(p["obj"]), "map": str(p["map"]), "size": 256, "out": str(work / f"{n}.k.npz")}
-            for n, p in assets.items()
+            for n, p in baked.items()
         ]
         blender.run_oracle(jobs)
         print("| mesh | face corners | largest tangent angle to Blender's, deg | signs that differ | "
@@ -73,7 +77,7 @@ def main() -> int:
         print("\n| mesh | texels one triangle covers | Cycles bake against rebake --object-space: median deg "
               "| p99 deg | largest |")  # fmt: skip
         print("|---|---|---|---|---|")
-        for name, p in assets.items():
+        for name, p in baked.items():
             out = work / f"{name}.obj-space"
             tanspace(["rebake", "--mesh", str(p["obj"]), "--object-space", "--out", str(out)])
             png = out / f"{name}_normal.object.png"

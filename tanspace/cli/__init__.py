@@ -450,6 +450,26 @@ def cmd_tool(args: argparse.Namespace) -> int:
         sys.argv = saved
 
 
+def _unique_uv_args(p: argparse.ArgumentParser) -> None:
+    """The unique-UV options `render` and `rebake` share (the atlas size's flag is each one's own)."""
+    p.add_argument(
+        "--unique-uv",
+        action="store_true",
+        help="chart a unique UV set (xatlas) and re-bake formula (9)'s map into it (no texel shared)",
+    )
+    p.add_argument(
+        "--texels-per-unit",
+        type=float,
+        help="with --unique-uv: the atlas's texels per unit of surface length (default: the original maps' densest)",
+    )
+    p.add_argument("--padding", type=int_at_least(0), help="with --unique-uv: texels between charts (default 4)")
+    p.add_argument(
+        "--max-chart-area",
+        type=float,
+        help="with --unique-uv: xatlas's largest chart, in surface units (default 0: no limit)",
+    )
+
+
 def _log(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
@@ -488,22 +508,7 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"with --mesh: camera azimuth,elevation in degrees (default {view.azimuth_deg:g},{view.elevation_deg:g})",
     )
     p.add_argument("--camera", choices=("perspective", "ortho"), help=f"with --mesh (default {view.camera})")
-    p.add_argument(
-        "--unique-uv",
-        action="store_true",
-        help="chart a unique UV set (xatlas) and re-bake formula (9)'s map into it (no texel shared)",
-    )
-    p.add_argument(
-        "--texels-per-unit",
-        type=float,
-        help="with --unique-uv: the atlas's texels per unit of surface length (default: the original maps' densest)",
-    )
-    p.add_argument("--padding", type=int_at_least(0), help="with --unique-uv: texels between charts (default 4)")
-    p.add_argument(
-        "--max-chart-area",
-        type=float,
-        help="with --unique-uv: xatlas's largest chart, in surface units (default 0: no limit)",
-    )
+    _unique_uv_args(p)
     p.add_argument("--atlas-size", type=int_at_least(8), help="with --unique-uv: an atlas of N x N texels")
     p.add_argument(
         "--strength", type=float, help=f"with --height: slope scale, height units per texel (default {HEIGHT_STRENGTH})"
@@ -539,22 +544,7 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="write the decoded object-space normals instead (<stem>.object.png: (n + 1) / 2, as Blender bakes them)",
     )
-    p.add_argument(
-        "--unique-uv",
-        action="store_true",
-        help="chart a unique UV set (xatlas) and re-bake formula (9)'s map into it (no texel shared)",
-    )
-    p.add_argument(
-        "--texels-per-unit",
-        type=float,
-        help="with --unique-uv: the atlas's texels per unit of surface length (default: the original maps' densest)",
-    )
-    p.add_argument("--padding", type=int_at_least(0), help="with --unique-uv: texels between charts (default 4)")
-    p.add_argument(
-        "--max-chart-area",
-        type=float,
-        help="with --unique-uv: xatlas's largest chart, in surface units (default 0: no limit)",
-    )
+    _unique_uv_args(p)
     p.add_argument(
         "--size",
         "--atlas-size",

@@ -42,6 +42,7 @@ from tanspace.mesh.atlas import Atlas
 from tanspace.mesh.frames import Frames
 from tanspace.mesh.load import UNIQUE_EXTRAS, UNIQUE_KINDS, Material, Mesh, MeshError
 from tanspace.mesh.rebake import COVERAGE_COLOURS, Baked, bake
+from tanspace.mesh.write import GltfBuffer
 from tanspace.render.maps import CodedMap, MapError, load_normal_map_checked, png16_bytes, sample_bilinear
 
 FLAT = np.array([0.0, 0.0, 1.0])
@@ -209,29 +210,8 @@ def write_unique_glb(path: Path, mesh: Mesh, stored: Stored, maps: UniqueMaps) -
     import pygltflib as gl
 
     path = Path(path)
-    blob = bytearray()
-    accessors, views, images, textures = [], [], [], []
-
-    def add(arr: np.ndarray, kind: str, ctype: int, target: int | None) -> int:
-        data = np.ascontiguousarray(arr, dtype="<u4" if ctype == gl.UNSIGNED_INT else "<f4").tobytes()
-        while len(blob) % 4:
-            blob.append(0)
-        views.append(gl.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data), target=target))
-        blob.extend(data)
-        acc = gl.Accessor(bufferView=len(views) - 1, componentType=ctype, count=len(arr), type=kind)
-        if kind == "VEC3" and ctype == gl.FLOAT:
-            acc.min, acc.max = arr.min(0).tolist(), arr.max(0).tolist()
-        accessors.append(acc)
-        return len(accessors) - 1
-
-    def texture(data: bytes, mime: str, sampler: int | None = None) -> int:
-        while len(blob) % 4:
-            blob.append(0)
-        views.append(gl.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data)))
-        blob.extend(data)
-        images.append(gl.Image(bufferView=len(views) - 1, mimeType=mime))
-        textures.append(gl.Texture(source=len(images) - 1, sampler=sampler))
-        return len(textures) - 1
+    buf = GltfBuffer()
+    add, texture = buf.add, buf.texture
 
     b = maps.baked
     samplers = [gl.Sampler(magFilter=gl.LINEAR, minFilter=gl.LINEAR, wrapS=gl.REPEAT, wrapT=gl.REPEAT)]
@@ -273,15 +253,15 @@ def write_unique_glb(path: Path, mesh: Mesh, stored: Stored, maps: UniqueMaps) -
         scenes=[gl.Scene(nodes=[0])],
         nodes=[gl.Node(mesh=0, name=mesh.path.stem)],
         meshes=[gl.Mesh(primitives=prims, name=mesh.path.stem)],
-        accessors=accessors,
-        bufferViews=views,
+        accessors=buf.accessors,
+        bufferViews=buf.views,
         materials=materials,
-        textures=textures,
-        images=images,
+        textures=buf.textures,
+        images=buf.images,
         samplers=samplers,
-        buffers=[gl.Buffer(byteLength=len(blob))],
+        buffers=[gl.Buffer(byteLength=len(buf.blob))],
     )
-    doc.set_binary_blob(bytes(blob))
+    doc.set_binary_blob(bytes(buf.blob))
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.part")
     doc.save_binary(str(tmp))

@@ -43,6 +43,46 @@ def write_obj(path: Path, mesh: Mesh, mtl_maps: dict[str, str] | None = None) ->
     path.write_text("\n".join(lines) + "\n")
 
 
+class GltfBuffer:
+    """One glTF buffer being filled: its bytes, buffer views, accessors and images (the
+    writers' shared part)."""
+
+    def __init__(self) -> None:
+        self.blob = bytearray()
+        self.accessors: list = []
+        self.views: list = []
+        self.images: list = []
+        self.textures: list = []
+
+    def _view(self, data: bytes, target: int | None) -> int:
+        import pygltflib as gl
+
+        while len(self.blob) % 4:
+            self.blob.append(0)
+        self.views.append(gl.BufferView(buffer=0, byteOffset=len(self.blob), byteLength=len(data), target=target))
+        self.blob.extend(data)
+        return len(self.views) - 1
+
+    def add(self, arr: np.ndarray, kind: str, ctype: int, target: int | None) -> int:
+        """An accessor of ``arr`` (uint32 indices or float32 attributes); its index."""
+        import pygltflib as gl
+
+        data = np.ascontiguousarray(arr, dtype="<u4" if ctype == gl.UNSIGNED_INT else "<f4").tobytes()
+        acc = gl.Accessor(bufferView=self._view(data, target), componentType=ctype, count=len(arr), type=kind)
+        if kind == "VEC3" and ctype == gl.FLOAT:
+            acc.min, acc.max = arr.min(0).tolist(), arr.max(0).tolist()
+        self.accessors.append(acc)
+        return len(self.accessors) - 1
+
+    def texture(self, data: bytes, mime: str, sampler: int | None = None) -> int:
+        """A texture of an image embedded in the buffer; its index."""
+        import pygltflib as gl
+
+        self.images.append(gl.Image(bufferView=self._view(data, None), mimeType=mime))
+        self.textures.append(gl.Texture(source=len(self.images) - 1, sampler=sampler))
+        return len(self.textures) - 1
+
+
 def write_gltf(
     path: Path,
     mesh: Mesh,
@@ -62,21 +102,8 @@ def write_gltf(
     import pygltflib as gl
 
     path = Path(path)
-    blob = bytearray()
-    accessors, views = [], []
-
-    def add(arr: np.ndarray, kind: str, ctype: int, target: int | None) -> int:
-        data = np.ascontiguousarray(arr, dtype="<u4" if ctype == gl.UNSIGNED_INT else "<f4").tobytes()
-        while len(blob) % 4:
-            blob.append(0)
-        views.append(gl.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data), target=target))
-        blob.extend(data)
-        acc = gl.Accessor(bufferView=len(views) - 1, componentType=ctype, count=len(arr), type=kind)
-        if kind == "VEC3" and ctype == gl.FLOAT:
-            acc.min, acc.max = arr.min(0).tolist(), arr.max(0).tolist()
-        accessors.append(acc)
-        return len(accessors) - 1
-
+    buf = GltfBuffer()
+    blob, accessors, views, add = buf.blob, buf.accessors, buf.views, buf.add
     prims, materials, textures, images = [], [], [], []
     for mi, m in enumerate(mesh.materials):
         f = mesh.faces[mesh.face_material == mi]
