@@ -20,6 +20,7 @@ import numpy as np
 
 from tanspace.cli import main as tanspace
 from tanspace.exits import guarded
+from tanspace.maps import read_png16
 from tanspace.mesh import blender
 from tanspace.mesh.corners import read_corner_table
 from tanspace.mesh.load import load_mesh
@@ -27,7 +28,6 @@ from tanspace.mesh.mikktspace import mikktspace
 from tanspace.mesh.rebake import rasterize
 from tanspace.mesh.rulemeshes import RULE_MESHES, write_rule_mesh
 from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
-from tanspace.render.maps import read_png16
 
 #: the meshes baked (one material, most texels covered by one triangle: the others share every texel)
 BAKED = ("torus", "seam")

@@ -28,13 +28,13 @@ from pathlib import Path
 import numpy as np
 
 from tanspace.exits import guarded
+from tanspace.maps import load_normal_map_checked
 from tanspace.mesh.frames import _groups, _sum_groups, _unit, decode, mesh_frames, point_frames, vertex_normals
 from tanspace.mesh.load import Mesh, load_mesh
 from tanspace.mesh.rebake import rasterize
 from tanspace.mesh.rulemeshes import RULE_MESHES, write_rule_mesh
 from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
 from tanspace.model import rows
-from tanspace.render.maps import load_normal_map_checked
 
 
 def _any_perpendicular(n: np.ndarray) -> np.ndarray:

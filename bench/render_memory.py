@@ -25,8 +25,8 @@ import numpy as np
 from PIL import Image
 
 from tanspace.exits import guarded
+from tanspace.maps import default_map
 from tanspace.registry import role
-from tanspace.render.maps import default_map
 
 
 def map_png(path: Path, n: int) -> None:

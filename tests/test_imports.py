@@ -87,6 +87,29 @@ def test_layers():
         if mod.startswith("tanspace.model"):
             bad = sorted(d for d in deps if not d.startswith("tanspace.model"))
             assert not bad, f"{mod}: the models import nothing else of tanspace ({', '.join(bad)})"
+        if mod.startswith("tanspace.mesh"):
+            bad = sorted(d for d in deps if d.startswith("tanspace.render"))
+            assert not bad, f"{mod}: the mesh scenes sit below the render harness ({', '.join(bad)})"
+        if mod in ("tanspace.maps", "tanspace.bands"):
+            bad = sorted(d for d in deps if d.startswith(("tanspace.render", "tanspace.mesh")))
+            assert not bad, f"{mod}: the map codec and the scene contract sit below both ({', '.join(bad)})"
+
+
+def test_every_package_is_in_the_wheel():
+    """Every folder of Python modules under tanspace/ (and model/) is one of
+    pyproject.toml's packages: a new subpackage left out would be missing from a wheel."""
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {"tanspace.model"}
+    for init in (ROOT / "tanspace").rglob("__init__.py"):
+        found.add(".".join(["tanspace", *init.parent.relative_to(ROOT / "tanspace").parts]))
+    for py in (ROOT / "tanspace").rglob("*.py"):
+        if "__pycache__" not in py.parts:
+            assert (py.parent / "__init__.py").exists(), f"{py.relative_to(ROOT)}: its folder has no __init__.py"
+    assert found == listed, (
+        f"packages in pyproject.toml: missing {sorted(found - listed)}, extra {sorted(listed - found)}"
+    )
 
 
 def test_the_graph_is_read():

@@ -86,7 +86,7 @@ def test_uv_conventions(tmp_path):
     np.testing.assert_allclose(stored[:, 1], 1.0 - obj.uv[:, 1])  # the file holds glTF's V
     np.testing.assert_allclose(load_mesh(tmp_path / "q.gltf").uv, obj.uv)
     # sampling: v = 1 reads the top row of the image
-    from tanspace.render.maps import sample_bilinear
+    from tanspace.maps import sample_bilinear
 
     img = np.zeros((4, 4, 3))
     img[..., 2] = 1.0
@@ -575,9 +575,9 @@ def test_a_texel_only_mirrored_triangles_cover_stores_the_flipped_value(assets, 
     """With the mirror flip, a texel that only negative-UV-winding triangles cover stores
     D n' (n'x flipped), which the renderer flips back on those triangles: the mirrored
     mesh with a band of its positive half removed has such texels."""
+    from tanspace.maps import decode_normals
     from tanspace.mesh.rebake import texel_values
     from tanspace.mesh.write import write_obj
-    from tanspace.render.maps import decode_normals
 
     mesh = load_mesh(assets["mirrored"]["obj"])
     centre = mesh.positions[mesh.faces].mean(1)

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from tanspace.cli import main
+from tanspace.maps import read_png16
 from tanspace.mesh import blender
 from tanspace.mesh.corners import read_corner_table
 from tanspace.mesh.frames import mesh_frames
@@ -23,7 +24,6 @@ from tanspace.mesh.mikktspace import mikktspace
 from tanspace.mesh.rebake import rasterize
 from tanspace.mesh.rulemeshes import RULE_MESHES, write_rule_mesh
 from tanspace.mesh.testmeshes import TEST_MESHES, write_test_mesh
-from tanspace.render.maps import read_png16
 
 TANGENT_DEG = 0.01  # every corner's tangent within this of Blender's
 IMPORT_NORMAL_DEG = 0.05  # Blender's importer's own 16-bit normals, against the file's

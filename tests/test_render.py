@@ -8,7 +8,7 @@ import pytest
 from PIL import Image
 
 from tanspace.cli import main
-from tanspace.render.maps import MapError, default_map, load_normal_map, write_png16
+from tanspace.maps import MapError, default_map, load_normal_map, write_png16
 from tanspace.render.shade import image_stats
 
 
@@ -230,7 +230,7 @@ def test_16bit_png_with_filters(tmp_path, h, w, kinds):
         + chunk(b"IEND", b"")
     )
     (tmp_path / "f.png").write_bytes(png)
-    from tanspace.render.maps import read_png16
+    from tanspace.maps import read_png16
 
     np.testing.assert_equal(read_png16(tmp_path / "f.png", png), img)
 

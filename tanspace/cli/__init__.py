@@ -94,7 +94,7 @@ def pick_sim(choice: str) -> str:
 
 def _load_map(args: argparse.Namespace):
     """(the normal map of the map scenes, its name stem, invalid texels)."""
-    from tanspace.render.maps import MapError, default_map, load_height, load_normal_map_checked, normals_from_height
+    from tanspace.maps import MapError, default_map, load_height, load_normal_map_checked, normals_from_height
 
     try:
         invalid = 0

@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from tanspace.maps import CodedMap, MapError, load_normal_map_checked
 from tanspace.mesh.frames import Frames, mesh_frames
 from tanspace.mesh.load import Mesh, MeshError, load_mesh
 from tanspace.mesh.rebake import COVERAGE_COLOURS, FORMAT_VERSION, MANIFEST, Baked, RebakeError, rebake_map
 from tanspace.mesh.unique import UniqueMaps, as_stored, read_unique, unique_rebake
-from tanspace.render.maps import CodedMap, MapError, load_normal_map_checked
 
 #: maps above this many bytes say so before they are decoded
 READ_LOG_BYTES = 1 << 20

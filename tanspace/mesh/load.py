@@ -15,7 +15,7 @@ the triangles came from.
   ``scale`` and ``texCoord`` set. Every triangle is a polygon of its own.
 
 UVs are in units of one map (1 = its width or height), v upwards, as
-tanspace.render.maps.sample_bilinear takes them; outside [0, 1] they wrap (repeat,
+tanspace.maps.sample_bilinear takes them; outside [0, 1] they wrap (repeat,
 glTF's default sampler and what OBJ viewers do). Every problem with a file is a
 :class:`MeshError` naming it, raised before anything is rendered.
 """

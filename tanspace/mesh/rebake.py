@@ -51,12 +51,12 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from tanspace.maps import CodedMap, decode_normals, encode_normals16, write_png16
 from tanspace.mesh.frames import Frames, decode, point_frames, unit_normal
 from tanspace.mesh.load import Mesh
 from tanspace.model import rows
 from tanspace.model.f9 import implied_rotation
 from tanspace.progress import Progress
-from tanspace.render.maps import CodedMap, decode_normals, encode_normals16, write_png16
 
 #: pairs whose needed values differ by more than this angle (degrees) conflict
 CONFLICT_DEG = 0.5
@@ -448,7 +448,7 @@ def footprint_bound(
     |r - tau| <= 2 E / (|sum w_i m_i| + |q|) + |normalize(q) - D_p tau|.
     Infinite where a tap has no stored pair (gutter, uncovered) or a frame is undefined
     (the exact pole). Needs the re-bake's own ``face``/``bary`` (an in-memory re-bake)."""
-    from tanspace.render.maps import bilinear_taps
+    from tanspace.maps import bilinear_taps
 
     if baked.face is None:
         raise ValueError("footprint_bound needs a re-bake made in this process (face and bary)")

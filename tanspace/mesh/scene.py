@@ -23,13 +23,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from tanspace.bands import CAUSES, Band, Geometry, Prepared, Request
+from tanspace.maps import bilinear_taps, sample_bilinear
 from tanspace.mesh.asset import Asset, load_asset, manifest, read_baked, rebake_asset, unique_asset
 from tanspace.mesh.camera import Rig, View
 from tanspace.mesh.frames import decode, point_frames, unit_normal
 from tanspace.mesh.rebake import Baked
 from tanspace.model.f9 import implied_rotation
-from tanspace.render.bands import CAUSES, Band, Geometry, Prepared, Request
-from tanspace.render.maps import bilinear_taps, sample_bilinear
 
 #: a pixel is polar when sqrt(1 - (N . axis)^2) is below this (|N . axis| > 0.995)
 POLE_C = 0.1

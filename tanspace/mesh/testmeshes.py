@@ -19,7 +19,7 @@ None is a surface of revolution about y with u its longitude (the sphere scene's
 case, where the UV frame is formula (9)'s): the original maps do not fit formula (9).
 
 Each has a normal map baked from a known height function over its UVs
-(tanspace.render.maps.normals_from_height: a tangent-space map against the UV frame,
+(tanspace.maps.normals_from_height: a tangent-space map against the UV frame,
 as any baker's) and is written as OBJ (+ MTL) and glTF (.gltf + .bin, and .glb with the
 map embedded).
 """
@@ -33,9 +33,9 @@ from pathlib import Path
 import numpy as np
 
 from tanspace.keyed import by_name
+from tanspace.maps import encode_normals16, normals_from_height, write_png16
 from tanspace.mesh.load import Material, Mesh
 from tanspace.mesh.write import write_gltf, write_obj
-from tanspace.render.maps import encode_normals16, normals_from_height, write_png16
 
 MAP_SIZE = 256
 

@@ -38,12 +38,12 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from tanspace.maps import CodedMap, MapError, load_normal_map_checked, png16_bytes, sample_bilinear
 from tanspace.mesh.atlas import Atlas
 from tanspace.mesh.frames import Frames
 from tanspace.mesh.load import UNIQUE_EXTRAS, UNIQUE_KINDS, Material, Mesh, MeshError
 from tanspace.mesh.rebake import COVERAGE_COLOURS, Baked, bake
 from tanspace.mesh.write import GltfBuffer
-from tanspace.render.maps import CodedMap, MapError, load_normal_map_checked, png16_bytes, sample_bilinear
 
 FLAT = np.array([0.0, 0.0, 1.0])
 MEANING = (

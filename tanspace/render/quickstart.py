@@ -11,7 +11,7 @@ from pathlib import Path
 from tanspace.mesh.testmeshes import SHOWCASE
 from tanspace.registry import role
 
-#: the built-in map's name stem (tanspace.render.maps.default_map)
+#: the built-in map's name stem (tanspace.maps.default_map)
 DEFAULT_MAP = "bricks"
 
 

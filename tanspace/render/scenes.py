@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tanspace.bands import CAUSES, Band, Geometry, Prepared, Request
 from tanspace.keyed import by_name
-from tanspace.render.bands import CAUSES, Band, Geometry, Prepared, Request
 
 __all__ = ["CAUSES", "MAP_SCENES", "SCENES", "Band", "Geometry", "Prepared", "Request", "SceneKind", "get_scene"]
 
@@ -129,7 +129,7 @@ class _MapScene(Prepared):
         self.texel_exact = kind.framing == "map"
 
     def band(self, rows_: tuple[int, int], blocks: tuple[str, ...]) -> Band:
-        from tanspace.render.maps import sample_bilinear
+        from tanspace.maps import sample_bilinear
 
         geo = self.kind.surface(self.width, self.height, rows_)
         if geo.texel_exact:

@@ -19,12 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
+from tanspace.maps import default_map
 from tanspace.mesh.testmeshes import SHOWCASE
 from tanspace.model.fixed import quantize
 from tanspace.model.metrics import angle_deg
 from tanspace.model.spec import DEFAULT, Spec
 from tanspace.registry import CORES, DESIGNS, families, family_design, get_design, role
-from tanspace.render.maps import default_map
 from tanspace.render.run import model_render, render_scene
 from tanspace.render.scenes import MESH_SCENE, REPORT_SCENES, SCENES, Request, scene_for
 from tanspace.report.cost import measure as measure_core

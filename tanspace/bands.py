@@ -68,7 +68,7 @@ CAUSES = ("other", "shared texel", "island edge", "pole", "axis seam")
 class Request:
     """What a render asks of a scene; each scene reads the fields it needs."""
 
-    nmap: object = None  # the normal map (tanspace.render.maps.CodedMap or float (H, W, 3)) of map scenes
+    nmap: object = None  # the normal map (tanspace.maps.CodedMap or float (H, W, 3)) of map scenes
     size: tuple[int, int] = (384, 384)
     mesh: Path | None = None  # mesh scenes: the file
     normal_map: Path | None = None  # mesh scenes: a map in place of the file's own (one material)
