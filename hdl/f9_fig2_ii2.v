@@ -8,7 +8,7 @@
 
 // Same arithmetic as f9_fig2 (bit-exact with model/f9_fixed.py), same 5 multipliers,
 // two slots per vector (ceil(8 products / 5 multipliers) = 2, the bound). Every
-// multiplier is a registered block (ts_mul), so each product arrives M cycles after
+// multiplier is a registered block (ts_mul), so each product arrives LAT_MUL cycles after
 // its operands; vectors overlap, one entering every 2 cycles. Three multipliers have
 // a 2-input operand multiplexer in front (MX1/MX2 of Fig. 2, generalised), selected by
 // the slot; MUL4 and MUL5 idle in odd slots. A vector's levels count clock edges from
@@ -26,19 +26,19 @@
 // set, dx (or dy) 2^(ROM_WORD_BITS-1) added after the product (ts_add).
 //
 //   value                                   | ready at level
-//   ----------------------------------------+---------------------------------------
-//   the five first-level products            | M
-//   A_R (|Ny|, its clamp, the ROM)           | 3 + Q
-//   Ax*Nx + Ay*Ny, dx = Ax*Nz - Az*Nx        | M + A
-//   dot = A.N; dx rounded                    | M + 2A; M + A + N
-//   A_N, A'z rounded                         | L_AN = M + 2A + N
-//   A_N * Ny (MUL1, odd slot)                | L_P6 + M, L_P6 = L_AN rounded up to odd
-//   dy = Ay 2^FM - A_N Ny, rounded           | L_DY = L_P6 + M + A + N (odd)
-//   dx*A_R', dy*A_R' (MUL2, MUL3, odd slot)  | L_DY + M
-//   plus the top bit's term                  | L_DY + M + A
-//   A'x, A'y rounded: the result             | L_DY + M + A + N
+//   ----------------------------------------+-------------------------------------------------
+//   the five first-level products           | LAT_MUL
+//   A_R (|Ny|, its clamp, the ROM)          | 3 + LAT_ROM
+//   Ax*Nx + Ay*Ny, dx = Ax*Nz - Az*Nx       | LAT_MUL + LAT_ADD
+//   dot = A.N; dx rounded                   | LAT_MUL + 2 LAT_ADD; LAT_MUL + LAT_ADD + LAT_NRW
+//   A_N, A'z rounded                        | L_AN = LAT_MUL + 2 LAT_ADD + LAT_NRW
+//   A_N * Ny (MUL1, odd slot)               | L_P6 + LAT_MUL, L_P6 = L_AN rounded up to odd
+//   dy = Ay 2^FM - A_N Ny, rounded          | L_DY = L_P6 + LAT_MUL + LAT_ADD + LAT_NRW (odd)
+//   dx*A_R', dy*A_R' (MUL2, MUL3, odd slot) | L_DY + LAT_MUL
+//   plus the top bit's term                 | L_DY + LAT_MUL + LAT_ADD
+//   A'x, A'y rounded: the result            | L_DY + LAT_MUL + LAT_ADD + LAT_NRW
 //
-// M = `TS_MUL_LAT, Q = `TS_ROM_LAT, N = `TS_NARROW_LAT, A = `TS_ADD_LAT.
+// LAT_MUL = `TS_MUL_LAT, LAT_ROM = `TS_ROM_LAT, LAT_NRW = `TS_NARROW_LAT, LAT_ADD = `TS_ADD_LAT.
 // Ports (ts_core.vh): in {Nz, Ny, Nx, Az, Ay, Ax}, out {A'z, A'y, A'x}.
 module f9_fig2_ii2 #(
     // W: bits per input/output component, sQ1.(W-2)
@@ -67,13 +67,13 @@ module f9_fig2_ii2 #(
     localparam integer MP_W = MA_W + MB_W;
     localparam integer P7_W = WM + ROM_WORD_BITS;  // dx * A_R, signed
     `TS_F9_LATENCIES((MA_W > MB_W) ? MA_W : MB_W);
-    localparam integer L_AR = 3 + Q;
-    localparam integer L_DX = M + A + N;
-    localparam integer L_AN = M + 2 * A + N;
+    localparam integer L_AR = 3 + LAT_ROM;
+    localparam integer L_DX = LAT_MUL + LAT_ADD + LAT_NRW;
+    localparam integer L_AN = LAT_MUL + 2 * LAT_ADD + LAT_NRW;
     localparam integer L_P6 = L_AN | 1;  // the next odd slot
-    localparam integer L_DY = L_P6 + M + A + N;
-    localparam integer L_P7 = L_DY + M;
-    localparam integer L_RES = L_P7 + A + N;
+    localparam integer L_DY = L_P6 + LAT_MUL + LAT_ADD + LAT_NRW;
+    localparam integer L_P7 = L_DY + LAT_MUL;
+    localparam integer L_RES = L_P7 + LAT_ADD + LAT_NRW;
 
     // the formats it takes: tanspace/registry.py, through the generated include
     ts_formats #(.CORE("f9_fig2_ii2"), .W(W), .G(G), .ROM_WORD_BITS(ROM_WORD_BITS), .ROM_INT_BITS(ROM_INT_BITS), `TS_LIMITS_F9_FIG2_II2) u_formats ();
@@ -106,7 +106,7 @@ module f9_fig2_ii2 #(
     wire signed [WM-1:0] an_p6;  // A_N held one cycle into the odd slot when L_AN is even
     ts_delay #(.DATA_W(WM), .DEPTH(L_P6 - L_AN)) u_an_p6 (.clk(clk), .en(en), .din(an), .dout(an_p6));
     ts_delay #(.DATA_W(W), .DEPTH(L_P6)) u_ny_p6 (.clk(clk), .en(en), .din(ny), .dout(ny_p6));
-    ts_delay #(.DATA_W(W), .DEPTH(L_P6 + M)) u_ay_dy (.clk(clk), .en(en), .din(ay), .dout(ay_dy));
+    ts_delay #(.DATA_W(W), .DEPTH(L_P6 + LAT_MUL)) u_ay_dy (.clk(clk), .en(en), .din(ay), .dout(ay_dy));
     ts_delay #(.DATA_W(WM), .DEPTH(L_DY - L_DX)) u_dx_dy (.clk(clk), .en(en), .din(dx), .dout(dx_dy));
     ts_delay #(.DATA_W(ROM_WORD_BITS), .DEPTH(L_DY - L_AR)) u_ar_dy (.clk(clk), .en(en), .din(ar), .dout(ar_dy));
 
@@ -129,11 +129,11 @@ module f9_fig2_ii2 #(
     /* verilator lint_on UNUSEDSIGNAL */
     wire signed [MP_W-1:0] mul2, mul3;
     wire signed [PW-1:0] mul4, mul5;
-    ts_mulw #(.A_W(MA_W), .B_W(MB_W), .LAT(M)) u_mul1 (.clk(clk), .en(en), .a(m1_a), .b(m1_b), .p(mul1));
-    ts_mulw #(.A_W(MA_W), .B_W(MB_W), .LAT(M)) u_mul2 (.clk(clk), .en(en), .a(m2_a), .b(m2_b), .p(mul2));
-    ts_mulw #(.A_W(MA_W), .B_W(MB_W), .LAT(M)) u_mul3 (.clk(clk), .en(en), .a(m3_a), .b(m3_b), .p(mul3));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul4 (.clk(clk), .en(en), .a(ax), .b(nz), .p(mul4));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul5 (.clk(clk), .en(en), .a(az), .b(nx), .p(mul5));
+    ts_mulw #(.A_W(MA_W), .B_W(MB_W), .LAT(LAT_MUL)) u_mul1 (.clk(clk), .en(en), .a(m1_a), .b(m1_b), .p(mul1));
+    ts_mulw #(.A_W(MA_W), .B_W(MB_W), .LAT(LAT_MUL)) u_mul2 (.clk(clk), .en(en), .a(m2_a), .b(m2_b), .p(mul2));
+    ts_mulw #(.A_W(MA_W), .B_W(MB_W), .LAT(LAT_MUL)) u_mul3 (.clk(clk), .en(en), .a(m3_a), .b(m3_b), .p(mul3));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_mul4 (.clk(clk), .en(en), .a(ax), .b(nz), .p(mul4));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_mul5 (.clk(clk), .en(en), .a(az), .b(nx), .p(mul5));
 
     // ---- even-slot products: SUM1 (A.N), SUB1 (dx), then rounded -------------------------------------------
     wire signed [PW-1:0] p1 = mul1[PW-1:0];  // Ax*Nx, Ay*Ny, Az*Nz fit PW bits
@@ -151,7 +151,7 @@ module f9_fig2_ii2 #(
     // ---- odd slots of MUL2, MUL3: (dx, dy) * A_R, the top bit's term added, rounded ---------------------------
     wire signed [WM-1:0] dx_p7, dy_p7;
     wire ar_top_p7;
-    ts_delay #(.DATA_W(2 * WM + 1), .DEPTH(M)) u_p7 (
+    ts_delay #(.DATA_W(2 * WM + 1), .DEPTH(LAT_MUL)) u_p7 (
         .clk (clk),
         .en  (en),
         .din ({ar_dy[ROM_WORD_BITS-1], dy, dx_dy}),

@@ -12,23 +12,23 @@
 // every exact sum is carried over stages of at most two stages (ts_add): no
 // stage holds more than one multiplier, one carry chain of about 20 bits or one
 // saturation. Levels count clock edges after the operand register (level 0, the
-// shell's stage 1); M = `TS_MUL_LAT, Q = `TS_ROM_LAT, N = `TS_NARROW_LAT,
-// A = `TS_ADD_LAT:
+// shell's stage 1); LAT_MUL = `TS_MUL_LAT, LAT_ROM = `TS_ROM_LAT, LAT_NRW =
+// `TS_NARROW_LAT, LAT_ADD = `TS_ADD_LAT:
 //
-//   value                                  | ready at level          | default
-//   ---------------------------------------+-------------------------+--------
-//   Ax*Nx, Ay*Ny, Az*Nz, Ax*Nz, Az*Nx       | M                       | 2
-//   Ny ^ sign, |Ny| (carry chain), clamp    | 1, 2, 3                 |
-//   A_R                                     | 3 + Q                   | 5
-//   Ax*Nx + Ay*Ny, dx = Ax*Nz - Az*Nx       | M + A                   | 4
-//   dot = A.N (exact)                       | M + 2A                  | 6
-//   dx rounded                              | M + A + N               | 6
-//   A_N, A'z rounded                        | L_AN = M + 2A + N       | 8
-//   A_N * Ny                                | L_AN + M                | 10
-//   Ay 2^FM - A_N Ny (exact)                | L_AN + M + A            | 12
-//   dy rounded                              | L_DY = L_AN + M + A + N | 14
-//   dx * A_R, dy * A_R                      | L_DY + M                | 16
-//   A'x, A'y rounded: the result            | L_DY + M + N            | 18
+//   value                                | ready at level                            | default
+//   -------------------------------------+-------------------------------------------+--------
+//   Ax*Nx, Ay*Ny, Az*Nz, Ax*Nz, Az*Nx    | LAT_MUL                                   | 2
+//   Ny ^ sign, |Ny| (carry chain), clamp | 1, 2, 3                                   |
+//   A_R                                  | 3 + LAT_ROM                               | 5
+//   Ax*Nx + Ay*Ny, dx = Ax*Nz - Az*Nx    | LAT_MUL + LAT_ADD                         | 4
+//   dot = A.N (exact)                    | LAT_MUL + 2 LAT_ADD                       | 6
+//   dx rounded                           | LAT_MUL + LAT_ADD + LAT_NRW               | 6
+//   A_N, A'z rounded                     | L_AN = LAT_MUL + 2 LAT_ADD + LAT_NRW      | 8
+//   A_N * Ny                             | L_AN + LAT_MUL                            | 10
+//   Ay 2^FM - A_N Ny (exact)             | L_AN + LAT_MUL + LAT_ADD                  | 12
+//   dy rounded                           | L_DY = L_AN + LAT_MUL + LAT_ADD + LAT_NRW | 14
+//   dx * A_R, dy * A_R                   | L_DY + LAT_MUL                            | 16
+//   A'x, A'y rounded: the result         | L_DY + LAT_MUL + LAT_NRW                  | 18
 //
 // The shell (ts_shell) holds the operand register, the valid bits, the credit that
 // sets in_ready and the output FIFO; its DEPTH is the result's level + 1.
@@ -57,12 +57,12 @@ module f9_pipe #(
     localparam integer P6_W = WM + W;
     localparam integer P7_W = WM + ROM_WORD_BITS;  // signed dx or dy times unsigned A_R
     `TS_F9_LATENCIES((WM > ROM_WORD_BITS) ? WM : ROM_WORD_BITS);
-    localparam integer L_AR = 3 + Q;  // A_R
-    localparam integer L_DX = M + A + N;  // dx rounded
-    localparam integer L_AN = M + 2 * A + N;  // A_N and A'z rounded
-    localparam integer L_P6 = L_AN + M;  // A_N * Ny
-    localparam integer L_DY = L_P6 + A + N;  // dy rounded
-    localparam integer L_RES = L_DY + M + N;  // A'x, A'y rounded
+    localparam integer L_AR = 3 + LAT_ROM;  // A_R
+    localparam integer L_DX = LAT_MUL + LAT_ADD + LAT_NRW;  // dx rounded
+    localparam integer L_AN = LAT_MUL + 2 * LAT_ADD + LAT_NRW;  // A_N and A'z rounded
+    localparam integer L_P6 = L_AN + LAT_MUL;  // A_N * Ny
+    localparam integer L_DY = L_P6 + LAT_ADD + LAT_NRW;  // dy rounded
+    localparam integer L_RES = L_DY + LAT_MUL + LAT_NRW;  // A'x, A'y rounded
 
     // the formats it takes: tanspace/registry.py, through the generated include
     ts_formats #(.CORE("f9_pipe"), .W(W), .G(G), .ROM_WORD_BITS(ROM_WORD_BITS), .ROM_INT_BITS(ROM_INT_BITS), `TS_LIMITS_F9_PIPE) u_formats ();
@@ -77,11 +77,11 @@ module f9_pipe #(
 
     // ---- the five first-level products ------------------------------------------------------
     wire signed [PW-1:0] p1, p2, p3, p4, p5;
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul1 (.clk(clk), .en(en), .a(ax), .b(nx), .p(p1));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul2 (.clk(clk), .en(en), .a(ay), .b(ny), .p(p2));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul3 (.clk(clk), .en(en), .a(az), .b(nz), .p(p3));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul4 (.clk(clk), .en(en), .a(ax), .b(nz), .p(p4));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_mul5 (.clk(clk), .en(en), .a(az), .b(nx), .p(p5));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_mul1 (.clk(clk), .en(en), .a(ax), .b(nx), .p(p1));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_mul2 (.clk(clk), .en(en), .a(ay), .b(ny), .p(p2));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_mul3 (.clk(clk), .en(en), .a(az), .b(nz), .p(p3));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_mul4 (.clk(clk), .en(en), .a(ax), .b(nz), .p(p4));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_mul5 (.clk(clk), .en(en), .a(az), .b(nx), .p(p5));
 
     // ---- PROM: the address (Ny copied at level 1, |Ny| at 2, clamped at 3), then the read ---------------------
     wire [ROM_WORD_BITS-1:0] ar;  // level L_AR
@@ -102,7 +102,7 @@ module f9_pipe #(
     ts_delay #(.DATA_W(W), .DEPTH(L_P6)) u_ay_p6 (.clk(clk), .en(en), .din(ay), .dout(ay_p6));
 
     wire signed [P6_W-1:0] p6;
-    ts_mulw #(.A_W(WM), .B_W(W), .LAT(M)) u_mul6 (.clk(clk), .en(en), .a(an), .b(ny_an), .p(p6));
+    ts_mulw #(.A_W(WM), .B_W(W), .LAT(LAT_MUL)) u_mul6 (.clk(clk), .en(en), .a(an), .b(ny_an), .p(p6));
 
     wire signed [WM-1:0] dy;
     f9_dy #(.W(W), .G(G)) u_dy (.clk(clk), .en(en), .ay(ay_p6), .an_ny(p6), .dy(dy));
@@ -116,8 +116,8 @@ module f9_pipe #(
     ts_delay #(.DATA_W(W), .DEPTH(L_RES - L_AN)) u_az_res (.clk(clk), .en(en), .din(az_out), .dout(az_res));
 
     wire signed [P7_W-1:0] p7, p8;
-    ts_mulw #(.A_W(WM), .B_W(ROM_WORD_BITS), .B_SIGNED(0), .LAT(M)) u_mul7 (.clk(clk), .en(en), .a(dx_dy), .b(ar_dy), .p(p7));
-    ts_mulw #(.A_W(WM), .B_W(ROM_WORD_BITS), .B_SIGNED(0), .LAT(M)) u_mul8 (.clk(clk), .en(en), .a(dy), .b(ar_dy), .p(p8));
+    ts_mulw #(.A_W(WM), .B_W(ROM_WORD_BITS), .B_SIGNED(0), .LAT(LAT_MUL)) u_mul7 (.clk(clk), .en(en), .a(dx_dy), .b(ar_dy), .p(p7));
+    ts_mulw #(.A_W(WM), .B_W(ROM_WORD_BITS), .B_SIGNED(0), .LAT(LAT_MUL)) u_mul8 (.clk(clk), .en(en), .a(dy), .b(ar_dy), .p(p8));
 
     wire signed [W-1:0] ox, oy;
     ts_narrow #(.IN_W(P7_W), .SHIFT(G + FR), .OUT_W(W)) u_rnd_x (.clk(clk), .en(en), .din(p7), .dout(ox));

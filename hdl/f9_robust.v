@@ -23,23 +23,23 @@
 //
 // Every step is a registered block of hdl/; Ay c^2 and Ny P, wider than one
 // multiplier block, each take two (ts_mulw). Levels count clock edges after the
-// operand register (level 0); M is `TS_MUL_LAT_FOR the widest operand of the other
-// products (`TS_MUL_LAT at the defaults); MW, N, A are `TS_MULW_LAT, `TS_NARROW_LAT,
-// `TS_ADD_LAT; RS the rsqrt's latency; V = `TS_NARROW_VAR_LAT:
+// operand register (level 0); LAT_MUL is `TS_MUL_LAT_FOR the widest operand of the
+// other products (`TS_MUL_LAT at the defaults); MW, LAT_NRW, LAT_ADD are `TS_MULW_LAT,
+// `TS_NARROW_LAT, `TS_ADD_LAT; RS the rsqrt's latency; LAT_NRV = `TS_NARROW_VAR_LAT:
 //
-//   value                                                 | ready at level
-//   ------------------------------------------------------+-------------------------------
-//   Ax Nx, Ay Ny, Az Nz, Ax Nz, Az Nx, Nx^2, Nz^2 (, Ny^2) | M (the axis swap in front)
-//   P, d_x, c^2; A_N, |N|^2                               | L_S1 = M + A; L_S2 = M + 2A
-//   pole (c^2 = 0, in two stages); its fallback mux      | L_S1 + 2; L_MUX = L_S1 + 3
-//   Ay c^2, Ny P (the axis swaps them); Y'                 | L_MUX + MW; + 3 (50 bits)
-//   y_c 2^j_c = 1/c (fallback at the pole); k_c from j_c  | L_S1 + RS + 1; + 1 = L_K
-//   d_x, Y' rounded by 2^j_c                               | L_K + V; max(L_YP, L_K) + V
-//   y_n 2^j_n = 1/|N|; k_n              (NORMALIZE_N)     | L_S2 + RS; + 1
+//   value                                                   | ready at level
+//   --------------------------------------------------------+-----------------------------------------------------
+//   Ax Nx, Ay Ny, Az Nz, Ax Nz, Az Nx, Nx^2, Nz^2 (, Ny^2)  | LAT_MUL (the axis swap in front)
+//   P, d_x, c^2; A_N, |N|^2                                 | L_S1 = LAT_MUL + LAT_ADD; L_S2 = LAT_MUL + 2 LAT_ADD
+//   pole (c^2 = 0, in two stages); its fallback mux         | L_S1 + 2; L_MUX = L_S1 + 3
+//   Ay c^2, Ny P (the axis swaps them); Y'                  | L_MUX + MW; + 3 (50 bits)
+//   y_c 2^j_c = 1/c (fallback at the pole); k_c from j_c    | L_S1 + RS + 1; + 1 = L_K
+//   d_x, Y' rounded by 2^j_c                                | L_K + LAT_NRV; max(L_YP, L_K) + LAT_NRV
+//   y_n 2^j_n = 1/|N|; k_n              (NORMALIZE_N)       | L_S2 + RS; + 1
 //   A'x = d_x y_c, A'y = Y' (y_c y_n or y_c), A'z = A_N y_n | each product, then rounded
-//   FINE: e (|N|^2 - 1, rounded, saturated in two steps)   | L_E = L_S2 + A + 2N
-//   FINE: y_c (1 - e/2); A_N - A_N e/2                     | L_YCN; L_ZF (each M + N + A)
-//   the result                                             | L_RES (the latest of the three)
+//   FINE: e (|N|^2 - 1, rounded, saturated in two steps)    | L_E = L_S2 + LAT_ADD + 2 LAT_NRW
+//   FINE: y_c (1 - e/2); A_N - A_N e/2                      | L_YCN; L_ZF (each LAT_MUL + LAT_NRW + LAT_ADD)
+//   the result                                              | L_RES (the latest of the three)
 module f9_robust #(
     // W: bits per input/output component, sQ1.(W-2)
     parameter integer W = `TS_W,
@@ -81,12 +81,12 @@ module f9_robust #(
     localparam integer WIDEST_MD = (WM > WR) ? WM : WR;
     localparam integer SLOPE_W = W + 6 - RSQRT_ADDR_BITS;  // ts_rsqrt's SL_W; D is one less
     localparam integer WIDEST = (FINE != 0 && SLOPE_W > WIDEST_MD) ? SLOPE_W : WIDEST_MD;
-    localparam integer M = `TS_MUL_LAT_FOR(WIDEST);
+    localparam integer LAT_MUL = `TS_MUL_LAT_FOR(WIDEST);
     localparam integer MW = `TS_MULW_LAT;
-    localparam integer N = `TS_NARROW_LAT;
-    localparam integer A = `TS_ADD_LAT;
-    localparam integer V = `TS_NARROW_VAR_LAT;
-    localparam integer RS = (FINE != 0) ? `TS_RSQRT_LAT_LINEAR(M) : (NEWTON != 0) ? `TS_RSQRT_LAT_NEWTON(M) : `TS_RSQRT_LAT_TABLE;
+    localparam integer LAT_NRW = `TS_NARROW_LAT;
+    localparam integer LAT_ADD = `TS_ADD_LAT;
+    localparam integer LAT_NRV = `TS_NARROW_VAR_LAT;
+    localparam integer RS = (FINE != 0) ? `TS_RSQRT_LAT_LINEAR(LAT_MUL) : (NEWTON != 0) ? `TS_RSQRT_LAT_NEWTON(LAT_MUL) : `TS_RSQRT_LAT_TABLE;
     // the normalised d_x, Y': sQ2.FK in WM bits, or with FINE sQ1.W in W + 2 bits
     localparam integer DN_W = (FINE != 0) ? W + 2 : WM;
     localparam integer DN_F = (FINE != 0) ? W : FK;
@@ -98,30 +98,30 @@ module f9_robust #(
     localparam integer AW = W + 2;
     localparam integer CZ_W = 2 * FI - 2;
     localparam integer A_YP = 3;  // stages of the 50-bit subtraction
-    localparam integer L_S1 = M + A;
-    localparam integer L_S2 = M + 2 * A;
+    localparam integer L_S1 = LAT_MUL + LAT_ADD;
+    localparam integer L_S2 = LAT_MUL + 2 * LAT_ADD;
     localparam integer L_POLE = L_S1 + 2;
     localparam integer L_MUX = L_POLE + 1;
     localparam integer L_YP = L_MUX + MW + A_YP;
     localparam integer L_RC = L_S1 + RS;  // y_c, j_c
     localparam integer L_K = L_RC + 2;  // k_c (after the pole's fallback)
-    localparam integer L_DXN = L_K + V;
+    localparam integer L_DXN = L_K + LAT_NRV;
     localparam integer L_YP_IN = (L_YP > L_K) ? L_YP : L_K;
-    localparam integer L_YPN = L_YP_IN + V;
+    localparam integer L_YPN = L_YP_IN + LAT_NRV;
     localparam integer L_RN = L_S2 + RS;  // y_n, j_n
-    localparam integer L_X = L_DXN + M + N;
-    localparam integer L_YY = ((L_RN > L_RC + 1) ? L_RN : L_RC + 1) + M + N;  // y_c y_n rounded
-    localparam integer L_E = L_S2 + A + 2 * N;  // FINE: e
+    localparam integer L_X = L_DXN + LAT_MUL + LAT_NRW;
+    localparam integer L_YY = ((L_RN > L_RC + 1) ? L_RN : L_RC + 1) + LAT_MUL + LAT_NRW;  // y_c y_n rounded
+    localparam integer L_E = L_S2 + LAT_ADD + 2 * LAT_NRW;  // FINE: e
     localparam integer L_CE = (L_RC + 1 > L_E) ? L_RC + 1 : L_E;
-    localparam integer L_YCN = L_CE + M + N + A;  // FINE: y_c (1 - e/2)
-    localparam integer L_AE = (L_S2 + N > L_E) ? L_S2 + N : L_E;
-    localparam integer L_ZF = L_AE + M + N + A;  // FINE: A_N (1 - e/2)
+    localparam integer L_YCN = L_CE + LAT_MUL + LAT_NRW + LAT_ADD;  // FINE: y_c (1 - e/2)
+    localparam integer L_AE = (L_S2 + LAT_NRW > L_E) ? L_S2 + LAT_NRW : L_E;
+    localparam integer L_ZF = L_AE + LAT_MUL + LAT_NRW + LAT_ADD;  // FINE: A_N (1 - e/2)
     localparam integer L_YIN = (FINE != 0) ? ((L_YPN > L_YCN) ? L_YPN : L_YCN)
                              : (NORMALIZE_N != 0) ? ((L_YPN > L_YY) ? L_YPN : L_YY) : L_YPN;
-    localparam integer L_Y = L_YIN + M + ((NORMALIZE_N != 0) ? V : N);
-    localparam integer L_AN = L_S2 + N;  // A_N rounded (to sQ1.FM, or to the output when NORMALIZE_N = 0)
+    localparam integer L_Y = L_YIN + LAT_MUL + ((NORMALIZE_N != 0) ? LAT_NRV : LAT_NRW);
+    localparam integer L_AN = L_S2 + LAT_NRW;  // A_N rounded (to sQ1.FM, or to the output when NORMALIZE_N = 0)
     localparam integer L_ZIN = (L_AN > L_RN + 1) ? L_AN : L_RN + 1;
-    localparam integer L_Z = (FINE != 0) ? L_ZF + N : (NORMALIZE_N != 0) ? L_ZIN + M + V : L_AN;
+    localparam integer L_Z = (FINE != 0) ? L_ZF + LAT_NRW : (NORMALIZE_N != 0) ? L_ZIN + LAT_MUL + LAT_NRV : L_AN;
     localparam integer L_XY = (L_X > L_Y) ? L_X : L_Y;
     localparam integer L_RES = (L_XY > L_Z) ? L_XY : L_Z;
 
@@ -157,13 +157,13 @@ module f9_robust #(
 
     // ---- products (level M) and exact sums (L_S1, L_S2) --------------------------------------------------
     wire signed [PW-1:0] pxx, pyy, pzz, pxz, pzx, qx, qz;
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_pxx (.clk(clk), .en(en), .a(ax), .b(nx), .p(pxx));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_pyy (.clk(clk), .en(en), .a(ay), .b(ny), .p(pyy));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_pzz (.clk(clk), .en(en), .a(az), .b(nz), .p(pzz));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_pxz (.clk(clk), .en(en), .a(ax), .b(nz), .p(pxz));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_pzx (.clk(clk), .en(en), .a(az), .b(nx), .p(pzx));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_qx (.clk(clk), .en(en), .a(nx), .b(nx), .p(qx));
-    ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_qz (.clk(clk), .en(en), .a(nz), .b(nz), .p(qz));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_pxx (.clk(clk), .en(en), .a(ax), .b(nx), .p(pxx));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_pyy (.clk(clk), .en(en), .a(ay), .b(ny), .p(pyy));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_pzz (.clk(clk), .en(en), .a(az), .b(nz), .p(pzz));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_pxz (.clk(clk), .en(en), .a(ax), .b(nz), .p(pxz));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_pzx (.clk(clk), .en(en), .a(az), .b(nx), .p(pzx));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_qx (.clk(clk), .en(en), .a(nx), .b(nx), .p(qx));
+    ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_qz (.clk(clk), .en(en), .a(nz), .b(nz), .p(qz));
 
     wire signed [PW:0] p_s1, dx_s1;
     wire [PW:0] c2;
@@ -172,7 +172,7 @@ module f9_robust #(
     ts_add #(.W(PW + 1)) u_p (.clk(clk), .en(en), .a({pxx[PW-1], pxx}), .b({pzz[PW-1], pzz}), .s(p_s1));
     ts_add #(.W(PW + 1), .SUB(1)) u_dx (.clk(clk), .en(en), .a({pxz[PW-1], pxz}), .b({pzx[PW-1], pzx}), .s(dx_s1));
     ts_add #(.W(PW + 1)) u_c2 (.clk(clk), .en(en), .a({1'b0, qx}), .b({1'b0, qz}), .s(c2));
-    ts_delay #(.DATA_W(PW), .DEPTH(A)) u_pyy_d (.clk(clk), .en(en), .din(pyy), .dout(pyy_d));
+    ts_delay #(.DATA_W(PW), .DEPTH(LAT_ADD)) u_pyy_d (.clk(clk), .en(en), .din(pyy), .dout(pyy_d));
     ts_add #(.W(SUM_W)) u_an (.clk(clk), .en(en), .a({p_s1[PW], p_s1}), .b({{2{pyy_d[PW-1]}}, pyy_d}), .s(an));
 
     // ---- the pole: c^2 = 0, its zero test in two stages (level L_POLE) ---------------------------------
@@ -228,7 +228,7 @@ module f9_robust #(
     wire signed [7:0] j_c;
     ts_rsqrt #(
         .W(W), .X_W(PW + 1), .X_FRAC(2 * FI), .ADDR_BITS(RSQRT_ADDR_BITS), .NEWTON(NEWTON), .LINEAR(FINE),
-        .RSQRT_FILE(RSQRT_FILE), .INIT(RSQRT_INIT), .MUL_LAT(M)
+        .RSQRT_FILE(RSQRT_FILE), .INIT(RSQRT_INIT), .MUL_LAT(LAT_MUL)
     ) u_rsqrt_c (
         .clk(clk),
         .en (en),
@@ -272,7 +272,7 @@ module f9_robust #(
     wire [WR-1:0] yc_x;
     ts_delay #(.DATA_W(WR), .DEPTH(L_DXN - L_RC - 1)) u_yc_x (.clk(clk), .en(en), .din(yc_q), .dout(yc_x));
     wire signed [PD_W-1:0] px;
-    ts_mulw #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_px (.clk(clk), .en(en), .a(dxn), .b(yc_x), .p(px));
+    ts_mulw #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0), .LAT(LAT_MUL)) u_px (.clk(clk), .en(en), .a(dxn), .b(yc_x), .p(px));
     wire signed [W-1:0] ox;
     ts_narrow #(.IN_W(PD_W), .SHIFT(SX), .OUT_W(W)) u_rnd_ox (.clk(clk), .en(en), .din(px), .dout(ox));
 
@@ -281,15 +281,15 @@ module f9_robust #(
         if (NORMALIZE_N != 0) begin : g_normalize
             // ---- 1/|N| = y_n 2^j_n, |N|^2 = c^2 + Ny^2 (level L_RN); k_n = J_MAX - j_n ----------------------
             wire signed [PW-1:0] qy, qy_d;
-            ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_qy (.clk(clk), .en(en), .a(ny), .b(ny), .p(qy));
-            ts_delay #(.DATA_W(PW), .DEPTH(A)) u_qy_d (.clk(clk), .en(en), .din(qy), .dout(qy_d));
+            ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_qy (.clk(clk), .en(en), .a(ny), .b(ny), .p(qy));
+            ts_delay #(.DATA_W(PW), .DEPTH(LAT_ADD)) u_qy_d (.clk(clk), .en(en), .din(qy), .dout(qy_d));
             wire [SUM_W-1:0] s2;
             ts_add #(.W(SUM_W)) u_s2 (.clk(clk), .en(en), .a({1'b0, c2}), .b({2'b0, qy_d}), .s(s2));
             wire [WR-1:0] y_n;
             wire signed [7:0] j_n;
             ts_rsqrt #(
                 .W(W), .X_W(SUM_W), .X_FRAC(2 * FI), .ADDR_BITS(RSQRT_ADDR_BITS), .NEWTON(NEWTON),
-                .RSQRT_FILE(RSQRT_FILE), .INIT(RSQRT_INIT), .MUL_LAT(M)
+                .RSQRT_FILE(RSQRT_FILE), .INIT(RSQRT_INIT), .MUL_LAT(LAT_MUL)
             ) u_rsqrt_n (
                 .clk(clk),
                 .en (en),
@@ -309,7 +309,7 @@ module f9_robust #(
             ts_delay #(.DATA_W(WR), .DEPTH(L_YYIN - L_RC - 1)) u_yc_yy (.clk(clk), .en(en), .din(yc_q), .dout(yc_yy));
             ts_delay #(.DATA_W(WR), .DEPTH(L_YYIN - L_RN)) u_yn_yy (.clk(clk), .en(en), .din(y_n), .dout(yn_yy));
             wire [2*WR-1:0] yy_full;
-            ts_mulw #(.A_W(WR), .A_SIGNED(0), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_yy (.clk(clk), .en(en), .a(yc_yy), .b(yn_yy), .p(yy_full));
+            ts_mulw #(.A_W(WR), .A_SIGNED(0), .B_W(WR), .B_SIGNED(0), .LAT(LAT_MUL)) u_yy (.clk(clk), .en(en), .a(yc_yy), .b(yn_yy), .p(yy_full));
             // Waiver: y_c y_n <= 1 fits WR bits, the sign bit is always 0
             /* verilator lint_off UNUSEDSIGNAL */
             wire signed [WR:0] yy_r;
@@ -324,9 +324,9 @@ module f9_robust #(
             wire [K_W-1:0] kn_y;
             ts_delay #(.DATA_W(WM), .DEPTH(L_YIN - L_YPN)) u_ypn_y (.clk(clk), .en(en), .din(ypn), .dout(ypn_y));
             ts_delay #(.DATA_W(WR), .DEPTH(L_YIN - L_YY)) u_yy_y (.clk(clk), .en(en), .din(yy_r[WR-1:0]), .dout(yy_y));
-            ts_delay #(.DATA_W(K_W), .DEPTH(L_YIN + M - L_RN - 1)) u_kn_y (.clk(clk), .en(en), .din(kn_q), .dout(kn_y));
+            ts_delay #(.DATA_W(K_W), .DEPTH(L_YIN + LAT_MUL - L_RN - 1)) u_kn_y (.clk(clk), .en(en), .din(kn_q), .dout(kn_y));
             wire signed [PO_W-1:0] py;
-            ts_mulw #(.A_W(WM), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_py (.clk(clk), .en(en), .a(ypn_y), .b(yy_y), .p(py));
+            ts_mulw #(.A_W(WM), .B_W(WR), .B_SIGNED(0), .LAT(LAT_MUL)) u_py (.clk(clk), .en(en), .a(ypn_y), .b(yy_y), .p(py));
             ts_narrow_var #(.IN_W(PO_W), .SH_MIN(FK + FR - FI - J_MAX), .RANGE(RANGE), .OUT_W(W), .K_W(K_W)) u_rnd_oy (
                 .clk(clk), .en(en), .din(py), .k(kn_y), .dout(oy)
             );
@@ -338,17 +338,17 @@ module f9_robust #(
             wire [K_W-1:0] kn_z;
             ts_delay #(.DATA_W(WM), .DEPTH(L_ZIN - L_AN)) u_an_z (.clk(clk), .en(en), .din(an_m), .dout(an_z));
             ts_delay #(.DATA_W(WR), .DEPTH(L_ZIN - L_RN)) u_yn_z (.clk(clk), .en(en), .din(y_n), .dout(yn_z));
-            ts_delay #(.DATA_W(K_W), .DEPTH(L_ZIN + M - L_RN - 1)) u_kn_z (.clk(clk), .en(en), .din(kn_q), .dout(kn_z));
+            ts_delay #(.DATA_W(K_W), .DEPTH(L_ZIN + LAT_MUL - L_RN - 1)) u_kn_z (.clk(clk), .en(en), .din(kn_q), .dout(kn_z));
             wire signed [PO_W-1:0] pz;
-            ts_mulw #(.A_W(WM), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_pz (.clk(clk), .en(en), .a(an_z), .b(yn_z), .p(pz));
+            ts_mulw #(.A_W(WM), .B_W(WR), .B_SIGNED(0), .LAT(LAT_MUL)) u_pz (.clk(clk), .en(en), .a(an_z), .b(yn_z), .p(pz));
             ts_narrow_var #(.IN_W(PO_W), .SH_MIN(FM + FR - FI - J_MAX), .RANGE(RANGE), .OUT_W(W), .K_W(K_W)) u_rnd_oz (
                 .clk(clk), .en(en), .din(pz), .k(kn_z), .dout(oz)
             );
         end else if (FINE != 0) begin : g_fine
             // ---- e = |N|^2 - 1 = c^2 + Ny^2 - 1, exact, then rounded to EW bits (level L_E) --------------------
             wire signed [PW-1:0] qy, qy_d;
-            ts_mulw #(.A_W(W), .B_W(W), .LAT(M)) u_qy (.clk(clk), .en(en), .a(ny), .b(ny), .p(qy));
-            ts_delay #(.DATA_W(PW), .DEPTH(A)) u_qy_d (.clk(clk), .en(en), .din(qy), .dout(qy_d));
+            ts_mulw #(.A_W(W), .B_W(W), .LAT(LAT_MUL)) u_qy (.clk(clk), .en(en), .a(ny), .b(ny), .p(qy));
+            ts_delay #(.DATA_W(PW), .DEPTH(LAT_ADD)) u_qy_d (.clk(clk), .en(en), .din(qy), .dout(qy_d));
             wire [SUM_W-1:0] s2;
             ts_add #(.W(SUM_W)) u_s2 (.clk(clk), .en(en), .a({1'b0, c2}), .b({2'b0, qy_d}), .s(s2));
             localparam [SUM_W-1:0] ONE = {{(SUM_W - 2 * FI - 1) {1'b0}}, 1'b1, {(2 * FI) {1'b0}}};  // 1.0, 2 FI fraction bits
@@ -368,11 +368,11 @@ module f9_robust #(
             ts_delay #(.DATA_W(WR), .DEPTH(L_CE - L_RC - 1)) u_yc_ce (.clk(clk), .en(en), .din(yc_q), .dout(yc_ce));
             ts_delay #(.DATA_W(EW), .DEPTH(L_CE - L_E)) u_e_ce (.clk(clk), .en(en), .din(e), .dout(e_ce));
             wire signed [WR+EW-1:0] yce;
-            ts_mulw #(.A_W(WR), .A_SIGNED(0), .B_W(EW), .B_SIGNED(1), .LAT(M)) u_yce (.clk(clk), .en(en), .a(yc_ce), .b(e_ce), .p(yce));
+            ts_mulw #(.A_W(WR), .A_SIGNED(0), .B_W(EW), .B_SIGNED(1), .LAT(LAT_MUL)) u_yce (.clk(clk), .en(en), .a(yc_ce), .b(e_ce), .p(yce));
             wire signed [WR:0] corr_y;
             ts_narrow #(.IN_W(WR + EW), .SHIFT(FE + 1), .OUT_W(WR + 1)) u_rnd_yce (.clk(clk), .en(en), .din(yce), .dout(corr_y));
             wire [WR-1:0] yc_s;
-            ts_delay #(.DATA_W(WR), .DEPTH(M + N)) u_yc_s (.clk(clk), .en(en), .din(yc_ce), .dout(yc_s));
+            ts_delay #(.DATA_W(WR), .DEPTH(LAT_MUL + LAT_NRW)) u_yc_s (.clk(clk), .en(en), .din(yc_ce), .dout(yc_s));
             // Waiver: y_c (1 - e/2) stays below 2: the top bit of the difference is always 0
             /* verilator lint_off UNUSEDSIGNAL */
             wire signed [WR:0] ycn_full;
@@ -385,23 +385,23 @@ module f9_robust #(
             ts_delay #(.DATA_W(DN_W), .DEPTH(L_YIN - L_YPN)) u_ypn_y (.clk(clk), .en(en), .din(ypn), .dout(ypn_y));
             ts_delay #(.DATA_W(WR), .DEPTH(L_YIN - L_YCN)) u_ycn_y (.clk(clk), .en(en), .din(ycn_full[WR-1:0]), .dout(ycn_y));
             wire signed [PD_W-1:0] py;
-            ts_mulw #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_py (.clk(clk), .en(en), .a(ypn_y), .b(ycn_y), .p(py));
+            ts_mulw #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0), .LAT(LAT_MUL)) u_py (.clk(clk), .en(en), .a(ypn_y), .b(ycn_y), .p(py));
             ts_narrow #(.IN_W(PD_W), .SHIFT(SX), .OUT_W(W)) u_rnd_oy (.clk(clk), .en(en), .din(py), .dout(oy));
 
             // ---- A'z = A_N - rnd(A_N,r e / 2), 2 FI + 1 fraction bits, then rounded (level L_Z) ---------------------
             wire signed [AW-1:0] an_r, an_ae;
             wire signed [EW-1:0] e_ae;
             ts_narrow #(.IN_W(SUM_W), .SHIFT(2 * FI - FA), .OUT_W(AW)) u_rnd_anr (.clk(clk), .en(en), .din(an), .dout(an_r));
-            ts_delay #(.DATA_W(AW), .DEPTH(L_AE - L_S2 - N)) u_an_ae (.clk(clk), .en(en), .din(an_r), .dout(an_ae));
+            ts_delay #(.DATA_W(AW), .DEPTH(L_AE - L_S2 - LAT_NRW)) u_an_ae (.clk(clk), .en(en), .din(an_r), .dout(an_ae));
             ts_delay #(.DATA_W(EW), .DEPTH(L_AE - L_E)) u_e_ae (.clk(clk), .en(en), .din(e), .dout(e_ae));
             wire signed [AW+EW-1:0] ae;
-            ts_mulw #(.A_W(AW), .B_W(EW), .LAT(M)) u_ae (.clk(clk), .en(en), .a(an_ae), .b(e_ae), .p(ae));
+            ts_mulw #(.A_W(AW), .B_W(EW), .LAT(LAT_MUL)) u_ae (.clk(clk), .en(en), .a(an_ae), .b(e_ae), .p(ae));
             wire signed [CZ_W-1:0] corr_z;
             ts_narrow #(.IN_W(AW + EW), .SHIFT(FA + FE - 2 * FI), .OUT_W(CZ_W)) u_rnd_ae (
                 .clk(clk), .en(en), .din(ae), .dout(corr_z)
             );
             wire signed [SUM_W-1:0] an_z;
-            ts_delay #(.DATA_W(SUM_W), .DEPTH(L_AE + M + N - L_S2)) u_an_z (.clk(clk), .en(en), .din(an), .dout(an_z));
+            ts_delay #(.DATA_W(SUM_W), .DEPTH(L_AE + LAT_MUL + LAT_NRW - L_S2)) u_an_z (.clk(clk), .en(en), .din(an), .dout(an_z));
             wire signed [SUM_W:0] z_full;
             ts_add #(.W(SUM_W + 1), .SUB(1)) u_zf (
                 .clk(clk), .en(en), .a({an_z, 1'b0}), .b({{(SUM_W + 1 - CZ_W) {corr_z[CZ_W-1]}}, corr_z}), .s(z_full)
@@ -412,7 +412,7 @@ module f9_robust #(
             wire [WR-1:0] yc_y;
             ts_delay #(.DATA_W(WR), .DEPTH(L_YIN - L_RC - 1)) u_yc_y (.clk(clk), .en(en), .din(yc_q), .dout(yc_y));
             wire signed [PD_W-1:0] py;
-            ts_mulw #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0), .LAT(M)) u_py (.clk(clk), .en(en), .a(ypn), .b(yc_y), .p(py));
+            ts_mulw #(.A_W(DN_W), .B_W(WR), .B_SIGNED(0), .LAT(LAT_MUL)) u_py (.clk(clk), .en(en), .a(ypn), .b(yc_y), .p(py));
             ts_narrow #(.IN_W(PD_W), .SHIFT(SX), .OUT_W(W)) u_rnd_oy (.clk(clk), .en(en), .din(py), .dout(oy));
             ts_narrow #(.IN_W(SUM_W), .SHIFT(FI), .OUT_W(W)) u_rnd_oz (.clk(clk), .en(en), .din(an), .dout(oz));
         end

@@ -5,12 +5,12 @@
 `include "ts_lat.vh"
 
 // The pipelined formula (9) cores (f9_pipe, f9_fig2_ii2) share these steps; clock
-// edges count from the products' arrival (level 0 here), A = `TS_ADD_LAT,
+// edges count from the products' arrival (level 0 here), LAT_ADD = `TS_ADD_LAT,
 // N = `TS_NARROW_LAT:
-//   Ax Nx + Ay Ny, dx (exact, PW + 1 bits)   | A
-//   dot = A.N (exact, DOT_W bits)            | 2A
-//   dx rounded to sQ1.(FI + G)               | A + N
-//   A_N rounded to sQ1.(FI + G), A'z to sQ1.FI | 2A + N
+//   Ax Nx + Ay Ny, dx (exact, PW + 1 bits)     | LAT_ADD
+//   dot = A.N (exact, DOT_W bits)              | 2 LAT_ADD
+//   dx rounded to sQ1.(FI + G)                 | LAT_ADD + LAT_NRW
+//   A_N rounded to sQ1.(FI + G), A'z to sQ1.FI | 2 LAT_ADD + LAT_NRW
 // each rounding the one narrowing rule of model/spec.py (ts_narrow).
 module f9_sums #(
     // W: bits per input/output component, sQ1.(W-2)
@@ -25,15 +25,15 @@ module f9_sums #(
     input  wire signed [2*W-1:0]   az_nz,
     input  wire signed [2*W-1:0]   ax_nz,
     input  wire signed [2*W-1:0]   az_nx,
-    output wire signed [W+G-1:0]   an,     // A_N, sQ1.(FI + G), at 2A + N
-    output wire signed [W-1:0]     az,     // A'z = A_N rounded to the output, sQ1.FI, at 2A + N
-    output wire signed [W+G-1:0]   dx      // dx, sQ1.(FI + G), at A + N
+    output wire signed [W+G-1:0]   an,     // A_N, sQ1.(FI + G), at 2 LAT_ADD + LAT_NRW
+    output wire signed [W-1:0]     az,     // A'z = A_N rounded to the output, sQ1.FI, at 2 LAT_ADD + LAT_NRW
+    output wire signed [W+G-1:0]   dx      // dx, sQ1.(FI + G), at LAT_ADD + LAT_NRW
 );
     localparam integer FI = W - 2;
     localparam integer WM = W + G;
     localparam integer PW = 2 * W;
     localparam integer DOT_W = PW + 2;  // a sum of three products
-    localparam integer A = `TS_ADD_LAT;
+    localparam integer LAT_ADD = `TS_ADD_LAT;
 
     generate
         if (G < 0 || G > FI) begin : g_bad_params
@@ -45,7 +45,7 @@ module f9_sums #(
     wire signed [PW-1:0] az_nz_s12;
     wire signed [PW:0] dx_full;
     ts_add #(.W(DOT_W)) u_s12 (.clk(clk), .en(en), .a({{2{ax_nx[PW-1]}}, ax_nx}), .b({{2{ay_ny[PW-1]}}, ay_ny}), .s(s12));
-    ts_delay #(.DATA_W(PW), .DEPTH(A)) u_az_nz_s12 (.clk(clk), .en(en), .din(az_nz), .dout(az_nz_s12));
+    ts_delay #(.DATA_W(PW), .DEPTH(LAT_ADD)) u_az_nz_s12 (.clk(clk), .en(en), .din(az_nz), .dout(az_nz_s12));
     ts_add #(.W(DOT_W)) u_dot (.clk(clk), .en(en), .a(s12), .b({{2{az_nz_s12[PW-1]}}, az_nz_s12}), .s(dot));
     ts_add #(.W(PW + 1), .SUB(1)) u_dx (.clk(clk), .en(en), .a({ax_nz[PW-1], ax_nz}), .b({az_nx[PW-1], az_nx}), .s(dx_full));
 

@@ -52,14 +52,15 @@
         .phase(phase), .ops(ops), .res(`TS_SHELL_RESULT) \
     )
 
-// The pipelined formula (9) cores' block latencies (ts_lat.vh): M a product (one block's,
-// or the split's when WIDEST_, the core's widest product operand, outgrows a block), Q
-// the PROM read, N a narrowing, A an exact sum.
+// The pipelined formula (9) cores' block latencies (ts_lat.vh): LAT_MUL a product (one
+// block's, or the split's when WIDEST_, the core's widest product operand, outgrows a
+// block), LAT_ROM the PROM read, LAT_NRW a narrowing, LAT_ADD an exact sum. (Named so
+// as not to read like the vectors A and N.)
 `define TS_F9_LATENCIES(WIDEST_) \
-    localparam integer M = `TS_MUL_LAT_FOR(WIDEST_); \
-    localparam integer Q = `TS_ROM_LAT; \
-    localparam integer N = `TS_NARROW_LAT; \
-    localparam integer A = `TS_ADD_LAT
+    localparam integer LAT_MUL = `TS_MUL_LAT_FOR(WIDEST_); \
+    localparam integer LAT_ROM = `TS_ROM_LAT; \
+    localparam integer LAT_NRW = `TS_NARROW_LAT; \
+    localparam integer LAT_ADD = `TS_ADD_LAT
 
 // A formula (9) core's operands, signed sQ1.(W-2), from the operand register `ops`
 // ({Nz, Ny, Nx, Az, Ay, Ax}, the registry's A, N blocks).

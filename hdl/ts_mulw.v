@@ -50,7 +50,7 @@ module ts_mulw #(
     localparam integer FITS = (A_W <= L && B_W <= L) ? 1 : 0;
     localparam integer COVERED = (A_W <= 2 * L && (B_W <= L || B_TOP != 0)) ? 1 : 0;
     localparam integer AH_W = (SPLIT != 0) ? A_W - L : 1;
-    localparam integer M = `TS_MUL_LAT;
+    localparam integer LAT_MUL = `TS_MUL_LAT;
     // the limb split: limbs of a and b, the top limbs' widths (at least 2: a 1-bit signed limb is widened)
     localparam integer NA = (A_W + L - 1) / L;
     localparam integer NB = (B_W + L - 1) / L;
@@ -110,7 +110,7 @@ module ts_mulw #(
             // the bracket, a_hi b_lo + b_top a, in units of 2^L
             wire [A_W-1:0] a_m;
             wire b_top_m;
-            ts_delay #(.DATA_W(A_W + 1), .DEPTH(M)) u_a_m (.clk(clk), .en(en), .din({b_top, a}), .dout({b_top_m, a_m}));
+            ts_delay #(.DATA_W(A_W + 1), .DEPTH(LAT_MUL)) u_a_m (.clk(clk), .en(en), .din({b_top, a}), .dout({b_top_m, a_m}));
             // Waiver: only the bracket's H_W bits of the extended a are added.
             /* verilator lint_off UNUSEDSIGNAL */
             wire [P_W-1:0] a_ext = ext_a(a_m);

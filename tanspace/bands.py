@@ -89,7 +89,7 @@ class Prepared:
     height: int
     texel_exact: bool = False
 
-    def band(self, rows_: tuple[int, int], blocks: tuple[str, ...]) -> Band:
+    def band(self, span: tuple[int, int], blocks: tuple[str, ...]) -> Band:
         """The band of rows [first, end) for a core taking ``blocks``."""
         raise NotImplementedError
 

@@ -15,7 +15,7 @@ Vectors travel as a :data:`Vectors` dict keyed by block name.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import KW_ONLY, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -65,6 +65,7 @@ class Design:
     top: str  # the RTL module in hdl/
     summary: str
     sources: tuple[str, ...]  # files under hdl/, the top's last
+    _: KW_ONLY  # the rest by keyword: several are numbers a swap would pass unseen
     blocks: tuple[str, ...]  # the input vector's blocks, in stream order
     tables: tuple[str, ...]  # the ROM images it reads (keys of tanspace.model.rom.rom_paths)
     model: Callable[[Vectors, Spec], np.ndarray]  # the bit-exact model: int64 (M, 3) sQ1.FI
@@ -299,6 +300,7 @@ def _f9_core(name: str, summary: str, blocks: tuple[str, ...], **design) -> Desi
 def _robust_core(
     name: str,
     summary: str,
+    *,
     normalize_n: bool,
     multipliers: int,
     multiplier_terms: str,
@@ -379,37 +381,37 @@ DESIGNS: dict[str, Design] = by_name(
     _robust_core(
         "robust",
         "formula (9) with A_R = 1/sqrt(Nx^2+Nz^2), |N| divided out, axis select",
-        True,
-        14,
-        "robust_u's 11 + Ny^2 + 2 for 1/|N|",
-        35,
+        normalize_n=True,
+        multipliers=14,
+        multiplier_terms="robust_u's 11 + Ny^2 + 2 for 1/|N|",
+        latency=35,
     ),
     _robust_core(
         "robust_u",
         "robust for unit normals (no |N| division), axis select",
-        False,
-        11,
-        "5 of A and N + Nx^2, Nz^2 + 2 for Y' + 2 to divide by c",
-        30,
+        normalize_n=False,
+        multipliers=11,
+        multiplier_terms="5 of A and N + Nx^2, Nz^2 + 2 for Y' + 2 to divide by c",
+        latency=30,
     ),
     _robust_core(
         "precise",
         "formula (9) at TBN's accuracy for unit normals: 1/c linearly interpolated, |N| divided out to first "
         "order, axis select",
-        False,
-        15,
-        "robust_u's 11 + Ny^2 + the interpolation + 2 for the first-order 1/|N|",
-        33,
+        normalize_n=False,
+        multipliers=15,
+        multiplier_terms="robust_u's 11 + Ny^2 + the interpolation + 2 for the first-order 1/|N|",
+        latency=33,
         fine=True,
     ),
     _robust_core(
         "robust_noaxis",
         "robust without the polar-axis select (synthesis comparison only)",
-        True,
-        14,
-        "robust's 14",
-        35,
-        False,
+        normalize_n=True,
+        multipliers=14,
+        multiplier_terms="robust's 14",
+        latency=35,
+        axis_select=False,
     ),
 )
 

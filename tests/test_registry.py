@@ -42,3 +42,16 @@ def test_a_name_given_twice_in_a_registry_is_refused():
     assert list(by_name(pipe, DESIGNS["tbn"])) == ["pipe", "tbn"]
     with pytest.raises(ValueError, match="'pipe' is given twice"):
         by_name(pipe, replace(DESIGNS["tbn"], name="pipe"))
+
+
+def test_registry_constructors_take_their_numbers_by_keyword():
+    """A core's multipliers, latency and cycles are same-typed numbers: given by position,
+    two swapped would type-check and go unseen, so the constructors refuse positions."""
+    import pytest
+
+    from tanspace import registry
+
+    with pytest.raises(TypeError):
+        registry._robust_core("x", "a core", True, 14, "terms", 35)
+    with pytest.raises(TypeError):
+        registry.Design("x", "f9_pipe", "a core", ("f9_pipe.v",), ("A", "N"), ("ar",))

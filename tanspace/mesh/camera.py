@@ -81,9 +81,9 @@ class Rig:
         self._embree = None
         self._lock = threading.Lock()
 
-    def rays(self, rows_: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
+    def rays(self, span: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
         """Origins and unit directions (M, 3) of the pixels of rows [r0, r1), row-major."""
-        r0, r1 = rows_
+        r0, r1 = span
         yy, xx = np.mgrid[r0:r1, 0 : self.width].astype(np.float64)
         sx = (xx + 0.5 - self.width / 2).reshape(-1, 1)
         sy = (self.height / 2 - yy - 0.5).reshape(-1, 1)
@@ -103,16 +103,16 @@ class Rig:
             self._embree = RayMeshIntersector(tm)
         return self._embree
 
-    def cast(self, rows_: tuple[int, int]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def cast(self, span: tuple[int, int]) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(mask (rows, W) of pixels that hit, their triangles (M,), barycentrics
         (M, 3), unit directions to the eye (M, 3))."""
-        o, d = self.rays(rows_)
+        o, d = self.rays(span)
         with self._lock:  # one Embree scene, shared by the band threads
             tri = np.asarray(self._intersector().intersects_first(o, d), dtype=np.int64)
         hit = tri >= 0
         o, d, tri = o[hit], d[hit], tri[hit]
         bary = barycentrics(self._positions, self._faces[tri], o, d)
-        mask = hit.reshape(rows_[1] - rows_[0], self.width)
+        mask = hit.reshape(span[1] - span[0], self.width)
         return mask, tri, bary, -d
 
 

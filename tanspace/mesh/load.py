@@ -222,18 +222,18 @@ def _obj_index(token: str, count: int, path: Path, line: int, what: str) -> int:
 _NO_UVS = "no texture coordinates ('vt' lines referenced by the faces); a normal map needs UVs"
 
 
-def _obj_faces_fast(path: Path, rows_: list[str], lines: np.ndarray, base: np.ndarray, sizes: np.ndarray):
-    """The corners of face lines ``rows_`` (their text after ``f``, ``sizes`` corners each)
+def _obj_faces_fast(path: Path, face_rows: list[str], lines: np.ndarray, base: np.ndarray, sizes: np.ndarray):
+    """The corners of face lines ``face_rows`` (their text after ``f``, ``sizes`` corners each)
     whose every corner has one format (v/vt, v/vt/vn, v//vn or v): (v, vt, vn indices (C,),
     -1 where none), 0-based and checked; None where the formats are mixed (the caller goes
     corner by corner). ``base`` (F, 3): the v, vt, vn lines defined before each face."""
-    joined = " ".join(rows_)
+    joined = " ".join(face_rows)
     n_tok = int(sizes.sum())
-    first = rows_[0].split()[0]
+    first = face_rows[0].split()[0]
     slashes = first.count("/")
     double = "//" in first
     # one format: each line's slashes and the whole text's "//" as the first corner has them
-    row_slashes = np.fromiter((r.count("/") for r in rows_), dtype=np.int64, count=len(rows_))
+    row_slashes = np.fromiter((r.count("/") for r in face_rows), dtype=np.int64, count=len(face_rows))
     if not np.array_equal(row_slashes, slashes * sizes) or joined.count("//") != (n_tok if double else 0):
         return None
     per = 1 + slashes - double
@@ -252,7 +252,7 @@ def _obj_faces_fast(path: Path, rows_: list[str], lines: np.ndarray, base: np.nd
     else:
         cols["vt"] = ints[:, 1]
         cols["vn"] = ints[:, 2] if slashes == 2 else None
-    face_of = np.repeat(np.arange(len(rows_)), sizes)
+    face_of = np.repeat(np.arange(len(face_rows)), sizes)
     if cols["vt"] is None:
         raise MeshError(f"{path}: line {int(lines[0])}: {_NO_UVS}")
     out = []
@@ -300,8 +300,8 @@ def _load_obj(path: Path) -> Mesh:
     text = text.replace("\\\r\n", " ").replace("\\\n", " ")  # continued lines
     if "\t" in text:
         text = text.replace("\t", " ")
-    rows_: dict[str, list[str]] = {"v": [], "vt": [], "vn": [], "f": []}
-    v, vt, vn, f = rows_["v"], rows_["vt"], rows_["vn"], rows_["f"]
+    by_key: dict[str, list[str]] = {"v": [], "vt": [], "vn": [], "f": []}
+    v, vt, vn, f = by_key["v"], by_key["vt"], by_key["vn"], by_key["f"]
     kinds: list[int] = []  # per v, vt, vn or f line, in file order
     f_lines: list[int] = []
     poly_mat: list[int] = []
@@ -333,7 +333,7 @@ def _load_obj(path: Path) -> Mesh:
         else:
             key, _, rest = raw.strip().partition(" ")
             if key in ("v", "f", "vt", "vn"):  # indented: as above
-                rows_[key].append(rest)
+                by_key[key].append(rest)
                 kinds.append({"v": _V, "vt": _VT, "vn": _VN, "f": _F}[key])
                 if key == "f":
                     f_lines.append(lineno)
@@ -376,7 +376,7 @@ def _load_obj(path: Path) -> Mesh:
 
     def numbers(key: str, width: int) -> np.ndarray:
         """The values of the ``key`` lines, ``width`` each (vt: u, v; v missing is 0)."""
-        found = rows_[key]
+        found = by_key[key]
         if not found:
             return np.zeros((0, width))
         try:

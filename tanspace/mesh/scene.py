@@ -76,9 +76,9 @@ class MeshScene(Prepared):
                 out[sel] = sample_bilinear(m, u[sel], v[sel])
         return out
 
-    def band(self, rows_: tuple[int, int], blocks: tuple[str, ...]) -> Band:
+    def band(self, span: tuple[int, int], blocks: tuple[str, ...]) -> Band:
         mesh, frames = self.asset.mesh, self.asset.frames
-        mask, tri, bary, to_eye = self.rig.cast(rows_)
+        mask, tri, bary, to_eye = self.rig.cast(span)
         vi = mesh.faces[tri]
         p = sum(bary[:, k : k + 1] * mesh.positions[vi[:, k]] for k in range(3))
         uv = sum(bary[:, k : k + 1] * mesh.uv[vi[:, k]] for k in range(3))

@@ -52,9 +52,9 @@ class TestMesh:
     height2: Callable[[np.ndarray, np.ndarray], np.ndarray] | None = None
 
 
-def _grid_faces(rows_: int, cols: int, start: int = 0) -> np.ndarray:
+def _grid_faces(n_rows: int, cols: int, start: int = 0) -> np.ndarray:
     """Two counter-clockwise triangles per cell of a (rows + 1) x (cols + 1) vertex grid."""
-    r, c = np.mgrid[0:rows_, 0:cols]
+    r, c = np.mgrid[0:n_rows, 0:cols]
     a = start + r * (cols + 1) + c
     b, d = a + 1, a + (cols + 1)
     e = d + 1

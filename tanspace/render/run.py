@@ -250,11 +250,11 @@ class _Scene:
     heat: np.ndarray  # uint8 (H, W): largest channel |rtl - truth|, filled band by band
 
 
-def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
+def _render_band(span: tuple[int, int], job: _Scene) -> _BandResult:
     """One row band: its RTL run (on ``job.rtl_pool``) beside its references, shaded;
     its rows of ``job.heat`` filled. Runs in a worker thread; bands write disjoint rows."""
     variant, spec = job.variant, job.spec
-    band = job.scene.band(rows_, variant.blocks)
+    band = job.scene.band(span, variant.blocks)
     geo = band.geo
     inp = scene_inputs(geo, band.axis)
     q = quantized(inp, spec)
@@ -272,7 +272,7 @@ def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
         raise RenderFailed(f"{job.scene.kind.name}: the RTL gave {len(res.outputs)} outputs for {len(expect)} vectors")
     bad = (res.outputs != expect).any(1)  # a vector is wrong when any of A'x, A'y, A'z differs
     first_bad = None
-    r0, r1 = rows_
+    r0, r1 = span
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         y, x = np.argwhere(geo.mask)[i // 2]
@@ -343,7 +343,7 @@ def _render_band(rows_: tuple[int, int], job: _Scene) -> _BandResult:
         cause_img = np.zeros((r1 - r0, geo.width, 3), dtype=np.uint8)
         cause_img[geo.mask] = np.rint(CAUSE_COLOURS[band.cause] * level[:, None]).astype(np.uint8)
     return _BandResult(
-        rows_,
+        span,
         images,
         geo.mask,
         diffs,
@@ -457,8 +457,8 @@ def _run_bands(job: _Scene, bands: list[tuple[int, int]], take) -> None:
     pending: deque[Future] = deque()
     with ThreadPoolExecutor(max_workers=BAND_WORKERS) as band_pool:
         try:
-            for rows_ in bands:
-                pending.append(band_pool.submit(_render_band, rows_, job))
+            for span in bands:
+                pending.append(band_pool.submit(_render_band, span, job))
                 if len(pending) > BAND_WORKERS:
                     take(pending.popleft().result())
             while pending:
@@ -596,8 +596,8 @@ def model_render(scene: sc.Prepared, variant: Design, spec: Spec) -> dict[str, o
     heat = np.empty((scene.height, scene.width), dtype=np.uint8)
     totals = _Totals(images, 1 << 30)
     job = _Scene(scene, variant, spec, images, None, None, heat)
-    for rows_ in _bands(scene.width, scene.height):
-        totals.merge(_render_band(rows_, job))
+    for span in _bands(scene.width, scene.height):
+        totals.merge(_render_band(span, job))
     return totals.stats()
 
 

@@ -128,12 +128,12 @@ class _MapScene(Prepared):
         self.width, self.height = req.size if kind.framing == "size" else (map_w, map_h)
         self.texel_exact = kind.framing == "map"
 
-    def band(self, rows_: tuple[int, int], blocks: tuple[str, ...]) -> Band:
+    def band(self, span: tuple[int, int], blocks: tuple[str, ...]) -> Band:
         from tanspace.maps import sample_bilinear
 
-        geo = self.kind.surface(self.width, self.height, rows_)
+        geo = self.kind.surface(self.width, self.height, span)
         if geo.texel_exact:
-            n_ts = self.nmap[rows_[0] : rows_[1]].reshape(-1, 3)
+            n_ts = self.nmap[span[0] : span[1]].reshape(-1, 3)
         else:
             n_ts = sample_bilinear(self.nmap, geo.u, geo.v)
         axis = np.full(len(geo.p), 1 if geo.pole == "z" else 0, dtype=np.int64)
