@@ -440,6 +440,42 @@ MUTANTS: tuple[Mutant, ...] = (
         'if man.get("mesh") != asset.mesh.path.name:',
         ("pytest:tests/test_mesh.py::test_a_rebake_is_for_the_file_whose_content_it_was_made_from",),
     ),
+    # ---- the silicon and report figures' rules ----
+    Mutant(
+        "synth: Fmax from the fastest placement seed",
+        "tanspace/synth/ecp5.py",
+        "return min(runs, key=lambda r: r[0])",
+        "return max(runs, key=lambda r: r[0])",
+        ("pytest:tests/test_ecp5.py::test_fmax_is_the_slowest_placement_seeds",),
+    ),
+    Mutant(
+        "synth: the block-RAM depth rule one word short at its boundary",
+        "tanspace/synth/ecp5.py",
+        "return _deepest_table(design, spec) <= ROM_MAX_ADDR_BITS",
+        "return _deepest_table(design, spec) < ROM_MAX_ADDR_BITS",
+        ("pytest:tests/test_ecp5.py::test_the_block_ram_depth_rule_at_its_boundary",),
+    ),
+    Mutant(
+        "cmos: the NOT gates left out of the count",
+        "tanspace/synth/cmos.py",
+        'CMOS_CELLS = {"nand": "$_NAND_", "nor": "$_NOR_", "inv": "$_NOT_", "ff": "$_DFF_P_"}',
+        'CMOS_CELLS = {"nand": "$_NAND_", "nor": "$_NOR_", "ff": "$_DFF_P_"}',
+        ("pytest:tests/test_ecp5.py::test_the_cmos_count_prices_every_cell_it_counts",),
+    ),
+    Mutant(
+        "cost: Pareto dominance strict in every column (ties never dominate)",
+        "tanspace/report/cost.py",
+        "dominated = ((others <= points[i]).all(1) & (others < points[i]).any(1)).any()",
+        "dominated = (others < points[i]).all(1).any()",
+        ("pytest:tests/test_report.py::test_pareto_dominance_with_ties",),
+    ),
+    Mutant(
+        "registry: precise's sweep varies the table it does not read",
+        "tanspace/registry.py",
+        'sweep=("rsqrt_addr_bits",) if fine else ("robust_rsqrt_addr_bits",),',
+        'sweep=("robust_rsqrt_addr_bits",),',
+        ("pytest:tests/test_report.py::test_every_swept_field_changes_its_core",),
+    ),
     Mutant(
         "rom: quantiser truncates",
         "model/rom.py",

@@ -11,6 +11,7 @@ import os
 import shutil
 import subprocess
 import tempfile
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -344,3 +345,51 @@ def test_synthesis_runs_from_a_checkout_under_tmp(monkeypatch):
         assert cells.get("CCU2C", 0) > 0
     finally:
         shutil.rmtree(root, ignore_errors=True)
+
+
+# ---- the figures' rules, each where a plausible slip would move a number -----------------------------
+
+
+def test_fmax_is_the_slowest_placement_seeds():
+    """Of the placement seeds' runs, the Fmax a result reports is the slowest's, with its
+    critical path (a design placed with other logic can land on any of them), and the
+    spread is (min, median, max) over them."""
+    paths = [synth.CriticalPath(source=f"s{k}") for k in range(3)]
+    fmax, crit = synth.slowest_seed([(250.0, paths[0]), (241.5, paths[1]), (263.0, paths[2])])
+    assert (fmax, crit) == (241.5, paths[1])
+    res = synth.SynthResult(
+        variant="pipe", spec="w16", lut4=1, ccu2c=1, mult18=1, ff=1, dp16kd=1,
+        fmax_mhz={6: 241.5, 8: 300.0}, cycles_per_vector=1, fmax_seeds={6: [250.0, 241.5, 263.0]},
+    )  # fmt: skip
+    assert res.spread(6) == (241.5, 250.0, 263.0)
+
+
+def test_the_block_ram_depth_rule_at_its_boundary():
+    """A table of exactly 2048 words (ts_rom's deepest) fits ECP5 block RAM, one of 4096
+    does not: robust's default rsqrt table sits on that boundary."""
+    from tanspace.model.spec import DEFAULT
+    from tanspace.registry import get_design
+
+    robust = get_design("robust")
+    at = replace(DEFAULT, robust_rsqrt_addr_bits=synth.ROM_MAX_ADDR_BITS)
+    beyond = replace(DEFAULT, robust_rsqrt_addr_bits=synth.ROM_MAX_ADDR_BITS + 1)
+    assert 1 << synth.ROM_MAX_ADDR_BITS == 2048
+    assert synth.fits_block_ram(robust, at) and not synth.fits_block_ram(robust, beyond)
+    synth.check_fits_block_ram(robust, at)
+    with pytest.raises(ValueError, match="4096 words"):
+        synth.check_fits_block_ram(robust, beyond)
+
+
+@pytest.mark.sim
+def test_the_cmos_count_prices_every_cell_it_counts():
+    """fig2 in generic CMOS gates (tanspace/synth/cmos.py, Yosys): every cell kind the
+    mapping leaves is counted, so Yosys's own transistor estimate is exactly 4 per NAND
+    and NOR, 2 per NOT and 16 per flip-flop of the counted cells; and none is zero."""
+    from tanspace.model.spec import DEFAULT
+    from tanspace.registry import get_design
+    from tanspace.synth.cmos import gate_count
+
+    g = gate_count(get_design("fig2"), DEFAULT)
+    assert min(g.nand, g.nor, g.inv, g.ff) > 0
+    assert g.transistors == 4 * (g.nand + g.nor) + 2 * g.inv + 16 * g.ff
+    assert g.gates == g.nand + g.nor + g.inv and g.rom_bits == 18432

@@ -64,3 +64,33 @@ def test_rewrite_from_missing_or_bad_data_is_a_clear_error(tmp_path, capsys):
 def test_pareto_front():
     pts = np.array([[1.0, 5.0], [2.0, 1.0], [2.0, 6.0], [0.5, 9.0], [1.0, 5.0]])
     np.testing.assert_equal(pareto(pts), [True, True, False, True, True])
+
+
+def test_pareto_dominance_with_ties():
+    """A point that ties another in one column and loses in the other is dominated; equal
+    points dominate neither each other."""
+    pts = np.array([[1.0, 2.0], [1.0, 3.0], [4.0, 1.0], [4.0, 1.0]])
+    np.testing.assert_equal(pareto(pts), [True, False, True, True])
+
+
+def test_every_swept_field_changes_its_core():
+    """Each family's accuracy sweep varies fields its core reads: one step of each
+    changes the core's bit-exact outputs on the uniform sphere (a field the core does
+    not read, swept, would give the same row twice under two names)."""
+    from dataclasses import replace
+
+    from tanspace.model.spec import DEFAULT
+    from tanspace.model.vectorsets import unit_sphere
+    from tanspace.registry import families, family_design
+
+    rng = np.random.default_rng(3)
+    a, n = unit_sphere(4000, rng), unit_sphere(4000, rng)
+    for family in families():
+        design = family_design(family)
+        base = design.outputs(design.blocks_of(DEFAULT, A=a, N=n), DEFAULT)
+        for name in design.sweep:
+            value = getattr(DEFAULT, name)
+            other = value + 1 if isinstance(value, int) else next(v for v in ("left", "mid", "minimax") if v != value)
+            spec = replace(DEFAULT, **{name: other})
+            out = design.outputs(design.blocks_of(spec, A=a, N=n), spec)
+            assert not np.array_equal(out, base), f"{family}: sweeping {name} leaves {design.name}'s outputs alike"

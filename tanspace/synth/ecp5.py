@@ -327,7 +327,7 @@ def synthesize(variant: Design, spec: Spec, force: bool = False) -> SynthResult:
             rep = json.loads((work / report).read_text())
             runs.append((float(rep["fmax"]["clk"]["achieved"]), critical_path(rep)))
         seeds[grade] = [f for f, _ in runs]
-        fmax[grade], crit[grade] = min(runs, key=lambda r: r[0])
+        fmax[grade], crit[grade] = slowest_seed(runs)
     cells = json.loads((work / "stat.json").read_text())["design"]["num_cells_by_type"]
     res = SynthResult(
         variant=variant.name,
@@ -423,6 +423,12 @@ def table(results: list[SynthResult]) -> str:
 
 def _deepest_table(design: Design, spec: Spec) -> int:
     return max((design.table_addr_bits(t, spec) for t in design.tables), default=0)
+
+
+def slowest_seed(runs: list[tuple[float, CriticalPath]]) -> tuple[float, CriticalPath]:
+    """(Fmax, critical path) of the slowest of the placement seeds' runs: a design placed
+    with other logic can land on any of them, so the figure is the worst one's."""
+    return min(runs, key=lambda r: r[0])
 
 
 def fits_block_ram(design: Design, spec: Spec) -> bool:
