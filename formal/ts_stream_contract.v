@@ -14,12 +14,19 @@
 // TS_FORMAL_SINK_READY assumes out_ready high; with it,
 //   latency   (TS_FORMAL_LATENCY) a vector leaves within LATENCY clock edges of the
 //             edge that accepted it; at II = 1, exactly LATENCY edges after it
+//   sideband  (TS_FORMAL_SIDEBAND) a vector's sideband leaves with it, unchanged: one
+//             vector, picked by the solver, has its in_side recorded at acceptance and
+//             compared with out_side when it is read (inductive once the proof's depth
+//             covers a vector's trip, as the latency of an II > 1 core)
+// The watched vector (TS_FORMAL_WATCH) serves both.
 // and with in_valid assumed high too (TS_FORMAL_FULL_RATE),
 //   rate      after the first, an input is accepted exactly every II cycles, and
 //             the first within FIRST_ACCEPT edges of a reset
 module ts_stream_contract #(
-    // width of one result, bits
+    // width of one output word, bits (the result and its sideband)
     parameter integer OUT_W = 48,
+    // sideband bits (ts_shell.v); 0: none
+    parameter integer SIDE_W = 0,
     // clock cycles per vector
     parameter integer II = 1,
     // vectors the core may hold (accepted, not yet read)
@@ -33,13 +40,20 @@ module ts_stream_contract #(
     input  wire             rst,
     input  wire             in_valid,
     input  wire             in_ready,
+    input  wire [(SIDE_W > 0 ? SIDE_W : 1)-1:0] in_side,
     input  wire             out_valid,
     input  wire             out_ready,
     input  wire [OUT_W-1:0] out_data,
+    input  wire [(SIDE_W > 0 ? SIDE_W : 1)-1:0] out_side,
     // vectors accepted and not yet read, for the shell's invariants
     output wire [CNT_W-1:0] inflight,
     // accepted[k]: a vector was accepted k cycles ago (the latency task, II = 1), for the same
-    output wire [LATENCY:1] accepted
+    output wire [LATENCY:1] accepted,
+    // the watched vector (TS_FORMAL_WATCH): whether there is one, its place among the
+    // vectors inside (1: the next read), its sideband as it came in; for the same
+    output wire watching,
+    output wire [CNT_W-1:0] watched_ahead,
+    output wire [(SIDE_W > 0 ? SIDE_W : 1)-1:0] watched_side
 );
     localparam integer CNT_W = $clog2(CAPACITY + 2);
     localparam integer AGE_W = $clog2(LATENCY + 2);
@@ -97,12 +111,15 @@ module ts_stream_contract #(
     end
     assign accepted = accepted_q;
     always @(*) if (II == 1 && f_past && !rst) exact_latency : assert (out_valid == accepted_q[LATENCY]);
+`endif
 
-    // ---- latency, any II: one vector, picked by the solver, is watched from acceptance to read ------
+`ifdef TS_FORMAL_WATCH
+    // ---- one vector, picked by the solver, is watched from acceptance to read ----------------------
     (* anyseq *) wire pick;
     reg watch_q = 1'b0;
     reg [CNT_W-1:0] ahead_q;  // its place in the queue of vectors not yet read (1: next out)
     reg [AGE_W-1:0] age_q;  // clock edges since the edge that accepted it
+    reg [(SIDE_W > 0 ? SIDE_W : 1)-1:0] side_q;  // its sideband, as it came in
     always @(posedge clk) begin
         if (rst) begin
             watch_q <= 1'b0;
@@ -111,6 +128,7 @@ module ts_stream_contract #(
                 watch_q <= 1'b1;
                 ahead_q <= count_q + 1'b1 - pop;
                 age_q <= 1;
+                side_q <= in_side;
             end
         end else begin
             if (pop) ahead_q <= ahead_q - 1'b1;
@@ -118,12 +136,23 @@ module ts_stream_contract #(
             if (age_q <= LATENCY) age_q <= age_q + 1'b1;
         end
     end
+    assign watching = watch_q;
+    assign watched_ahead = ahead_q;
+    assign watched_side = side_q;
     always @(*) begin
+`ifdef TS_FORMAL_LATENCY
         // (at II = 1 exact_latency says more, and is inductive in a few steps)
         if (II > 1 && watch_q && !rst) begin
             latency : assert (age_q <= LATENCY);
             watched_inside : assert (ahead_q >= 1 && ahead_q <= count_q);
         end
+`endif
+`ifdef TS_FORMAL_SIDEBAND
+        if (watch_q && !rst) begin
+            side_inside : assert (ahead_q >= 1 && ahead_q <= count_q);
+            if (SIDE_W > 0 && pop && ahead_q == 1) side_unchanged : assert (out_side == side_q);
+        end
+`endif
     end
 `endif
 
@@ -157,9 +186,17 @@ module ts_stream_contract #(
 `ifndef TS_FORMAL_LATENCY
     assign accepted = {LATENCY{1'b0}};
 `endif
+`ifndef TS_FORMAL_WATCH
+    assign watching = 1'b0;
+    assign watched_ahead = {CNT_W{1'b0}};
+    assign watched_side = 0;
+`endif
 `else
     assign inflight = {CNT_W{1'b0}};
     assign accepted = {LATENCY{1'b0}};
+    assign watching = 1'b0;
+    assign watched_ahead = {CNT_W{1'b0}};
+    assign watched_side = 0;
 `endif
 endmodule
 

@@ -54,7 +54,9 @@ module f9_fig2_ii2 #(
     // the PROM's image file, made by make from model/spec.py
     parameter ROM_FILE = `TS_ROM_FILE,
     // the same image as one vector, for ECP5 synthesis only (ts_rom.v)
-    parameter [(1 << ROM_ADDR_BITS) * ROM_WORD_BITS - 1:0] ROM_INIT = 0
+    parameter [(1 << ROM_ADDR_BITS) * ROM_WORD_BITS - 1:0] ROM_INIT = 0,
+    // sideband bits carried with each vector, unchanged (ts_shell.v; ts_axis.v's tuser, tlast, tid, tdest); 0: none
+    parameter integer SIDE_W = 0
 ) (
     `TS_CORE_PORTS(6 * W)
 );

@@ -55,7 +55,9 @@ module f9_robust #(
     // 1: refine each rsqrt with a Newton step (not needed for the 0.02 degree target)
     parameter integer NEWTON = 0,
     // 1: the per-vector polar-axis select (in_data[6W]); 0: always y (to measure its cost)
-    parameter integer AXIS_SELECT = 1
+    parameter integer AXIS_SELECT = 1,
+    // sideband bits carried with each vector, unchanged (ts_shell.v; ts_axis.v's tuser, tlast, tid, tdest); 0: none
+    parameter integer SIDE_W = 0
 ) (
     // in_data {axis_z, Nz, Ny, Nx, Az, Ay, Ax}, axis_z 1 bit; out_data {A'z, A'y, A'x}; components sQ1.(W-2)
     `TS_CORE_PORTS(6 * W + 1)

@@ -30,7 +30,9 @@ module tbn_pipe #(
     // G: guard fraction bits of the dot products v
     parameter integer G = `TS_G,
     // the rsqrt table: address bits, image (ts_core.vh)
-    `TS_RSQRT_PARAMS(`TS_RSQRT_ADDR_BITS, `TS_RSQRT_FILE, W + 2)
+    `TS_RSQRT_PARAMS(`TS_RSQRT_ADDR_BITS, `TS_RSQRT_FILE, W + 2),
+    // sideband bits carried with each vector, unchanged (ts_shell.v; ts_axis.v's tuser, tlast, tid, tdest); 0: none
+    parameter integer SIDE_W = 0
 ) (
     // in_data {Nz,Ny,Nx, Bz,By,Bx, Tz,Ty,Tx, Az,Ay,Ax}; out_data {A'z, A'y, A'x}, each sQ1.(W-2)
     `TS_CORE_PORTS(12 * W)

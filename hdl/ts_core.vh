@@ -17,7 +17,8 @@
 // A core's stream ports: valid/ready in and out, in_data IN_W_ bits (the registry's
 // block layout: component 0 in the lowest bits; {Nz, Ny, Nx, Az, Ay, Ax} for the
 // formula (9) cores), out_data {A'z, A'y, A'x}; components sQ1.(W-2); rst
-// synchronous, active high.
+// synchronous, active high; in_side and out_side the core's SIDE_W sideband bits,
+// which leave with their vector (one bit, unused, at SIDE_W = 0).
 `define TS_CORE_PORTS(IN_W_) \
     input  wire               clk, \
     input  wire               rst, \
@@ -26,7 +27,9 @@
     input  wire [(IN_W_)-1:0] in_data, \
     output wire               out_valid, \
     input  wire               out_ready, \
-    output wire [3*W-1:0]     out_data
+    output wire [3*W-1:0]     out_data, \
+    input  wire [(SIDE_W > 0 ? SIDE_W : 1)-1:0] in_side, \
+    output wire [(SIDE_W > 0 ? SIDE_W : 1)-1:0] out_side
 
 // The shell (ts_shell.v) between the ports and the datapath, with its datapath-side
 // wires: `ops` the operand register (stage 1), `res` the result of stage DEPTH_,
@@ -46,9 +49,10 @@
     wire [3*W-1:0] res; \
     wire [2:0] phase; \
     `TS_SHELL_RESULT_DECL \
-    ts_shell #(.IN_W(IN_W_), .OUT_W(3 * W), .DEPTH(DEPTH_), .II(II_)) u_shell ( \
+    ts_shell #(.IN_W(IN_W_), .OUT_W(3 * W), .DEPTH(DEPTH_), .II(II_), .SIDE_W(SIDE_W)) u_shell ( \
         .clk(clk), .rst(rst), .in_valid(in_valid), .in_ready(in_ready), .in_data(in_data), \
         .out_valid(out_valid), .out_ready(out_ready), .out_data(out_data), \
+        .in_side(in_side), .out_side(out_side), \
         .phase(phase), .ops(ops), .res(`TS_SHELL_RESULT) \
     )
 

@@ -19,6 +19,11 @@
 // core's last stage drives one register, not the FIFO's every bank: on the deep
 // cores that fanout put the last choice of the rounding on the slowest path). A vector that arrives while an II > 1 datapath is mid-vector
 // waits in a one-entry skid.
+//
+// Sideband (SIDE_W bits: ts_axis.v's tuser, tlast, tid, tdest) travels with its vector:
+// through the skid and the operand register's load, a line of DEPTH - 1 registers
+// beside the datapath, the result register and the FIFO, in the same word as the
+// result, so it leaves in the same beat. The credit is unchanged.
 module ts_shell #(
     // width of one input vector, bits
     parameter integer IN_W = 96,
@@ -27,7 +32,9 @@ module ts_shell #(
     // register stages from the operand register (1) to the stage that holds the result, >= 2
     parameter integer DEPTH = 8,
     // clock cycles per vector, 1..8
-    parameter integer II = 1
+    parameter integer II = 1,
+    // sideband bits carried with each vector, unchanged; 0: none (in_side ignored, out_side 0)
+    parameter integer SIDE_W = 0
 ) (
     input  wire             clk,
     input  wire             rst,        // synchronous, active high
@@ -37,6 +44,8 @@ module ts_shell #(
     output wire             out_valid,
     input  wire             out_ready,
     output wire [OUT_W-1:0] out_data,
+    input  wire [(SIDE_W > 0 ? SIDE_W : 1)-1:0] in_side,   // with in_data
+    output wire [(SIDE_W > 0 ? SIDE_W : 1)-1:0] out_side,  // with out_data, in the same beat
     // ---- the datapath's side -----------------------------------------------------------------
     output wire [      2:0] phase,      // cycle of the current vector within its II cycles
     output wire [ IN_W-1:0] ops,        // stage 1: the operand register
@@ -52,9 +61,9 @@ module ts_shell #(
     localparam integer CAP = (1 << MEM_AW) + 1;
 
     generate
-        if (IN_W < 1 || OUT_W < 1 || DEPTH < 2 || II < 1 || II > 8) begin : g_bad_params
-            initial $fatal(1, "ts_shell: IN_W=%0d OUT_W=%0d DEPTH=%0d II=%0d: expected widths >= 1, DEPTH >= 2, II 1..8",
-                           IN_W, OUT_W, DEPTH, II);
+        if (IN_W < 1 || OUT_W < 1 || DEPTH < 2 || II < 1 || II > 8 || SIDE_W < 0) begin : g_bad_params
+            initial $fatal(1, "ts_shell: IN_W=%0d OUT_W=%0d DEPTH=%0d II=%0d SIDE_W=%0d: expected widths >= 1, DEPTH >= 2, II 1..8, SIDE_W >= 0",
+                           IN_W, OUT_W, DEPTH, II, SIDE_W);
         end
     endgenerate
 
@@ -114,22 +123,59 @@ module ts_shell #(
     end
     wire push = valid_q[STAGES];
 
+    // ---- sideband: loaded with the operands, delayed to the result register's edge -----------------
+    localparam integer SIDE_BITS = SIDE_W > 0 ? SIDE_W : 1;
+    localparam integer WORD_W = OUT_W + SIDE_W;  // a FIFO word: {sideband, result}
+    wire [WORD_W-1:0] word_in;
+    wire [WORD_W-1:0] word_out;
+    generate
+        if (SIDE_W > 0) begin : g_side
+            reg [SIDE_W-1:0] side_skid_q;
+            reg [SIDE_W-1:0] side_ops_q;  // stage 1, beside the operand register
+            // stages 2 .. DEPTH, stage k + 2 in bits [k*SIDE_W +: SIDE_W], so the top goes
+            // with res (one vector of flip-flops, not a memory: every word moves every cycle)
+            localparam integer LINE_W = SIDE_W * (DEPTH - 1);
+            reg [LINE_W-1:0] side_line_q;
+            reg [SIDE_W-1:0] side_res_q;
+            always @(posedge clk) begin
+                if (!skid_valid_q) side_skid_q <= in_side;
+                if (ops_load) side_ops_q <= skid_valid_q ? side_skid_q : in_side;
+                side_res_q <= side_line_q[LINE_W-SIDE_W+:SIDE_W];
+            end
+            if (LINE_W > SIDE_W) begin : g_line
+                always @(posedge clk) side_line_q <= {side_line_q[LINE_W-SIDE_W-1:0], side_ops_q};
+            end else begin : g_one
+                always @(posedge clk) side_line_q <= side_ops_q;
+            end
+            assign word_in = {side_res_q, res_q};
+            assign out_side = word_out[OUT_W+:SIDE_W];
+        end else begin : g_no_side
+            // Waiver: without sideband the port is there for a uniform interface only.
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire unused_side = ^in_side;
+            /* verilator lint_on UNUSEDSIGNAL */
+            assign word_in = res_q;
+            assign out_side = {SIDE_BITS{1'b0}};
+        end
+    endgenerate
+    assign out_data = word_out[OUT_W-1:0];
+
     wire fifo_credit_valid;
 `ifdef FORMAL
     wire [MEM_AW+2:0] f_fifo_words;  // words the FIFO holds (its own count, checked there)
 `endif
     // ---- output FIFO ----------------------------------------------------------------------------------
     ts_fifo #(
-        .DATA_W   (OUT_W),
+        .DATA_W   (WORD_W),
         .ADDR_BITS(MEM_AW)
     ) u_fifo (
         .clk      (clk),
         .rst      (rst),
         .push     (push),
-        .din      (res_q),
+        .din      (word_in),
         .out_valid(out_valid),
         .out_ready(out_ready),
-        .out_data (out_data),
+        .out_data (word_out),
         .credit_valid(fifo_credit_valid)
 `ifdef FORMAL
         , .f_words(f_fifo_words)
@@ -194,15 +240,21 @@ module ts_shell #(
     localparam integer CNT_W = $clog2(CAP + 2);
     wire [CNT_W-1:0] f_inflight;
     wire [`TS_FORMAL_LATENCY_BOUND:1] f_accepted;
+    wire f_watching;  // the checker watches one vector, picked by the solver (TS_FORMAL_WATCH)
+    wire [CNT_W-1:0] f_watched_ahead;  // its place among the vectors inside (1: the next read)
+    wire [SIDE_BITS-1:0] f_watched_side;  // its sideband, as it came in
     ts_stream_contract #(
-        .OUT_W       (OUT_W),
+        .OUT_W       (WORD_W),
+        .SIDE_W      (SIDE_W),
         .II          (II),
         .CAPACITY    (CAP),
         .LATENCY     (`TS_FORMAL_LATENCY_BOUND),
         .FIRST_ACCEPT(2)
     ) u_contract (
-        .clk(clk), .rst(rst), .in_valid(in_valid), .in_ready(in_ready), .out_valid(out_valid),
-        .out_ready(out_ready), .out_data(out_data), .inflight(f_inflight), .accepted(f_accepted)
+        .clk(clk), .rst(rst), .in_valid(in_valid), .in_ready(in_ready), .in_side(in_side),
+        .out_valid(out_valid), .out_ready(out_ready), .out_data(word_out), .out_side(out_side),
+        .inflight(f_inflight), .accepted(f_accepted), .watching(f_watching), .watched_ahead(f_watched_ahead),
+        .watched_side(f_watched_side)
     );
 
     function automatic [CNT_W-1:0] f_ones(input [STAGES-1:0] bits);
@@ -245,6 +297,13 @@ module ts_shell #(
                 at_the_head : assert (f_fifo_words == f_accepted[STAGES+1]);
             end
 `endif
+`ifdef TS_FORMAL_SIDEBAND
+            // the watched vector's sideband is beside it wherever it is (for induction)
+            if (f_watching && f_watched_ahead == f_inflight && skid_valid_q)
+                side_in_skid : assert (g_side.side_skid_q == f_watched_side);
+            if (f_watching && f_watched_ahead == 1 && f_fifo_words == 1)
+                side_at_head : assert (out_side == f_watched_side);
+`endif
 `ifdef TS_FORMAL_FULL_RATE
             // at full rate an II > 1 core takes a vector into the skid, never straight in:
             // acceptance and the operand register's load alternate
@@ -252,6 +311,25 @@ module ts_shell #(
 `endif
         end
     end
+`ifdef TS_FORMAL_SIDEBAND
+    // a vector at stage s has the FIFO's words and the valid stages from s up ahead of
+    // it (itself included): the watched one's sideband is the line's at s
+    genvar f_s;
+    generate
+        if (SIDE_W > 0) begin : g_f_side
+            wire [CNT_W-1:0] ahead_of[1:STAGES+1];  // vectors from stage s on, with the FIFO's
+            assign ahead_of[STAGES+1] = f_fifo_words[CNT_W-1:0];
+            for (f_s = 1; f_s <= STAGES; f_s = f_s + 1) begin : g_stage
+                assign ahead_of[f_s] = ahead_of[f_s+1] + valid_q[f_s];
+                wire at = f_watching && valid_q[f_s] && !rst && f_past && ahead_of[f_s] == f_watched_ahead;
+                wire [SIDE_W-1:0] held = (f_s == 1) ? g_side.side_ops_q
+                                       : (f_s == STAGES) ? g_side.side_res_q
+                                       : g_side.side_line_q[(f_s == 1 || f_s == STAGES ? 0 : f_s - 2)*SIDE_W+:SIDE_W];
+                always @(*) if (at) assert (held == f_watched_side);  // side_at_stage
+            end
+        end
+    endgenerate
+`endif
 `endif
 endmodule
 

@@ -9,11 +9,18 @@ Each proof elaborates the *whole core* at a format set with TS_FORMAL_FREE_RESUL
 the shell then takes a result word that may be anything in every cycle (ts_core.vh),
 so the proof holds whatever the datapath computes, and the dead datapath drops out.
 
-Three tasks per core:
-  contract  hold under backpressure, no phantom output, capacity; inputs, the sink
-            and rst all free (resets of one cycle, mid-stream, included)
+Four tasks per core:
+  contract  hold under backpressure (of the result and its sideband), no phantom
+            output, capacity; inputs, the sink and rst all free (resets of one cycle,
+            mid-stream, included)
   latency   the sink always ready: every vector leaves within the registry's latency
   rate      the sink always ready, inputs always valid: one acceptance every II cycles
+  sideband  the sink always ready: a vector's sideband (hdl/ts_shell.v, SIDEBAND_BITS
+            of it, free values) leaves with that vector, unchanged
+
+The contract and sideband tasks build the core with SIDEBAND_BITS of sideband (the
+AXI face's tuser, tlast, tid, tdest: hdl/ts_axis.v); the shell never looks at its
+values, so a proof for free values of a few bits holds for any width.
 
 What the cores compute is not proven here: each equals the bit-exact model in
 simulation (the regression) and at gate level (``make gate``). A bounded check that
@@ -44,9 +51,21 @@ CONTRACT = FORMAL / "ts_stream_contract.v"
 #: task name: (the defines that select its assumptions, what it proves)
 TASKS: dict[str, tuple[tuple[str, ...], str]] = {
     "contract": ((), "hold, no phantom output, capacity; inputs and reset free"),
-    "latency": (("TS_FORMAL_SINK_READY", "TS_FORMAL_LATENCY"), "every vector out within its latency, sink ready"),
+    "latency": (
+        ("TS_FORMAL_SINK_READY", "TS_FORMAL_LATENCY", "TS_FORMAL_WATCH"),
+        "every vector out within its latency, sink ready",
+    ),
     "rate": (("TS_FORMAL_SINK_READY", "TS_FORMAL_FULL_RATE"), "one acceptance per II cycles at full rate"),
+    # (with the latency's invariants, which pin every stage's valid bit to the history of
+    # acceptances at II = 1: without them the deep cores' induction took minutes)
+    "sideband": (
+        ("TS_FORMAL_SINK_READY", "TS_FORMAL_LATENCY", "TS_FORMAL_WATCH", "TS_FORMAL_SIDEBAND"),
+        "a vector's sideband leaves with it, unchanged, sink ready",
+    ),
 }
+#: the tasks that build the core with sideband, and its bits there
+SIDEBAND_TASKS = ("contract", "sideband")
+SIDEBAND_BITS = 3
 
 
 class FormalError(RuntimeError):
@@ -77,7 +96,7 @@ def depth_for(task: str, design: Design) -> int:
     whole vector's trip."""
     if task == "latency" and design.cycles_per_vector > 1:
         return design.latency + 5
-    return {"contract": 4, "latency": 4, "rate": 6}[task]
+    return {"contract": 4, "latency": 4, "rate": 6, "sideband": 6}[task]
 
 
 def _sby(mode: str, depth: int, script: list[str], files: list[Path], work: Path) -> str:
@@ -110,6 +129,8 @@ def sby_text(design: Design, spec: Spec, task: str, depth: int, work: Path) -> s
     sources = [CONTRACT, *(HDL / f for f in design.sources)]
     files = [*sources, *_includes(spec)]
     sets = _params(design, spec, design.top, files)
+    if task in SIDEBAND_TASKS:
+        sets.append(f"chparam -set SIDE_W {SIDEBAND_BITS} {design.top}")
     # the latency bound proven is the registry's; the shell takes a free result (ts_core.vh)
     defines = [*(f"-D{d}" for d in TASKS[task][0]), f"-DTS_FORMAL_LATENCY_BOUND={design.latency}"]
     defines.append("-DTS_FORMAL_FREE_RESULT")

@@ -58,6 +58,54 @@ class Limits:
 
 
 @dataclass(frozen=True)
+class Sideband:
+    """The AXI4-Stream sideband hdl/ts_axis.v carries with each vector: tuser, tid and
+    tdest bits (0: the signal is absent) and whether tlast is carried. It travels as
+    one word, {tdest, tid, tuser, tlast}, through the core's shell (SIDE_W bits)."""
+
+    user: int = 0
+    last: bool = False
+    id: int = 0
+    dest: int = 0
+
+    @property
+    def width(self) -> int:
+        """The shell's SIDE_W: bits carried beside each vector."""
+        return self.user + int(self.last) + self.id + self.dest
+
+    def params(self) -> dict[str, int]:
+        """ts_axis's sideband parameters."""
+        return {"USER_W": self.user, "LAST_EN": int(self.last), "ID_W": self.id, "DEST_W": self.dest}
+
+    @property
+    def text(self) -> str:
+        """``user=2,last=1,id=3,dest=2``, or ``none`` (what :meth:`parse` reads)."""
+        if not self.width:
+            return "none"
+        return f"user={self.user},last={int(self.last)},id={self.id},dest={self.dest}"
+
+    @classmethod
+    def parse(cls, text: str) -> Sideband:
+        """``user=2,last=1,id=3,dest=2`` (any subset) or ``none``; ValueError naming the
+        part that is not."""
+        if text.strip() in ("", "none"):
+            return cls()
+        fields: dict[str, int] = {}
+        for part in text.split(","):
+            key, _, value = part.partition("=")
+            if key.strip() not in ("user", "last", "id", "dest") or not value.strip().isdigit():
+                raise ValueError(f"sideband {text!r}: {part!r}: expected user=BITS, last=0|1, id=BITS, dest=BITS")
+            fields[key.strip()] = int(value)
+        if fields.get("last", 0) > 1:
+            raise ValueError(f"sideband {text!r}: last={fields['last']}: expected 0 or 1")
+        return cls(fields.get("user", 0), bool(fields.get("last", 0)), fields.get("id", 0), fields.get("dest", 0))
+
+
+#: ts_axis's tdata lanes: a component in 8 * ceil(W / 8) bits
+LANE_BITS = 8
+
+
+@dataclass(frozen=True)
 class Design:
     """One core: its RTL, its stream layout, its model and its tests."""
 
@@ -116,6 +164,31 @@ class Design:
 
     def out_width(self, spec: Spec) -> int:
         return 3 * spec.width
+
+    @property
+    def capacity(self) -> int:
+        """Vectors the core may hold (accepted, not yet read) at the default formats: the
+        shell's credit (hdl/ts_shell.v's CAP), from its depth, latency - 1 - II there."""
+        depth = self.latency - 1 - self.cycles_per_vector
+        in_flight = (depth + 2 + self.cycles_per_vector - 1) // self.cycles_per_vector + 3
+        return (1 << (in_flight - 1).bit_length()) + 1
+
+    # ---- the AXI4-Stream face (hdl/ts_axis.v) ------------------------------------------------------------
+    def axis_lane(self, spec: Spec) -> int:
+        """Bits of one component's byte-aligned tdata lane."""
+        return LANE_BITS * -(-spec.width // LANE_BITS)
+
+    def axis_in_width(self, spec: Spec) -> int:
+        """s_axis_tdata's bits: a lane per component, the one-bit blocks in byte lanes above."""
+        return self.components * self.axis_lane(spec) + LANE_BITS * -(-self.flag_bits // LANE_BITS)
+
+    def axis_out_width(self, spec: Spec) -> int:
+        """m_axis_tdata's bits: A'x, A'y, A'z a lane each, sign-extended."""
+        return 3 * self.axis_lane(spec)
+
+    def axis_params(self, spec: Spec, images: dict[str, Path], sideband: Sideband) -> dict[str, object]:
+        """ts_axis's parameters for this core at ``spec`` with ``sideband``."""
+        return {"CORE": self.top, **self.hdl_params(spec, images), **sideband.params()}
 
     # ---- formats ------------------------------------------------------------------------------------
     def check(self, spec: Spec) -> None:
@@ -447,15 +520,21 @@ def cores_tested_by(testbench: str) -> list[str]:
 def limit_defines() -> str:
     """The formats each top module accepts, as Verilog defines for the generated include:
     ``TS_LIMITS_<TOP>`` holds ts_formats' limit parameters (hdl/ts_formats.v, the cores'
-    elaboration check); the CLI reads :meth:`Design.check`; both from :class:`Limits`."""
-    lines = ["// the formats each core accepts (tanspace/registry.py)"]
-    seen: dict[str, Limits] = {}
+    elaboration check); the CLI reads :meth:`Design.check`; both from :class:`Limits`.
+    ``TS_COMPONENTS_<TOP>`` and ``TS_FLAGS_<TOP>``: its input vector's W-bit components
+    and one-bit blocks (hdl/ts_axis.v lays its lanes out from them)."""
+    lines = ["// the formats each core accepts, and its input blocks (tanspace/registry.py)"]
+    seen: dict[str, Design] = {}
     for d in DESIGNS.values():
         if d.top in seen:
-            if seen[d.top] != d.limits:
+            if seen[d.top].limits != d.limits:
                 raise ValueError(f"{d.name}: its top {d.top} is listed with other limits too")
+            if seen[d.top].blocks != d.blocks:
+                raise ValueError(f"{d.name}: its top {d.top} is listed with other blocks too")
             continue
-        seen[d.top] = d.limits
+        seen[d.top] = d
+        lines.append(f"`define TS_COMPONENTS_{d.top.upper()} {d.components}")
+        lines.append(f"`define TS_FLAGS_{d.top.upper()} {d.flag_bits}")
         g_hi = "W - 2" if d.limits.guard[1] is None else str(d.limits.guard[1])
         rom_max = d.limits.rom_word_bits_max or 0  # 0: no limit of the core's own
         lines.append(

@@ -5,10 +5,15 @@ import here, so collecting the regression stays cheap."""
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from tanspace.registry import Sideband
 
 
-def run_regression(sim: str, variant: str, spec_name: str) -> None:
-    """Run ``variant``'s testbench; a failure raises with the first failing test's message."""
+def run_regression(sim: str, variant: str, spec_name: str, sideband: Sideband | None = None) -> None:
+    """Run ``variant``'s testbench (with ``sideband``: tb.test_axis through its AXI4-Stream
+    face); a failure raises with the first failing test's message."""
     from tanspace.model.spec import parse_spec
     from tanspace.registry import get_design
     from tanspace.sim.build import run_testbench
@@ -20,6 +25,7 @@ def run_regression(sim: str, variant: str, spec_name: str) -> None:
         parse_spec(spec_name),
         seed=seed,
         extra_env={"TS_VECTORS": os.environ.get("TS_VECTORS", "3000")},
+        sideband=sideband,
     )
 
 

@@ -1,6 +1,7 @@
 """The batch path: its stimulus and output codecs against plain Python integers, and
 the batch testbench on both simulators (its Verilator harness and its Icarus file
-tasks) under gaps and backpressure, with a stimulus file of the wrong length."""
+tasks) under gaps and backpressure, through the cores' own ports and their AXI4-Stream
+face, with a stimulus file of the wrong length."""
 
 import subprocess
 
@@ -11,7 +12,15 @@ from tanspace.model.spec import DEFAULT, Spec
 from tanspace.registry import BLOCK_COMPONENTS, DESIGNS, role
 from tanspace.sim.batch import BatchSim, Traffic
 from tanspace.sim.toolchain import verilator_env
-from tanspace.sim.words import WordError, decode_hex, input_bytes, input_words
+from tanspace.sim.words import (
+    WordError,
+    axis_components,
+    axis_input_bytes,
+    axis_output_bytes,
+    decode_hex,
+    input_bytes,
+    input_words,
+)
 
 
 def _vectors(design, spec, m, rng):
@@ -57,6 +66,33 @@ def test_gaps_and_backpressure_keep_every_vector(sim, name):
     vectors = _vectors(design, spec, 3000, np.random.default_rng(9))
     res = BatchSim(design, spec, sim).run(vectors, Traffic(gap=30, backpressure=40, seed=5), chunk=1000, jobs=2)
     np.testing.assert_equal(res.outputs, design.outputs(vectors, spec))  # in order, none lost
+
+
+@pytest.mark.sim
+@pytest.mark.parametrize("sim", ["icarus", "verilator"])
+@pytest.mark.parametrize("name", ["fig2", "robust", "tbn"])
+def test_the_axi_face_gives_the_cores_outputs(sim, name):
+    """Through hdl/ts_axis.v (its lanes, its flag lane, its reset) the batch path gets
+    every output of the core, in order, under gaps and backpressure."""
+    design, spec = DESIGNS[name], Spec()
+    vectors = _vectors(design, spec, 2000, np.random.default_rng(11))
+    res = BatchSim(design, spec, sim, face="axis").run(vectors, Traffic(gap=30, backpressure=40, seed=6), jobs=1)
+    np.testing.assert_equal(res.outputs, design.outputs(vectors, spec))
+
+
+def test_axi_lanes_are_sign_extended_components_lowest_first():
+    design, rng = DESIGNS["robust"], np.random.default_rng(5)
+    vectors = _vectors(design, DEFAULT, 30, rng)
+    beats = axis_input_bytes(vectors, design, DEFAULT)
+    lane = design.axis_lane(DEFAULT)
+    assert beats.shape == (30, design.axis_in_width(DEFAULT) // 8)
+    comps = np.concatenate([vectors["A"], vectors["N"]], axis=1)
+    for k in range(6):
+        word = [int.from_bytes(bytes(b[k * lane // 8 : (k + 1) * lane // 8]), "little", signed=True) for b in beats]
+        np.testing.assert_equal(word, comps[:, k])
+    np.testing.assert_equal(beats[:, -1], vectors["axis"])  # the flag lane above them
+    beats_out = axis_output_bytes(comps[:, :3], design, DEFAULT)
+    np.testing.assert_equal(axis_components(beats_out, DEFAULT, lane), comps[:, :3])
 
 
 @pytest.mark.sim

@@ -82,8 +82,10 @@ def run_vectors(
     raw: bool = False,
     sim: str = "verilator",
     log=print,
+    face: str = "core",
 ) -> dict[str, float]:
-    """Run IN through ``engine`` (``model`` or ``rtl``), write OUT; return timings."""
+    """Run IN through ``engine`` (``model`` or ``rtl``; ``face``: the RTL's ports, its own or
+    its AXI4-Stream face), write OUT; return timings."""
     check_paths(in_path, out_path)
     rows = load_rows(in_path, variant)
     try:
@@ -100,7 +102,7 @@ def run_vectors(
         from tanspace.progress import Progress
         from tanspace.sim.batch import BatchSim
 
-        batch = BatchSim(variant, spec, sim, log=log)
+        batch = BatchSim(variant, spec, sim, log=log, face=face)
         bar = Progress(f"{len(rows):,} vectors through {variant.name} on {sim}", len(rows))
         # runs of at most 256k vectors, so the bar moves (a run costs about 0.1 s to start)
         result = batch.run(vectors, chunk=1 << 18, progress=bar.advance, log=log)

@@ -496,8 +496,10 @@ def render_scene(
     out_dir: Path,
     log=print,
     extra: dict[str, object] | None = None,
+    face: str = "core",
 ) -> dict[str, object]:
-    """Render the prepared ``scene`` through ``variant``'s RTL beside the references,
+    """Render the prepared ``scene`` through ``variant``'s RTL (``face``: its own ports or
+    its AXI4-Stream face) beside the references,
     in row bands (BAND_WORKERS at a time, each band's RTL run beside its references;
     the images are compressed band by band as they come, in order); write the scene
     folder ``out_dir`` (its images, stats.json with ``extra`` added, stats.md)."""
@@ -510,7 +512,7 @@ def render_scene(
     totals = _Totals(images, thumb_step((height, width)))  # compare.png's panels: every k-th row and column
     band_rows = bands[0][1] - bands[0][0]
     bar = Progress(f"{name}: {len(bands)} band(s) of {width}x{band_rows} through {variant.name} on {sim}", height)
-    batch = BatchSim(variant, spec, sim, log=log)  # a first build takes 15-25 s: it says so
+    batch = BatchSim(variant, spec, sim, log=log, face=face)  # a first build takes 15-25 s: it says so
 
     # the scene folder appears complete or not at all: written beside its place, then
     # swapped in (an interrupted run leaves no half-written folder, only the old one)
@@ -538,6 +540,7 @@ def render_scene(
             "scene": name,
             "variant": variant.name,
             "sim": sim,
+            "face": face,
             "width": width,
             "height": height,
             **totals.stats(),

@@ -24,7 +24,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
-from tanspace.registry import Design, get_design, role, variant_help
+from tanspace.registry import Design, Sideband, get_design, role, variant_help
 from tanspace.sim.generated import BUILD, HDL, ROOT, generated
 from tanspace.sim.toolchain import VERILATOR_BUILD_ARGS, VERILATOR_COVERAGE_ARGS, ToolchainError, use
 
@@ -38,6 +38,8 @@ def rom_files(variant: Design, spec: Spec) -> list[Path]:
 # each bench's functional coverage, written in its build folder (tb.coverage)
 FUNCOV = "funcov.json"
 FUNCOV_XML = "funcov.xml"  # the bench's cocotb-coverage database, beside FUNCOV
+AXIS_TOP = "ts_axis"  # hdl/ts_axis.v: any core behind AXI4-Stream ports
+AXIS_BENCH = "tb.test_axis"  # its cocotbext-axi bench
 
 
 def hdl_params(variant: Design, spec: Spec) -> dict[str, object]:
@@ -128,11 +130,13 @@ def run_testbench(
     testcase: str | None = None,
     module: str | None = None,
     extra_env: dict[str, str] | None = None,
+    sideband: Sideband | None = None,
 ) -> Path:
     """Build (if its sources changed) and run ``variant``'s cocotb test module (or
     ``module``) on ``sim``, with cocotb's seed ``seed`` (default: fixed per variant and
-    format set); return the results file. Raises TestbenchFailed naming the
-    first failing test."""
+    format set); return the results file. With ``sideband``, the core behind its
+    AXI4-Stream face (hdl/ts_axis.v) carrying that sideband, and tb.test_axis. Raises
+    TestbenchFailed naming the first failing test."""
     from cocotb_test.simulator import Icarus, Verilator
 
     use(sim)
@@ -141,6 +145,8 @@ def run_testbench(
         seed = zlib.crc32(f"{variant.name}/{spec.tag}".encode()) & 0x7FFFFFFF
     _, inc_dir = generated(spec)
     kind = "cocotb-waves" if waves else ("cocotb-cov" if coverage else "cocotb")
+    if sideband is not None:
+        kind += f"-axis-sb{sideband.width}"
     bdir = build_dir(sim, variant, spec, kind)
     bdir.mkdir(parents=True, exist_ok=True)
     # the bench rewrites its functional coverage; an old file must not stand for this run
@@ -160,12 +166,23 @@ def run_testbench(
         "COCOTB_TRUST_INERTIAL_WRITES": "1",
         **(extra_env or {}),
     }
+    top, sources, params = variant.top, [str(HDL / f) for f in variant.sources], hdl_params(variant, spec)
+    if sideband is not None:
+        top, sources = AXIS_TOP, [*sources, str(HDL / f"{AXIS_TOP}.v")]
+        roms, _ = generated(spec)
+        axis = variant.axis_params(spec, roms, sideband)
+        params = {k: (f'"{v}"' if isinstance(v, str) else v) for k, v in axis.items()}
+        module = module or AXIS_BENCH
+        env["TS_SIDEBAND"] = sideband.text
+        # cocotbext-axi writes right after the clock edge it samples: its writes take
+        # effect as scheduled writes, not at once
+        env["COCOTB_TRUST_INERTIAL_WRITES"] = "0"
     kwargs = dict(
-        toplevel=variant.top,
+        toplevel=top,
         module=module or variant.testbench,
-        verilog_sources=[str(HDL / f) for f in variant.sources],
+        verilog_sources=sources,
         includes=[str(inc_dir), str(HDL)],
-        parameters=hdl_params(variant, spec),
+        parameters=params,
         sim_build=str(bdir),
         # the test modules are tb.<name>: the repository root goes on the simulator's path
         python_search=[str(ROOT)],

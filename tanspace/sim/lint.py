@@ -1,5 +1,6 @@
 """``make lint``: Verilator ``--lint-only -Wall`` on every datapath at every
-regression format set and at the wide format (its split products), and on its ECP5
+regression format set and at the wide format (its split products), behind its
+AXI4-Stream face (hdl/ts_axis.v, with and without sideband), and on its ECP5
 synthesis path (``TS_ECP5``: the instantiated MULT18X18D and DP16KD) at the default
 and the wide one (a gate: any warning fails), then ruff on the Python.
 
@@ -17,8 +18,8 @@ from concurrent.futures import ThreadPoolExecutor
 
 from tanspace import procs
 from tanspace.model.spec import DEFAULT, NAMED, WIDE
-from tanspace.registry import DESIGNS
-from tanspace.sim.build import BUILD, HDL, ROOT, generated, hdl_params
+from tanspace.registry import DESIGNS, Sideband
+from tanspace.sim.build import AXIS_TOP, BUILD, HDL, ROOT, generated, hdl_params
 from tanspace.sim.toolchain import ToolchainError, use_verilator, verilator_env
 from tanspace.synth.gate import ECP5_MODELS as ECP5
 
@@ -39,27 +40,37 @@ def rtl_lints() -> list[Lint]:
             cmd += ["-DTS_ECP5", str(ECP5 / "lint.vlt"), str(ECP5 / "MULT18X18D.v"), str(ECP5 / "DP16KD.v")]
         cmd += [f"-G{k}={v}" for k, v in hdl_params(variant, spec).items()] + [str(HDL / f) for f in variant.sources]
         lints.append((cmd, variant.top, name))
+    # the AXI4-Stream face around each core, with every sideband signal and with none
+    images, inc_dir = generated(DEFAULT)
+    for variant in DESIGNS.values():
+        for sideband in (Sideband(user=2, last=True, id=3, dest=2), Sideband()):
+            params = variant.axis_params(DEFAULT, images, sideband)
+            cmd = ["verilator", "--lint-only", "-Wall", f"-I{inc_dir}", f"-I{HDL}", "--top-module", AXIS_TOP]
+            cmd += [f"-G{k}=" + (f'"{v}"' if isinstance(v, str) else str(v)) for k, v in params.items()]
+            cmd += [str(HDL / f) for f in (*variant.sources, f"{AXIS_TOP}.v")]
+            lints.append((cmd, AXIS_TOP, f"{variant.name} sb{sideband.width}"))
     return lints
 
 
 def batch_lints() -> list[Lint]:
     """The batch testbench (tanspace/sim/ts_batch_tb.v) with each core's generated
     wrapper, at the default formats."""
-    from tanspace.sim.batch import BATCH_TB, MAX_VECTORS, dut_wrapper
+    from tanspace.sim.batch import BATCH_TB, FACES, MAX_VECTORS, dut_wrapper
 
     spec = DEFAULT
     _, inc_dir = generated(spec)
     lints = []
-    for variant in DESIGNS.values():
-        wrapper = BUILD / "lint" / variant.name / "ts_batch_dut.v"
+    for variant, face in ((v, f) for v in DESIGNS.values() for f in FACES):
+        wrapper = BUILD / "lint" / variant.name / face / "ts_batch_dut.v"
         wrapper.parent.mkdir(parents=True, exist_ok=True)
-        wrapper.write_text(dut_wrapper(variant, spec))
+        wrapper.write_text(dut_wrapper(variant, spec, face=face))
         # as batch.py builds it: the Verilator branch, its clock from the C++ harness, no --timing
         cmd = ["verilator", "--lint-only", "-Wall", "--no-timing", f"-I{inc_dir}", f"-I{HDL}"]
         widths = {"IN_W": variant.in_width(spec), "OUT_W": variant.out_width(spec), "MAX_VECTORS": MAX_VECTORS}
         cmd += ["--top-module", "ts_batch_tb", *(f"-G{k}={v}" for k, v in widths.items())]
-        cmd += [str(HDL / f) for f in variant.sources] + [str(wrapper), str(BATCH_TB)]
-        lints.append((cmd, "ts_batch_tb", variant.name))
+        sources = [*variant.sources, f"{AXIS_TOP}.v"] if face == "axis" else variant.sources
+        cmd += [str(HDL / f) for f in sources] + [str(wrapper), str(BATCH_TB)]
+        lints.append((cmd, "ts_batch_tb", f"{variant.name}/{face}"))
     return lints
 
 
@@ -76,7 +87,7 @@ def lint_rtl() -> int:
     failures = 0
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
         for (_, what, form), out, ok in pool.map(run, rtl_lints() + batch_lints()):
-            print(f"lint {what:14s} {form:12s} {'clean' if ok else 'FAILED'}", flush=True)
+            print(f"lint {what:14s} {form:20s} {'clean' if ok else 'FAILED'}", flush=True)
             if not ok:
                 print("\n".join(out[:40]))
             failures += not ok

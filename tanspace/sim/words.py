@@ -119,3 +119,51 @@ def decode_hex(text: bytes, count: int, width: int) -> np.ndarray:
             part |= limbs[:, j + 1] << np.uint64(64 - off)
         comps[:, c] = (part & mask).view(np.int64)
     return (comps ^ half) - half  # two's complement of width bits
+
+
+# ---- the AXI4-Stream face (hdl/ts_axis.v): byte-aligned lanes, AXI byte order ----------------------------
+
+
+def lane_bytes(codes: np.ndarray, lane_bits: int) -> np.ndarray:
+    """Signed codes (M, C) as C lanes of ``lane_bits`` bits each, two's complement
+    (sign-extended), in AXI byte order: uint8 (M, C * lane_bits / 8), byte 0 holding
+    tdata[7:0] (lane 0's lowest byte)."""
+    codes = np.asarray(codes, dtype=np.int64)
+    nb = lane_bits // 8
+    if nb * 8 != lane_bits or nb > 8:
+        raise ValueError(f"lane of {lane_bits} bits: expected a multiple of 8 up to 64")
+    little = codes.astype("<i8").view(np.uint8).reshape(len(codes), codes.shape[1], 8)[:, :, :nb]
+    return np.ascontiguousarray(little).reshape(len(codes), -1)
+
+
+def axis_input_bytes(vectors: Vectors, design: Design, spec: Spec) -> np.ndarray:
+    """The s_axis_tdata beats of ``vectors``: uint8 (M, axis_in_width / 8), AXI byte
+    order: the components of the blocks in order, one sign-extended lane each, then the
+    one-bit blocks, bit 0 of the byte lane above them first."""
+    lane = design.axis_lane(spec)
+    comps = [np.asarray(vectors[b], dtype=np.int64).reshape(-1, BLOCK_COMPONENTS[b])
+             for b in design.blocks if BLOCK_COMPONENTS[b]]
+    out = [lane_bytes(np.concatenate(comps, axis=1), lane)]
+    flags = [np.asarray(vectors[b], dtype=np.int64).reshape(-1) & 1 for b in design.blocks if not BLOCK_COMPONENTS[b]]
+    if flags:
+        word = sum(f << k for k, f in enumerate(flags))
+        out.append(lane_bytes(word.reshape(-1, 1), 64)[:, : -(-len(flags) // 8)])
+    return np.concatenate(out, axis=1)
+
+
+def axis_output_bytes(out_q: np.ndarray, design: Design, spec: Spec) -> np.ndarray:
+    """The m_axis_tdata beats the core writes for A' rows (int64 (M, 3) sQ1.FI):
+    uint8 (M, axis_out_width / 8), each component sign-extended in its lane."""
+    return lane_bytes(out_q, design.axis_lane(spec))
+
+
+def axis_components(beats: np.ndarray, spec: Spec, lane_bits: int, count: int = 3) -> np.ndarray:
+    """m_axis_tdata beats (uint8 (M, count * lane_bits / 8), AXI byte order) back to
+    int64 (M, count) components: each lane's low W bits, signed."""
+    nb = lane_bits // 8
+    b = np.asarray(beats, dtype=np.uint8).reshape(len(beats), count, nb)
+    padded = np.zeros((len(b), count, 8), dtype=np.uint8)
+    padded[:, :, :nb] = b
+    raw = padded.view("<u8").reshape(len(b), count)
+    mask, half = np.uint64((1 << spec.width) - 1), np.int64(1 << (spec.width - 1))
+    return ((raw & mask).view(np.int64) ^ half) - half
