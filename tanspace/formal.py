@@ -194,8 +194,7 @@ def _say(p: Proof) -> None:
     )
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--variant", action="append", choices=sorted(DESIGNS), help="one core (repeatable); default all")
     ap.add_argument("--task", action="append", choices=list(TASKS), help="one task (repeatable); default all")
     ap.add_argument("--spec", default=DEFAULT_NAME, choices=sorted(NAMED), help=f"format set (default: {DEFAULT_NAME})")
@@ -203,7 +202,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument(
         "--latency", type=int_at_least(1), default=None, help="prove this latency instead of the registry's"
     )
-    args = ap.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> int:
     try:
         _tool("yowasp-sby")
     except FormalError as exc:

@@ -538,11 +538,12 @@ def run_check(check: str, tree: Path, log) -> bool:
     return res.returncode == 0
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--only", help="run the mutants whose name contains this text")
     ap.add_argument("--list", action="store_true", help="list the mutants and stop")
-    args = ap.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> int:
     mutants = [m for m in MUTANTS if not args.only or args.only in m.name]
     if not mutants:
         print(

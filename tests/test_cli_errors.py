@@ -4,7 +4,7 @@
 import numpy as np
 import pytest
 
-from tanspace import cli
+from tanspace.cli import bounds as cli_bounds
 from tanspace.cli import main
 
 
@@ -88,7 +88,7 @@ def test_interrupt_and_internal_error_codes(monkeypatch, capsys, raised, code, l
     def fail(args):
         raise raised
 
-    monkeypatch.setattr(cli, "cmd_bounds", fail)
+    monkeypatch.setattr(cli_bounds, "run", fail)
     got, err = run(capsys, "bounds")
     assert got == code and line in err
 

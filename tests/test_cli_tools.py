@@ -1,6 +1,6 @@
-"""Every make target's tool behind a `tanspace` verb: each verb reaches its tool's
-entry point, the verb's options go to the tool's own parser, and a bad option is
-one line and exit 2."""
+"""Every `tanspace` verb is a row of tanspace.cli.verbs.VERBS: a module with its options
+and its run. Each verb reaches its run, every option of every verb has help, the
+Makefile runs verbs, not modules, and a bad option is one line and exit 2."""
 
 import importlib
 import re
@@ -9,16 +9,33 @@ from pathlib import Path
 
 import pytest
 
-from tanspace.cli import TOOLS, main
+from tanspace.cli import build_parser, main
+from tanspace.cli.verbs import VERBS
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-@pytest.mark.parametrize("verb", list(TOOLS))
-def test_each_verb_reaches_its_tool(verb):
-    module, entry, what = TOOLS[verb]
-    assert callable(getattr(importlib.import_module(module), entry)), f"{verb}: {module}.{entry}"
-    assert what
+@pytest.mark.parametrize("verb", VERBS, ids=lambda v: v.name)
+def test_each_verb_is_a_module_with_its_options_and_its_run(verb):
+    mod = importlib.import_module(verb.module)
+    assert callable(mod.add_arguments) and callable(mod.run), verb.module
+    assert verb.help
+    # the command line's parser runs that module's run: an option added to the module reaches it
+    parsers = build_parser().get_default("verb_parsers")
+    assert parsers[verb.name].get_default("func") is mod.run
+
+
+def test_every_verb_that_names_a_make_target_is_run_by_it():
+    recipes = {}
+    target = None
+    for line in (ROOT / "Makefile").read_text().splitlines():
+        if m := re.match(r"([\w-]+):", line):
+            target = m.group(1)
+        elif line.startswith("\t"):
+            recipes.setdefault(target, []).append(line)
+    for verb in (v for v in VERBS if v.make):
+        lines = recipes.get(verb.make, [])
+        assert any(f"tanspace.cli {verb.name}" in ln for ln in lines), f"make {verb.make} does not run {verb.name}"
 
 
 def test_the_makefile_runs_verbs_not_modules():
@@ -99,27 +116,12 @@ def test_every_option_of_every_verb_says_what_it_is():
     from tanspace.cli import build_parser
 
     sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    assert set(sub.choices) == {v.name for v in VERBS}
     silent = [
         f"{verb} {action.option_strings[0] if action.option_strings else action.dest}"
         for verb, parser in sub.choices.items()
-        if verb not in TOOLS  # the tools' own parsers are checked by their --help
         for action in parser._actions
         if not isinstance(action, argparse._HelpAction) and not action.help
-    ]
-    assert not silent, silent
-
-
-@pytest.mark.parametrize("verb", list(TOOLS))
-def test_every_option_of_each_tool_says_what_it_is(verb, capsys):
-    """The tools' own parsers, read from their --help: an option line with no text after
-    it and no indented line below it has no help."""
-    with pytest.raises(SystemExit):
-        main([verb, "--help"])
-    lines = capsys.readouterr().out.split("options:")[1].splitlines()
-    silent = [
-        line.split()[0]
-        for line, below in zip(lines, [*lines[1:], ""], strict=True)
-        if line.startswith("  -") and len(re.split(r"\s{2,}", line.strip())) < 2 and not below.startswith(" " * 8)
     ]
     assert not silent, silent
 

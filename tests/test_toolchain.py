@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from tanspace import cli
+from tanspace.cli import common as cli
 from tanspace.model.spec import DEFAULT
 from tanspace.registry import CORES, get_design
 from tanspace.sim import generated, toolchain

@@ -9,15 +9,17 @@ dequantised from sQ1.FI. ``--raw`` also writes the int64 words to
 
 from __future__ import annotations
 
+import argparse
 import time
 from pathlib import Path
 
 import numpy as np
 
+from tanspace.cli.common import core_of, face_arg, log, spec_arg
 from tanspace.inputs import InputError, writable_target
 from tanspace.model.fixed import RangeError, dequantize
-from tanspace.model.spec import Spec
-from tanspace.registry import Design
+from tanspace.model.spec import DEFAULT, SPEC_HELP, Spec
+from tanspace.registry import CORES, Design, role, variant_help
 
 
 def check_paths(in_path: Path, out_path: Path) -> None:
@@ -121,3 +123,40 @@ def run_vectors(
 def raw_path(out_path: Path) -> Path:
     name = out_path.name[:-4] if out_path.name.endswith(".npy") else out_path.name
     return out_path.with_name(name + ".raw.npy")
+
+
+VECTORS_SIM = "verilator"  # `tanspace vectors --engine rtl`'s simulator: the batch path's fast one
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("input", type=Path, help="IN.npy, float64 (M, 6): Ax Ay Az Nx Ny Nz")
+    p.add_argument("output", type=Path, help="OUT.npy, float64 (M, 3): A'")
+    p.add_argument(
+        "--engine", choices=("model", "rtl"), default="model", help="the bit-exact model or the RTL (default model)"
+    )
+    p.add_argument("--variant", choices=CORES, default=role("as_drawn").name, help=variant_help(role("as_drawn").name))
+    p.add_argument("--sim", choices=("icarus", "verilator"), help=f"with --engine rtl (default {VECTORS_SIM})")
+    face_arg(p, "with --engine rtl: ")
+    p.add_argument("--spec", type=spec_arg, default=DEFAULT, help=SPEC_HELP)
+    p.add_argument("--raw", action="store_true", help="also write the integer outputs (OUT.raw.npy)")
+
+
+def run(args: argparse.Namespace) -> int:
+    variant = core_of(args)
+    if args.sim is not None and args.engine != "rtl":
+        raise InputError(f"--sim {args.sim} needs --engine rtl (the model runs in NumPy)")
+    if args.face != "core" and args.engine != "rtl":
+        raise InputError(f"--face {args.face} needs --engine rtl (the model has no ports)")
+    sim = args.sim or VECTORS_SIM
+    stats = run_vectors(
+        args.input, args.output, variant, args.spec, args.engine, raw=args.raw, sim=sim, log=log, face=args.face
+    )
+    rate = stats["vectors"] / stats["seconds"] if stats["seconds"] > 0 else float("inf")
+    log(
+        f"{stats['vectors']} vectors through {args.engine} ({variant.name}, {args.spec.tag}"
+        + (f", {sim}" if args.engine == "rtl" else "")
+        + f") in {stats['seconds']:.3f} s: {rate:,.0f} vectors/s -> {args.output}"
+    )
+    if args.raw:
+        log(f"raw sQ1.{args.spec.frac_bits} words -> {raw_path(args.output)}")
+    return 0

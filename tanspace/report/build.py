@@ -61,6 +61,24 @@ def update_meshes(out_dir: Path, data_file: Path, log: Callable[[str], None] = p
     return path
 
 
+def update_axis(out_dir: Path, data_file: Path, log: Callable[[str], None] = print) -> Path:
+    """The AXI face's synthesis (every core behind hdl/ts_axis.v at the default formats)
+    measured again into the data of ``data_file``, the rest kept as it was measured; its
+    data saved under ``out_dir`` and report.md written from it."""
+    from tanspace.registry import CORES
+    from tanspace.report.cost import axis_synthesis
+
+    data = ReportData.load(data_file)
+    if not data.synth:
+        raise ValueError(f"{data_file}: a report without synthesis (the quick form): nothing to set the face beside")
+    t0 = time.perf_counter()
+    data.axis_synth = axis_synthesis(CORES, log=log)
+    data.save(out_dir / DATA)
+    path = write(data, out_dir)
+    log(f"report: {path}, the AXI face synthesised again ({time.perf_counter() - t0:.0f} s)")
+    return path
+
+
 def rewrite(out_dir: Path, data_file: Path) -> Path:
     """report.md and its plots again from a saved data file (no measuring)."""
     return write(ReportData.load(data_file), out_dir)

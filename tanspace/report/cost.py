@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tanspace.model.spec import Spec
+from tanspace.model.spec import DEFAULT, Spec
 from tanspace.registry import Design
 from tanspace.report.data import Measured
 from tanspace.report.sweep import VectorSet
@@ -28,6 +28,12 @@ def synthesis(names: list[str], specs: list[Spec], log=None) -> dict[tuple[str, 
         for r in synthesize_all(names, spec, log=log):
             out[(r.variant, spec)] = r
     return out
+
+
+def axis_synthesis(names: list[str], log=None) -> dict[str, SynthResult]:
+    """Every core of ``names`` behind its AXI4-Stream face (hdl/ts_axis.v, with the
+    sideband tanspace.synth.ecp5.AXIS_SIDEBAND) at the default formats (cached)."""
+    return {r.variant: r for r in synthesize_all(names, DEFAULT, log=log, face="axis")}
 
 
 def pareto(points: np.ndarray) -> np.ndarray:

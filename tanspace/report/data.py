@@ -77,6 +77,7 @@ class ReportData:
     meshes: list[dict] = field(default_factory=list)  # per test mesh: tanspace.report.meshes.measure_meshes
     gates: dict[str, GateCount] = field(default_factory=dict)  # core -> generic CMOS gates at the default formats
     meshes_written: str = ""  # when the mesh part was measured, if after the rest (sweep --update-meshes)
+    axis_synth: dict[str, SynthResult] = field(default_factory=dict)  # core -> behind its AXI face, default formats
 
     # ---- lookups ----------------------------------------------------------------------------------
     def find(self, design: str, **kw) -> Accuracy | None:
@@ -125,6 +126,7 @@ class ReportData:
             "meshes": self.meshes,
             "gates": {k: g.to_json() for k, g in self.gates.items()},
             "meshes_written": self.meshes_written,
+            "axis_synth": {k: r.to_json() for k, r in self.axis_synth.items()},
         }
 
     @classmethod
@@ -151,6 +153,8 @@ class ReportData:
             meshes=d.get("meshes", []),  # absent from data written before the mesh section
             gates={k: GateCount.from_json(g) for k, g in d.get("gates", {}).items()},
             meshes_written=d.get("meshes_written", ""),
+            # absent from data written before the AXI face
+            axis_synth={k: SynthResult.from_json(r) for k, r in d.get("axis_synth", {}).items()},
         )
 
     def save(self, path: Path) -> None:

@@ -5,7 +5,7 @@ The README keeps no hand-typed figure: each block between
 ``<!-- name:begin -->`` and ``<!-- name:end -->`` is rewritten here from
 renders/<name>/<scene>/stats.json, the report's data (renders/report/data.json,
 through the functions that wrote report.md), or the bounds table ``tanspace bounds``
-prints (tanspace.cli.bounds_text).
+prints (tanspace.report.bounds.bounds_text).
 """
 
 from __future__ import annotations
@@ -208,14 +208,15 @@ def bounds_block() -> str:
     return "```\n$ tanspace bounds\n" + bounds_text(DEFAULT) + "\n```\n"
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--renders", type=Path, default=ROOT / "renders", help="where the renders are (default renders/)")
     ap.add_argument("--docs", type=Path, default=ROOT / "docs", help="the docs folder to refresh (default docs/)")
     ap.add_argument("--readme", type=Path, default=ROOT / "README.md", help="the README to refresh")
     ap.add_argument("--names", nargs="+", default=[r.name for r in map_renders()], help="the map renders to show")
     ap.add_argument("--mesh-name", default=mesh_render(Path()).name, help="the mesh render `make render` writes")
-    args = ap.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> int:
     try:
         text = args.readme.read_text()
         (args.docs / "img").mkdir(parents=True, exist_ok=True)

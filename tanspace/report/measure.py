@@ -27,8 +27,8 @@ from tanspace.model.spec import DEFAULT, Spec
 from tanspace.registry import CORES, DESIGNS, families, family_design, get_design, role
 from tanspace.render.run import model_render, render_scene
 from tanspace.render.scenes import MESH_SCENE, REPORT_SCENES, SCENES, Request, scene_for
+from tanspace.report.cost import axis_synthesis, synthesis
 from tanspace.report.cost import measure as measure_core
-from tanspace.report.cost import synthesis
 from tanspace.report.data import Plan, ReportData
 from tanspace.report.meshes import measure_meshes, mesh_scene
 from tanspace.report.sweep import NY_LIMIT, POLE, UNIFORM, Accuracy, VectorSet, accuracy, ny_profile, vector_sets
@@ -171,6 +171,7 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
     measured = {n: measure_core(get_design(n), DEFAULT, sets[UNIFORM], sim=p.sim) for n in CORES}
     log(f"RTL: {', '.join(f'{n} {m.cycles_per_vector:.2f} cycles/vector' for n, m in measured.items())}")
     synth = {}
+    axis_synth = {}
     gates = {}
     swap_cells: dict[str, int] = {}
     if p.synth:
@@ -186,6 +187,8 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         for spec, names in table_size_specs(p, at_widths).items():
             synth.update(synthesis(names, [spec], log=log))
         log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
+        axis_synth = axis_synthesis(CORES, log=log)
+        log(f"synthesis behind the AXI face: {len(axis_synth)} cores ({time.perf_counter() - t_start:.0f} s)")
         from tanspace.synth.cmos import gate_count
 
         gates = {n: gate_count(get_design(n), DEFAULT) for n in CORES}
@@ -235,4 +238,5 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         ny_profiles=curves,
         meshes=meshes,
         gates=gates,
+        axis_synth=axis_synth,
     )

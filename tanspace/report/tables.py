@@ -272,6 +272,36 @@ def default_section(data: ReportData) -> str:
     return "\n".join(L)
 
 
+def axis_section(data: ReportData) -> list[str]:
+    """Each core behind its AXI4-Stream face (hdl/ts_axis.v) beside the bare core, at the
+    default formats: the face is wires and lane padding, the sideband is registers."""
+    if not data.axis_synth:
+        return []
+    from tanspace.synth.ecp5 import AXIS_SIDEBAND
+
+    g0 = SPEED_GRADES[0]
+    L = [
+        "## Behind the AXI4-Stream face\n",
+        f"Each core synthesised behind `hdl/ts_axis.v` with a video stream's sideband ({AXIS_SIDEBAND.text}: "
+        f"{AXIS_SIDEBAND.width} bits carried beside each vector, through the shell's skid, a register line as "
+        "deep as the datapath and the output FIFO) beside the same core on its own ports, at the default formats; "
+        f"Fmax at grade {g0}, the minimum over {len(SEEDS)} seeds. The lanes are wires: what the face adds is "
+        "the sideband's flip-flops, and the FIFO's wider word.\n",
+        f"| datapath | LUT4 bare / AXI | FF bare / AXI | DP16KD bare / AXI | Fmax MHz (grade {g0}) bare / AXI "
+        "| added FF | added LUT4 |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for name, a in data.axis_synth.items():
+        s = data.synth_at(name)
+        if s is None:
+            continue
+        L.append(
+            f"| {name} | {s.lut4} / {a.lut4} | {s.ff} / {a.ff} | {s.dp16kd} / {a.dp16kd} "
+            f"| {s.fmax:.1f} / {a.fmax:.1f} | {a.ff - s.ff:+d} | {a.lut4 - s.lut4:+d} |"
+        )
+    return [*L, ""]
+
+
 def method_section(data: ReportData) -> list[str]:
     """The report's title, provenance and method: formats, vector sets, error references."""
     p = data.plan
@@ -396,6 +426,7 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
     L = method_section(data)
     L.append("## The datapaths at the default formats\n")
     L.append(default_section(data))
+    L.extend(axis_section(data))
     L.extend(robust_section(data))
     L.extend(sweep_section(data, plots))
     L.extend(cost_section(data, plots))

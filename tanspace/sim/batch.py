@@ -99,14 +99,21 @@ module ts_batch_dut (
     connections = ",\n".join(f"        .{port:<9}({port})" for port in STREAM_PORTS)
     # a netlist keeps the sideband ports of a core built without sideband: tied off
     side = ",\n        .in_side  (1'b0),\n        .out_side (out_side)"
-    unused = ("    // Waiver: a core built without sideband drives its one-bit sideband port 0.\n"
-              "    /* verilator lint_off UNUSEDSIGNAL */\n"
-              "    wire out_side;\n"
-              "    /* verilator lint_on UNUSEDSIGNAL */\n")
-    return head + unused + f"""    {variant.top}{params} dut (
+    unused = (
+        "    // Waiver: a core built without sideband drives its one-bit sideband port 0.\n"
+        "    /* verilator lint_off UNUSEDSIGNAL */\n"
+        "    wire out_side;\n"
+        "    /* verilator lint_on UNUSEDSIGNAL */\n"
+    )
+    return (
+        head
+        + unused
+        + f"""    {variant.top}{params} dut (
 {connections}{side}
     );
-""" + tail
+"""
+        + tail
+    )
 
 
 def _axis_body(variant: Design, spec: Spec) -> str:
@@ -138,7 +145,9 @@ def _axis_body(variant: Design, spec: Spec) -> str:
         "    wire unused = ^{m_tdata, m_tuser, m_tlast, m_tid, m_tdest};",
         "    /* verilator lint_on UNUSEDSIGNAL */",
     ]
-    return "\n".join(lines) + f"""
+    return (
+        "\n".join(lines)
+        + f"""
     ts_axis #(
 {items}
     ) dut (
@@ -160,6 +169,7 @@ def _axis_body(variant: Design, spec: Spec) -> str:
         .m_axis_tdest (m_tdest)
     );
 """
+    )
 
 
 #: a build that takes longer says so this often (seconds)

@@ -235,9 +235,8 @@ def run_testbench(
     return results
 
 
-def main(argv: list[str] | None = None) -> int:
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     """``make sim``: build one core for one simulator and run its cocotb tests."""
-    ap = argparse.ArgumentParser(description="Run the cocotb testbench of one datapath")
     ap.add_argument(
         "--sim",
         default=os.environ.get("SIM", "icarus"),
@@ -266,7 +265,9 @@ def main(argv: list[str] | None = None) -> int:
         default=os.environ.get("TESTCASE") or None,
         help="run only the cocotb tests whose names match this pattern (TESTCASE=)",
     )
-    args = ap.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> int:
     try:
         variant = get_design(args.variant)
         spec = parse_spec(args.spec)

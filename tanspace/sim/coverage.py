@@ -38,34 +38,6 @@ def functional_files(since: float, root: Path | None = None) -> list[Path]:
     return sorted(p for p in root.glob(f"*/{FUNCOV}") if p.stat().st_mtime >= since)
 
 
-def merge_main(argv: list[str] | None = None) -> int:
-    """``tanspace coverage-merge DIR ...``: the functional coverage of several shards
-    of the regression (each DIR a shard's ``build/sim``, or one folder they all wrote
-    into), merged into one summary; exit 1 on a bin no build hit."""
-    ap = argparse.ArgumentParser(prog="tanspace coverage-merge", description=merge_main.__doc__.splitlines()[0])
-    ap.add_argument("merge", nargs="+", type=Path, metavar="DIR", help="a shard's build/sim (or any folder of builds)")
-    ap.add_argument("--since", type=float, default=0.0, help="only files written at or after this time.time()")
-    args = ap.parse_args(argv)
-    files = [f for d in args.merge for f in functional_files(args.since, d)]
-    missing = [d for d in args.merge if not d.is_dir()]
-    if missing:
-        print(f"coverage: error: {', '.join(map(str, missing))}: no such folder", file=sys.stderr)
-        return 2
-    if not files:
-        print(f"coverage: error: no {FUNCOV} under {', '.join(map(str, args.merge))}", file=sys.stderr)
-        return 2
-    text, empty = merge_functional(files)
-    out = BUILD / "cov" / "functional.txt"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text + "\n")
-    print(text)
-    print(f"-> {out} ({len(files)} builds)")
-    if empty:
-        print(f"coverage: FAILED: {len(empty)} functional coverage bins no build hit: {', '.join(empty[:8])}")
-        return 1
-    return 0
-
-
 def report(groups: dict[str, dict[str, int]]) -> str:
     """One line per group: bins hit, and the counts (or their range, for big groups)."""
     lines = ["functional coverage:"]
@@ -189,15 +161,16 @@ def summarise(points: list[dict[str, str]]) -> tuple[str, dict[str, tuple[int, i
     return "\n".join(out), totals
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description="Verilator line, branch, toggle and expression coverage of one core")
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument(
         "--variant",
         default=os.environ.get("VARIANT") or role("as_drawn").name,
         help=variant_help(role("as_drawn").name),
     )
     ap.add_argument("--spec", default=os.environ.get("SPEC") or DEFAULT_NAME, help=SPEC_HELP)
-    args = ap.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> int:
     try:
         variant, spec = get_design(args.variant), parse_spec(args.spec)
         variant.check(spec)

@@ -94,9 +94,11 @@ def lint_rtl() -> int:
     return failures
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Verilator --lint-only -Wall over every core and format, then ruff (no options)."""
-    argparse.ArgumentParser(description=main.__doc__.splitlines()[0]).parse_args(argv)
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    """Verilator --lint-only -Wall over every core and format, then ruff: no options."""
+
+
+def run(args: argparse.Namespace) -> int:
     try:
         use_verilator()
     except ToolchainError as exc:

@@ -141,8 +141,11 @@ def axis_input_bytes(vectors: Vectors, design: Design, spec: Spec) -> np.ndarray
     order: the components of the blocks in order, one sign-extended lane each, then the
     one-bit blocks, bit 0 of the byte lane above them first."""
     lane = design.axis_lane(spec)
-    comps = [np.asarray(vectors[b], dtype=np.int64).reshape(-1, BLOCK_COMPONENTS[b])
-             for b in design.blocks if BLOCK_COMPONENTS[b]]
+    comps = [
+        np.asarray(vectors[b], dtype=np.int64).reshape(-1, BLOCK_COMPONENTS[b])
+        for b in design.blocks
+        if BLOCK_COMPONENTS[b]
+    ]
     out = [lane_bytes(np.concatenate(comps, axis=1), lane)]
     flags = [np.asarray(vectors[b], dtype=np.int64).reshape(-1) & 1 for b in design.blocks if not BLOCK_COMPONENTS[b]]
     if flags:

@@ -31,7 +31,8 @@ from tanspace.synth.ecp5 import (
     counted,
     read_lines,
     source_key,
-    synth_verb,
+    synth_arguments,
+    synth_run,
     work_dir,
 )
 
@@ -155,7 +156,11 @@ def _memory_bits(path: Path) -> tuple[int, int]:
     return rom, ram
 
 
-def main(argv: list[str] | None = None) -> int:
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    synth_arguments(ap, synth_only=False)
+
+
+def run(args: argparse.Namespace) -> int:
     def work(args: argparse.Namespace, variants: list[Design], spec: Spec) -> None:
         print("| core | NAND | NOR | NOT | flip-flops | ROM bits | RAM bits | transistors | s |")
         print("|---|---|---|---|---|---|---|---|---|")
@@ -171,4 +176,4 @@ def main(argv: list[str] | None = None) -> int:
                 flush=True,
             )
 
-    return synth_verb("cmos", __doc__.splitlines()[0], argv, work, synth_only=False, ecp5=False)
+    return synth_run("cmos", args, work, synth_only=False, ecp5=False)

@@ -60,6 +60,8 @@ RESULT_SCHEMA = 5  # bump when SynthResult gains fields: cached results are redo
 #: the ports a core is synthesised behind: its own (the bare datapath and shell) or
 #: hdl/ts_axis.v's AXI4-Stream face with AXIS_SIDEBAND
 FACES = ("core", "axis")
+#: each face's clock port, the net nextpnr times
+CLOCKS = {"core": "clk", "axis": "aclk"}
 #: the AXI face's sideband in synthesis: a video stream's tuser (start of frame) and tlast
 #: (end of line), what a pixel pipeline carries
 AXIS_SIDEBAND = Sideband(user=1, last=True)
@@ -232,9 +234,9 @@ def yosys_script(variant: Design, spec: Spec, work: Path, top: str | None = None
     )
 
 
-def critical_path(report: dict) -> CriticalPath:
-    """The clk-to-clk critical path of a nextpnr ``--report`` JSON."""
-    paths = [p for p in report.get("critical_paths", []) if p.get("from") == "posedge clk"]
+def critical_path(report: dict, clock: str = "clk") -> CriticalPath:
+    """The ``clock``-to-``clock`` critical path of a nextpnr ``--report`` JSON."""
+    paths = [p for p in report.get("critical_paths", []) if p.get("from") == f"posedge {clock}"]
     if not paths:
         return CriticalPath()
     steps = paths[0]["path"]
@@ -354,7 +356,8 @@ def synthesize(variant: Design, spec: Spec, force: bool = False, face: str = "co
                 f"nextpnr (speed {grade}, seed {seed}) on {variant.top} ({face})",
             )
             rep = json.loads((work / report).read_text())
-            runs.append((float(rep["fmax"]["clk"]["achieved"]), critical_path(rep)))
+            clock = CLOCKS[face]
+            runs.append((float(rep["fmax"][clock]["achieved"]), critical_path(rep, clock)))
         seeds[grade] = [f for f, _ in runs]
         fmax[grade], crit[grade] = slowest_seed(runs)
     cells = json.loads((work / "stat.json").read_text())["design"]["num_cells_by_type"]
@@ -484,21 +487,8 @@ def check_fits_block_ram(design: Design, spec: Spec) -> None:
         )
 
 
-def synth_verb(
-    tool: str,
-    description: str,
-    argv: list[str] | None,
-    work: Callable[[argparse.Namespace, list[Design], Spec], None],
-    *,
-    synth_only: bool,
-    jobs: bool = False,
-    ecp5: bool = True,
-) -> int:
-    """A synthesis verb: its arguments (--variant, --spec, --force, maybe --jobs) checked, then
-    ``work(args, entries, spec)``; exit 2 on a bad argument (for ``ecp5`` verbs, a table
-    the block RAM mapping does not hold too), 1 when a tool fails, each with a one-line
-    error on stderr."""
-    ap = argparse.ArgumentParser(description=description)
+def synth_arguments(ap: argparse.ArgumentParser, *, synth_only: bool, jobs: bool = False) -> None:
+    """A synthesis verb's options: --variant, --spec, --force, and with ``jobs`` --jobs and --face."""
     ap.add_argument("--variant", action="append", help=variant_help(include_synth_only=synth_only) + "; repeatable")
     ap.add_argument("--spec", default=DEFAULT_NAME, help=SPEC_HELP)
     ap.add_argument("--force", action="store_true", help="ignore the cache")
@@ -510,7 +500,20 @@ def synth_verb(
             default="core",
             help=f"the core's own ports or its AXI4-Stream face (hdl/ts_axis.v, sideband {AXIS_SIDEBAND.text})",
         )
-    args = ap.parse_args(argv)
+
+
+def synth_run(
+    tool: str,
+    args: argparse.Namespace,
+    work: Callable[[argparse.Namespace, list[Design], Spec], None],
+    *,
+    synth_only: bool,
+    ecp5: bool = True,
+) -> int:
+    """A synthesis verb's run: its arguments (synth_arguments') checked, then
+    ``work(args, entries, spec)``; exit 2 on a bad argument (for ``ecp5`` verbs, a table
+    the block RAM mapping does not hold too), 1 when a tool fails, each with a one-line
+    error on stderr."""
     try:
         names = args.variant or (list(DESIGNS) if synth_only else CORES)
         designs = [get_design(n, include_synth_only=synth_only) for n in names]
@@ -529,7 +532,11 @@ def synth_verb(
     return 0
 
 
-def main(argv: list[str] | None = None) -> int:
+def add_arguments(ap: argparse.ArgumentParser) -> None:
+    synth_arguments(ap, synth_only=True, jobs=True)
+
+
+def run(args: argparse.Namespace) -> int:
     def work(args: argparse.Namespace, designs: list[Design], spec: Spec) -> None:
         names = [d.name for d in designs]
         results = synthesize_all(
@@ -541,6 +548,8 @@ def main(argv: list[str] | None = None) -> int:
         )
         print(table(results))
         face = "" if args.face == "core" else f"_{args.face}"
-        (SYNTH_DIR / f"summary_{spec.tag}{face}.json").write_text(json.dumps([r.to_json() for r in results], indent=2) + "\n")
+        (SYNTH_DIR / f"summary_{spec.tag}{face}.json").write_text(
+            json.dumps([r.to_json() for r in results], indent=2) + "\n"
+        )
 
-    return synth_verb("synth", "ECP5 synthesis figures of the datapaths", argv, work, synth_only=True, jobs=True)
+    return synth_run("synth", args, work, synth_only=True)

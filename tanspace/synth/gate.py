@@ -97,13 +97,14 @@ def check_gate(variant: Design, spec: Spec, m: int, seed: int = 1, log=print, jo
     return result
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description="Gate-level simulation of the synthesised cores against the model")
+def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--variant", action="append", help=variant_help() + "; repeatable")
     ap.add_argument("--spec", default=DEFAULT_NAME, help=SPEC_HELP)
     ap.add_argument("--vectors", type=int_at_least(1), default=100_000, help="random vectors per core (default 100000)")
     ap.add_argument("--seed", type=int_at_least(0), default=1, help="their seed (default 1)")
-    args = ap.parse_args(argv)
+
+
+def run(args: argparse.Namespace) -> int:
     try:
         names = args.variant or CORES
         variants = [get_design(n) for n in names]
