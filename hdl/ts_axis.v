@@ -78,9 +78,8 @@ module ts_axis #(
     // the core's name compared at one width (a string is as wide as its characters)
     localparam [8*NAME_CHARS-1:0] FIG2 = "f9_fig2", FIG2_II2 = "f9_fig2_ii2", PIPE = "f9_pipe";
     localparam [8*NAME_CHARS-1:0] TBN = "tbn_pipe", ROBUST = "f9_robust";
-    localparam integer IS_TBN = CORE == TBN ? 1 : 0, IS_ROBUST = CORE == ROBUST ? 1 : 0;
-    localparam integer IS_FIG2 = CORE == FIG2 ? 1 : 0, IS_FIG2_II2 = CORE == FIG2_II2 ? 1 : 0;
-    localparam integer IS_PIPE = CORE == PIPE ? 1 : 0;
+    localparam [0:0] IS_TBN = CORE == TBN, IS_ROBUST = CORE == ROBUST, IS_FIG2 = CORE == FIG2;
+    localparam [0:0] IS_FIG2_II2 = CORE == FIG2_II2, IS_PIPE = CORE == PIPE;
     // the core's input blocks (the registry's, through the generated include)
     localparam integer COMPONENTS = IS_TBN ? `TS_COMPONENTS_TBN_PIPE : IS_ROBUST ? `TS_COMPONENTS_F9_ROBUST
         : IS_FIG2 ? `TS_COMPONENTS_F9_FIG2 : IS_FIG2_II2 ? `TS_COMPONENTS_F9_FIG2_II2 : `TS_COMPONENTS_F9_PIPE;
@@ -192,55 +191,41 @@ module ts_axis #(
     /* verilator lint_on UNUSEDSIGNAL */
 
     // ---- the core ----------------------------------------------------------------------------------
+    // every core's ports, the same in each branch (ts_core.vh's TS_CORE_PORTS)
+`define TS_AXIS_CORE_PORTS ( \
+        .clk(aclk), .rst(rst), .in_valid(s_axis_tvalid), .in_ready(s_axis_tready), .in_data(in_data), \
+        .out_valid(m_axis_tvalid), .out_ready(m_axis_tready), .out_data(out_data), \
+        .in_side(in_side), .out_side(out_side))
     generate
         if (IS_TBN) begin : g_core
             tbn_pipe #(
                 .W(W), .G(G), .RSQRT_ADDR_BITS(RSQRT_ADDR_BITS), .RSQRT_FILE(RSQRT_FILE), .RSQRT_INIT(RSQRT_INIT),
                 .SIDE_W(SIDE_W)
-            ) u_core (
-                .clk(aclk), .rst(rst), .in_valid(s_axis_tvalid), .in_ready(s_axis_tready), .in_data(in_data),
-                .out_valid(m_axis_tvalid), .out_ready(m_axis_tready), .out_data(out_data),
-                .in_side(in_side), .out_side(out_side)
-            );
+            ) u_core `TS_AXIS_CORE_PORTS;
         end else if (IS_ROBUST) begin : g_core
             f9_robust #(
                 .W(W), .G(G), .FINE(FINE), .RSQRT_ADDR_BITS(RSQRT_ADDR_BITS), .RSQRT_FILE(RSQRT_FILE),
                 .RSQRT_INIT(RSQRT_INIT), .NORMALIZE_N(NORMALIZE_N), .NEWTON(NEWTON), .AXIS_SELECT(AXIS_SELECT),
                 .SIDE_W(SIDE_W)
-            ) u_core (
-                .clk(aclk), .rst(rst), .in_valid(s_axis_tvalid), .in_ready(s_axis_tready), .in_data(in_data),
-                .out_valid(m_axis_tvalid), .out_ready(m_axis_tready), .out_data(out_data),
-                .in_side(in_side), .out_side(out_side)
-            );
+            ) u_core `TS_AXIS_CORE_PORTS;
         end else if (IS_FIG2) begin : g_core
             f9_fig2 #(
                 .W(W), .G(G), .ROM_ADDR_BITS(ROM_ADDR_BITS), .ROM_WORD_BITS(ROM_WORD_BITS),
                 .ROM_INT_BITS(ROM_INT_BITS), .ROM_FILE(ROM_FILE), .ROM_INIT(ROM_INIT), .SIDE_W(SIDE_W)
-            ) u_core (
-                .clk(aclk), .rst(rst), .in_valid(s_axis_tvalid), .in_ready(s_axis_tready), .in_data(in_data),
-                .out_valid(m_axis_tvalid), .out_ready(m_axis_tready), .out_data(out_data),
-                .in_side(in_side), .out_side(out_side)
-            );
+            ) u_core `TS_AXIS_CORE_PORTS;
         end else if (IS_FIG2_II2) begin : g_core
             f9_fig2_ii2 #(
                 .W(W), .G(G), .ROM_ADDR_BITS(ROM_ADDR_BITS), .ROM_WORD_BITS(ROM_WORD_BITS),
                 .ROM_INT_BITS(ROM_INT_BITS), .ROM_FILE(ROM_FILE), .ROM_INIT(ROM_INIT), .SIDE_W(SIDE_W)
-            ) u_core (
-                .clk(aclk), .rst(rst), .in_valid(s_axis_tvalid), .in_ready(s_axis_tready), .in_data(in_data),
-                .out_valid(m_axis_tvalid), .out_ready(m_axis_tready), .out_data(out_data),
-                .in_side(in_side), .out_side(out_side)
-            );
+            ) u_core `TS_AXIS_CORE_PORTS;
         end else begin : g_core
             f9_pipe #(
                 .W(W), .G(G), .ROM_ADDR_BITS(ROM_ADDR_BITS), .ROM_WORD_BITS(ROM_WORD_BITS),
                 .ROM_INT_BITS(ROM_INT_BITS), .ROM_FILE(ROM_FILE), .ROM_INIT(ROM_INIT), .SIDE_W(SIDE_W)
-            ) u_core (
-                .clk(aclk), .rst(rst), .in_valid(s_axis_tvalid), .in_ready(s_axis_tready), .in_data(in_data),
-                .out_valid(m_axis_tvalid), .out_ready(m_axis_tready), .out_data(out_data),
-                .in_side(in_side), .out_side(out_side)
-            );
+            ) u_core `TS_AXIS_CORE_PORTS;
         end
     endgenerate
+`undef TS_AXIS_CORE_PORTS
 endmodule
 
 `default_nettype wire

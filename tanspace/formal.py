@@ -20,7 +20,10 @@ Four tasks per core:
 
 The contract and sideband tasks build the core with SIDEBAND_BITS of sideband (the
 AXI face's tuser, tlast, tid, tdest: hdl/ts_axis.v); the shell never looks at its
-values, so a proof for free values of a few bits holds for any width.
+values, so a proof for free values of a few bits holds for any width. The sideband
+task of a one-vector-a-cycle core also takes the latency's invariants (they pin each
+stage's valid bit to the history of acceptances: without them the deep cores'
+induction took minutes); an II > 1 core's are the latency task's own watched vector.
 
 What the cores compute is not proven here: each equals the bit-exact model in
 simulation (the regression) and at gate level (``make gate``). A bounded check that
@@ -56,10 +59,8 @@ TASKS: dict[str, tuple[tuple[str, ...], str]] = {
         "every vector out within its latency, sink ready",
     ),
     "rate": (("TS_FORMAL_SINK_READY", "TS_FORMAL_FULL_RATE"), "one acceptance per II cycles at full rate"),
-    # (with the latency's invariants, which pin every stage's valid bit to the history of
-    # acceptances at II = 1: without them the deep cores' induction took minutes)
     "sideband": (
-        ("TS_FORMAL_SINK_READY", "TS_FORMAL_LATENCY", "TS_FORMAL_WATCH", "TS_FORMAL_SIDEBAND"),
+        ("TS_FORMAL_SINK_READY", "TS_FORMAL_WATCH", "TS_FORMAL_SIDEBAND"),
         "a vector's sideband leaves with it, unchanged, sink ready",
     ),
 }
@@ -133,6 +134,10 @@ def sby_text(design: Design, spec: Spec, task: str, depth: int, work: Path) -> s
         sets.append(f"chparam -set SIDE_W {SIDEBAND_BITS} {design.top}")
     # the latency bound proven is the registry's; the shell takes a free result (ts_core.vh)
     defines = [*(f"-D{d}" for d in TASKS[task][0]), f"-DTS_FORMAL_LATENCY_BOUND={design.latency}"]
+    if task == "sideband" and design.cycles_per_vector == 1:
+        # the latency's invariants pin every stage's valid bit to the history of acceptances
+        # at II = 1 (an II > 1 core's watched vector is the latency task's own, and fails them)
+        defines.append("-DTS_FORMAL_LATENCY")
     defines.append("-DTS_FORMAL_FREE_RESULT")
     script = [
         f"read_verilog -formal -defer -sv {' '.join(defines)} {' '.join(p.name for p in sources)}",

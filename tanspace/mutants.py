@@ -476,6 +476,35 @@ MUTANTS: tuple[Mutant, ...] = (
         'sweep=("robust_rsqrt_addr_bits",),',
         ("pytest:tests/test_report.py::test_every_swept_field_changes_its_core",),
     ),
+    # ---- the sideband and the AXI4-Stream face -------------------------------------------------
+    Mutant(
+        "shell: the sideband leaves a stage early (line one register short)",
+        "hdl/ts_shell.v",
+        "side_res_q <= side_line_q[LINE_W-SIDE_W+:SIDE_W];",
+        "side_res_q <= side_line_q[LINE_W-2*SIDE_W+:SIDE_W];",
+        ("formal:pipe:sideband", "pytest:tb/test_axis.py::test_axis_rtl[pipe-full-icarus]"),
+    ),
+    Mutant(
+        "shell: the sideband's skid not held",
+        "hdl/ts_shell.v",
+        "if (!skid_valid_q) side_skid_q <= in_side;",
+        "side_skid_q <= in_side;",
+        ("formal:fig2:sideband", "pytest:tb/test_axis.py::test_axis_rtl[fig2-full-icarus]"),
+    ),
+    Mutant(
+        "axis: tid read from tuser's bits on the way out",
+        "hdl/ts_axis.v",
+        "assign m_axis_tid = out_side[ID_AT+:ID_W];",
+        "assign m_axis_tid = out_side[USER_AT+:ID_W];",
+        ("pytest:tb/test_axis.py::test_axis_rtl[pipe-full-icarus]",),
+    ),
+    Mutant(
+        "axis: output lanes zero-extended",
+        "hdl/ts_axis.v",
+        "{{(LANE - W) {out_data[k*W+W-1]}}, out_data[k*W+:W]}",
+        "{{(LANE - W) {1'b0}}, out_data[k*W+:W]}",
+        ("pytest:tb/test_axis.py::test_axis_rtl[pipe-none-icarus]",),
+    ),
     Mutant(
         "rom: quantiser truncates",
         "model/rom.py",

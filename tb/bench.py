@@ -15,13 +15,30 @@ import cocotb
 import numpy as np
 from cocotb.clock import Clock
 
-from tanspace.model.spec import DEFAULT_NAME, parse_spec
+from tanspace.model.spec import DEFAULT, DEFAULT_NAME, parse_spec
 from tanspace.registry import get_design, role
 from tanspace.sim.words import input_words, output_words, unpack_word
 from tb.streams import ClockedLoop, Item, Port, Schedule, Scoreboard, StreamDriver, StreamSink
 
+
+def _variant_name() -> str:
+    """The core the runner built (TS_VARIANT). Under cocotb without it (a plain cocotb
+    Makefile) the bench would drive a DUT it knows nothing of against another core's
+    model and schedule: it stops, in one line. Outside a simulation (pytest collecting
+    the regression functions) the as-drawn core stands in."""
+    name = os.environ.get("TS_VARIANT")
+    if name:
+        return name
+    if os.environ.get("COCOTB_TEST_MODULES"):
+        raise SystemExit(
+            "tb/bench.py: TS_VARIANT is not set: name the core this DUT is (a tanspace/registry.py entry, e.g. "
+            "TS_VARIANT=pipe), or run it through `make sim` / tanspace.sim.build, which sets it"
+        )
+    return role("as_drawn").name
+
+
 SPEC = parse_spec(os.environ.get("TS_SPEC") or DEFAULT_NAME)
-VARIANT = get_design(os.environ.get("TS_VARIANT") or role("as_drawn").name)
+VARIANT = get_design(_variant_name())
 SIM = os.environ.get("TS_SIM", "icarus")
 N_RANDOM = int(os.environ.get("TS_VECTORS", "3000"))
 W = SPEC.width
@@ -39,6 +56,31 @@ def rng_for(name: str) -> tuple[random.Random, np.random.Generator]:
     return random.Random(seed), np.random.default_rng(seed)
 
 
+def shell_problems(shell, in_width: int, want_in_width: int, side_w: int = 0) -> list[str]:
+    """How the DUT's shell (hdl/ts_shell.v, ``shell`` its handle) differs from the core
+    the bench was told: its input width (``in_width`` bits against the registry's
+    ``want_in_width``), its cycles per vector, its sideband bits and its capacity (the
+    registry's at the default formats; at least that elsewhere, where split products
+    lengthen the latency)."""
+    problems = []
+    if in_width != want_in_width:
+        problems.append(f"its input is {in_width} bits; the registry's {VARIANT.name} takes {want_in_width}")
+    ii, cap = int(shell.II.value), int(shell.CAP.value)
+    if ii != VARIANT.cycles_per_vector:
+        problems.append(f"it takes {ii} cycles a vector; the registry's {VARIANT.name}: {VARIANT.cycles_per_vector}")
+    if int(shell.SIDE_W.value) != side_w:
+        problems.append(f"it carries {int(shell.SIDE_W.value)} sideband bits; the build asked for {side_w}")
+    if cap < VARIANT.capacity or (SPEC == DEFAULT and cap != VARIANT.capacity):
+        problems.append(f"it holds {cap} vectors; the registry's {VARIANT.name}: {VARIANT.capacity}")
+    return problems
+
+
+def check_shell(shell, in_width: int, want_in_width: int, side_w: int = 0) -> None:
+    """Stop the test, naming every difference, when the DUT is not the core the bench was told."""
+    problems = shell_problems(shell, in_width, want_in_width, side_w)
+    assert not problems, f"not the DUT the bench was told ({VARIANT.name}): " + "; ".join(problems)
+
+
 class Bench:
     """Clock + reset + driver/sink/scoreboard for one test."""
 
@@ -47,6 +89,7 @@ class Bench:
         self.name = name
         self.rng, self.np_rng = rng_for(name)
         width = len(dut.in_data)
+        check_shell(dut.u_shell, width, VARIANT.in_width(SPEC))
         idle_data = None
         noise = lambda: format(self.rng.getrandbits(width), f"0{width}b")  # noqa: E731
         if idle in ("x", "z"):

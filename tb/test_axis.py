@@ -25,7 +25,7 @@ from cocotbext.axi import AxiStreamBus, AxiStreamFrame, AxiStreamMonitor, AxiStr
 
 from tanspace.registry import CORES, Sideband
 from tanspace.sim.words import axis_components, axis_input_bytes, axis_output_bytes
-from tb.bench import SPEC, VARIANT, rng_for
+from tb.bench import SPEC, VARIANT, rng_for, shell_problems
 from tb.coverage import Coverage
 from tb.f9_stimulus import random_set as f9_set
 from tb.robust_stimulus import random_set as robust_set
@@ -77,22 +77,8 @@ def check_dut(dut) -> None:
         if got != bits:
             problems.append(f"{name} is {got} bits; the registry's {VARIANT.name} with {SIDEBAND} has {bits}")
     shell = dut.g_core.u_core.u_shell
-    ii, cap = int(shell.II.value), int(shell.CAP.value)
-    if ii != VARIANT.cycles_per_vector:
-        problems.append(f"the DUT takes {ii} cycles a vector; the registry's {VARIANT.name}: "
-                        f"{VARIANT.cycles_per_vector}")
-    if int(shell.SIDE_W.value) != SIDEBAND.width:
-        problems.append(f"the DUT carries {int(shell.SIDE_W.value)} sideband bits; {SIDEBAND} is {SIDEBAND.width}")
-    # the capacity follows the latency, which a wider format's split products lengthen
-    if cap < VARIANT.capacity or (SPEC.tag == _default_tag() and cap != VARIANT.capacity):
-        problems.append(f"the DUT holds {cap} vectors; the registry's {VARIANT.name} {VARIANT.capacity}")
+    problems += shell_problems(shell, len(dut.g_core.u_core.in_data), VARIANT.in_width(SPEC), SIDEBAND.width)
     assert not problems, f"not the DUT the bench was told ({VARIANT.name}): " + "; ".join(problems)
-
-
-def _default_tag() -> str:
-    from tanspace.model.spec import DEFAULT
-
-    return DEFAULT.tag
 
 
 def bus(dut, prefix: str) -> AxiStreamBus:
@@ -347,7 +333,7 @@ async def test_coverage(dut):
 FULL = Sideband(user=2, last=True, id=3, dest=2)
 #: (core, sideband) per build: every core with the full sideband, the full-rate
 #: formula (9) core with none
-BUILDS = [(c, FULL.text) for c in CORES] + [("pipe", "none")]
+BUILDS = [pytest.param(c, FULL.text, id=f"{c}-full") for c in CORES] + [pytest.param("pipe", "none", id="pipe-none")]
 
 
 @pytest.mark.sim

@@ -1,5 +1,6 @@
-"""The quick form of ``make formal``: the stream contract of the four cheaper cores and
-the rate of the two time-shared ones proven (k-induction, tanspace/formal.py), and a
+"""The quick form of ``make formal``: the stream contract of the four cheaper cores, the
+rate of the two time-shared ones and the sideband of three proven (k-induction,
+tanspace/formal.py), and a
 proof that must fail does (a latency one cycle shorter than fig2's). ``make formal``
 proves every task of every core; LONG=1 runs all of that here too (about two minutes
 more on two cores)."""
@@ -21,6 +22,9 @@ QUICK = [
     ("fig2_ii2", "rate"),
     ("pipe", "contract"),
     ("robust_u", "contract"),
+    ("fig2", "sideband"),
+    ("fig2_ii2", "sideband"),
+    ("pipe", "sideband"),
 ]
 PROOFS = [(c, t) for c in CORES for t in TASKS] if LONG else QUICK
 

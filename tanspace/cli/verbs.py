@@ -38,7 +38,7 @@ VERBS: tuple[Verb, ...] = (
     Verb("frames", "tanspace.cli.frames", "write a mesh's tangent frames per face corner (MikkTSpace), .npz or .json"),
     Verb("meshes", "tanspace.cli.meshes", "write the project's generated test meshes (OBJ, glTF) and their maps"),
     Verb("sweep", "tanspace.cli.sweep", "the speed-against-error sweep: <out>/report.md and its plots", "report"),
-    Verb("bounds", "tanspace.cli.bounds", "print the derived error bounds per |Ny| band"),
+    Verb("bounds", "tanspace.cli.bounds", "print the derived error bounds per abs(Ny) band"),
     Verb("rom", "tanspace.cli.rom", "write the ROM images of a format set"),
     Verb("sim", "tanspace.sim.build", "one cocotb testbench (SIM, VARIANT, SPEC, SEED, WAVES, TESTCASE)", "sim"),
     Verb("cov", "tanspace.sim.coverage", "Verilator line/toggle coverage and the bench's bins", "cov"),

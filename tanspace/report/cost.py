@@ -10,7 +10,7 @@ from tanspace.registry import Design
 from tanspace.report.data import Measured
 from tanspace.report.sweep import VectorSet
 from tanspace.sim.batch import BatchSim
-from tanspace.synth.ecp5 import SynthResult, synthesize_all
+from tanspace.synth.ecp5 import FACES, SynthResult, synthesize_all
 
 
 def measure(variant: Design, spec: Spec, vs: VectorSet, sim: str = "verilator") -> Measured:
@@ -30,10 +30,15 @@ def synthesis(names: list[str], specs: list[Spec], log=None) -> dict[tuple[str, 
     return out
 
 
-def axis_synthesis(names: list[str], log=None) -> dict[str, SynthResult]:
-    """Every core of ``names`` behind its AXI4-Stream face (hdl/ts_axis.v, with the
-    sideband tanspace.synth.ecp5.AXIS_SIDEBAND) at the default formats (cached)."""
-    return {r.variant: r for r in synthesize_all(names, DEFAULT, log=log, face="axis")}
+def axis_synthesis(names: list[str], log=None) -> dict[str, dict[str, SynthResult]]:
+    """Every core of ``names`` on its own ports and behind its AXI4-Stream face
+    (hdl/ts_axis.v, with the sideband tanspace.synth.ecp5.AXIS_SIDEBAND) at the default
+    formats, from the same sources (cached): ``{core: {"core": ..., "axis": ...}}``."""
+    out: dict[str, dict[str, SynthResult]] = {n: {} for n in names}
+    for face in FACES:
+        for r in synthesize_all(names, DEFAULT, log=log, face=face):
+            out[r.variant][face] = r
+    return out
 
 
 def pareto(points: np.ndarray) -> np.ndarray:

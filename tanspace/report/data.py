@@ -77,7 +77,8 @@ class ReportData:
     meshes: list[dict] = field(default_factory=list)  # per test mesh: tanspace.report.meshes.measure_meshes
     gates: dict[str, GateCount] = field(default_factory=dict)  # core -> generic CMOS gates at the default formats
     meshes_written: str = ""  # when the mesh part was measured, if after the rest (sweep --update-meshes)
-    axis_synth: dict[str, SynthResult] = field(default_factory=dict)  # core -> behind its AXI face, default formats
+    # core -> {"core": on its own ports, "axis": behind its AXI face}, one run, default formats
+    axis_synth: dict[str, dict[str, SynthResult]] = field(default_factory=dict)
 
     # ---- lookups ----------------------------------------------------------------------------------
     def find(self, design: str, **kw) -> Accuracy | None:
@@ -126,7 +127,7 @@ class ReportData:
             "meshes": self.meshes,
             "gates": {k: g.to_json() for k, g in self.gates.items()},
             "meshes_written": self.meshes_written,
-            "axis_synth": {k: r.to_json() for k, r in self.axis_synth.items()},
+            "axis_synth": {k: {f: r.to_json() for f, r in by.items()} for k, by in self.axis_synth.items()},
         }
 
     @classmethod
@@ -154,7 +155,9 @@ class ReportData:
             gates={k: GateCount.from_json(g) for k, g in d.get("gates", {}).items()},
             meshes_written=d.get("meshes_written", ""),
             # absent from data written before the AXI face
-            axis_synth={k: SynthResult.from_json(r) for k, r in d.get("axis_synth", {}).items()},
+            axis_synth={
+                k: {f: SynthResult.from_json(r) for f, r in by.items()} for k, by in d.get("axis_synth", {}).items()
+            },
         )
 
     def save(self, path: Path) -> None:

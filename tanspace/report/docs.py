@@ -1,11 +1,13 @@
-"""``tanspace docs`` (``make docs``): refresh the README's generated blocks and
-the committed figures in docs/ from what `make render` and `make report` wrote.
+"""``tanspace docs`` (``make docs``): refresh the generated blocks of the README and
+of docs/, and the committed figures and report copy in docs/, from what `make render`
+and `make report` wrote.
 
-The README keeps no hand-typed figure: each block between
-``<!-- name:begin -->`` and ``<!-- name:end -->`` is rewritten here from
-renders/<name>/<scene>/stats.json, the report's data (renders/report/data.json,
-through the functions that wrote report.md), or the bounds table ``tanspace bounds``
-prints (tanspace.report.bounds.bounds_text).
+No page keeps a hand-typed figure: each block between ``<!-- name:begin -->`` and
+``<!-- name:end -->`` (PAGES says which page holds which) is rewritten here from
+renders/<name>/<scene>/stats.json, the report's data (renders/report/data.json, through
+the functions that wrote report.md), the bounds table ``tanspace bounds`` prints
+(tanspace.report.bounds.bounds_text), the cores' headers or the verb table
+(tanspace.cli.verbs).
 """
 
 from __future__ import annotations
@@ -25,15 +27,18 @@ import numpy as np
 from PIL import Image
 
 from tanspace.model.spec import DEFAULT
+from tanspace.registry import get_design, role
 from tanspace.render.figures import DIFF_RANGE, diff_map
 from tanspace.render.quickstart import map_renders, mesh_render
 from tanspace.render.run import STAT_KEYS, stat_text
 from tanspace.render.scenes import MAP_SCENES, MESH_SCENE, REPORT_SCENES
 from tanspace.render.shade import psnr_text
 from tanspace.report.build import DATA
-from tanspace.report.conclusions import conclusions
+from tanspace.report.conclusions import fmt, fmt_psnr
 from tanspace.report.data import ReportData
-from tanspace.report.tables import FORM_LABEL, default_section, robust_lead
+from tanspace.report.sweep import POLE, UNIFORM
+from tanspace.report.tables import FORM_LABEL
+from tanspace.synth.ecp5 import SPEED_GRADES
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -42,18 +47,29 @@ class DocsError(RuntimeError):
     pass
 
 
-def read_block(text: str, name: str) -> str:
-    """The body of README block ``name`` (between its begin and end markers)."""
+#: the page (from the repository's root) that holds each generated block
+PAGES = {
+    "headline": "README.md",
+    "verbs": "README.md",
+    "cycles": "docs/datapaths.md",
+    "bounds": "docs/fixed_point.md",
+    "renders": "docs/renders.md",
+    "mesh": "docs/meshes.md",
+}
+
+
+def read_block(text: str, name: str, page: str = "README.md") -> str:
+    """The body of ``page``'s block ``name`` (between its begin and end markers)."""
     m = re.search(rf"<!-- {name}:begin -->\n(.*?)<!-- {name}:end -->", text, re.S)
     if not m:
-        raise DocsError(f"README.md has no <!-- {name}:begin --> ... <!-- {name}:end --> block")
+        raise DocsError(f"{page} has no <!-- {name}:begin --> ... <!-- {name}:end --> block")
     return m.group(1)
 
 
-def replace_block(text: str, name: str, body: str) -> str:
+def replace_block(text: str, name: str, body: str, page: str = "README.md") -> str:
     pattern = re.compile(rf"(<!-- {name}:begin -->\n).*?(<!-- {name}:end -->)", re.S)
     if not pattern.search(text):
-        raise DocsError(f"README.md has no <!-- {name}:begin --> ... <!-- {name}:end --> block")
+        raise DocsError(f"{page} has no <!-- {name}:begin --> ... <!-- {name}:end --> block")
     return pattern.sub(lambda m: m.group(1) + body.rstrip() + "\n" + m.group(2), text)
 
 
@@ -99,12 +115,12 @@ def renders_block(renders: Path, docs: Path, names: list[str]) -> str:
     for scene in REPORT_SCENES:
         fig = docs / "img" / f"{scene}-{'-vs-'.join(names)}.png"
         side_by_side(renders, scene, names, fig)
-        lines.append(f"![{scene}: {' beside '.join(names)}](docs/img/{fig.name})\n")
+        lines.append(f"![{scene}: {' beside '.join(names)}](img/{fig.name})\n")
         for n in names:
             src = renders / n / scene / "compare.png"
             dst = docs / "img" / f"{n}-{scene}-compare.png"
             shutil.copyfile(src, dst)
-            lines.append(f"![{scene}, {n}](docs/img/{dst.name})\n")
+            lines.append(f"![{scene}, {n}](img/{dst.name})\n")
     lines.append("Figures from each run's `stats.md` (`renders/<name>/<scene>/stats.md`), against `truth.png`:\n")
     header = "| key | " + " | ".join(f"{n} {s}" for s in MAP_SCENES for n in names) + " |"
     lines.append(header)
@@ -146,7 +162,7 @@ def mesh_block(renders: Path, docs: Path, name: str) -> str:
     for image in ("compare", "causes"):
         dst = docs / "img" / f"{name}-{MESH_SCENE}-{image}.png"
         shutil.copyfile(renders / name / MESH_SCENE / f"{image}.png", dst)
-        lines.append(f"![mesh, {name}: {image}](docs/img/{dst.name})\n")
+        lines.append(f"![mesh, {name}: {image}](img/{dst.name})\n")
     lines.append(f"Figures from `renders/{name}/{MESH_SCENE}/stats.json` (errors in degrees: median / p99 / max):\n")
     lines.append("| key | value |")
     lines.append("|---|---|")
@@ -160,9 +176,8 @@ def mesh_block(renders: Path, docs: Path, name: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def report_block(renders: Path, docs: Path) -> str:
-    """The README's report block, written from the report's data (the same functions
-    that wrote report.md); report.md, its images and its data copied into docs/."""
+def publish_report(renders: Path, docs: Path) -> ReportData:
+    """The report's data; report.md, its images and its data copied into docs/."""
     data_file = renders / DATA
     if not data_file.exists():
         raise DocsError(f"{data_file}: missing; run `make report` first")
@@ -180,16 +195,65 @@ def report_block(renders: Path, docs: Path) -> str:
             dst.parent.mkdir(parents=True, exist_ok=True)
             shutil.copyfile(src, dst)
     shutil.copyfile(renders / "report.md", docs / "report.md")
-    return report_summary(data)
+    return data
 
 
-def report_summary(data: ReportData) -> str:
-    """The README's report block: the default-format table, the robust target and the
-    conclusions, from the report's data."""
-    return (
-        f"From [docs/report.md](docs/report.md) ({FORM_LABEL[data.form]}; refreshed by `make docs`):\n\n"
-        f"{default_section(data).strip()}\n\n{robust_lead(data)}\n\n{conclusions(data).strip()}\n"
+def headline_block(data: ReportData) -> str:
+    """The README's results: one table of the cores at the default formats, a line on the
+    meshes and one on silicon, all from the report's data."""
+    g0 = SPEED_GRADES[0]
+    lines = [
+        "| core | multipliers | cycles/vector | max deg, abs(Ny) < 0.9 | max deg, pole set | render PSNR dB "
+        f"| MULT18X18D | LUT4 | Fmax MHz (ECP5, grade {g0}) | Mvectors/s |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for name, m in data.measured.items():
+        d, s = get_design(name), data.synth_at(name)
+        acc = data.default_of(d.family)
+        syn = f"{s.mult18} | {s.lut4} | {s.fmax:.1f} | {s.mvectors_per_s:.1f}" if s else "- | - | - | -"
+        lines.append(
+            f"| {name} | {d.multipliers} | {m.cycles_per_vector:.0f} | {fmt(acc.below[UNIFORM][0.9])} "
+            f"| {fmt(acc.stats_q[POLE]['max'])} | {fmt_psnr(acc.render['psnr_db'])} | {syn} |"
+        )
+    lines.append(
+        "\nErrors in degrees against the exact transform of the same W = 16 inputs; the PSNR of the sphere "
+        f"render through the model against float TBN; the {FORM_LABEL[data.form]} report of {data.written}.\n"
     )
+    meshes = {core: st for (core, scene), st in data.renders.items() if scene == MESH_SCENE}
+    if meshes:
+        mesh = next(iter(meshes.values()))
+        cores = ", ".join(f"{core} {psnr_text(st['psnr_db'])} dB" for core, st in meshes.items())
+        lines.append(
+            f"- **Meshes:** {mesh['mesh']}, a mirrored mesh whose map was baked against MikkTSpace frames, re-baked "
+            f"into formula (9)'s frame, through the RTL: {cores} against the MikkTSpace truth (float TBN "
+            f"{psnr_text(mesh['tbn_float_psnr_db'])} dB; the original map through formula (9) "
+            f"{psnr_text(mesh['rtl_original_psnr_db'])} dB)."
+        )
+    pipe, tbn = data.synth_at(role("formula9").name), data.synth_at(role("baseline").name)
+    if pipe and tbn:
+        line = (
+            f"- **Silicon:** ECP5 LFE5U-85F, speed grade {g0}: {pipe.variant} {pipe.mult18} MULT18X18D at "
+            f"{pipe.fmax:.0f} MHz against {tbn.variant}'s {tbn.mult18} at {tbn.fmax:.0f} MHz, one vector a cycle each"
+        )
+        faces = data.axis_synth.get(pipe.variant)
+        if faces:
+            bare, axis = faces["core"], faces["axis"]
+            line += (
+                f"; behind the AXI4-Stream face {pipe.variant} takes {axis.ff - bare.ff:+d} FF and "
+                f"{axis.lut4 - bare.lut4:+d} LUT4, {axis.fmax:.0f} MHz against {bare.fmax:.0f} on its own ports"
+            )
+        lines.append(line + ".")
+    return "\n".join(lines) + "\n"
+
+
+def verbs_block() -> str:
+    """Every ``tanspace`` verb, from the verb table (tanspace/cli/verbs.py)."""
+    from tanspace.cli.verbs import VERBS
+
+    lines = ["| verb | what | make target |", "|---|---|---|"]
+    for v in VERBS:
+        lines.append(f"| `tanspace {v.name}` | {v.help} | {f'`make {v.make}`' if v.make else ''} |")
+    return "\n".join(lines) + "\n"
 
 
 def cycles_block() -> str:
@@ -217,20 +281,32 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # README.md's blocks in --readme, docs/'s in --docs
+    pages = {
+        name: args.docs / Path(page).relative_to("docs") if page.startswith("docs/") else args.readme
+        for name, page in PAGES.items()
+    }
     try:
-        text = args.readme.read_text()
         (args.docs / "img").mkdir(parents=True, exist_ok=True)
-        text = replace_block(text, "renders", renders_block(args.renders, args.docs, args.names))
-        text = replace_block(text, "mesh", mesh_block(args.renders, args.docs, args.mesh_name))
-        text = replace_block(text, "report", report_block(args.renders, args.docs))
-        text = replace_block(text, "bounds", bounds_block())
-        text = replace_block(text, "cycles", cycles_block())
+        bodies = {
+            "renders": renders_block(args.renders, args.docs, args.names),
+            "mesh": mesh_block(args.renders, args.docs, args.mesh_name),
+            "headline": headline_block(publish_report(args.renders, args.docs)),
+            "verbs": verbs_block(),
+            "bounds": bounds_block(),
+            "cycles": cycles_block(),
+        }
+        texts = {path: path.read_text() for path in set(pages.values())}
+        for name, body in bodies.items():
+            path = pages[name]
+            texts[path] = replace_block(texts[path], name, body, str(path))
     except DocsError as exc:
         print(f"docs: error: {exc}", file=sys.stderr)
         return 1
     except FileNotFoundError as exc:  # a render folder with its stats but not its images
         print(f"docs: error: {exc.filename}: missing; run `make render` first", file=sys.stderr)
         return 1
-    args.readme.write_text(text)
+    for path, text in texts.items():
+        path.write_text(text)
     print(f"docs: {args.readme} and {args.docs} refreshed")
     return 0

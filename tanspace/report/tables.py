@@ -284,17 +284,16 @@ def axis_section(data: ReportData) -> list[str]:
         "## Behind the AXI4-Stream face\n",
         f"Each core synthesised behind `hdl/ts_axis.v` with a video stream's sideband ({AXIS_SIDEBAND.text}: "
         f"{AXIS_SIDEBAND.width} bits carried beside each vector, through the shell's skid, a register line as "
-        "deep as the datapath and the output FIFO) beside the same core on its own ports, at the default formats; "
+        "deep as the datapath and the output FIFO) beside the same core on its own ports, both synthesised from "
+        "the same sources in one run, at the default formats; "
         f"Fmax at grade {g0}, the minimum over {len(SEEDS)} seeds. The lanes are wires: what the face adds is "
         "the sideband's flip-flops, and the FIFO's wider word.\n",
         f"| datapath | LUT4 bare / AXI | FF bare / AXI | DP16KD bare / AXI | Fmax MHz (grade {g0}) bare / AXI "
         "| added FF | added LUT4 |",
         "|---|---|---|---|---|---|---|",
     ]
-    for name, a in data.axis_synth.items():
-        s = data.synth_at(name)
-        if s is None:
-            continue
+    for name, by in data.axis_synth.items():
+        s, a = by["core"], by["axis"]
         L.append(
             f"| {name} | {s.lut4} / {a.lut4} | {s.ff} / {a.ff} | {s.dp16kd} / {a.dp16kd} "
             f"| {s.fmax:.1f} / {a.fmax:.1f} | {a.ff - s.ff:+d} | {a.lut4 - s.lut4:+d} |"

@@ -214,9 +214,14 @@ def read_lines(
     for k, v in params.items():
         if k.endswith("_FILE"):
             v = '"' + _rel(Path(str(v).strip('"')), work) + '"'
-        sets.append(f"chparam -set {k} {v} {top}")
+        sets.append(f"-set {k} {v}")
     define = "-DTS_ECP5 " if ecp5 else ""
-    return [f"read_verilog -defer {define}-I{_rel(inc, work)} -I{_rel(HDL, work)} {files}", *sets]
+    # one chparam: each elaborates the module, and a parameter set alone (ts_axis's CORE
+    # without its table's size) can stop elaboration that the whole set passes
+    return [
+        f"read_verilog -defer {define}-I{_rel(inc, work)} -I{_rel(HDL, work)} {files}",
+        f"chparam {' '.join(sets)} {top}",
+    ]
 
 
 def yosys_script(variant: Design, spec: Spec, work: Path, top: str | None = None, face: str = "core") -> str:
