@@ -56,7 +56,26 @@ def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
 
 
 @pytest.hookimpl(trylast=True)
+def _time_table(terminalreporter, config: pytest.Config) -> None:
+    """Where the session's time went (tanspace/timing.py): builds, simulations, synthesis
+    and proofs summed per kind and tool, and the rest of the workers' time."""
+    from tanspace.timing import records, table
+
+    recs = records(_START)
+    if not recs:
+        return
+    n = getattr(config.option, "numprocesses", None)
+    workers = n if isinstance(n, int) and n > 0 else (os.cpu_count() or 1) if n else 1
+    terminalreporter.write_line("")
+    terminalreporter.write_line("where the time went (wall seconds summed over the session's processes):")
+    for line in table(recs, wall=time.time() - _START, workers=workers).splitlines():
+        terminalreporter.write_line(line)
+
+
 def pytest_terminal_summary(terminalreporter, exitstatus: int, config: pytest.Config) -> None:
+    if hasattr(config, "workerinput"):
+        return
+    _time_table(terminalreporter, config)
     if _SUMMARY not in config.stash:
         return
     text, empty = config.stash[_SUMMARY]

@@ -42,6 +42,7 @@ import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from tanspace import timing
 from tanspace.inputs import int_at_least
 from tanspace.model.spec import DEFAULT_NAME, NAMED, Spec
 from tanspace.registry import DESIGNS, Design
@@ -174,6 +175,7 @@ def _run_sby(work: Path, name: str, text: str) -> tuple[str, float, str, Path]:
     t0 = time.monotonic()
     res = subprocess.run(cmd, cwd=work, capture_output=True, text=True, env=env)
     seconds = time.monotonic() - t0
+    timing.record("formal", "sby", "run", seconds)
     out = res.stdout + res.stderr
     m = re.search(r"DONE \((\w+), rc=", out)
     status = m.group(1) if m else "ERROR"

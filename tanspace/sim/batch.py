@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tanspace import procs
+from tanspace import procs, timing
 from tanspace.model.rom import write_atomic
 from tanspace.model.spec import Spec
 from tanspace.registry import Design, Sideband, Vectors
@@ -364,6 +364,8 @@ class BatchSim:
         self.variant, self.spec, self.sim, self.face = variant, spec, sim, face
         self.run_cmd, self.build_seconds = _build(variant, spec, sim, netlist, log, optimise, face)
         self.env = verilator_env() if sim == "verilator" else None
+        self.work = "gate" if netlist is not None else ("batch" if face == "core" else "batch-axis")
+        timing.record(self.work, sim, "build", self.build_seconds)
 
     def run(
         self,
@@ -444,6 +446,7 @@ class BatchSim:
         cmd = [*self.run_cmd, f"+stim={stim}", f"+out={out}", f"+n={n}", *traffic.plusargs()]
         res = procs.run(cmd, env=self.env)
         seconds = time.perf_counter() - t0
+        timing.record(self.work, sim, "run", seconds)
         found = _LINE.search(res.stdout)
         try:
             if not found:

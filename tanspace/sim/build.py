@@ -17,12 +17,14 @@ import re
 import signal
 import sys
 import threading
+import time
 import zlib
 from collections import deque
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from tanspace import timing
 from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
 from tanspace.registry import Design, Sideband, get_design, role, variant_help
 from tanspace.sim.generated import BUILD, HDL, ROOT, generated
@@ -210,6 +212,15 @@ def run_testbench(
         # interrupt stays one (tanspace.exits: one line, 130) and pytest's stays pytest's
         signal.signal(signal.SIGINT, runner.old_sigint_h)
         signal.signal(signal.SIGTERM, runner.old_sigterm_h)
+    # each command of the runner timed: the last is the simulation, those before it the build
+    work, execute = ("cocotb-axis" if sideband is not None else "cocotb"), runner.execute
+
+    def timed_execute(cmds: list[list[str]]) -> None:
+        for k, cmd in enumerate(cmds):
+            with timing.timed(work, sim, "run" if k == len(cmds) - 1 else "build"):
+                execute([cmd])
+
+    runner.execute = timed_execute
     results = bdir / "results.xml"
     # cocotb-test takes the results file's name from this process's environment only
     saved = os.environ.get("COCOTB_RESULTS_FILE")
@@ -268,6 +279,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    started = time.time()
     try:
         variant = get_design(args.variant)
         spec = parse_spec(args.spec)
@@ -301,6 +313,7 @@ def run(args: argparse.Namespace) -> int:
         if not wave.exists():
             failed_msg = failed_msg or f"WAVES=1 but the simulator wrote no {wave.name}"
     print(f"{total - failed}/{total} tests passed ({args.sim}, {variant.name}, {spec.tag}); results: {results}")
+    print(timing.table(timing.records(started)))
     if failed_msg:
         print(f"make sim: {failed_msg}", file=sys.stderr)
     return 1 if failed or failed_msg else 0

@@ -41,7 +41,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import TypeVar
 
-from tanspace import procs
+from tanspace import procs, timing
 from tanspace.inputs import int_at_least
 from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
 from tanspace.registry import CORES, DESIGNS, Design, Sideband, get_design, variant_help
@@ -256,7 +256,9 @@ def critical_path(report: dict, clock: str = "clk") -> CriticalPath:
 
 
 def _run(cmd: list[str], work: Path, what: str) -> None:
-    res = procs.run(cmd, cwd=work, text=True)  # an interrupt kills it: the seeds run in a pool
+    tool = Path(cmd[0]).name.removeprefix("yowasp-").removesuffix("-ecp5")
+    with timing.timed("synth", tool, "run"):
+        res = procs.run(cmd, cwd=work, text=True)  # an interrupt kills it: the seeds run in a pool
     if res.returncode != 0:
         raise SynthError(f"{what} failed (log in {work}): {(res.stdout + res.stderr)[-2000:]}")
 

@@ -1,0 +1,86 @@
+"""Where the time goes: the tools record the wall seconds of each build, simulation,
+synthesis and proof they run (one JSON line each, in ``build/timing/<pid>.jsonl``), and
+``make test`` (the pytest session's end, conftest.py) and ``make sim`` print them summed
+per kind of work and simulator.
+
+A record is ``{"t": time.time() at its end, "work": "cocotb" | "batch" | "gate" |
+"synth" | "formal" | ..., "tool": "icarus" | "verilator" | "yosys" | "nextpnr" |
+"sby", "phase": "build" | "run", "s": seconds}``. Records of every process of a session
+(the xdist workers included) land in one folder, each process in its own file, so no
+write races another; a session sums those written since it started.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections import defaultdict
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+
+from tanspace.sim.generated import BUILD
+
+TIMING = BUILD / "timing"
+
+
+def record(work: str, tool: str, phase: str, seconds: float) -> None:
+    """One record of ``seconds`` of ``work`` by ``tool`` in ``phase`` (never raises: the
+    figures are a report, not a result)."""
+    try:
+        TIMING.mkdir(parents=True, exist_ok=True)
+        line = json.dumps({"t": time.time(), "work": work, "tool": tool, "phase": phase, "s": round(seconds, 3)})
+        with open(TIMING / f"{os.getpid()}.jsonl", "a") as f:
+            f.write(line + "\n")
+    except OSError:
+        pass
+
+
+@contextmanager
+def timed(work: str, tool: str, phase: str) -> Iterator[None]:
+    """Record the wall seconds of the ``with`` body, whether it ends well or not."""
+    t0 = time.perf_counter()
+    try:
+        yield
+    finally:
+        record(work, tool, phase, time.perf_counter() - t0)
+
+
+def records(since: float, folder: Path | None = None) -> list[dict]:
+    """Every record written at or after ``since`` (a time.time())."""
+    out = []
+    for path in sorted((folder or TIMING).glob("*.jsonl")):
+        if path.stat().st_mtime < since:
+            continue
+        for line in path.read_text().splitlines():
+            try:
+                rec = json.loads(line)
+            except ValueError:
+                continue  # a line cut short by a killed process
+            if rec.get("t", 0) >= since:
+                out.append(rec)
+    return out
+
+
+def table(recs: list[dict], wall: float | None = None, workers: int = 1) -> str:
+    """The records summed per (work, tool): how many, build and run seconds, a row of
+    totals; with ``wall`` (the session's seconds) and ``workers`` (its processes), the
+    seconds no record covers (collection, the models' tests, Python's own work)."""
+    sums: dict[tuple[str, str], dict[str, float]] = defaultdict(lambda: {"n": 0, "build": 0.0, "run": 0.0})
+    for r in recs:
+        cell = sums[(r["work"], r["tool"])]
+        cell["n"] += 1
+        cell[r["phase"] if r["phase"] in ("build", "run") else "run"] += r["s"]
+    lines = ["| work | tool | runs | build s | run s | total s |", "|---|---|---|---|---|---|"]
+    total = 0.0
+    for (work, tool), c in sorted(sums.items(), key=lambda kv: -(kv[1]["build"] + kv[1]["run"])):
+        both = c["build"] + c["run"]
+        total += both
+        lines.append(f"| {work} | {tool} | {c['n']} | {c['build']:.0f} | {c['run']:.0f} | {both:.0f} |")
+    lines.append(f"| all recorded | | {len(recs)} | | | {total:.0f} |")
+    if wall is not None:
+        other = max(wall * workers - total, 0.0)
+        procs = f"{workers} process{'es' if workers > 1 else ''} x {wall:.0f} s wall"
+        lines.append(f"| the rest of {procs}: collection, model tests, Python | | | | | {other:.0f} |")
+    return "\n".join(lines)
