@@ -1,4 +1,4 @@
-"""Every `tanspace` verb is a row of tanspace.cli.verbs.VERBS: a module with its options
+"""Every `tanspace` verb is a row of tanspace.verbs.VERBS: a module with its options
 and its run. Each verb reaches its run, every option of every verb has help, the
 Makefile runs verbs, not modules, and a bad option is one line and exit 2."""
 
@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from tanspace.cli import build_parser, main
-from tanspace.cli.verbs import VERBS
+from tanspace.verbs import VERBS
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -1,4 +1,4 @@
-"""The ``tanspace`` command line: the verbs of tanspace.cli.verbs; its exit codes are
+"""The ``tanspace`` command line: the verbs of tanspace.verbs; its exit codes are
 those of :mod:`tanspace.exits`."""
 
 from __future__ import annotations
@@ -8,8 +8,8 @@ import sys
 
 from tanspace import exits
 from tanspace.cli.common import CheckFailed, pick_sim
-from tanspace.cli.verbs import VERBS
 from tanspace.inputs import InputError
+from tanspace.verbs import VERBS
 
 __all__ = ["CheckFailed", "build_parser", "main", "pick_sim"]
 

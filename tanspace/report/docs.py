@@ -7,7 +7,7 @@ No page keeps a hand-typed figure: each block between ``<!-- name:begin -->`` an
 renders/<name>/<scene>/stats.json, the report's data (renders/report/data.json, through
 the functions that wrote report.md), the bounds table ``tanspace bounds`` prints
 (tanspace.report.bounds.bounds_text), the cores' headers or the verb table
-(tanspace.cli.verbs).
+(tanspace.verbs).
 """
 
 from __future__ import annotations
@@ -247,8 +247,8 @@ def headline_block(data: ReportData) -> str:
 
 
 def verbs_block() -> str:
-    """Every ``tanspace`` verb, from the verb table (tanspace/cli/verbs.py)."""
-    from tanspace.cli.verbs import VERBS
+    """Every ``tanspace`` verb, from the verb table (tanspace/verbs.py)."""
+    from tanspace.verbs import VERBS
 
     lines = ["| verb | what | make target |", "|---|---|---|"]
     for v in VERBS:

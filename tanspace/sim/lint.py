@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -52,6 +53,13 @@ def rtl_lints() -> list[Lint]:
     return lints
 
 
+def _lint_core(lint: Lint) -> str:
+    """The core a lint is of: its top module, or for the AXI face and the batch testbench
+    the core named in its form (``pipe sb8``, ``pipe/axis``)."""
+    _, what, form = lint
+    return what if what not in (AXIS_TOP, "ts_batch_tb") else re.split(r"[ /]", form)[0]
+
+
 def batch_lints() -> list[Lint]:
     """The batch testbench (tanspace/sim/ts_batch_tb.v) with each core's generated
     wrapper, at the default formats."""
@@ -74,10 +82,15 @@ def batch_lints() -> list[Lint]:
     return lints
 
 
-def lint_rtl() -> int:
-    """Run every lint, as many at once as there are CPUs (each Verilator lint is one
-    process on one core); print each verdict, in order; return how many failed."""
+def lint_rtl(only: set[str] | None = None) -> int:
+    """Run every lint (with ``only``, those of the cores named in it), as many at once as
+    there are CPUs (each Verilator lint is one process on one core); print each verdict,
+    in order; return how many failed."""
     env = verilator_env()
+    lints = rtl_lints() + batch_lints()
+    if only is not None:
+        keep = set(only) | {DESIGNS[n].top for n in only}
+        lints = [ln for ln in lints if _lint_core(ln) in keep]
 
     def run(lint: Lint) -> tuple[Lint, list[str], bool]:
         res = procs.run(lint[0], text=True, env=env)  # in a pool: an interrupt kills it
@@ -86,7 +99,7 @@ def lint_rtl() -> int:
 
     failures = 0
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-        for (_, what, form), out, ok in pool.map(run, rtl_lints() + batch_lints()):
+        for (_, what, form), out, ok in pool.map(run, lints):
             print(f"lint {what:14s} {form:20s} {'clean' if ok else 'FAILED'}", flush=True)
             if not ok:
                 print("\n".join(out[:40]))
@@ -95,18 +108,24 @@ def lint_rtl() -> int:
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
-    """Verilator --lint-only -Wall over every core and format, then ruff: no options."""
+    """Verilator --lint-only -Wall over every core and format, then ruff."""
+    ap.add_argument(
+        "--variant", action="append", choices=list(DESIGNS), help="lint only this core's HDL (repeatable; default all)"
+    )
+    ap.add_argument("--ruff-only", action="store_true", help="no HDL: ruff alone (make check, when no core changed)")
 
 
 def run(args: argparse.Namespace) -> int:
-    try:
-        use_verilator()
-    except ToolchainError as exc:
-        print(f"lint: error: {exc}", file=sys.stderr)
-        return 2
-    failures = lint_rtl()
+    failures = 0
+    if not args.ruff_only:
+        try:
+            use_verilator()
+        except ToolchainError as exc:
+            print(f"lint: error: {exc}", file=sys.stderr)
+            return 2
+        failures = lint_rtl(set(args.variant) if args.variant else None)
     ruff = subprocess.run(
-        [sys.executable, "-m", "ruff", "check", "model", "tanspace", "tb", "tests", "bench"], cwd=ROOT
+        [sys.executable, "-m", "ruff", "check", "model", "tanspace", "tb", "tests", "bench", "scripts"], cwd=ROOT
     )
     fmt = ruff.returncode
     print("ruff", "clean" if fmt == 0 else "FAILED")

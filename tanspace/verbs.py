@@ -43,6 +43,7 @@ VERBS: tuple[Verb, ...] = (
     Verb("sim", "tanspace.sim.build", "one cocotb testbench (SIM, VARIANT, SPEC, SEED, WAVES, TESTCASE)", "sim"),
     Verb("cov", "tanspace.sim.coverage", "Verilator line/toggle coverage and the bench's bins", "cov"),
     Verb("coverage-merge", "tanspace.sim.coverage_merge", "merge the functional coverage of build folders"),
+    Verb("check", "tanspace.check", "before a commit: lint, the model tests, the touched cores' benches", "check"),
     Verb("lint", "tanspace.sim.lint", "Verilator --lint-only -Wall over every core, then ruff", "lint"),
     Verb("synth", "tanspace.synth.ecp5", "ECP5 synthesis and place-and-route over the seeds", "synth"),
     Verb("gates", "tanspace.synth.cmos", "every core in generic CMOS gates", "synth"),
