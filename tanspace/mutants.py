@@ -503,7 +503,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "hdl/ts_axis.v",
         "{{(LANE - W) {out_data[k*W+W-1]}}, out_data[k*W+:W]}",
         "{{(LANE - W) {1'b0}}, out_data[k*W+:W]}",
-        ("pytest:tb/test_axis.py::test_axis_rtl[pipe-none-icarus]",),
+        ("pytest:tb/test_axis.py::test_axis_rtl[pipe-full-narrow-icarus]",),
     ),
     Mutant(
         "rom: quantiser truncates",

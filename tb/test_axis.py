@@ -333,11 +333,19 @@ async def test_coverage(dut):
 FULL = Sideband(user=2, last=True, id=3, dest=2)
 #: (core, sideband) per build: every core with the full sideband, the full-rate
 #: formula (9) core with none
-BUILDS = [pytest.param(c, FULL.text, id=f"{c}-full") for c in CORES] + [pytest.param("pipe", "none", id="pipe-none")]
+#: every core with every sideband signal at the default formats (W = 16: whole-byte lanes),
+#: pipe without any, and at the narrow formats (W = 12: each lane's top 4 bits are the
+#: sign extension) pipe and robust (its axis bit's lane above the components)
+BUILDS = [
+    *(pytest.param(c, FULL.text, "default", id=f"{c}-full") for c in CORES),
+    pytest.param("pipe", "none", "default", id="pipe-none"),
+    pytest.param("pipe", FULL.text, "narrow", id="pipe-full-narrow"),
+    pytest.param("robust", "none", "narrow", id="robust-none-narrow"),
+]
 
 
 @pytest.mark.sim
 @pytest.mark.parametrize("sim", ["icarus", "verilator"])
-@pytest.mark.parametrize(("variant", "sideband"), BUILDS)
-def test_axis_rtl(sim, variant, sideband):
-    run_regression(sim, variant, "default", sideband=Sideband.parse(sideband))
+@pytest.mark.parametrize(("variant", "sideband", "spec_name"), BUILDS)
+def test_axis_rtl(sim, variant, sideband, spec_name):
+    run_regression(sim, variant, spec_name, sideband=Sideband.parse(sideband))
