@@ -2,7 +2,13 @@
 
 import pytest
 
-from tanspace.sim.build import BUILD, main
+from tanspace.cli import main as tanspace
+from tanspace.sim.build import BUILD
+
+
+def main(args: list[str]) -> int:
+    """`tanspace sim ARGS` (what `make sim` runs)."""
+    return tanspace(["sim", *args])
 
 
 @pytest.mark.sim

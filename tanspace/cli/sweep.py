@@ -5,12 +5,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from tanspace.cli.common import log
+from tanspace.cli.common import CheckFailed, log
+from tanspace.cluster import SCHEDULER_HELP, ClusterError, SchedulerUnreachable
 from tanspace.inputs import InputError, writable_target
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", type=Path, default=Path("renders"), help="folder (default renders)")
+    p.add_argument("--scheduler", help="the synthesis jobs: " + SCHEDULER_HELP)
     form = p.add_mutually_exclusive_group()
     form.add_argument("--quick", action="store_true", help="small sets, two widths, no synthesis (the regression's)")
     form.add_argument("--long", action="store_true", help="every width in synthesis, ROMs up to 8192 (LONG=1)")
@@ -44,9 +46,12 @@ def run(args: argparse.Namespace) -> int:
         if not data_file.is_file():
             raise InputError(f"--{option.replace('_', '-')} {data_file}: no such file (a report's data.json)")
         try:
-            getattr(build, update)(args.out, data_file, log=log)
-        except ValueError as exc:
+            extra = {"scheduler": args.scheduler} if update == "update_axis" else {}
+            getattr(build, update)(args.out, data_file, log=log, **extra)
+        except (ValueError, SchedulerUnreachable) as exc:
             raise InputError(str(exc)) from None
+        except ClusterError as exc:
+            raise CheckFailed(str(exc)) from None
         return 0
     if args.from_data is not None:
         if not args.from_data.is_file():
@@ -57,5 +62,11 @@ def run(args: argparse.Namespace) -> int:
             raise InputError(str(exc)) from None
         log(f"report: {path} (from {args.from_data})")
         return 0
-    run(args.out, form="quick" if args.quick else ("long" if args.long else "default"), log=log)
+    form = "quick" if args.quick else ("long" if args.long else "default")
+    try:
+        run(args.out, form=form, log=log, scheduler=args.scheduler)
+    except SchedulerUnreachable as exc:
+        raise InputError(str(exc)) from None
+    except ClusterError as exc:
+        raise CheckFailed(str(exc)) from None
     return 0

@@ -34,8 +34,8 @@ def write(data: ReportData, out_dir: Path) -> Path:
     return path
 
 
-def run(out_dir: Path, form: str = "default", log: Callable[[str], None] = print) -> Path:
-    data = measure(out_dir, form, log=log)
+def run(out_dir: Path, form: str = "default", log: Callable[[str], None] = print, scheduler: str | None = None) -> Path:
+    data = measure(out_dir, form, log=log, scheduler=scheduler)
     data.save(out_dir / DATA)
     path = write(data, out_dir)
     log(f"report: {path} ({data.seconds:.0f} s)")
@@ -61,7 +61,9 @@ def update_meshes(out_dir: Path, data_file: Path, log: Callable[[str], None] = p
     return path
 
 
-def update_axis(out_dir: Path, data_file: Path, log: Callable[[str], None] = print) -> Path:
+def update_axis(
+    out_dir: Path, data_file: Path, log: Callable[[str], None] = print, scheduler: str | None = None
+) -> Path:
     """The AXI face's synthesis (every core behind hdl/ts_axis.v at the default formats)
     measured again into the data of ``data_file``, the rest kept as it was measured; its
     data saved under ``out_dir`` and report.md written from it."""
@@ -72,7 +74,7 @@ def update_axis(out_dir: Path, data_file: Path, log: Callable[[str], None] = pri
     if not data.synth:
         raise ValueError(f"{data_file}: a report without synthesis (the quick form): nothing to set the face beside")
     t0 = time.perf_counter()
-    data.axis_synth = axis_synthesis(CORES, log=log)
+    data.axis_synth = axis_synthesis(CORES, log=log, scheduler=scheduler)
     data.save(out_dir / DATA)
     path = write(data, out_dir)
     log(f"report: {path}, the AXI face synthesised again ({time.perf_counter() - t0:.0f} s)")

@@ -143,7 +143,9 @@ def measure_mesh_part(img_dir: Path, p: Plan, log: Callable[[str], None] = print
     return meshes, renders
 
 
-def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = print) -> ReportData:
+def measure(
+    out_dir: Path, form: str = "default", log: Callable[[str], None] = print, scheduler: str | None = None
+) -> ReportData:
     """Run every measurement of ``form``; the RTL renders' images go under
     ``out_dir/report/renders``."""
     if form not in FORMS:
@@ -178,16 +180,16 @@ def measure(out_dir: Path, form: str = "default", log: Callable[[str], None] = p
         from tanspace.synth.ecp5 import synthesize_module
 
         swap_cells = synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": DEFAULT.width})
-        synth = synthesis(list(DESIGNS), [DEFAULT], log=log)
+        synth = synthesis(list(DESIGNS), [DEFAULT], log=log, scheduler=scheduler)
         others = [Spec(width=w) for w in p.synth_widths if w != DEFAULT.width]
         # every pipelined core (Fig. 2 as drawn is kept unregistered on purpose) at every width
         at_widths = [n for n in CORES if n != role("as_drawn").name]
-        synth.update(synthesis(at_widths, others, log=log))
+        synth.update(synthesis(at_widths, others, log=log, scheduler=scheduler))
         # and at every table size its family sweeps, at the default width
         for spec, names in table_size_specs(p, at_widths).items():
-            synth.update(synthesis(names, [spec], log=log))
+            synth.update(synthesis(names, [spec], log=log, scheduler=scheduler))
         log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
-        axis_synth = axis_synthesis(CORES, log=log)
+        axis_synth = axis_synthesis(CORES, log=log, scheduler=scheduler)
         log(f"synthesis behind the AXI face: {len(axis_synth)} cores ({time.perf_counter() - t_start:.0f} s)")
         from tanspace.synth.cmos import gate_count
 

@@ -41,7 +41,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import TypeVar
 
-from tanspace import procs, timing
+from tanspace import cluster, procs, timing
 from tanspace.inputs import int_at_least
 from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
 from tanspace.registry import CORES, DESIGNS, Design, Sideband, get_design, variant_help
@@ -420,33 +420,53 @@ def synthesize_all(
     force: bool = False,
     log: Callable[[str], None] | None = None,
     face: str = "core",
+    scheduler: str | None = None,
 ) -> list[SynthResult]:
-    """Every design of ``names`` at ``spec`` behind ``face``, ``jobs`` at a time; ``log``
-    gets a line as each design starts and as it ends, with its time."""
+    """Every design of ``names`` at ``spec`` behind ``face``, a job each on ``scheduler``
+    (tanspace.cluster: a LocalCluster of ``jobs`` workers by default, ``threads`` for a
+    pool of ``jobs`` threads here, or a running scheduler's address); ``log`` gets a line
+    as each design ends, with its time (and, on threads, as it starts)."""
     variants = [get_design(n, include_synth_only=True) for n in names]
-    generated(spec)  # the images and the include, written once before any thread reads them
+    generated(spec)  # the images and the include, written once before any job reads them
     lock = threading.Lock()
     t_all = time.perf_counter()
+    where = cluster.choose(scheduler)
 
     def say(text: str) -> None:
         if log:
             with lock:
                 log(text)
 
-    def one(v: Design) -> SynthResult:
-        t0 = time.perf_counter()
-        what = v.name if face == "core" else f"{v.name} behind {face}"
-        say(f"synth: {what} ({spec.tag}) started")
-        res = synthesize(v, spec, force, face)
-        how = "cached" if res.cached else f"{time.perf_counter() - t0:.0f} s"
+    def what(name: str) -> str:
+        return (name if face == "core" else f"{name} behind {face}") + f" ({spec.tag})"
+
+    def done(name: str, res: SynthResult) -> None:
+        how = "cached" if res.cached else f"{res.seconds:.0f} s"
         grades = ", ".join(
             f"grade {g} {'/'.join(f'{x:.1f}' for x in res.spread(g))} MHz (min/median/max)" for g in SPEED_GRADES
         )
-        say(f"synth: {what} ({spec.tag}) done in {how}: {grades} [{time.perf_counter() - t_all:.0f} s so far]")
-        return res
+        say(f"synth: {what(name)} done in {how}: {grades} [{time.perf_counter() - t_all:.0f} s so far]")
 
-    with ThreadPoolExecutor(max_workers=jobs) as pool:
-        return list(pool.map(one, variants))
+    if where == cluster.THREADS:
+
+        def one(v: Design) -> SynthResult:
+            say(f"synth: {what(v.name)} started")
+            res = synthesize(v, spec, force, face)
+            done(v.name, res)
+            return res
+
+        with ThreadPoolExecutor(max_workers=jobs) as pool:
+            return list(pool.map(one, variants))
+    with cluster.connect(where, jobs) as client:
+        say(f"synth: {len(variants)} design(s) on {where} ({len(client.scheduler_info()['workers'])} workers)")
+        work = [(v.name, spec, force, face) for v in variants]
+        return cluster.run_jobs(client, synth_job, work, [v.name for v in variants], done)
+
+
+def synth_job(name: str, spec: Spec, force: bool, face: str) -> SynthResult:
+    """One design's synthesis and place and route, as a cluster's worker runs it (by name:
+    the worker reads the registry and the sources of its own checkout)."""
+    return synthesize(get_design(name, include_synth_only=True), spec, force, face)
 
 
 def table(results: list[SynthResult]) -> str:
@@ -501,6 +521,7 @@ def synth_arguments(ap: argparse.ArgumentParser, *, synth_only: bool, jobs: bool
     ap.add_argument("--force", action="store_true", help="ignore the cache")
     if jobs:
         ap.add_argument("--jobs", type=int_at_least(1), default=2, help="place-and-route runs at once (default 2)")
+        ap.add_argument("--scheduler", help=cluster.SCHEDULER_HELP)
         ap.add_argument(
             "--face",
             choices=FACES,
@@ -533,6 +554,9 @@ def synth_run(
         return 2
     try:
         work(args, designs, spec)
+    except cluster.ClusterError as exc:
+        print(f"{tool}: error: {exc}", file=sys.stderr)
+        return 2 if isinstance(exc, cluster.SchedulerUnreachable) else 1
     except SynthError as exc:
         print(f"{tool}: error: {exc}", file=sys.stderr)
         return 1
@@ -546,8 +570,9 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     def work(args: argparse.Namespace, designs: list[Design], spec: Spec) -> None:
         names = [d.name for d in designs]
+        log = lambda s: print(s, flush=True)  # noqa: E731
         results = synthesize_all(
-            names, spec, jobs=args.jobs, force=args.force, log=lambda s: print(s, flush=True), face=args.face
+            names, spec, jobs=args.jobs, force=args.force, log=log, face=args.face, scheduler=args.scheduler
         )
         print(
             f"ECP5 LFE5U-85F, out of context, nextpnr seeds {', '.join(map(str, SEEDS))}, speed grade "

@@ -1,0 +1,123 @@
+"""Where the long work's independent jobs run: dask.distributed. ``make synth`` and
+``make report``'s synthesis submit one job per design (its Yosys run and its nextpnr
+seeds) to a cluster:
+
+- by default a ``LocalCluster`` of worker processes on this machine, one thread each, as
+  many as ``--jobs`` (2, the cores of the machines here): today's parallelism, in
+  processes;
+- with ``--scheduler tcp://HOST:PORT`` (or ``DASK_SCHEDULER_ADDRESS``) a running
+  scheduler and its workers, anywhere: started by hand, ``dask scheduler`` on one host and
+  ``dask worker tcp://HOST:8786 --nworkers 1 --nthreads 1`` on each, or on Slurm, PBS or
+  LSF by dask-jobqueue. A worker needs this checkout at the same path (a shared file
+  system, or a clone at that path): it reads the sources and writes build/synth/ there.
+- ``--scheduler threads``: no cluster, a pool of threads in this process.
+
+A job's result is the same wherever it runs (the same tools, the same inputs: the cache
+key says so). Ctrl-C or SIGTERM cancels the jobs not yet run and stops the tools below
+every worker (tanspace.procs.stop_running, run on each) before the command's one line;
+a job whose worker dies is run again on another (dask's own retry, up to its
+``allowed-failures``), and past that the command stops with one line naming the job.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import uuid
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from typing import Any
+
+#: the environment variable dask itself reads for a scheduler's address
+SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
+#: --scheduler's values that are not an address
+LOCAL, THREADS = "local", "threads"
+SCHEDULER_HELP = (
+    f"where the jobs run: {LOCAL} (a LocalCluster of --jobs worker processes, the default), {THREADS} "
+    f"(threads in this process), or a running dask scheduler's tcp://HOST:PORT (default: ${SCHEDULER_ENV} "
+    f"if set, else {LOCAL})"
+)
+
+
+class ClusterError(RuntimeError):
+    """A job's workers kept dying; one line."""
+
+
+class SchedulerUnreachable(ClusterError):
+    """No scheduler answers at the address given (bad input: exit 2)."""
+
+
+def choose(scheduler: str | None) -> str:
+    """The scheduler a command uses: ``scheduler``, else the environment's, else local."""
+    return scheduler or os.environ.get(SCHEDULER_ENV) or LOCAL
+
+
+@contextmanager
+def connect(scheduler: str, workers: int) -> Iterator[Any]:
+    """A dask Client: of a LocalCluster of ``workers`` processes (``local``) or of the
+    scheduler at ``scheduler``; closed (and the LocalCluster's workers ended) on exit."""
+    from distributed import Client, LocalCluster
+
+    if scheduler == LOCAL:
+        cluster = LocalCluster(
+            n_workers=workers,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+        client = Client(cluster)
+    else:
+        cluster = None
+        try:
+            client = Client(scheduler, timeout="5s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise SchedulerUnreachable(f"--scheduler {scheduler}: no dask scheduler answers there ({exc})") from None
+    try:
+        yield client
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run_jobs(
+    client: Any,
+    fn: Callable[..., Any],
+    jobs: Sequence[tuple],
+    names: Sequence[str],
+    on_done: Callable[[str, Any], None] | None = None,
+) -> list[Any]:
+    """``fn(*job)`` for every job on ``client``'s workers; the results in the jobs' order.
+    ``on_done(name, result)`` as each finishes. A job that raises raises here (its own
+    exception); an interrupt cancels the rest and stops every worker's tools."""
+    from distributed import as_completed
+    from distributed.scheduler import KilledWorker
+
+    tag = uuid.uuid4().hex[:8]
+    futures = [client.submit(fn, *job, key=f"{name}-{tag}", pure=False) for job, name in zip(jobs, names, strict=True)]
+    by_key = {f.key: name for f, name in zip(futures, names, strict=True)}
+    try:
+        for fut in as_completed(futures):
+            try:
+                result = fut.result()
+            except KilledWorker as exc:
+                raise ClusterError(f"{by_key[fut.key]}: the workers running it kept dying ({exc})") from None
+            if on_done:
+                on_done(by_key[fut.key], result)
+        return [f.result() for f in futures]
+    except BaseException:
+        client.cancel(futures, force=True)
+        stop_tools(client)
+        raise
+
+
+def stop_tools(client: Any) -> None:
+    """Stop every tool tanspace started below each of ``client``'s workers (yosys,
+    nextpnr, simulators), as an interrupt stops them below tanspace itself."""
+    from tanspace.procs import stop_running
+
+    try:
+        client.run(stop_running)
+    except Exception:
+        pass

@@ -1,0 +1,168 @@
+"""The long work on a real dask cluster (tanspace/cluster.py): a scheduler and two worker
+processes started here on localhost over tcp, as a user starts them by hand; jobs run
+through them give what they give here, an interrupt stops the tools below every worker and
+leaves none running, a worker killed mid-job has its job run again on the other, and an
+address where no scheduler answers is one line and exit 2."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import cloudpickle
+import numpy as np
+import pytest
+
+from tanspace import cluster
+from tanspace.model.spec import DEFAULT
+from tanspace.registry import DESIGNS
+from tanspace.report.docs import ROOT
+
+DASK = str(Path(sys.executable).parent / "dask")
+# this module's job functions travel to the workers by value (tests/ is not a package they
+# import): dask pickles by reference first, so a job here is a lambda, which only cloudpickle takes
+cloudpickle.register_pickle_by_value(sys.modules[__name__])
+
+
+def _processes(text: str) -> list[int]:
+    """Pids whose command line contains ``text``."""
+    found = []
+    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
+        try:
+            if text in cmdline.read_bytes().replace(b"\0", b" ").decode(errors="replace"):
+                found.append(int(cmdline.parent.name))
+        except OSError:
+            continue
+    return found
+
+
+@pytest.fixture(scope="module")
+def scheduler(tmp_path_factory):
+    """tcp://127.0.0.1:PORT of a scheduler with two single-threaded workers (each its own
+    process, under a nanny that restarts it), started from the repository's root."""
+    folder = tmp_path_factory.mktemp("dask")
+    info = folder / "scheduler.json"
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    procs = [
+        subprocess.Popen(
+            [DASK, "scheduler", "--host", "127.0.0.1", "--port", "0", "--scheduler-file", str(info), "--no-dashboard"],
+            cwd=ROOT,
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+    ]
+    deadline = time.monotonic() + 60
+    while not info.exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    for _ in range(2):
+        procs.append(
+            subprocess.Popen(
+                [DASK, "worker", "--scheduler-file", str(info), "--nthreads", "1", "--no-dashboard"],
+                cwd=ROOT,
+                env=env,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            )
+        )
+    from distributed import Client
+
+    client = Client(scheduler_file=str(info), timeout="30s")
+    client.wait_for_workers(2, timeout=60)
+    address = client.scheduler.address
+    client.close()
+    yield address
+    for p in reversed(procs):
+        p.terminate()
+    for p in procs:
+        try:
+            p.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            p.kill()
+
+
+def _outputs(name: str, seed: int) -> np.ndarray:
+    """A core's bit-exact outputs on random unit vectors: a model run of the sweep's kind."""
+    d = DESIGNS[name]
+    rng = np.random.default_rng(seed)
+    a, n = rng.normal(size=(2000, 3)), rng.normal(size=(2000, 3))
+    a /= np.linalg.norm(a, axis=1, keepdims=True)
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    return np.asarray(d.outputs(d.blocks_of(DEFAULT, A=a, N=n), DEFAULT))
+
+
+def test_jobs_through_two_workers_give_what_they_give_here(scheduler):
+    from tanspace.synth.ecp5 import synthesize_module
+
+    jobs = [("pipe", 1), ("robust_u", 2), ("tbn", 3), ("fig2", 4)]
+    with cluster.connect(scheduler, 2) as client:
+        got = cluster.run_jobs(client, lambda name, seed: _outputs(name, seed), jobs, [f"model {n}" for n, _ in jobs])
+        cells = cluster.run_jobs(
+            client, synthesize_module, [("f9_axis_swap", ["f9_axis_swap.v"], {"W": 16})], ["axis swap"]
+        )
+        workers = client.run(os.getpid)
+    assert len(set(workers.values())) == 2
+    for (name, seed), out in zip(jobs, got, strict=True):
+        np.testing.assert_equal(out, _outputs(name, seed))
+    assert cells == [synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": 16})]
+
+
+_CLIENT = """
+import sys
+from tanspace import cluster, exits, procs
+def main():
+    with cluster.connect(sys.argv[1], 2) as client:
+        print("submitted", flush=True)
+        cluster.run_jobs(client, procs.run, [(["sleep", "312"],), (["sleep", "312"],)], ["a", "b"])
+    return 0
+sys.exit(exits.guarded("client", main))
+"""
+
+
+def test_an_interrupt_stops_the_tools_below_every_worker(scheduler):
+    client = subprocess.Popen(
+        [sys.executable, "-c", _CLIENT, scheduler], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    assert client.stdout.readline().strip() == "submitted"
+    deadline = time.monotonic() + 60
+    while len(_processes("sleep 312")) < 2 and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert len(_processes("sleep 312")) == 2, "the two jobs did not start on the two workers"
+    client.send_signal(signal.SIGINT)
+    _, err = client.communicate(timeout=60)
+    assert client.returncode == 130 and err.strip().splitlines()[-1] == "client: interrupted", err
+    deadline = time.monotonic() + 15
+    while _processes("sleep 312") and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not _processes("sleep 312"), "a tool below a worker outlived the interrupt"
+
+
+def test_a_worker_killed_mid_job_has_its_job_run_again(scheduler):
+    from tanspace import procs
+
+    with cluster.connect(scheduler, 2) as client:
+        fut = client.submit(procs.run, ["sleep", "7.25"], pure=False, key=f"sleep-{time.time()}")
+        deadline, running = time.monotonic() + 60, {}
+        while not (running and _processes("sleep 7.25")) and time.monotonic() < deadline:
+            running = {w: keys for w, keys in client.processing().items() if fut.key in keys}
+            time.sleep(0.1)
+        assert running, "the job never started"
+        (worker,) = running
+        pid = client.run(os.getpid, workers=[worker])[worker]
+        os.kill(pid, signal.SIGKILL)
+        res = fut.result(timeout=120)
+    assert res.returncode == 0
+
+
+def test_no_scheduler_there_is_one_line_and_exit_2():
+    res = subprocess.run(
+        [sys.executable, "-m", "tanspace.cli", "synth", "--variant", "pipe", "--scheduler", "tcp://127.0.0.1:9"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    lines = res.stderr.strip().splitlines()
+    assert res.returncode == 2 and len(lines) == 1 and "no dask scheduler answers there" in lines[0], res.stderr
