@@ -28,6 +28,9 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
 
+#: the longest a closing client, or the stop of the workers' tools, may take (seconds):
+#: an interrupt's exit does not wait on a scheduler that is slow to answer
+CLOSE_S = 10
 #: the environment variable dask itself reads for a scheduler's address
 SCHEDULER_ENV = "DASK_SCHEDULER_ADDRESS"
 #: --scheduler's values that are not an address
@@ -76,9 +79,9 @@ def connect(scheduler: str, workers: int) -> Iterator[Any]:
     try:
         yield client
     finally:
-        client.close()
+        client.close(timeout=CLOSE_S)
         if cluster is not None:
-            cluster.close()
+            cluster.close(timeout=CLOSE_S)
 
 
 def run_jobs(
@@ -115,9 +118,17 @@ def run_jobs(
 def stop_tools(client: Any) -> None:
     """Stop every tool tanspace started below each of ``client``'s workers (yosys,
     nextpnr, simulators), as an interrupt stops them below tanspace itself."""
+    import threading
+
     from tanspace.procs import stop_running
 
-    try:
-        client.run(stop_running)
-    except Exception:
-        pass
+    def stop() -> None:
+        try:
+            client.run(stop_running)
+        except Exception:
+            pass
+
+    # in a thread of its own, waited for at most CLOSE_S: the interrupt's exit stays bounded
+    stopper = threading.Thread(target=stop, daemon=True)
+    stopper.start()
+    stopper.join(CLOSE_S)

@@ -122,8 +122,14 @@ sys.exit(exits.guarded("client", main))
 
 
 def test_an_interrupt_stops_the_tools_below_every_worker(scheduler):
+    # Ctrl-C's default restored: a pytest-xdist worker ignores SIGINT, and its children inherit that
     client = subprocess.Popen(
-        [sys.executable, "-c", _CLIENT, scheduler], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        [sys.executable, "-c", _CLIENT, scheduler],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     assert client.stdout.readline().strip() == "submitted"
     deadline = time.monotonic() + 60
@@ -131,7 +137,7 @@ def test_an_interrupt_stops_the_tools_below_every_worker(scheduler):
         time.sleep(0.2)
     assert len(_processes("sleep 312")) == 2, "the two jobs did not start on the two workers"
     client.send_signal(signal.SIGINT)
-    _, err = client.communicate(timeout=60)
+    _, err = client.communicate(timeout=90)  # the cleanup is bounded by cluster.CLOSE_S
     assert client.returncode == 130 and err.strip().splitlines()[-1] == "client: interrupted", err
     deadline = time.monotonic() + 15
     while _processes("sleep 312") and time.monotonic() < deadline:
