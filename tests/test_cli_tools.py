@@ -3,6 +3,7 @@ and its run. Each verb reaches its run, every option of every verb has help, the
 Makefile runs verbs, not modules, and a bad option is one line and exit 2."""
 
 import importlib
+import os
 import re
 import subprocess
 from pathlib import Path
@@ -13,6 +14,15 @@ from tanspace.cli import build_parser, main
 from tanspace.verbs import VERBS
 
 ROOT = Path(__file__).resolve().parents[1]
+#: what a make above this session hands its children: a shard's `make test SPLITS=2 GROUP=1`
+#: would give the make runs below its command-line variables, which they then refuse
+_MAKE_ENV = ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES")
+
+
+def _make(*args: str, check: bool = False) -> subprocess.CompletedProcess:
+    """``make ARGS`` in the repository, as a user types it (no make's variables above it)."""
+    env = {k: v for k, v in os.environ.items() if k not in _MAKE_ENV}
+    return subprocess.run(["make", *args], cwd=ROOT, capture_output=True, text=True, check=check, env=env)
 
 
 @pytest.mark.parametrize("verb", VERBS, ids=lambda v: v.name)
@@ -88,12 +98,12 @@ def test_make_passes_every_variable_its_verb_takes(target, verb, capsys):
     wanted = {var: opt for var, opt in _MAKE_VARS.items() if opt[0] in options}
     for var, (_opt, value) in _MAKE_VARS.items():
         if var not in wanted:  # refused, not ignored
-            refused = subprocess.run(["make", "-n", target, f"{var}={value}"], cwd=ROOT, capture_output=True, text=True)
+            refused = _make("-n", target, f"{var}={value}")
             assert refused.returncode == 2 and f"{var}={value} is not used here" in refused.stderr, refused.stderr
     if not wanted:
         return  # a verb that takes none of them: each was refused above
     args = [f"{var}={value}" for var, (_opt, value) in wanted.items()]
-    out = subprocess.run(["make", "-n", target, *args], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    out = _make("-n", target, *args, check=True).stdout
     line = next(ln for ln in out.splitlines() if f"tanspace.cli {verb}" in ln)
     for var, (opt, value) in wanted.items():
         assert f"{opt} {value}" in line or f"{var}={value}" in line, f"make {target} {var}={value}: {line}"
@@ -128,6 +138,6 @@ def test_every_option_of_every_verb_says_what_it_is():
 
 @pytest.mark.parametrize("var", ["SPEC=narrow", "VARIANT=tbn", "SEED=3"])
 def test_make_render_refuses_a_variable_it_would_ignore(var):
-    out = subprocess.run(["make", "-n", "render", var], cwd=ROOT, capture_output=True, text=True)
+    out = _make("-n", "render", var)
     assert out.returncode == 2 and f"make render: {var} is not used here" in out.stderr, out.stderr
     assert "tanspace render --variant V --spec S" in out.stderr
