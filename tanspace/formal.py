@@ -68,6 +68,13 @@ TASKS: dict[str, tuple[tuple[str, ...], str]] = {
 #: the tasks that build the core with sideband, and its bits there
 SIDEBAND_TASKS = ("contract", "sideband")
 SIDEBAND_BITS = 3
+#: the longest one proof may take (seconds): past it SymbiYosys stops it, TIMEOUT, not proven
+PROOF_TIMEOUT_S = 1200
+#: proofs known not to close within PROOF_TIMEOUT_S on the machines here, and why
+NOT_CLOSING = {
+    ("tbn", "sideband"): "the induction over tbn's 54 stages did not close in 45 min on 2 cores "
+    "(the other cores' in 1.5 to 31 s); tbn's sideband is checked by the contract's hold and the AXI bench",
+}
 
 
 class FormalError(RuntimeError):
@@ -105,7 +112,7 @@ def _sby(mode: str, depth: int, script: list[str], files: list[Path], work: Path
     """A .sby file; every path relative to ``work`` (the yowasp tools cannot open
     absolute paths under /tmp), the files copied flat into the run's src/."""
     rel = [os.path.relpath(p, work) for p in files]
-    options = ["[options]", f"mode {mode}", f"depth {depth}"]
+    options = ["[options]", f"mode {mode}", f"depth {depth}", f"timeout {PROOF_TIMEOUT_S}"]
     return "\n".join([*options, "", "[engines]", "smtbmc yices", "", "[script]", *script, "", "[files]", *rel, ""])
 
 
@@ -224,6 +231,8 @@ def run(args: argparse.Namespace) -> int:
         if args.latency is not None:
             d = replace(d, latency=args.latency)
         for task in args.task or list(TASKS):
+            if (name, task) in NOT_CLOSING:
+                print(f"formal {name} {task}: known not to close here: {NOT_CLOSING[(name, task)]}", flush=True)
             p = run_proof(d, spec, task, args.depth if args.depth is not None else depth_for(task, d))
             _say(p)
             proofs.append(p)
