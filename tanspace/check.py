@@ -1,8 +1,8 @@
 """``make check`` (``tanspace check``): what a designer runs before a commit. The cores a
 change touches, found from the files it changes (``git diff`` against main, uncommitted and
 untracked files included) through the registry's sources; then the Verilator lint of those
-cores and ruff, the model tests (every test of tests/ that needs no simulator, MODEL_TESTS)
-and those cores' cocotb benches on one simulator at the default formats. ``make test`` is
+cores and ruff, the model tests (MODEL_TESTS: test modules of tests/ that need no simulator
+and run in seconds) and those cores' cocotb benches on one simulator at the default formats. ``make test`` is
 the whole regression, on both simulators and every format.
 
 Which files touch which cores: a core's own sources (tanspace/registry.py's ``sources``)
@@ -24,8 +24,8 @@ from tanspace import timing
 from tanspace.registry import CORES, DESIGNS
 from tanspace.sim.build import ROOT
 
-#: every test module of tests/ that runs no simulator, yosys or Blender: the models, the
-#: registry, the CLI's checks of its input, the docs
+#: the test modules of tests/ that run no simulator, yosys or Blender and take seconds: the
+#: models, the registry, the scoreboard, the layering, the docs, the CI workflow
 MODEL_TESTS = (
     "tests/test_spec.py",
     "tests/test_fixed.py",
