@@ -25,7 +25,7 @@ from tanspace import procs, timing
 from tanspace.model.rom import write_atomic
 from tanspace.model.spec import Spec
 from tanspace.registry import Design, Sideband, Vectors
-from tanspace.sim.build import AXIS_TOP, HDL, build_dir, build_lock, generated, hdl_params, rom_files
+from tanspace.sim.build import AXIS_TOP, HDL, axis_params, build_dir, build_lock, generated, hdl_params, rom_files
 from tanspace.sim.toolchain import VERILATOR_BUILD_ARGS, use, verilator_env
 from tanspace.sim.words import WordError, decode_hex, input_bytes
 
@@ -121,9 +121,7 @@ def _axis_body(variant: Design, spec: Spec) -> str:
     w, lane = spec.width, variant.axis_lane(spec)
     comps, flags = variant.components, variant.flag_bits
     s_w, m_w = variant.axis_in_width(spec), variant.axis_out_width(spec)
-    roms, _ = generated(spec)
-    params = variant.axis_params(spec, roms, Sideband())
-    items = ",\n".join(f"        .{k}(" + (f'"{v}"' if isinstance(v, str) else str(v)) + ")" for k, v in params.items())
+    items = ",\n".join(f"        .{k}({v})" for k, v in axis_params(variant, spec, Sideband()).items())
     lines = [
         f"    wire [{s_w - 1}:0] s_tdata;",
         f"    wire [{m_w - 1}:0] m_tdata;",

@@ -44,10 +44,20 @@ AXIS_TOP = "ts_axis"  # hdl/ts_axis.v: any core behind AXI4-Stream ports
 AXIS_BENCH = "tb.test_axis"  # its cocotbext-axi bench
 
 
+def _quoted(params: dict[str, object]) -> dict[str, object]:
+    return {k: (f'"{v}"' if isinstance(v, str) else v) for k, v in params.items()}
+
+
 def hdl_params(variant: Design, spec: Spec) -> dict[str, object]:
     """The top's parameters at ``spec``, strings quoted for the simulators' command lines."""
     roms, _ = generated(spec)
-    return {k: (f'"{v}"' if isinstance(v, str) else v) for k, v in variant.hdl_params(spec, roms).items()}
+    return _quoted(variant.hdl_params(spec, roms))
+
+
+def axis_params(variant: Design, spec: Spec, sideband: Sideband) -> dict[str, object]:
+    """hdl/ts_axis.v's parameters for ``variant`` at ``spec`` with ``sideband``, strings quoted."""
+    roms, _ = generated(spec)
+    return _quoted(variant.axis_params(spec, roms, sideband))
 
 
 def build_dir(sim: str, variant: Design, spec: Spec, kind: str = "cocotb") -> Path:
@@ -171,9 +181,7 @@ def run_testbench(
     top, sources, params = variant.top, [str(HDL / f) for f in variant.sources], hdl_params(variant, spec)
     if sideband is not None:
         top, sources = AXIS_TOP, [*sources, str(HDL / f"{AXIS_TOP}.v")]
-        roms, _ = generated(spec)
-        axis = variant.axis_params(spec, roms, sideband)
-        params = {k: (f'"{v}"' if isinstance(v, str) else v) for k, v in axis.items()}
+        params = axis_params(variant, spec, sideband)
         module = module or AXIS_BENCH
         env["TS_SIDEBAND"] = sideband.text
         # cocotbext-axi writes right after the clock edge it samples: its writes take

@@ -20,7 +20,7 @@ from concurrent.futures import ThreadPoolExecutor
 from tanspace import procs
 from tanspace.model.spec import DEFAULT, NAMED, WIDE
 from tanspace.registry import DESIGNS, Sideband
-from tanspace.sim.build import AXIS_TOP, BUILD, HDL, ROOT, generated, hdl_params
+from tanspace.sim.build import AXIS_TOP, BUILD, HDL, ROOT, axis_params, generated, hdl_params
 from tanspace.sim.toolchain import ToolchainError, use_verilator, verilator_env
 from tanspace.synth.gate import ECP5_MODELS as ECP5
 
@@ -42,12 +42,11 @@ def rtl_lints() -> list[Lint]:
         cmd += [f"-G{k}={v}" for k, v in hdl_params(variant, spec).items()] + [str(HDL / f) for f in variant.sources]
         lints.append((cmd, variant.top, name))
     # the AXI4-Stream face around each core, with every sideband signal and with none
-    images, inc_dir = generated(DEFAULT)
+    _, inc_dir = generated(DEFAULT)
     for variant in DESIGNS.values():
         for sideband in (Sideband(user=2, last=True, id=3, dest=2), Sideband()):
-            params = variant.axis_params(DEFAULT, images, sideband)
             cmd = ["verilator", "--lint-only", "-Wall", f"-I{inc_dir}", f"-I{HDL}", "--top-module", AXIS_TOP]
-            cmd += [f"-G{k}=" + (f'"{v}"' if isinstance(v, str) else str(v)) for k, v in params.items()]
+            cmd += [f"-G{k}={v}" for k, v in axis_params(variant, DEFAULT, sideband).items()]
             cmd += [str(HDL / f) for f in (*variant.sources, f"{AXIS_TOP}.v")]
             lints.append((cmd, AXIS_TOP, f"{variant.name} sb{sideband.width}"))
     return lints

@@ -45,7 +45,7 @@ from tanspace import cluster, procs, timing
 from tanspace.inputs import int_at_least
 from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
 from tanspace.registry import CORES, DESIGNS, Design, Sideband, get_design, variant_help
-from tanspace.sim.build import AXIS_TOP, BUILD, HDL, generated, hdl_params, rom_files
+from tanspace.sim.build import AXIS_TOP, BUILD, HDL, axis_params, generated, hdl_params, rom_files
 from tanspace.sim.toolchain import ToolchainError, pinned_tool
 
 DEVICE = ["--85k", "--package", "CABGA381"]
@@ -203,9 +203,7 @@ def read_lines(
     files = " ".join(_rel(HDL / f, work) for f in face_sources(variant, face))
     if face == "axis":
         top = AXIS_TOP
-        roms, _ = generated(spec)
-        params = variant.axis_params(spec, roms, AXIS_SIDEBAND)
-        params = {k: (f'"{v}"' if isinstance(v, str) else v) for k, v in params.items()}
+        params = axis_params(variant, spec, AXIS_SIDEBAND)
     else:
         top = top or variant.top
         params = hdl_params(variant, spec)
@@ -267,7 +265,8 @@ def source_key(variant: Design, spec: Spec, script: str, tools: tuple[str, ...],
     """A digest of what a synthesis result depends on: the script, the core's sources
     and includes, its ROM images, the ``tools``' package versions and ``extra``."""
     h = hashlib.sha256(script.encode())
-    for name in [*variant.sources, f"{AXIS_TOP}.v"]:  # the face's file too: a core's cost is keyed on it
+    face = [f"{AXIS_TOP}.v"] if f"{AXIS_TOP}.v" in script else []  # the AXI face's file, when the script reads it
+    for name in [*variant.sources, *face]:
         h.update((HDL / name).read_bytes())
     _, gen = generated(spec)
     for inc in [*HDL.glob("*.vh"), *gen.glob("*.vh")]:
