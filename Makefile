@@ -104,6 +104,7 @@ docs: render report
 bench: roms
 	$(PY) bench/model_speed.py
 	$(PY) bench/sim_speed.py
+	$(PY) bench/fit_speed.py
 
 # ECP5 figures at speed grades 6 (the target) and 8 over three placement seeds, then every
 # core in generic CMOS gates; cached under build/synth/. SPEC= another format (e.g.

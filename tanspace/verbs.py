@@ -33,6 +33,7 @@ class Verb:
 VERBS: tuple[Verb, ...] = (
     Verb("quickstart", "tanspace.cli.quickstart", "the built-in map through two cores, and a re-baked mesh", "render"),
     Verb("render", "tanspace.cli.render", "render normal-mapped scenes through the RTL, with references"),
+    Verb("fit", "tanspace.cli.fit", "the cheapest core and format that draw a scene within an output budget"),
     Verb("vectors", "tanspace.cli.vectors", "transform a .npy file of vectors through a model or the RTL"),
     Verb("rebake", "tanspace.cli.rebake", "re-bake a mesh's normal maps into formula (9)'s frame"),
     Verb("frames", "tanspace.cli.frames", "write a mesh's tangent frames per face corner (MikkTSpace), .npz or .json"),

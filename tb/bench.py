@@ -40,7 +40,18 @@ def _variant_name() -> str:
 SPEC = parse_spec(os.environ.get("TS_SPEC") or DEFAULT_NAME)
 VARIANT = get_design(_variant_name())
 SIM = os.environ.get("TS_SIM", "icarus")
-N_RANDOM = int(os.environ.get("TS_VECTORS", "3000"))
+#: random vectors per random set, per simulator (TS_VECTORS sets both). Verilator runs the
+#: full sets. Icarus runs a third of them: its benches are there for what only a 4-state,
+#: event-driven simulator checks (X and Z on idle inputs, a reset in mid-stream, its own
+#: ordering of the same stream), which its directed and hard sets (every ROM or rsqrt
+#: entry, the poles, the named cases: the same on both), stalls, resets and these random
+#: sets exercise; the arithmetic at scale is Verilator's (docs/verification.md, "What
+#: each simulator checks"). The stream tests' sets scale with it.
+FULL_VECTORS = 3000
+VECTORS_ON = {"verilator": FULL_VECTORS, "icarus": FULL_VECTORS // 3}
+N_RANDOM = int(os.environ.get("TS_VECTORS") or VECTORS_ON.get(SIM, FULL_VECTORS))
+#: the share of the full sets this run sends (the stream tests' and AXI bench's sizes)
+SCALE = N_RANDOM / FULL_VECTORS
 W = SPEC.width
 CLOCK_NS = 10
 

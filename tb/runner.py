@@ -24,7 +24,8 @@ def run_regression(sim: str, variant: str, spec_name: str, sideband: Sideband | 
         get_design(variant),
         parse_spec(spec_name),
         seed=seed,
-        extra_env={"TS_VECTORS": os.environ.get("TS_VECTORS", "3000")},
+        # unset: each simulator's own count (tb.bench.VECTORS_ON)
+        extra_env={"TS_VECTORS": os.environ["TS_VECTORS"]} if os.environ.get("TS_VECTORS") else None,
         sideband=sideband,
     )
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from tanspace.model.metrics import summarize
 from tanspace.model.spec import Spec
-from tb.bench import SPEC, VARIANT, Bench
+from tb.bench import SCALE, SPEC, VARIANT, Bench
 from tb.coverage import Coverage
 
 Rows = Callable[[Bench, int], np.ndarray]
@@ -54,10 +54,13 @@ async def run_directed(dut, name: str, cases: Cases, finish: Finish) -> None:
 
 
 async def stall_patterns(dut, rows: Rows, finish: Finish, gap: float, bp: float) -> None:
-    """Idle gaps, backpressure, both; at (0, 0) the measured throughput is checked."""
+    """Idle gaps, backpressure, both; at (0, 0) the measured throughput is checked. On
+    Icarus a third of the vectors but at full rate (tb.bench.SCALE): the full sets run on
+    Verilator."""
     bench = Bench(dut, f"stalls_gap{gap}_bp{bp}", gap=gap, backpressure=bp)
     await bench.start()
-    m = 600 if max(gap, bp) < 0.9 else 150
+    # full rate keeps its 600: the pipeline's fill is counted in its cycles per vector
+    m = 600 if (gap, bp) == (0.0, 0.0) else max(round((600 if max(gap, bp) < 0.9 else 150) * SCALE), 100)
     await run_bench(bench, rows(bench, m), finish)
     if (gap, bp) == (0.0, 0.0):
         per = bench.loop.cycles / max(bench.driver.accepted, 1)

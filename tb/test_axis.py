@@ -25,7 +25,7 @@ from cocotbext.axi import AxiStreamBus, AxiStreamFrame, AxiStreamMonitor, AxiStr
 
 from tanspace.registry import CORES, Sideband
 from tanspace.sim.words import axis_components, axis_input_bytes, axis_output_bytes
-from tb.bench import SPEC, VARIANT, rng_for, shell_problems
+from tb.bench import SCALE, SPEC, VARIANT, rng_for, shell_problems
 from tb.coverage import Coverage
 from tb.f9_stimulus import random_set as f9_set
 from tb.robust_stimulus import random_set as robust_set
@@ -306,8 +306,9 @@ async def run(dut, name: str, m: int, src_pause: float, sink_pause: float) -> Ha
 @cocotb.test()
 @cocotb.parametrize(pause=[(0.3, 0.3), (0.0, 0.6), (0.6, 0.0)])
 async def test_pauses(dut, pause):
-    """Random pauses on the source, the sink or both: every beat and its sideband."""
-    await run(dut, f"axis_pause_{pause[0]}_{pause[1]}", 800, *pause)
+    """Random pauses on the source, the sink or both: every beat and its sideband. On
+    Icarus a third of the beats (tb.bench.SCALE): the full count runs on Verilator."""
+    await run(dut, f"axis_pause_{pause[0]}_{pause[1]}", max(round(800 * SCALE), 200), *pause)
 
 
 @cocotb.test()

@@ -96,7 +96,8 @@ async def test_rom_sweep(dut):
 @cocotb.test()
 @cocotb.parametrize(vectors=["sphere", "pole", "nonunit"])
 async def test_random(dut, vectors):
-    """Uniform on the sphere, crowded at the pole, and non-unit normals."""
+    """Uniform on the sphere, crowded at the pole, and non-unit normals. On Icarus a
+    third of the vectors (tb.bench.VECTORS_ON): the full sets run on Verilator."""
     m = N_RANDOM if vectors == "sphere" else max(N_RANDOM // 3, 200)
     await run_stimulus(dut, f"random_{vectors}", lambda rng: random_set(vectors, m, SPEC, rng), finish)
 

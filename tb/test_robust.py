@@ -97,6 +97,8 @@ async def test_rsqrt_sweep(dut):
 @cocotb.test()
 @cocotb.parametrize(vectors=["sphere", "pole", "nonunit", "n8"])
 async def test_random(dut, vectors):
+    """Uniform, crowded at the pole, non-unit and 8-bit normals. On Icarus a third of the
+    vectors (tb.bench.VECTORS_ON): the full sets run on Verilator."""
     m = N_RANDOM if vectors in ("sphere", "pole") else max(N_RANDOM // 3, 300)
     await run_stimulus(dut, f"robust_random_{vectors}", lambda rng: random_set(vectors, m, SPEC, rng), finish)
 

@@ -12,7 +12,7 @@ from tanspace.model.bounds import rsqrt_newton_delta, tbn_bound_lsb
 from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
 from tanspace.model.tbn import tbn_fixed, tbn_float
-from tb.bench import N_RANDOM, SPEC, Bench
+from tb.bench import N_RANDOM, SCALE, SPEC, Bench
 from tb.coverage import Coverage
 from tb.runner import rtl_regression, run_regression
 from tb.shared_tests import log_final, run_stimulus, stream_tests
@@ -76,7 +76,9 @@ def finish(bench: Bench) -> None:
 @cocotb.test()
 @cocotb.parametrize(vectors=["frames", "implied", "interpolated", "n8"])
 async def test_random(dut, vectors):
-    m = max(N_RANDOM * 3, 8000) if vectors == "frames" else max(N_RANDOM // 3, 300)
+    """Random frames, the implied frame, interpolated frames, 8-bit normals. On Icarus a
+    third of the vectors (tb.bench.VECTORS_ON): the full sets run on Verilator."""
+    m = max(N_RANDOM * 3, round(8000 * SCALE)) if vectors == "frames" else max(N_RANDOM // 3, 300)
     await run_stimulus(dut, f"tbn_random_{vectors}", lambda rng: random_set(vectors, m, SPEC, rng), finish)
 
 

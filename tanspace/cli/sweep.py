@@ -31,13 +31,23 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="DATA.json",
         help="synthesise every core behind its AXI face again into a saved data file, then rewrite the report",
     )
+    form.add_argument(
+        "--update-fit",
+        type=Path,
+        metavar="DATA.json",
+        help="fit every core to each report scene again (tanspace fit) into a saved data file, then rewrite the report",
+    )
 
 
 def run(args: argparse.Namespace) -> int:
     from tanspace.report.build import rewrite, run
 
     writable_target(args.out, "--out", folder=True)  # before a sweep of an hour
-    for option, update in (("update_meshes", "update_meshes"), ("update_axis", "update_axis")):
+    for option, update in (
+        ("update_meshes", "update_meshes"),
+        ("update_axis", "update_axis"),
+        ("update_fit", "update_fits"),
+    ):
         data_file = getattr(args, option)
         if data_file is None:
             continue
@@ -46,7 +56,7 @@ def run(args: argparse.Namespace) -> int:
         if not data_file.is_file():
             raise InputError(f"--{option.replace('_', '-')} {data_file}: no such file (a report's data.json)")
         try:
-            extra = {"scheduler": args.scheduler} if update == "update_axis" else {}
+            extra = {"scheduler": args.scheduler} if update in ("update_axis", "update_fits") else {}
             getattr(build, update)(args.out, data_file, log=log, **extra)
         except (ValueError, SchedulerUnreachable) as exc:
             raise InputError(str(exc)) from None

@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from tanspace.fit.budget import Budget, figures, pixel_errors
 from tanspace.model import rows
 from tanspace.model.f9 import f9_float
 from tanspace.model.fixed import dequantize, quantize
@@ -107,7 +108,7 @@ def rtl_vectors(inp: Inputs, variant: Design, spec: Spec, q: Vectors | None = No
     formula (9) core the unit N; an axis block gets the scene's polar axis."""
     q = q if q is not None else quantized(inp, spec)
     n = q["NT"] if "T" in variant.blocks else q["N"]
-    return variant.blocks_of(spec, A=q["A"], N=n, T=q["T"], B=q["B"], axis=inp.extra["axis"])
+    return variant.blocks_of(spec, A=q["A"], N=n, T=q.get("T"), B=q.get("B"), axis=inp.extra["axis"])
 
 
 def split_lh(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -190,6 +191,7 @@ class _BandResult:
     normal_err: dict[str, ErrorStats]  # mesh scenes: per image, the shading normal's error
     causes: dict[str, tuple[ErrorStats, ImageDiff]]  # mesh scenes: per cause, rtl's error
     cause_img: np.ndarray | None  # uint8 (rows, W, 3)
+    budget_err: tuple[np.ndarray, np.ndarray] | None = None  # per pixel (level error, angle error), with a budget
 
 
 def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -248,6 +250,7 @@ class _Scene:
     batch: BatchSim | None  # built once for the render; None: the model stands in
     rtl_pool: ThreadPoolExecutor | None  # where the bands' RTL runs go
     heat: np.ndarray  # uint8 (H, W): largest channel |rtl - truth|, filled band by band
+    budget: Budget | None = None  # tanspace fit's: each pixel's error against it is kept (9 bytes a pixel)
 
 
 def _render_band(span: tuple[int, int], job: _Scene) -> _BandResult:
@@ -307,6 +310,9 @@ def _render_band(span: tuple[int, int], job: _Scene) -> _BandResult:
         exact = np.einsum("mij,mj->mi", np.repeat(band.core_frame, 2, axis=0), inp.a)
     ang = angle_deg(rtl, exact)
     ang_n = int(np.count_nonzero(~np.isnan(ang)))
+    budget_err = None
+    if job.budget is not None:
+        budget_err = pixel_errors(images["rtl"][geo.mask], images[REFERENCE][geo.mask], rtl, exact)
     normal_err: dict[str, ErrorStats] = {}
     causes: dict[str, tuple[ErrorStats, ImageDiff]] = {}
     cause_img = None
@@ -358,6 +364,7 @@ def _render_band(span: tuple[int, int], job: _Scene) -> _BandResult:
         normal_err,
         causes,
         cause_img,
+        budget_err,
     )
 
 
@@ -373,6 +380,7 @@ class _Totals:
         self.pixels = self.count = self.mismatches = self.cycles = self.ang_n = 0
         self.sim_s, self.ang_sum, self.ang_max = 0.0, 0.0, -np.inf
         self.first_bad: tuple[int, str, list[int], list[int]] | None = None
+        self.budget_err: list[tuple[np.ndarray, np.ndarray]] = []
 
     def merge(self, band: _BandResult) -> None:
         if band.first_bad is not None and self.first_bad is None:
@@ -398,6 +406,8 @@ class _Totals:
         for name in self.thumbs:
             self.thumbs[name].append(band.images[name][keep, :: self.k])
         self.pixels += int(band.mask.sum())
+        if band.budget_err is not None:
+            self.budget_err.append(band.budget_err)
 
     def stats(self) -> dict[str, object]:
         out: dict[str, object] = {
@@ -424,7 +434,7 @@ class _Totals:
         return out
 
 
-def _bands(width: int, height: int) -> list[tuple[int, int]]:
+def row_bands(width: int, height: int) -> list[tuple[int, int]]:
     """The render's row bands, [first row, end row), each about BAND_PIXELS pixels."""
     step = max(1, BAND_PIXELS // width)
     return [(r, min(r + step, height)) for r in range(0, height, step)]
@@ -497,16 +507,18 @@ def render_scene(
     log=print,
     extra: dict[str, object] | None = None,
     face: str = "core",
+    budget: Budget | None = None,
 ) -> dict[str, object]:
     """Render the prepared ``scene`` through ``variant``'s RTL (``face``: its own ports or
-    its AXI4-Stream face) beside the references,
+    its AXI4-Stream face) beside the references (with ``budget``: stats.json's "budget"
+    holds the RTL image's error against it, tanspace.fit.budget.figures),
     in row bands (BAND_WORKERS at a time, each band's RTL run beside its references;
     the images are compressed band by band as they come, in order); write the scene
     folder ``out_dir`` (its images, stats.json with ``extra`` added, stats.md)."""
     t0 = time.perf_counter()
     name = scene.kind.name
     width, height = scene.width, scene.height
-    bands = _bands(width, height)
+    bands = row_bands(width, height)
     heat = np.empty((height, width), dtype=np.uint8)
     images = (*IMAGES, *scene.images(variant.blocks))
     totals = _Totals(images, thumb_step((height, width)))  # compare.png's panels: every k-th row and column
@@ -532,7 +544,7 @@ def render_scene(
             pngs.write(band)
             bar.advance(band.rows[1] - band.rows[0])
 
-        _run_bands(_Scene(scene, variant, spec, images, batch, rtl_pool, heat), bands, take)
+        _run_bands(_Scene(scene, variant, spec, images, batch, rtl_pool, heat, budget), bands, take)
         bar.close()
         files.close()  # the PNG streams, each checked complete
 
@@ -550,6 +562,9 @@ def render_scene(
             **scene.stats(),
             **(extra or {}),
         }
+        if budget is not None:
+            lsb, deg = (np.concatenate(part) for part in zip(*totals.budget_err, strict=True))
+            stats["budget"] = figures(budget, lsb, deg)
         if totals.pixels > LOG_WRITES_ABOVE:
             log(f"{name}: drawing diff.png and compare.png ({totals.pixels:,} pixels)")
         _write_figures(work, stats, totals, heat, images, f"{name}, {variant.name} on {sim} ({spec.tag})")
@@ -599,7 +614,7 @@ def model_render(scene: sc.Prepared, variant: Design, spec: Spec) -> dict[str, o
     heat = np.empty((scene.height, scene.width), dtype=np.uint8)
     totals = _Totals(images, 1 << 30)
     job = _Scene(scene, variant, spec, images, None, None, heat)
-    for span in _bands(scene.width, scene.height):
+    for span in row_bands(scene.width, scene.height):
         totals.merge(_render_band(span, job))
     return totals.stats()
 

@@ -81,6 +81,28 @@ def update_axis(
     return path
 
 
+def update_fits(
+    out_dir: Path, data_file: Path, log: Callable[[str], None] = print, scheduler: str | None = None
+) -> Path:
+    """The cheapest core per scene (tanspace.report.fits) measured again into the data of
+    ``data_file``, the rest kept as it was measured; its data saved under ``out_dir`` and
+    report.md written from it."""
+    import datetime as _dt
+
+    from tanspace.report.fits import measure_fits
+
+    data = ReportData.load(data_file)
+    if not data.synth:
+        raise ValueError(f"{data_file}: a report without synthesis (the quick form): nothing to set the fits beside")
+    t0 = time.perf_counter()
+    data.fits = measure_fits(out_dir / "report", data.plan.sim, log=log, scheduler=scheduler)
+    data.fits_written = _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    data.save(out_dir / DATA)
+    path = write(data, out_dir)
+    log(f"report: {path}, the cheapest core per scene measured again ({time.perf_counter() - t0:.0f} s)")
+    return path
+
+
 def rewrite(out_dir: Path, data_file: Path) -> Path:
     """report.md and its plots again from a saved data file (no measuring)."""
     return write(ReportData.load(data_file), out_dir)

@@ -79,6 +79,9 @@ class ReportData:
     meshes_written: str = ""  # when the mesh part was measured, if after the rest (sweep --update-meshes)
     # core -> {"core": on its own ports, "axis": behind its AXI face}, one run, default formats
     axis_synth: dict[str, dict[str, SynthResult]] = field(default_factory=dict)
+    # per (scene, budget): tanspace fit's data with its render check (tanspace.report.fits)
+    fits: list[dict] = field(default_factory=list)
+    fits_written: str = ""  # when the fit part was measured, if after the rest (sweep --update-fit)
 
     # ---- lookups ----------------------------------------------------------------------------------
     def find(self, design: str, **kw) -> Accuracy | None:
@@ -128,6 +131,8 @@ class ReportData:
             "gates": {k: g.to_json() for k, g in self.gates.items()},
             "meshes_written": self.meshes_written,
             "axis_synth": {k: {f: r.to_json() for f, r in by.items()} for k, by in self.axis_synth.items()},
+            "fits": self.fits,
+            "fits_written": self.fits_written,
         }
 
     @classmethod
@@ -155,6 +160,8 @@ class ReportData:
             gates={k: GateCount.from_json(g) for k, g in d.get("gates", {}).items()},
             meshes_written=d.get("meshes_written", ""),
             # absent from data written before the AXI face
+            fits=d.get("fits", []),  # absent from data written before the fit section
+            fits_written=d.get("fits_written", ""),
             axis_synth={
                 k: {f: SynthResult.from_json(r) for f, r in by.items()} for k, by in d.get("axis_synth", {}).items()
             },

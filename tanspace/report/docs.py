@@ -51,6 +51,7 @@ class DocsError(RuntimeError):
 PAGES = {
     "headline": "README.md",
     "verbs": "README.md",
+    "fit": "README.md",
     "cycles": "docs/datapaths.md",
     "bounds": "docs/fixed_point.md",
     "renders": "docs/renders.md",
@@ -246,6 +247,37 @@ def headline_block(data: ReportData) -> str:
     return "\n".join(lines) + "\n"
 
 
+def fit_block(data: ReportData) -> str:
+    """The README's line per scene of the report's "cheapest core per scene" at lsb=1."""
+    fits = [f for f in data.fits if f["budget"]["text"] == "lsb=1"]
+    if not fits:
+        return (
+            "Not measured in this report yet: `tanspace sweep --update-fit renders/report/data.json`, then "
+            "`tanspace docs`.\n"
+        )
+    lines = []
+    for f in fits:
+        where = f"the built-in map's {f['scene']}" if f["scene"] != MESH_SCENE else f"{f['source']} (generated mesh)"
+        best = f["cheapest"]
+        if best is None:
+            lines.append(f"- **{where}**: no core meets lsb=1 at every pixel.")
+            continue
+        core = next(c for c in f["cores"] if c["core"] == best["core"])
+        s, w = core["synth"], core["winner"]
+        r = f.get("render") or {}
+        win, cheap = r.get("winner"), r.get("cheaper")
+        text = (
+            f"- **{where}**: {best['core']} at `{best['spec']}` ({s['mult18']} MULT18X18D, {s['dp16kd']} DP16KD, "
+            f"{s['lut4']} LUT4, {s['fmax_mhz']:.0f} MHz; max {w['max_lsb']} LSB)"
+        )
+        if win:
+            text += f"; its RTL render: {win['broken']:,} of {win['pixels']:,} pixels over"
+        if cheap:
+            text += f", and the next cheaper `{cheap['spec']}`'s: {cheap['broken']:,} over (max {cheap['max_lsb']} LSB)"
+        lines.append(text + ".")
+    return "\n".join(lines) + "\n"
+
+
 def verbs_block() -> str:
     """Every ``tanspace`` verb, from the verb table (tanspace/verbs.py)."""
     from tanspace.verbs import VERBS
@@ -291,7 +323,8 @@ def run(args: argparse.Namespace) -> int:
         bodies = {
             "renders": renders_block(args.renders, args.docs, args.names),
             "mesh": mesh_block(args.renders, args.docs, args.mesh_name),
-            "headline": headline_block(publish_report(args.renders, args.docs)),
+            "headline": headline_block(data := publish_report(args.renders, args.docs)),
+            "fit": fit_block(data),
             "verbs": verbs_block(),
             "bounds": bounds_block(),
             "cycles": cycles_block(),

@@ -209,6 +209,13 @@ def measure(
     meshes, mesh_renders = measure_mesh_part(img_dir, p, log)
     renders.update(mesh_renders)
     log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
+    # ---- the cheapest core per scene (tanspace fit), its winners synthesised: with synthesis only ----
+    fits = []
+    if p.synth:
+        from tanspace.report.fits import measure_fits
+
+        fits = measure_fits(img_dir, p.sim, log=log, scheduler=scheduler)
+        log(f"fits: {len(fits)} (scene, budget) pairs ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- simulation speed ---------------------------------------------------------------------
     from tanspace.sim.speed import all_rates
@@ -241,4 +248,5 @@ def measure(
         meshes=meshes,
         gates=gates,
         axis_synth=axis_synth,
+        fits=fits,
     )

@@ -301,6 +301,57 @@ def axis_section(data: ReportData) -> list[str]:
     return [*L, ""]
 
 
+def fit_section(data: ReportData) -> list[str]:
+    """The cheapest core per scene (tanspace fit): per scene and budget, the overall cheapest
+    core at its format beside the same core at the default formats, the next cheaper format's
+    error, and the render check on the RTL."""
+    if not data.fits:
+        return []
+    from tanspace.fit.budget import FORMS
+
+    g0 = SPEED_GRADES[0]
+    when = f" (measured {data.fits_written}, after the rest)" if data.fits_written else ""
+    L = [
+        "## The cheapest core per scene\n",
+        "`tanspace fit` (docs/fit.md) on the built-in map's scenes and on two generated meshes"
+        f"{when}: every core's formats searched cheapest first on the scene's own pixels through the bit-exact "
+        f"models, the winners synthesised, the cheapest named by MULT18X18D, then DP16KD, then logic cells. "
+        f"Budgets: {FORMS.split(', e.g.')[0]}; the reference is the render's truth. The cheapest core is then "
+        "rendered through its RTL at its format and at the next cheaper one, and the render's own statistics "
+        "say whether the budget holds.\n",
+        f"| scene | budget | cheapest core: format | its error (max LSB, deg) | MULT18X18D / DP16KD / LUT4 / Fmax "
+        f"(grade {g0}) | the core at the default formats | next cheaper format: its error | RTL render check |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for f in data.fits:
+        scene = f"{f['source']} {f['scene']}"
+        budget = f["budget"]["text"]
+        best = f["cheapest"]
+        if best is None:
+            L.append(f"| {scene} | {budget} | no core meets it | | | | | |")
+            continue
+        core = next(c for c in f["cores"] if c["core"] == best["core"])
+        w, s = core["winner"], core["synth"]
+        d = data.synth_at(best["core"])
+        default = f"{d.mult18} / {d.dp16kd} / {d.lut4} / {d.fmax:.0f} MHz" if d else "not synthesised"
+        c = core["cheaper_fails"]
+        cheaper = f"`{c['spec']}`: max {c['max_lsb']} LSB, {c['broken']:,} pixels over" if c else "none cheaper"
+        r = f.get("render") or {}
+        win, cheap = r.get("winner"), r.get("cheaper")
+        check = (
+            f"winner {'holds' if win['holds'] else 'BREAKS'} ({win['broken']:,} over, max {win['max_lsb']} LSB)"
+            if win
+            else "not rendered"
+        )
+        if cheap:
+            check += f"; cheaper {'breaks' if not cheap['holds'] else 'HOLDS'} ({cheap['broken']:,} over)"
+        L.append(
+            f"| {scene} | {budget} | {best['core']}: `{best['spec']}` | {w['max_lsb']}, {w['max_deg']:.3g} | "
+            f"{s['mult18']} / {s['dp16kd']} / {s['lut4']} / {s['fmax_mhz']:.0f} MHz | {default} | {cheaper} | {check} |"
+        )
+    return [*L, ""]
+
+
 def method_section(data: ReportData) -> list[str]:
     """The report's title, provenance and method: formats, vector sets, error references."""
     p = data.plan
@@ -430,6 +481,7 @@ def report_text(data: ReportData, plots: dict[str, str]) -> str:
     L.extend(sweep_section(data, plots))
     L.extend(cost_section(data, plots))
     L.extend(mesh_section(data.meshes, data.plan.render_size, data.meshes_written))
+    L.extend(fit_section(data))
     L.extend(speed_section(data))
     L.append("## What the data support\n")
     L.append(conclusions(data))

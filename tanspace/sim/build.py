@@ -207,7 +207,10 @@ def run_testbench(
     if sim == "verilator":
         runner = Verilator(
             compile_args=[*VERILATOR_BUILD_ARGS, *(VERILATOR_COVERAGE_ARGS if coverage else ())],
-            make_args=["-j", "2"],
+            # the model's C++ unoptimised: a cocotb bench's time is Python's (a VPI call per
+            # signal access), and against Verilator's -Os, -O0 halves a build (robust: 22 s to
+            # 11 s, no ccache) for 2 s more of a 5 s run; the batch path, for millions, keeps -O2
+            make_args=["-j", "2", "OPT_FAST=-O0", "OPT_GLOBAL=-O0"],
             # cocotb's Verilator main traces only when the binary is given --trace
             plus_args=["--trace"] if waves else [],
             **kwargs,

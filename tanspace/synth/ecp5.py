@@ -421,45 +421,65 @@ def synthesize_all(
     face: str = "core",
     scheduler: str | None = None,
 ) -> list[SynthResult]:
-    """Every design of ``names`` at ``spec`` behind ``face``, a job each on ``scheduler``
+    """Every design of ``names`` at ``spec`` behind ``face``: :func:`synthesize_each`."""
+    return synthesize_each([(n, spec) for n in names], jobs, force, log, face, scheduler)
+
+
+def synthesize_each(
+    pairs: list[tuple[str, Spec]],
+    jobs: int = 2,
+    force: bool = False,
+    log: Callable[[str], None] | None = None,
+    face: str = "core",
+    scheduler: str | None = None,
+) -> list[SynthResult]:
+    """Every (design, format) of ``pairs`` behind ``face``, a job each on ``scheduler``
     (tanspace.cluster: a LocalCluster of ``jobs`` workers by default, ``threads`` for a
     pool of ``jobs`` threads here, or a running scheduler's address); ``log`` gets a line
     as each design ends, with its time (and, on threads, as it starts)."""
-    variants = [get_design(n, include_synth_only=True) for n in names]
-    generated(spec)  # the images and the include, written once before any job reads them
+    if len(set(pairs)) != len(pairs):
+        raise ValueError("synthesize_each: a (design, format) pair given twice")
+    variants = [(get_design(n, include_synth_only=True), spec) for n, spec in pairs]
+    for spec in dict.fromkeys(spec for _, spec in pairs):
+        generated(spec)  # the images and the include, written once before any job reads them
     lock = threading.Lock()
     t_all = time.perf_counter()
     where = cluster.choose(scheduler)
+    tags = {spec.tag for _, spec in pairs}
 
     def say(text: str) -> None:
         if log:
             with lock:
                 log(text)
 
-    def what(name: str) -> str:
+    def what(name: str, spec: Spec) -> str:
         return (name if face == "core" else f"{name} behind {face}") + f" ({spec.tag})"
 
-    def done(name: str, res: SynthResult) -> None:
+    def done(key: str, res: SynthResult) -> None:
         how = "cached" if res.cached else f"{res.seconds:.0f} s"
         grades = ", ".join(
             f"grade {g} {'/'.join(f'{x:.1f}' for x in res.spread(g))} MHz (min/median/max)" for g in SPEED_GRADES
         )
-        say(f"synth: {what(name)} done in {how}: {grades} [{time.perf_counter() - t_all:.0f} s so far]")
+        name, spec = keys[key]
+        say(f"synth: {what(name, spec)} done in {how}: {grades} [{time.perf_counter() - t_all:.0f} s so far]")
 
+    # a job's name: the design's, with its format when the pairs have several
+    keys = {(v.name if len(tags) == 1 else f"{v.name}-{spec.tag}"): (v.name, spec) for v, spec in variants}
     if where == cluster.THREADS:
 
-        def one(v: Design) -> SynthResult:
-            say(f"synth: {what(v.name)} started")
+        def one(item: tuple[Design, Spec]) -> SynthResult:
+            v, spec = item
+            say(f"synth: {what(v.name, spec)} started")
             res = synthesize(v, spec, force, face)
-            done(v.name, res)
+            done(next(k for k, val in keys.items() if val == (v.name, spec)), res)
             return res
 
         with ThreadPoolExecutor(max_workers=jobs) as pool:
             return list(pool.map(one, variants))
     with cluster.connect(where, jobs) as client:
         say(f"synth: {len(variants)} design(s) on {where} ({len(client.scheduler_info()['workers'])} workers)")
-        work = [(v.name, spec, force, face) for v in variants]
-        return cluster.run_jobs(client, synth_job, work, [v.name for v in variants], done)
+        work = [(v.name, spec, force, face) for v, spec in variants]
+        return cluster.run_jobs(client, synth_job, work, list(keys), done)
 
 
 def synth_job(name: str, spec: Spec, force: bool, face: str) -> SynthResult:

@@ -1,0 +1,190 @@
+"""One scene's fit: every core searched on the scene's pixels, the winners synthesised, the
+overall cheapest named, and the render check of the answer on the RTL (tanspace fit and the
+report's "cheapest core per scene" both run it)."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from tanspace.fit.budget import Budget
+from tanspace.fit.pixels import collect
+from tanspace.fit.search import CoreFit, Judge, fit_core
+from tanspace.fit.space import cost, spec_text
+from tanspace.registry import Design, get_design
+from tanspace.render import scenes as sc
+
+
+class RenderCheckFailed(RuntimeError):
+    """The RTL render of the winner broke the budget, or the cheaper format's held it."""
+
+
+@dataclass
+class SceneFit:
+    scene: str
+    budget: Budget
+    pixels: int
+    fits: list[CoreFit]
+    search_s: float
+
+    @property
+    def ranked(self) -> list[CoreFit]:
+        """The cores with a winner, cheapest first: synthesised MULT18X18D, DP16KD, logic
+        cells (LUT4 + 2 CCU2C); unsynthesised, by the cost model's estimate."""
+
+        def rank(f: CoreFit) -> tuple:
+            if f.synth:
+                return (0, f.synth["mult18"], f.synth["dp16kd"], f.synth["logic"])
+            return (1, *cost(get_design(f.core), f.winner).key)
+
+        return sorted((f for f in self.fits if f.winner is not None), key=rank)
+
+    @property
+    def cheapest(self) -> CoreFit | None:
+        ranked = self.ranked
+        return ranked[0] if ranked else None
+
+    def unmet(self) -> str:
+        """One line: no core meets the budget, and the best format found."""
+        best = min(self.fits, key=lambda f: (f.best_verdict.figures["broken"], f.best_verdict.figures["max_lsb"]))
+        v = best.best_verdict.figures
+        return (
+            f"fit {self.scene}: no format of {', '.join(f.core for f in self.fits)} meets {self.budget.text}; the best "
+            f"found: {best.core} at {spec_text(best.best)} ({v['broken']:,} of {v['pixels']:,} pixels over, "
+            f"max {v['max_lsb']} LSB, {v['max_deg']:.3g} deg)"
+        )
+
+    def as_dict(self, source: str) -> dict[str, object]:
+        best = self.cheapest
+        return {
+            "scene": self.scene,
+            "source": source,
+            "budget": self.budget.as_dict(),
+            "pixels": self.pixels,
+            "search_s": self.search_s,
+            "cores": [f.as_dict(get_design(f.core)) for f in self.fits],
+            "cheapest": None
+            if best is None
+            else {
+                "core": best.core,
+                "spec": spec_text(best.winner),
+                "ranked_by": "synthesis" if best.synth else "the cost model (unsynthesised)",
+            },
+        }
+
+    def table(self) -> str:
+        head = (
+            f"fit {self.scene}, budget {self.budget.text}:\n"
+            "| core | cheapest format that holds | its error | the dearest cheaper format, which fails | judged | "
+            "MULT18X18D / DP16KD / LUT4 / CCU2C / Fmax / transistors |\n|---|---|---|---|---|---|"
+        )
+        return "\n".join([head, *(_line(f, self.budget) for f in self.fits)])
+
+
+def _line(f: CoreFit, budget: Budget) -> str:
+    if f.winner is None:
+        v = f.best_verdict.figures
+        return (
+            f"| {f.core} | none of {f.total} | best found {spec_text(f.best)}: max {v['max_lsb']} LSB, "
+            f"{v['max_deg']:.3g} deg, {v['broken']:,} pixels over | | | |"
+        )
+    v = f.verdict.figures
+    cheaper = "none cheaper"
+    if f.cheaper is not None:
+        c = f.cheaper_verdict.figures
+        cheaper = (
+            f"{spec_text(f.cheaper)}: max {c['max_lsb']} LSB, {c['broken']:,} pixels over ({c['allowed']:,} allowed)"
+        )
+    s = f.synth
+    synth = (
+        f"{s['mult18']} / {s['dp16kd']} / {s['lut4']} / {s['ccu2c']} / {s['fmax_mhz']:.0f} MHz "
+        f"({s['mvectors_per_s']:.0f} Mvectors/s) / {s['transistors']:,}"
+        if s
+        else "not synthesised"
+    )
+    return (
+        f"| {f.core} | {spec_text(f.winner)} | max {v['max_lsb']} LSB ({v['p_lsb']:g} at p{budget.p:g}), "
+        f"{v['max_deg']:.3g} deg | {cheaper} | {f.tried} of {f.total} | {synth} |"
+    )
+
+
+def synth_figures(fits: list[CoreFit], scheduler: str | None = None, log: Callable[[str], None] = print) -> None:
+    """The winners' ECP5 figures (cached; Fmax the slowest seed's) and CMOS transistors
+    into each fit's ``synth``."""
+    from tanspace.synth.cmos import gate_count
+    from tanspace.synth.ecp5 import synthesize_each
+
+    won = [f for f in fits if f.winner is not None]
+    if not won:
+        return
+    results = synthesize_each([(f.core, f.winner) for f in won], log=log, scheduler=scheduler)
+    for f, res in zip(won, results, strict=True):
+        f.synth = {
+            "lut4": res.lut4,
+            "ccu2c": res.ccu2c,
+            "mult18": res.mult18,
+            "dp16kd": res.dp16kd,
+            "ff": res.ff,
+            "logic": res.logic,
+            "fmax_mhz": res.fmax,
+            "mvectors_per_s": res.mvectors_per_s,
+            "transistors": gate_count(get_design(f.core), f.winner).transistors,
+        }
+
+
+def fit_scene(
+    prepared: sc.Prepared,
+    designs: list[Design],
+    budget: Budget,
+    *,
+    synth: bool = True,
+    scheduler: str | None = None,
+    log: Callable[[str], None] = print,
+) -> SceneFit:
+    """Every core of ``designs`` searched on ``prepared``'s pixels against ``budget``;
+    with ``synth``, the winners synthesised."""
+    t0 = time.perf_counter()
+    pixels = {}
+    for d in designs:
+        if d.blocks not in pixels:
+            pixels[d.blocks] = collect(prepared, d.blocks, log=log)
+    judge = Judge(pixels, budget)
+    fits = [fit_core(d, judge, log=log, scene=prepared.kind.name) for d in designs]
+    search_s = time.perf_counter() - t0
+    log(f"fit {prepared.kind.name}: searched in {search_s:.1f} s")
+    if synth:
+        synth_figures(fits, scheduler, log)
+    return SceneFit(prepared.kind.name, budget, next(iter(pixels.values())).pixels, fits, search_s)
+
+
+def render_check(
+    prepared: sc.Prepared, fit: CoreFit, budget: Budget, sim: str, folder: Path, log: Callable[[str], None] = print
+) -> dict[str, object]:
+    """The winner's format and the dearest cheaper one rendered through the RTL, the budget
+    measured by the render (stats.json's "budget"): the first must hold it, the second
+    break it (RenderCheckFailed otherwise)."""
+    from tanspace.render.run import render_scene
+
+    design = get_design(fit.core)
+    out: dict[str, object] = {}
+    for role, spec in (("winner", fit.winner), ("cheaper", fit.cheaper)):
+        if spec is None:
+            out[role] = None
+            continue
+        where = folder / f"{fit.core}-{role}"
+        b = render_scene(prepared, design, sim, spec, where, log=log, budget=budget)["budget"]
+        out[role] = {"core": fit.core, "spec": spec_text(spec), "folder": str(where), **b}
+        log(
+            f"fit --render: {fit.core} at {spec_text(spec)} ({role}): the RTL's render: {b['broken']:,} of "
+            f"{b['pixels']:,} pixels over the budget ({b['allowed']:,} allowed), max {b['max_lsb']} LSB: "
+            f"{'holds' if b['holds'] else 'breaks'} {budget.text}"
+        )
+    if not out["winner"]["holds"]:
+        raise RenderCheckFailed(f"fit --render: the winner's RTL render breaks {budget.text}, which its model held")
+    if out["cheaper"] is not None and out["cheaper"]["holds"]:
+        raise RenderCheckFailed(
+            f"fit --render: the cheaper format's RTL render holds {budget.text}, which its model broke"
+        )
+    return out

@@ -1,0 +1,49 @@
+"""The report's "cheapest core per scene": ``tanspace fit`` on the built-in map's scenes
+and on two generated meshes, at two budgets, the winners synthesised, and the overall
+cheapest of each checked by rendering it through its RTL at its format and at the next
+cheaper one (tanspace.fit.scene)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+from tanspace.fit.budget import parse_budget
+from tanspace.fit.scene import fit_scene, render_check
+from tanspace.maps import default_map
+from tanspace.registry import CORES, get_design
+from tanspace.render.quickstart import DEFAULT_MAP
+from tanspace.render.scenes import MAP_SCENES, SCENES, Request
+from tanspace.report.meshes import mesh_scene
+
+#: the budgets each scene is fitted to: every pixel within 1 level, and 99.9% of them
+BUDGETS = ("lsb=1", "lsb=1,p=99.9")
+#: the generated meshes fitted (tanspace.mesh.testmeshes): the showcase re-baked with the mirror flip, and the torus
+MESHES = ("mirrored", "torus")
+#: the size a mesh is rendered at (the map scenes: the built-in map, a texel a pixel; the sphere at this size)
+SIZE = (384, 384)
+
+
+def measure_fits(
+    img_dir: Path, sim: str, log: Callable[[str], None] = print, scheduler: str | None = None
+) -> list[dict[str, object]]:
+    """Every (scene, budget): the fit's data (tanspace.fit.scene.SceneFit.as_dict), with the
+    render check of its cheapest core under "render" (its folders under ``img_dir``/fit)."""
+    designs = [get_design(c) for c in CORES]
+    req = Request(nmap=default_map(256, 256), size=SIZE, log=log)
+    cases = [(DEFAULT_MAP, name, lambda name=name: SCENES[name].ready(req)) for name in MAP_SCENES]
+    cases += [(mesh, "mesh", lambda mesh=mesh: mesh_scene(mesh, img_dir / "meshes", SIZE)[0]) for mesh in MESHES]
+    out = []
+    for source, scene, ready in cases:
+        prepared = ready()
+        for text in BUDGETS:
+            budget = parse_budget(text)
+            log(f"report: fit {source} {scene}, budget {text}")
+            fit = fit_scene(prepared, designs, budget, scheduler=scheduler, log=log)
+            result = fit.as_dict(source)
+            best = fit.cheapest
+            if best is not None:
+                folder = img_dir / "fit" / f"{source}-{scene}-{text.replace(',', '-').replace('=', '')}"
+                result["render"] = render_check(prepared, best, budget, sim, folder, log=lambda _m: None)
+            out.append(result)
+    return out
