@@ -65,7 +65,7 @@ def test_a_percentile_allows_the_pixels_it_leaves_out():
 
 
 def _synthesised() -> list[tuple[str, dict, dict]]:
-    data = json.loads((ROOT / "renders" / "report" / "data.json").read_text())
+    data = json.loads((ROOT / "docs" / "report" / "data.json").read_text())  # the committed report's
     return [(e["design"], e["spec"], e["result"]) for e in data["synth"] if e["result"].get("face", "core") == "core"]
 
 

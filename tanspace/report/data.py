@@ -39,6 +39,8 @@ class Plan:
     map_size: tuple[int, int]
     # the simulator of the RTL runs
     sim: str = "verilator"
+    # the unique-UV atlases' texels a side (None: the charting's own density, tanspace.mesh.atlas)
+    atlas_size: int | None = None
 
     @classmethod
     def from_json(cls, d: dict) -> Plan:

@@ -64,7 +64,9 @@ def mesh_render_cores() -> tuple[str, str]:
 
 def plan(form: str) -> Plan:
     if form == "quick":
-        return Plan((12, 16), (10,), ("left", "mid"), (11,), (), False, 2000, (96, 96), (64, 64))
+        # unique-UV atlases of 512 texels a side, not the meshes' own density (3,000-4,000 a side:
+        # half the quick form's time); tests/test_unique.py holds the atlases at their density
+        return Plan((12, 16), (10,), ("left", "mid"), (11,), (), False, 2000, (96, 96), (64, 64), atlas_size=512)
     long = form == "long"
     return Plan(
         (10, 12, 14, 16, 18),
@@ -132,7 +134,7 @@ def quantisation_only(vs: VectorSet) -> float:
 def measure_mesh_part(img_dir: Path, p: Plan, log: Callable[[str], None] = print) -> tuple[list[dict], dict]:
     """The report's mesh part: the generated test meshes through every core's model, and
     the showcase mesh through the RTL of the mesh render cores: (meshes, renders)."""
-    meshes = measure_meshes(img_dir / "meshes", p.render_size, log=log)
+    meshes = measure_meshes(img_dir / "meshes", p.render_size, log=log, atlas_size=p.atlas_size)
     mirrored, _ = mesh_scene(SHOWCASE, img_dir / "meshes", p.render_size)
     renders = {}
     for variant in mesh_render_cores():

@@ -25,10 +25,16 @@ VERTEX_BYTES = {"position": 12, "normal": 12, "uv": 8, "tangent": 16}
 
 
 def mesh_scene(
-    name: str, folder: Path, size: tuple[int, int], log: Callable[[str], None] = lambda _m: None, unique: bool = False
+    name: str,
+    folder: Path,
+    size: tuple[int, int],
+    log: Callable[[str], None] = lambda _m: None,
+    unique: bool = False,
+    atlas_size: int | None = None,
 ):
     """Test mesh ``name`` written into ``folder`` and made ready as a scene: re-baked, or
-    with ``unique`` on a unique UV set (tanspace.mesh.unique)."""
+    with ``unique`` on a unique UV set (tanspace.mesh.unique; ``atlas_size`` texels a side,
+    None: the charting's own density)."""
     t = TEST_MESHES[name]
     paths = write_test_mesh(name, folder)
     req = Request(
@@ -37,17 +43,20 @@ def mesh_scene(
         mirror_x=t.mirror_x and not unique,
         view=View("perspective", *t.view),
         log=log,
-        extra={"unique_uv": ChartRequest()} if unique else {},
+        extra={"unique_uv": ChartRequest(size=atlas_size)} if unique else {},
     )
     return SCENES[MESH_SCENE].ready(req), paths
 
 
-def measure_meshes(folder: Path, size: tuple[int, int], log: Callable[[str], None] = print) -> list[dict]:
-    """Per test mesh: its counts and, per core, its model render's statistics."""
+def measure_meshes(
+    folder: Path, size: tuple[int, int], log: Callable[[str], None] = print, atlas_size: int | None = None
+) -> list[dict]:
+    """Per test mesh: its counts and, per core, its model render's statistics (the unique
+    UV sets' atlases ``atlas_size`` texels a side; None: the charting's density)."""
     out = []
     for name, t in TEST_MESHES.items():
         scene, _ = mesh_scene(name, folder, size)
-        unique, _ = mesh_scene(name, folder, size, unique=True)
+        unique, _ = mesh_scene(name, folder, size, unique=True, atlas_size=atlas_size)
         stats = scene.stats()
         cores = {}
         for core in CORES:
