@@ -49,7 +49,9 @@ module ts_mulw #(
     localparam integer SPLIT = (A_W > L) ? 1 : 0;
     localparam integer FITS = (A_W <= L && B_W <= L) ? 1 : 0;
     localparam integer COVERED = (A_W <= 2 * L && (B_W <= L || B_TOP != 0)) ? 1 : 0;
-    localparam integer AH_W = (SPLIT != 0) ? A_W - L : 1;
+    // a_hi's width: the bits above the low limb, widened to 2 when one is left (a 1-bit
+    // signed block port is illegal: ts_mul stops)
+    localparam integer AH_W = (SPLIT == 0) ? 1 : (A_W - L < 2) ? 2 : A_W - L;
     localparam integer LAT_MUL = `TS_MUL_LAT;
     // the limb split: limbs of a and b, the top limbs' widths (at least 2: a 1-bit signed limb is widened)
     localparam integer NA = (A_W + L - 1) / L;
@@ -100,7 +102,13 @@ module ts_mulw #(
             localparam integer PHI_W = (SPLIT != 0) ? AH_W + BL_W : 1;
             wire [PHI_W-1:0] p_hi;
             if (SPLIT != 0) begin : g_hi
-                wire [AH_W-1:0] a_hi = a[A_W-1:L];
+                wire [AH_W-1:0] a_hi;
+                if (A_W - L < 2) begin : g_widen
+                    // the one bit above the low limb, repeated as the sign (signed a) or with a 0 above
+                    assign a_hi = {A_SIGNED != 0 && a[A_W-1], a[A_W-1]};
+                end else begin : g_as_is
+                    assign a_hi = a[A_W-1:L];
+                end
                 ts_mul #(.A_W(AH_W), .A_SIGNED(A_SIGNED), .B_W(BL_W), .B_SIGNED(B_SIGNED)) u_hi (
                     .clk(clk), .en(en), .a(a_hi), .b(b_lo), .p(p_hi)
                 );

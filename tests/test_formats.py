@@ -66,3 +66,23 @@ def test_every_core_at_the_edge_formats_is_the_model(name, spec):
     batch = BatchSim(design, spec, "verilator", optimise=False)  # 3000 vectors: the build dominates
     res = batch.run(vectors, Traffic(gap=5, backpressure=10), check=False)
     np.testing.assert_equal(res.outputs, design.outputs(vectors, spec))
+
+
+@pytest.mark.parametrize("name", CORES)
+def test_every_width_a_core_takes_elaborates(tmp_path, name):
+    """Every width in the core's limits, at its fewest guard bits and at tanspace fit's
+    most, elaborates without a stop: the fit proposes any of them (at W = 13 tbn's Newton
+    step once split a 19-bit operand into a 1-bit block port, which ts_mul refuses)."""
+    from tanspace.fit.space import GUARDS, ROM_WORD_EXTRA
+
+    design = get_design(name)
+    lo, hi = design.limits.width
+    stopped = []
+    for width in range(lo, hi + 1):
+        word = ROM_WORD_EXTRA + width if "ar" in design.tables else Spec().rom_word_bits
+        word = min(word, design.limits.rom_word_bits_max or word)
+        for guard in sorted({max(design.limits.guard[0], GUARDS[0]), GUARDS[-1]}):
+            res = elaborate(tmp_path, name, Spec(width=width, guard=guard, rom_word_bits=word))
+            if "fatal" in (res.stdout + res.stderr).lower():
+                stopped.append(f"W={width} G={guard}: {(res.stdout + res.stderr).strip().splitlines()[0]}")
+    assert not stopped, "; ".join(stopped)
