@@ -72,10 +72,10 @@ async def reset_midstream(dut, rows: Rows, finish: Finish, reset_cycles: int = 2
     """Reset (``reset_cycles`` clock edges, out_ready low) with vectors in flight, then
     correct operation: what was in flight is flushed (and counted), nothing comes out
     of the reset (an output then is a phantom the scoreboard names), and everything
-    sent afterwards comes out right."""
+    sent afterwards comes out right. On Icarus half the vectors (tb.bench.SCALE)."""
     bench = Bench(dut, f"reset_midstream_{reset_cycles}", gap=0.1, backpressure=0.3)
     await bench.start()
-    bench.submit(rows(bench, 400))
+    bench.submit(rows(bench, max(round(400 * SCALE), 200)))
     await bench.loop.run(cycles=150 * VARIANT.cycles_per_vector)
     in_flight = len(bench.board.expected)
     await bench.loop.reset(cycles=reset_cycles)
@@ -91,10 +91,11 @@ async def reset_midstream(dut, rows: Rows, finish: Finish, reset_cycles: int = 2
 
 async def idle_inputs(dut, rows: Rows, finish: Finish, idle: str) -> None:
     """X, Z or noise on in_data while in_valid is low never reaches an output:
-    outputs stay resolvable every cycle and every result is right."""
+    outputs stay resolvable every cycle and every result is right. On Icarus half the
+    vectors (tb.bench.SCALE): 150, hundreds of idle cycles."""
     bench = Bench(dut, f"idle_{idle}", gap=0.6, backpressure=0.2, idle=idle)
     await bench.start()
-    await run_bench(bench, rows(bench, 300), finish)
+    await run_bench(bench, rows(bench, max(round(300 * SCALE), 150)), finish)
 
 
 #: what in_data carries while in_valid is low, in the idle-input tests
@@ -136,8 +137,9 @@ def stream_tests(
         error of every output the module's tests checked."""
         bench = Bench(dut, "final_sphere", gap=0.1, backpressure=0.1)
         await bench.start()
-        await run_bench(bench, rows(bench, 500), finish)
-        assert bench.board.matched == 500, f"{bench.board.matched} of 500 outputs checked"
+        m = max(round(500 * SCALE), 200)
+        await run_bench(bench, rows(bench, m), finish)
+        assert bench.board.matched == m, f"{bench.board.matched} of {m} outputs checked"
         final(dut)
 
     shared = (test_directed, test_stall_patterns, test_reset_midstream, test_idle_inputs_ignored)

@@ -146,17 +146,24 @@ def fit_scene(
     """Every core of ``designs`` searched on ``prepared``'s pixels against ``budget``;
     with ``synth``, the winners synthesised."""
     t0 = time.perf_counter()
-    pixels = {}
+    groups: dict[tuple[str, ...], list[Design]] = {}
     for d in designs:
-        if d.blocks not in pixels:
-            pixels[d.blocks] = collect(prepared, d.blocks, log=log)
-    judge = Judge(pixels, budget)
-    fits = [fit_core(d, judge, log=log, scene=prepared.kind.name) for d in designs]
+        groups.setdefault(d.blocks, []).append(d)
+    found: dict[str, CoreFit] = {}
+    for blocks, members in groups.items():
+        # one group's pixels at a time (about 300 bytes a pixel): freed before the next
+        pixels = collect(prepared, blocks, log=log)
+        judge = Judge({blocks: pixels}, budget)
+        for d in members:
+            found[d.name] = fit_core(d, judge, log=log, scene=prepared.kind.name)
+        count = pixels.pixels
+        del pixels, judge
+    fits = [found[d.name] for d in designs]
     search_s = time.perf_counter() - t0
     log(f"fit {prepared.kind.name}: searched in {search_s:.1f} s")
     if synth:
         synth_figures(fits, scheduler, log)
-    return SceneFit(prepared.kind.name, budget, next(iter(pixels.values())).pixels, fits, search_s)
+    return SceneFit(prepared.kind.name, budget, count, fits, search_s)
 
 
 def render_check(

@@ -22,6 +22,9 @@ from tanspace.fit.space import cost, formats, spec_text
 from tanspace.model.spec import Spec
 from tanspace.registry import Design
 
+#: a search says how far it has come at most this often, seconds
+PROGRESS_EVERY_S = 5.0
+
 
 @dataclass
 class CoreFit:
@@ -85,12 +88,13 @@ def fit_core(design: Design, judge_: Judge, log: Callable[[str], None] = print, 
     t0 = time.perf_counter()
     specs = formats(design)
     out = CoreFit(design.name, len(specs))
-    width = None
+    said = t0
     previous: Spec | None = None
     for spec in specs:
-        if spec.width != width and width is not None and time.perf_counter() - t0 > 2.0:
-            log(f"fit {scene}: {design.name}: {out.tried} of {len(specs)} formats judged, none holds yet")
-        width = spec.width
+        if time.perf_counter() - said > PROGRESS_EVERY_S:
+            said = time.perf_counter()
+            done = f"{out.tried} of {len(specs)} formats judged"
+            log(f"fit {scene}: {design.name}: {done}, none holds yet ({spec.tag} next)")
         verdict = judge_(design, spec)
         out.tried += 1
         if verdict.passes:
