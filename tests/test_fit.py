@@ -166,6 +166,7 @@ def test_fit_render_holds_for_the_winner_and_breaks_for_the_cheaper(tmp_path):
             "no format of pipe meets lsb=1; the best found",
         ),
         (("--scene", "wall", "--budget", "lsb=0", "--cores", "robust_u"), 1, "no format of robust_u meets lsb=0"),
+        (("--budget", "lsb=1", "--min-rate", "100"), 2, "--min-rate 100: expected Mvectors/s above 0, and synthesis"),
     ],
 )
 def test_bad_fits_are_one_line_with_the_contract_code(tmp_path, args, code, says):

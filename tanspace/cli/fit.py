@@ -13,7 +13,7 @@ from tanspace.cli.common import CheckFailed, log, pick_sim
 from tanspace.cli.render import prepare, scene_arguments, scene_request
 from tanspace.fit.budget import FORMS, Budget, BudgetError, parse_budget
 from tanspace.fit.space import spec_text
-from tanspace.inputs import writable_target
+from tanspace.inputs import InputError, writable_target
 from tanspace.registry import CORES, get_design
 
 
@@ -47,6 +47,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--no-synth", action="store_true", help="leave the winners unsynthesised (the cost model orders them)"
     )
+    p.add_argument(
+        "--min-rate",
+        type=float,
+        help="name the cheapest among the winners that reach this many Mvectors/s (synthesised Fmax at speed grade "
+        "6 over cycles per vector)",
+    )
     p.add_argument("--scheduler", help="where the winners' synthesis runs (tanspace synth --scheduler)")
     p.add_argument(
         "--sim",
@@ -62,6 +68,10 @@ def run(args: argparse.Namespace) -> int:
     from tanspace.render.scenes import SCENES
 
     budget: Budget = args.budget
+    if args.min_rate is not None and (args.no_synth or not args.min_rate > 0):
+        raise InputError(
+            f"--min-rate {args.min_rate:g}: expected Mvectors/s above 0, and synthesis (it reads Fmax; not --no-synth)"
+        )
     designs = [get_design(c) for c in args.cores]
     req, scenes, stem, _invalid, what = scene_request(args)
     writable_target(args.out, "--out", folder=True)
@@ -69,7 +79,8 @@ def run(args: argparse.Namespace) -> int:
     unmet = []
     for scene in scenes:
         prepared = prepare(SCENES[scene], req)
-        fit = fit_scene(prepared, designs, budget, synth=not args.no_synth, scheduler=args.scheduler, log=log)
+        how = {"synth": not args.no_synth, "scheduler": args.scheduler, "min_rate": args.min_rate}
+        fit = fit_scene(prepared, designs, budget, log=log, **how)
         print(fit.table())
         result = fit.as_dict(stem)
         folder = args.out / stem / scene

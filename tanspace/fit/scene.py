@@ -28,6 +28,7 @@ class SceneFit:
     pixels: int
     fits: list[CoreFit]
     search_s: float
+    min_rate: float | None = None  # Mvectors/s a winner must reach (synthesised Fmax / cycles per vector)
 
     @property
     def ranked(self) -> list[CoreFit]:
@@ -39,7 +40,11 @@ class SceneFit:
                 return (0, f.synth["mult18"], f.synth["dp16kd"], f.synth["logic"])
             return (1, *cost(get_design(f.core), f.winner).key)
 
-        return sorted((f for f in self.fits if f.winner is not None), key=rank)
+        fast = [f for f in self.fits if f.winner is not None and self.fast_enough(f)]
+        return sorted(fast, key=rank)
+
+    def fast_enough(self, f: CoreFit) -> bool:
+        return self.min_rate is None or (bool(f.synth) and f.synth["mvectors_per_s"] >= self.min_rate)
 
     @property
     def cheapest(self) -> CoreFit | None:
@@ -47,7 +52,16 @@ class SceneFit:
         return ranked[0] if ranked else None
 
     def unmet(self) -> str:
-        """One line: no core meets the budget, and the best format found."""
+        """One line: no core meets the budget (or none of those that do is fast enough),
+        and the best format found."""
+        slow = [f for f in self.fits if f.winner is not None]
+        if slow:
+            fastest = max(slow, key=lambda f: f.synth.get("mvectors_per_s", 0.0))
+            return (
+                f"fit {self.scene}: no core that meets {self.budget.text} reaches {self.min_rate:g} Mvectors/s; the "
+                f"fastest: {fastest.core} at {spec_text(fastest.winner)}, "
+                f"{fastest.synth.get('mvectors_per_s', 0.0):.0f} Mvectors/s"
+            )
         best = min(self.fits, key=lambda f: (f.best_verdict.figures["broken"], f.best_verdict.figures["max_lsb"]))
         v = best.best_verdict.figures
         return (
@@ -64,6 +78,7 @@ class SceneFit:
             "budget": self.budget.as_dict(),
             "pixels": self.pixels,
             "search_s": self.search_s,
+            "min_rate_mvps": self.min_rate,
             "cores": [f.as_dict(get_design(f.core)) for f in self.fits],
             "cheapest": None
             if best is None
@@ -142,9 +157,11 @@ def fit_scene(
     synth: bool = True,
     scheduler: str | None = None,
     log: Callable[[str], None] = print,
+    min_rate: float | None = None,
 ) -> SceneFit:
     """Every core of ``designs`` searched on ``prepared``'s pixels against ``budget``;
-    with ``synth``, the winners synthesised."""
+    with ``synth``, the winners synthesised; ``min_rate``: the cheapest named among the
+    winners that reach that many Mvectors/s."""
     t0 = time.perf_counter()
     groups: dict[tuple[str, ...], list[Design]] = {}
     for d in designs:
@@ -163,7 +180,7 @@ def fit_scene(
     log(f"fit {prepared.kind.name}: searched in {search_s:.1f} s")
     if synth:
         synth_figures(fits, scheduler, log)
-    return SceneFit(prepared.kind.name, budget, count, fits, search_s)
+    return SceneFit(prepared.kind.name, budget, count, fits, search_s, min_rate)
 
 
 def render_check(
