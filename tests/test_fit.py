@@ -32,6 +32,7 @@ ROOT = Path(__file__).resolve().parents[1]
         ("lsb=1,p=99.9", Budget(lsb=1, p=99.9)),
         ("deg=0.05", Budget(deg=0.05)),
         (" lsb=2 , deg=0.1 , p=99 ", Budget(lsb=2, deg=0.1, p=99.0)),
+        ("lsb=1,ref=truth", Budget(lsb=1, ref="truth")),
     ],
 )
 def test_budget_forms(text, want):
@@ -48,6 +49,7 @@ def test_budget_forms(text, want):
         ("lsb=1,p=0", "p=0: expected a percentage"),
         ("p=99", "bounds nothing"),
         ("lsb=1,lsb=2", "lsb given twice"),
+        ("lsb=1,ref=mine", "ref=mine: expected one of tbn, truth"),
     ],
 )
 def test_bad_budgets_say_what_is_wrong(text, says):

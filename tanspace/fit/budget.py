@@ -7,9 +7,13 @@ Forms (``--budget``), keys separated by commas:
 * ``deg=X``: at most X degrees between the core's A' and the exact transform, for both
   vectors of a pixel (L' and H');
 * ``p=P``: the bounds hold at P percent of the rendered pixels at least (default 100: every
-  one); a pixel fails when it breaks any bound given.
+  one); a pixel fails when it breaks any bound given;
+* ``ref=tbn`` (the default) or ``ref=truth``: the reference image ``lsb`` is measured
+  against: float TBN on the frame a renderer has (the core is to draw as the float
+  shader it replaces draws), or the render's truth (the baker's decode on a mesh). On the
+  map scenes the two are the same image.
 
-Examples: ``lsb=1``, ``lsb=1,p=99.9``, ``deg=0.05``, ``lsb=2,deg=0.1,p=99``.
+Examples: ``lsb=1``, ``lsb=1,p=99.9``, ``deg=0.05``, ``lsb=2,deg=0.1,p=99``, ``lsb=1,ref=truth``.
 """
 
 from __future__ import annotations
@@ -21,7 +25,12 @@ import numpy as np
 
 from tanspace.model.metrics import angle_deg
 
-FORMS = "lsb=N (8-bit levels), deg=X (degrees of A'), p=P (percent of pixels, default 100), e.g. lsb=1,p=99.9"
+FORMS = (
+    "lsb=N (8-bit levels), deg=X (degrees of A'), p=P (percent of pixels, default 100), ref=tbn|truth (the image "
+    "lsb is against: float TBN, the default, or the render's truth), e.g. lsb=1,p=99.9"
+)
+#: the images ``ref=`` names: tanspace.render.run's image of that name
+REFS = {"tbn": "tbn_float", "truth": "truth"}
 
 
 class BudgetError(ValueError):
@@ -36,6 +45,7 @@ class Budget:
     lsb: int | None = None
     deg: float | None = None
     p: float = 100.0
+    ref: str = "tbn"  # a key of REFS
 
     def allowed(self, pixels: int) -> int:
         """Pixels of ``pixels`` that may break the bounds: floor(pixels (100 - p) / 100)."""
@@ -48,10 +58,17 @@ class Budget:
             parts.append(f"deg={self.deg:g}")
         if self.p != 100.0:
             parts.append(f"p={self.p:g}")
+        if self.ref != "tbn":
+            parts.append(f"ref={self.ref}")
         return ",".join(parts)
 
+    @property
+    def image(self) -> str:
+        """The render's image ``lsb`` is measured against."""
+        return REFS[self.ref]
+
     def as_dict(self) -> dict[str, object]:
-        return {"text": self.text, "lsb": self.lsb, "deg": self.deg, "p": self.p}
+        return {"text": self.text, "lsb": self.lsb, "deg": self.deg, "p": self.p, "ref": self.ref}
 
 
 def parse_budget(text: str) -> Budget:
@@ -60,7 +77,7 @@ def parse_budget(text: str) -> Budget:
     for part in filter(None, (s.strip() for s in text.split(","))):
         key, sep, value = part.partition("=")
         key = key.strip()
-        if not sep or key not in ("lsb", "deg", "p"):
+        if not sep or key not in ("lsb", "deg", "p", "ref"):
             raise BudgetError(f"budget {text!r}: {part!r}: expected {FORMS}")
         if key in fields:
             raise BudgetError(f"budget {text!r}: {key} given twice")
@@ -90,7 +107,10 @@ def parse_budget(text: str) -> Budget:
                 raise ValueError
     except ValueError:
         raise BudgetError(f"budget {text!r}: p={fields['p']}: expected a percentage above 0, at most 100") from None
-    return Budget(lsb, deg, p)
+    ref = fields.get("ref", "tbn")
+    if ref not in REFS:
+        raise BudgetError(f"budget {text!r}: ref={ref}: expected one of {', '.join(REFS)}")
+    return Budget(lsb, deg, p, ref)
 
 
 def pixel_errors(rgb: np.ndarray, ref: np.ndarray, out: np.ndarray, exact: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

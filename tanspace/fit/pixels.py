@@ -3,10 +3,11 @@
 The vectors are those a render sends through a core (tanspace.render.run): each rendered
 pixel's L and H, interleaved, with its N (and T, B, the axis bit), in float, quantised per
 format as the render quantises them. Beside them: the map the core's A' is shaded with,
-the reference image's pixel (the render's truth: float TBN on the exact frame on the map
-scenes, the baker's decode on a mesh) and the exact A' the angle is measured against. The
-error of a format is then the render's own, pixel for pixel, from the bit-exact model
-(which the RTL equals, by the contract; ``tanspace fit --render`` shows it on the RTL)."""
+the reference image's pixel (float TBN's image on the scene's frame, or the render's
+truth: the baker's decode on a mesh; on the map scenes both are float TBN's) and the
+exact A' the angle is measured against. The error of a format is then the render's own,
+pixel for pixel, from the bit-exact model (which the RTL equals, by the contract;
+``tanspace fit --render`` shows it on the RTL)."""
 
 from __future__ import annotations
 
@@ -63,18 +64,22 @@ class ScenePixels:
         return sub, rows
 
 
-def collect(prepared: sc.Prepared, blocks: tuple[str, ...], log: Callable[[str], None] = print) -> ScenePixels:
-    """Every rendered pixel of ``prepared`` for a core taking ``blocks``, band by band as a render goes."""
+def collect(
+    prepared: sc.Prepared, blocks: tuple[str, ...], log: Callable[[str], None] = print, ref: str = "tbn_float"
+) -> ScenePixels:
+    """Every rendered pixel of ``prepared`` for a core taking ``blocks``, band by band as a
+    render goes; ``ref``: the render's image the pixels are compared with (``tbn_float``:
+    the map shaded with float TBN on the scene's frame; ``truth``: the render's truth)."""
     parts: dict[str, list[np.ndarray]] = {k: [] for k in ("a", "n", "t", "b", "axis", "nf", "map", "ref", "exact")}
     has_frame = False
     for span in row_bands(prepared.width, prepared.height):
         band = prepared.band(span, blocks)
         inp = scene_inputs(band.geo, band.axis)
         ref_tbn = tbn_float(inp.a, inp.t, inp.b, inp.n_tbn)
-        if band.n_obj is None:
-            ref = shade(band.n_map, *split_lh(ref_tbn))
+        if ref == "tbn_float" or band.n_obj is None:  # the map scenes' truth is float TBN's image
+            ref_rgb = shade(band.n_map, *split_lh(ref_tbn))
         else:
-            ref = shade(band.n_obj, *split_lh(inp.a))
+            ref_rgb = shade(band.n_obj, *split_lh(inp.a))
         if band.core_frame is None:
             exact = ref_tbn
         else:
@@ -84,7 +89,7 @@ def collect(prepared: sc.Prepared, blocks: tuple[str, ...], log: Callable[[str],
             parts[key].append(val)
         parts["nf"].append(inp.n_tbn)
         parts["map"].append(band.core_map)
-        parts["ref"].append(ref)
+        parts["ref"].append(ref_rgb)
         parts["exact"].append(exact)
     cat = {k: np.concatenate(v) for k, v in parts.items()}
     inputs = Inputs(cat["a"], cat["n"], cat["t"], cat["b"], {"axis": cat["axis"]}, cat["nf"] if has_frame else None)

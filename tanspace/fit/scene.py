@@ -169,7 +169,7 @@ def fit_scene(
     found: dict[str, CoreFit] = {}
     for blocks, members in groups.items():
         # one group's pixels at a time (about 300 bytes a pixel): freed before the next
-        pixels = collect(prepared, blocks, log=log)
+        pixels = collect(prepared, blocks, log=log, ref=budget.image)
         judge = Judge({blocks: pixels}, budget)
         for d in members:
             found[d.name] = fit_core(d, judge, log=log, scene=prepared.kind.name)

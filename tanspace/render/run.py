@@ -312,7 +312,8 @@ def _render_band(span: tuple[int, int], job: _Scene) -> _BandResult:
     ang_n = int(np.count_nonzero(~np.isnan(ang)))
     budget_err = None
     if job.budget is not None:
-        budget_err = pixel_errors(images["rtl"][geo.mask], images[REFERENCE][geo.mask], rtl, exact)
+        ref = images[job.budget.image]
+        budget_err = pixel_errors(images["rtl"][geo.mask], ref[geo.mask], rtl, exact)
     normal_err: dict[str, ErrorStats] = {}
     causes: dict[str, tuple[ErrorStats, ImageDiff]] = {}
     cause_img = None

@@ -316,7 +316,9 @@ def fit_section(data: ReportData) -> list[str]:
         "`tanspace fit` (docs/fit.md) on the built-in map's scenes and on two generated meshes"
         f"{when}: every core's formats searched cheapest first on the scene's own pixels through the bit-exact "
         f"models, the winners synthesised, the cheapest named by MULT18X18D, then DP16KD, then logic cells. "
-        f"Budgets: {FORMS.split(', e.g.')[0]}; the reference is the render's truth. The cheapest core is then "
+        f"Budgets: {FORMS.split(', e.g.')[0]}: the core drawing as the float TBN shader it replaces draws (on "
+        "the map scenes float TBN's image is the truth; on a mesh the truth is the baker's decode, and float TBN "
+        "on the interpolated frame is a pixel or two off it). The cheapest core is then "
         "rendered through its RTL at its format and at the next cheaper one, and the render's own statistics "
         "say whether the budget holds.\n",
         f"| scene | budget | cheapest core: format | its error (max LSB, deg) | MULT18X18D / DP16KD / LUT4 / Fmax "
