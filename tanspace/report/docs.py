@@ -191,6 +191,9 @@ def publish_report(renders: Path, docs: Path) -> ReportData:
     # the committed copy of the report: its text, its images and its data beside it
     (docs / "report").mkdir(parents=True, exist_ok=True)
     for src in (renders / "report").rglob("*"):
+        # the fit section's render checks stay where they were rendered: their figures are in the data
+        if src.relative_to(renders / "report").parts[0] == "fit":
+            continue
         if src.is_file() and src.suffix in (".png", ".json"):
             dst = docs / "report" / src.relative_to(renders / "report")
             dst.parent.mkdir(parents=True, exist_ok=True)
