@@ -71,6 +71,19 @@ class Budget:
         return {"text": self.text, "lsb": self.lsb, "deg": self.deg, "p": self.p, "ref": self.ref}
 
 
+def _value(text: str, fields: dict[str, str], key: str, convert, ok, expected: str):
+    """``fields[key]`` converted and checked (None when absent); BudgetError naming it otherwise."""
+    if key not in fields:
+        return None
+    try:
+        value = convert(fields[key])
+    except ValueError:
+        value = None
+    if value is None or not ok(value):
+        raise BudgetError(f"budget {text!r}: {key}={fields[key]}: expected {expected}")
+    return value
+
+
 def parse_budget(text: str) -> Budget:
     """A Budget from ``lsb=1,p=99.9`` and the like; BudgetError naming the part that is not."""
     fields: dict[str, str] = {}
@@ -84,29 +97,10 @@ def parse_budget(text: str) -> Budget:
         fields[key] = value.strip()
     if "lsb" not in fields and "deg" not in fields:
         raise BudgetError(f"budget {text!r}: bounds nothing; expected {FORMS}")
-    lsb = deg = None
-    p = 100.0
-    try:
-        if "lsb" in fields:
-            lsb = int(fields["lsb"])
-            if not 0 <= lsb <= 254:
-                raise ValueError
-    except ValueError:
-        raise BudgetError(f"budget {text!r}: lsb={fields['lsb']}: expected a whole number of levels, 0..254") from None
-    try:
-        if "deg" in fields:
-            deg = float(fields["deg"])
-            if not (math.isfinite(deg) and deg > 0):
-                raise ValueError
-    except ValueError:
-        raise BudgetError(f"budget {text!r}: deg={fields['deg']}: expected degrees above 0") from None
-    try:
-        if "p" in fields:
-            p = float(fields["p"])
-            if not 0 < p <= 100:
-                raise ValueError
-    except ValueError:
-        raise BudgetError(f"budget {text!r}: p={fields['p']}: expected a percentage above 0, at most 100") from None
+    lsb = _value(text, fields, "lsb", int, lambda v: 0 <= v <= 254, "a whole number of levels, 0..254")
+    deg = _value(text, fields, "deg", float, lambda v: math.isfinite(v) and v > 0, "degrees above 0")
+    p = _value(text, fields, "p", float, lambda v: 0 < v <= 100, "a percentage above 0, at most 100")
+    p = 100.0 if p is None else p
     ref = fields.get("ref", "tbn")
     if ref not in REFS:
         raise BudgetError(f"budget {text!r}: ref={ref}: expected one of {', '.join(REFS)}")

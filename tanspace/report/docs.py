@@ -252,6 +252,8 @@ def headline_block(data: ReportData) -> str:
 
 def fit_block(data: ReportData) -> str:
     """The README's line per scene of the report's "cheapest core per scene" at lsb=1."""
+    from tanspace.report.fits import cheapest_of
+
     fits = [f for f in data.fits if f["budget"]["text"] == "lsb=1"]
     if not fits:
         return (
@@ -261,14 +263,12 @@ def fit_block(data: ReportData) -> str:
     lines = []
     for f in fits:
         where = f"the built-in map's {f['scene']}" if f["scene"] != MESH_SCENE else f"{f['source']} (generated mesh)"
-        best = f["cheapest"]
-        if best is None:
+        found = cheapest_of(f)
+        if found is None:
             lines.append(f"- **{where}**: no core meets lsb=1 at every pixel.")
             continue
-        core = next(c for c in f["cores"] if c["core"] == best["core"])
+        best, core, win, cheap = found
         s, w = core["synth"], core["winner"]
-        r = f.get("render") or {}
-        win, cheap = r.get("winner"), r.get("cheaper")
         text = (
             f"- **{where}**: {best['core']} at `{best['spec']}` ({s['mult18']} MULT18X18D, {s['dp16kd']} DP16KD, "
             f"{s['lut4']} LUT4, {s['fmax_mhz']:.0f} MHz; max {w['max_lsb']} LSB)"

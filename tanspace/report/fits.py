@@ -47,3 +47,14 @@ def measure_fits(
                 result["render"] = render_check(prepared, best, budget, sim, folder, log=lambda _m: None)
             out.append(result)
     return out
+
+
+def cheapest_of(fit: dict[str, object]) -> tuple[dict, dict, dict | None, dict | None] | None:
+    """A fit's cheapest core as the data holds it: (its "cheapest" entry, its core's record,
+    the render check's winner and cheaper figures), or None when no core meets the budget."""
+    best = fit["cheapest"]
+    if best is None:
+        return None
+    core = next(c for c in fit["cores"] if c["core"] == best["core"])
+    render = fit.get("render") or {}
+    return best, core, render.get("winner"), render.get("cheaper")

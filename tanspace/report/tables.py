@@ -308,6 +308,7 @@ def fit_section(data: ReportData) -> list[str]:
     if not data.fits:
         return []
     from tanspace.fit.budget import FORMS
+    from tanspace.report.fits import cheapest_of
 
     g0 = SPEED_GRADES[0]
     when = f" (measured {data.fits_written}, after the rest)" if data.fits_written else ""
@@ -328,18 +329,16 @@ def fit_section(data: ReportData) -> list[str]:
     for f in data.fits:
         scene = f"{f['source']} {f['scene']}"
         budget = f["budget"]["text"]
-        best = f["cheapest"]
-        if best is None:
+        found = cheapest_of(f)
+        if found is None:
             L.append(f"| {scene} | {budget} | no core meets it | | | | | |")
             continue
-        core = next(c for c in f["cores"] if c["core"] == best["core"])
+        best, core, win, cheap = found
         w, s = core["winner"], core["synth"]
         d = data.synth_at(best["core"])
         default = f"{d.mult18} / {d.dp16kd} / {d.lut4} / {d.fmax:.0f} MHz" if d else "not synthesised"
         c = core["cheaper_fails"]
         cheaper = f"`{c['spec']}`: max {c['max_lsb']} LSB, {c['broken']:,} pixels over" if c else "none cheaper"
-        r = f.get("render") or {}
-        win, cheap = r.get("winner"), r.get("cheaper")
         check = (
             f"winner {'holds' if win['holds'] else 'BREAKS'} ({win['broken']:,} over, max {win['max_lsb']} LSB)"
             if win
