@@ -37,7 +37,7 @@ class CoreFit:
     verdict: Verdict | None = None  # the winner's, every pixel measured
     cheaper: Spec | None = None  # the dearest format cheaper than the winner, which fails
     cheaper_verdict: Verdict | None = None  # its, every pixel measured
-    best: Spec | None = None  # when none passes: the most precise format, every pixel measured
+    best: Spec | None = None  # when none passes: the dearest format (the last in cost order), every pixel measured
     best_verdict: Verdict | None = None
     seconds: float = 0.0
     synth: dict[str, object] = field(default_factory=dict)  # the winner's synthesis figures, once known
