@@ -74,12 +74,16 @@ class Judge:
         self.seen: dict[tuple[str, Spec, bool], Verdict] = {}
 
     def __call__(self, design: Design, spec: Spec, full: bool = False) -> Verdict:
-        key = (design.family, spec, full)
-        if key not in self.seen:
-            if not full and (design.family, spec, True) in self.seen:
-                return self.seen[(design.family, spec, True)]
-            self.seen[key] = judge(self.pixels[design.blocks], design, spec, self.budget, full=full)
-        return self.seen[key]
+        """The verdict on ``spec`` (``full``: measured on every pixel). A verdict already
+        measured on every pixel serves either question: a format that passes, or fails only
+        at the last slice, is not measured twice."""
+        for whole in (True, False):
+            seen = self.seen.get((design.family, spec, whole))
+            if seen is not None and (whole or not full or seen.figures["measured"] == seen.figures["pixels"]):
+                return seen
+        verdict = judge(self.pixels[design.blocks], design, spec, self.budget, full=full)
+        self.seen[(design.family, spec, full)] = verdict
+        return verdict
 
 
 def fit_core(design: Design, judge_: Judge, log: Callable[[str], None] = print, scene: str = "") -> CoreFit:

@@ -464,22 +464,23 @@ def synthesize_each(
         say(f"synth: {what(name, spec)} done in {how}: {grades} [{time.perf_counter() - t_all:.0f} s so far]")
 
     # a job's name: the design's, with its format when the pairs have several
-    keys = {(v.name if len(tags) == 1 else f"{v.name}-{spec.tag}"): (v.name, spec) for v, spec in variants}
+    names = [v.name if len(tags) == 1 else f"{v.name}-{spec.tag}" for v, spec in variants]
+    keys = dict(zip(names, pairs, strict=True))
     if where == cluster.THREADS:
 
-        def one(item: tuple[Design, Spec]) -> SynthResult:
-            v, spec = item
-            say(f"synth: {what(v.name, spec)} started")
-            res = synthesize(v, spec, force, face)
-            done(next(k for k, val in keys.items() if val == (v.name, spec)), res)
+        def one(key: str) -> SynthResult:
+            name, spec = keys[key]
+            say(f"synth: {what(name, spec)} started")
+            res = synthesize(get_design(name, include_synth_only=True), spec, force, face)
+            done(key, res)
             return res
 
         with ThreadPoolExecutor(max_workers=jobs) as pool:
-            return list(pool.map(one, variants))
+            return list(pool.map(one, names))
     with cluster.connect(where, jobs) as client:
         say(f"synth: {len(variants)} design(s) on {where} ({len(client.scheduler_info()['workers'])} workers)")
         work = [(v.name, spec, force, face) for v, spec in variants]
-        return cluster.run_jobs(client, synth_job, work, list(keys), done)
+        return cluster.run_jobs(client, synth_job, work, names, done)
 
 
 def synth_job(name: str, spec: Spec, force: bool, face: str) -> SynthResult:
