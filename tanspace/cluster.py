@@ -72,6 +72,7 @@ def connect(scheduler: str, workers: int) -> Iterator[Any]:
         client = Client(cluster)
     else:
         cluster = None
+        refused(scheduler)
         try:
             client = Client(scheduler, timeout="5s")
         except (OSError, TimeoutError, ValueError) as exc:
@@ -82,6 +83,25 @@ def connect(scheduler: str, workers: int) -> Iterator[Any]:
         client.close(timeout=CLOSE_S)
         if cluster is not None:
             cluster.close(timeout=CLOSE_S)
+
+
+def refused(scheduler: str) -> None:
+    """Raise SchedulerUnreachable at once when nothing listens at a tcp:// address (dask's
+    own Client retries a refused connection until its timeout)."""
+    import socket
+    from urllib.parse import urlsplit
+
+    try:
+        where = urlsplit(scheduler)
+        scheme, host, port = where.scheme, where.hostname, where.port
+    except ValueError:  # a port that is not a number
+        scheme = host = port = None
+    if scheme != "tcp" or not host or not port:
+        raise SchedulerUnreachable(f"--scheduler {scheduler}: expected tcp://HOST:PORT, {LOCAL} or {THREADS}")
+    try:
+        socket.create_connection((host, port), timeout=5).close()
+    except OSError as exc:
+        raise SchedulerUnreachable(f"--scheduler {scheduler}: no dask scheduler answers there ({exc})") from None
 
 
 def run_jobs(
