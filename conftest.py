@@ -9,10 +9,8 @@ leaves the gate to the merge of every shard's (``tanspace coverage-merge``)."""
 
 from __future__ import annotations
 
-import json
 import os
 import time
-from pathlib import Path
 
 import pytest
 
@@ -34,24 +32,6 @@ def pytest_configure(config: pytest.Config) -> None:
         pytest.exit(f"tanspace: {exc}", returncode=pytest.ExitCode.USAGE_ERROR)
     except ToolchainError:
         pass  # a missing or old Verilator: its tests say so, each in its own line
-
-
-#: each test's seconds in the last refresh of the file (pytest-split reads it too)
-DURATIONS = Path(__file__).parent / "tests" / "durations.json"
-#: what a test the file does not list yet is taken to last (seconds)
-UNLISTED_S = 1.0
-
-
-@pytest.hookimpl(trylast=True)
-def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
-    """Longest first (by tests/durations.json): xdist hands tests out in this order, so
-    the two workers end together instead of one waiting on a long test handed out last.
-    Tests are independent of their order (each builds what it needs, under a lock)."""
-    try:
-        seconds = json.loads(DURATIONS.read_text())
-    except (OSError, ValueError):
-        return
-    items.sort(key=lambda item: -seconds.get(item.nodeid, UNLISTED_S))
 
 
 def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
