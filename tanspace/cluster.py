@@ -114,25 +114,68 @@ def run_jobs(
     """``fn(*job)`` for every job on ``client``'s workers; the results in the jobs' order.
     ``on_done(name, result)`` as each finishes. A job that raises raises here (its own
     exception); an interrupt cancels the rest and stops every worker's tools."""
+    tag = uuid.uuid4().hex[:8]
+    futures = [client.submit(fn, *job, key=f"{name}-{tag}", pure=False) for job, name in zip(jobs, names, strict=True)]
+    report = None if on_done is None else (lambda i, result: on_done(names[i], result))
+    return collect(client, futures, names, report)
+
+
+def collect(
+    client: Any,
+    futures: Sequence[Any],
+    names: Sequence[str],
+    on_done: Callable[[int, Any], None] | None = None,
+    also: Sequence[Any] = (),
+) -> list[Any]:
+    """The results of ``futures`` (submitted to ``client``), in their order; ``on_done(i,
+    result)`` as the i-th finishes. A job that raises raises here (its own exception); one
+    whose workers kept dying is a ClusterError naming it (``names[i]``). On any error, an
+    interrupt too, ``futures`` and ``also`` (the jobs they wait on) are cancelled and every
+    worker's tools stopped."""
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
 
-    tag = uuid.uuid4().hex[:8]
-    futures = [client.submit(fn, *job, key=f"{name}-{tag}", pure=False) for job, name in zip(jobs, names, strict=True)]
-    by_key = {f.key: name for f, name in zip(futures, names, strict=True)}
+    index = {f.key: i for i, f in enumerate(futures)}
     try:
         for fut in as_completed(futures):
+            i = index[fut.key]
             try:
                 result = fut.result()
             except KilledWorker as exc:
-                raise ClusterError(f"{by_key[fut.key]}: the workers running it kept dying ({exc})") from None
+                raise ClusterError(f"{names[i]}: the workers running it kept dying ({exc})") from None
             if on_done:
-                on_done(by_key[fut.key], result)
+                on_done(i, result)
         return [f.result() for f in futures]
     except BaseException:
-        client.cancel(futures, force=True)
+        client.cancel([*futures, *also], force=True)
         stop_tools(client)
         raise
+
+
+class Pending:
+    """Jobs submitted to a cluster, not yet waited for: ``results()`` waits (as
+    :func:`collect`; then ``finish(results)`` if given), ``cancel()`` drops them and stops
+    the tools below every worker. The caller works on while the cluster does."""
+
+    def __init__(
+        self,
+        client: Any,
+        futures: Sequence[Any],
+        names: Sequence[str],
+        on_done: Callable[[int, Any], None] | None = None,
+        also: Sequence[Any] = (),
+        finish: Callable[[list[Any]], Any] | None = None,
+    ) -> None:
+        self.client, self.futures, self.names, self.on_done, self.also = client, futures, names, on_done, also
+        self.finish = finish
+
+    def results(self) -> Any:
+        got = collect(self.client, self.futures, self.names, self.on_done, self.also)
+        return self.finish(got) if self.finish else got
+
+    def cancel(self) -> None:
+        self.client.cancel([*self.futures, *self.also], force=True)
+        stop_tools(self.client)
 
 
 def stop_tools(client: Any) -> None:

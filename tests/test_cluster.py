@@ -4,6 +4,7 @@ through them give what they give here, an interrupt stops the tools below every 
 leaves none running, a worker killed mid-job has its job run again on the other, and an
 address where no scheduler answers is one line and exit 2."""
 
+import json
 import os
 import signal
 import subprocess
@@ -16,7 +17,7 @@ import numpy as np
 import pytest
 
 from tanspace import cluster
-from tanspace.model.spec import DEFAULT
+from tanspace.model.spec import DEFAULT, Spec
 from tanspace.registry import DESIGNS
 from tanspace.report.docs import ROOT
 
@@ -94,11 +95,15 @@ def _outputs(name: str, seed: int) -> np.ndarray:
 
 
 def test_jobs_through_two_workers_give_what_they_give_here(scheduler):
+    """The quick report's accuracy sweep (its model runs, a job a row) and a Yosys run
+    through the two workers: the same rows, bit for bit, and the same cells as here."""
+    from tanspace.report.measure import sweep_rows
     from tanspace.synth.ecp5 import synthesize_module
 
     jobs = [("pipe", 1), ("robust_u", 2), ("tbn", 3), ("fig2", 4)]
     with cluster.connect(scheduler, 2) as client:
         got = cluster.run_jobs(client, lambda name, seed: _outputs(name, seed), jobs, [f"model {n}" for n, _ in jobs])
+        rows = sweep_rows("quick", client)
         cells = cluster.run_jobs(
             client, synthesize_module, [("f9_axis_swap", ["f9_axis_swap.v"], {"W": 16})], ["axis swap"]
         )
@@ -106,7 +111,32 @@ def test_jobs_through_two_workers_give_what_they_give_here(scheduler):
     assert len(set(workers.values())) == 2
     for (name, seed), out in zip(jobs, got, strict=True):
         np.testing.assert_equal(out, _outputs(name, seed))
+    here = sweep_rows("quick")
+    # as text: a NaN figure (a band with no vectors) is equal to itself there
+    assert json.dumps({d: [r.to_json() for r in v] for d, v in rows.items()}) == json.dumps(
+        {d: [r.to_json() for r in v] for d, v in here.items()}
+    )
+    assert len(here) > 3 and all(r.render for r in here["f9"])
     assert cells == [synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": 16})]
+
+
+# LONG=1 only: a design's Yosys and six nextpnr runs, twice (about two minutes)
+if os.environ.get("LONG", "0") not in ("", "0"):
+
+    def test_a_design_synthesised_through_two_workers_is_the_one_made_here(scheduler):
+        """make synth's job graph (a Yosys job, then a job per nextpnr run, spread over the
+        two workers) gives the result the serial path gives: the same cells, Fmax per seed
+        and critical paths."""
+        from tanspace.synth.ecp5 import synthesize_many
+
+        spec = Spec(width=10, rom_addr_bits=6)
+        with cluster.connect(scheduler, 2) as client:
+            (there,) = synthesize_many([("pipe", spec, "core")], force=True, client=client)
+        (here,) = synthesize_many([("pipe", spec, "core")], force=True, scheduler=cluster.THREADS)
+        assert not there.cached and not here.cached
+        a, b = there.to_json(), here.to_json()
+        a.pop("seconds"), b.pop("seconds")
+        assert a == b
 
 
 _CLIENT = """

@@ -8,6 +8,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from tanspace.fit.budget import Budget
 from tanspace.fit.pixels import collect
@@ -125,16 +126,18 @@ def _line(f: CoreFit, budget: Budget) -> str:
     )
 
 
-def synth_figures(fits: list[CoreFit], scheduler: str | None = None, log: Callable[[str], None] = print) -> None:
+def synth_figures(
+    fits: list[CoreFit], scheduler: str | None = None, log: Callable[[str], None] = print, client: Any = None
+) -> None:
     """The winners' ECP5 figures (cached; Fmax the slowest seed's) and CMOS transistors
-    into each fit's ``synth``."""
+    into each fit's ``synth`` (on ``client``, a dask Client, if given, else on ``scheduler``)."""
     from tanspace.synth.cmos import gate_count
     from tanspace.synth.ecp5 import synthesize_each
 
     won = [f for f in fits if f.winner is not None]
     if not won:
         return
-    results = synthesize_each([(f.core, f.winner) for f in won], log=log, scheduler=scheduler)
+    results = synthesize_each([(f.core, f.winner) for f in won], log=log, scheduler=scheduler, client=client)
     for f, res in zip(won, results, strict=True):
         f.synth = {
             "lut4": res.lut4,
@@ -158,6 +161,7 @@ def fit_scene(
     scheduler: str | None = None,
     log: Callable[[str], None] = print,
     min_rate: float | None = None,
+    client: Any = None,
 ) -> SceneFit:
     """Every core of ``designs`` searched on ``prepared``'s pixels against ``budget``;
     with ``synth``, the winners synthesised; ``min_rate``: the cheapest named among the
@@ -179,7 +183,7 @@ def fit_scene(
     search_s = time.perf_counter() - t0
     log(f"fit {prepared.kind.name}: searched in {search_s:.1f} s")
     if synth:
-        synth_figures(fits, scheduler, log)
+        synth_figures(fits, scheduler, log, client)
     return SceneFit(prepared.kind.name, budget, count, fits, search_s, min_rate)
 
 

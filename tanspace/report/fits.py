@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from tanspace.fit.budget import parse_budget
 from tanspace.fit.scene import fit_scene, render_check
@@ -25,10 +26,11 @@ SIZE = (384, 384)
 
 
 def measure_fits(
-    img_dir: Path, sim: str, log: Callable[[str], None] = print, scheduler: str | None = None
+    img_dir: Path, sim: str, log: Callable[[str], None] = print, scheduler: str | None = None, client: Any = None
 ) -> list[dict[str, object]]:
     """Every (scene, budget): the fit's data (tanspace.fit.scene.SceneFit.as_dict), with the
-    render check of its cheapest core under "render" (its folders under ``img_dir``/fit)."""
+    render check of its cheapest core under "render" (its folders under ``img_dir``/fit);
+    the winners synthesised on ``client`` (a dask Client) if given, else on ``scheduler``."""
     designs = [get_design(c) for c in CORES]
     req = Request(nmap=default_map(256, 256), size=SIZE, log=log)
     cases = [(DEFAULT_MAP, name, lambda name=name: SCENES[name].ready(req)) for name in MAP_SCENES]
@@ -39,7 +41,7 @@ def measure_fits(
         for text in BUDGETS:
             budget = parse_budget(text)
             log(f"report: fit {source} {scene}, budget {text}")
-            fit = fit_scene(prepared, designs, budget, scheduler=scheduler, log=log)
+            fit = fit_scene(prepared, designs, budget, scheduler=scheduler, log=log, client=client)
             result = fit.as_dict(source)
             best = fit.cheapest
             if best is not None:

@@ -10,29 +10,34 @@ Forms: ``quick`` (the regression's: small sets, two widths, no synthesis),
 from __future__ import annotations
 
 import datetime as _dt
+import functools
 import itertools
 import os
 import time
+import uuid
 from collections.abc import Callable
+from contextlib import nullcontext
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from tanspace import cluster
 from tanspace.maps import default_map
 from tanspace.mesh.testmeshes import SHOWCASE
 from tanspace.model.fixed import quantize
 from tanspace.model.metrics import angle_deg
 from tanspace.model.spec import DEFAULT, Spec
 from tanspace.registry import CORES, DESIGNS, families, family_design, get_design, role
+from tanspace.render import scenes as sc
 from tanspace.render.run import model_render, render_scene
 from tanspace.render.scenes import MESH_SCENE, REPORT_SCENES, SCENES, Request, scene_for
-from tanspace.report.cost import axis_synthesis, synthesis
 from tanspace.report.cost import measure as measure_core
 from tanspace.report.data import Plan, ReportData
 from tanspace.report.meshes import measure_meshes, mesh_scene
 from tanspace.report.sweep import NY_LIMIT, POLE, UNIFORM, Accuracy, VectorSet, accuracy, ny_profile, vector_sets
-from tanspace.synth.ecp5 import fits_block_ram
+from tanspace.synth.ecp5 import FACES, fits_block_ram
 
 FORMS = ("quick", "default", "long")
 #: the |Ny| limits of the conclusions' "share of the sphere" figures
@@ -145,58 +150,128 @@ def measure_mesh_part(img_dir: Path, p: Plan, log: Callable[[str], None] = print
     return meshes, renders
 
 
+#: the report's LocalCluster: a worker process per core (2 on the machines here)
+WORKERS = os.cpu_count() or 2
+
+
+@functools.lru_cache(maxsize=1)
+def sweep_inputs(form: str) -> tuple[dict[str, VectorSet], sc.Prepared]:
+    """The sweep's seeded vector sets and the sphere its model renders draw, for ``form``:
+    made once per process (the report's and each worker's; the same seeds give the same
+    vectors everywhere)."""
+    p = plan(form)
+    sets = vector_sets(form == "quick")
+    sphere = SCENES[scene_for("exact")].ready(Request(nmap=default_map(*p.map_size), size=p.render_size))
+    return sets, sphere
+
+
+def sweep_job(form: str, design: str, spec: Spec) -> Accuracy:
+    """One row of the accuracy sweep: ``design`` (an accuracy family, or NY_LIMIT) at
+    ``spec`` on ``form``'s vector sets, with its model render of the sphere; as the report
+    or a cluster's worker runs it."""
+    sets, sphere = sweep_inputs(form)
+    acc = accuracy(design, spec, sets)
+    if design != NY_LIMIT:
+        acc.render = model_render(sphere, family_design(design), spec)
+    return acc
+
+
+def sweep_rows(form: str, client: Any = None) -> dict[str, list[Accuracy]]:
+    """Every row of the accuracy sweep, by design in the plan's order: a job each on
+    ``client`` (a dask Client) if given, else one after another here."""
+    if client is None:
+        return _by_design([sweep_job(*job) for job in sweep_jobs(form)], form)
+    return start_sweep(form, client).results()
+
+
+def sweep_jobs(form: str) -> list[tuple[str, str, Spec]]:
+    """The sweep's jobs, (form, design, spec), in the plan's order."""
+    return [(form, design, spec) for design, specs in sweep_specs(plan(form)).items() for spec in specs]
+
+
+def start_sweep(form: str, client: Any) -> cluster.Pending:
+    """The sweep's jobs submitted to ``client`` without waiting; ``results()`` gives its rows."""
+    jobs = sweep_jobs(form)
+    tag = uuid.uuid4().hex[:8]
+    names = [f"sweep {design} {spec.tag}" for _, design, spec in jobs]
+    futures = [client.submit(sweep_job, *job, key=f"{n}-{tag}", pure=False) for job, n in zip(jobs, names, strict=True)]
+    return cluster.Pending(client, futures, names, finish=lambda got: _by_design(got, form))
+
+
+def _by_design(results: list[Accuracy], form: str) -> dict[str, list[Accuracy]]:
+    rows: dict[str, list[Accuracy]] = {}
+    for (_, design, _), acc in zip(sweep_jobs(form), results, strict=True):
+        rows.setdefault(design, []).append(acc)
+    return rows
+
+
+def synthesis_items(p: Plan) -> tuple[list[tuple[str, Spec]], list[tuple[str, Spec, str]]]:
+    """The report's synthesis runs: the (design, format) pairs of its core figures, in the
+    order its tables list them (every design at the default formats, every pipelined core
+    at every width and at every table size its family sweeps), and every (design, format,
+    face) to make, the AXI faces of the cores at the default formats included."""
+    # every pipelined core (Fig. 2 as drawn is kept unregistered on purpose) at every width
+    at_widths = [n for n in CORES if n != role("as_drawn").name]
+    pairs = [(n, DEFAULT) for n in DESIGNS]
+    pairs += [(n, Spec(width=w)) for w in p.synth_widths if w != DEFAULT.width for n in at_widths]
+    pairs += [(n, spec) for spec, names in table_size_specs(p, at_widths).items() for n in names]
+    pairs = list(dict.fromkeys(pairs))
+    items = [(n, spec, "core") for n, spec in pairs]
+    items += [(n, DEFAULT, face) for face in FACES for n in CORES if (n, DEFAULT, face) not in items]
+    return pairs, items
+
+
 def measure(
     out_dir: Path, form: str = "default", log: Callable[[str], None] = print, scheduler: str | None = None
 ) -> ReportData:
     """Run every measurement of ``form``; the RTL renders' images go under
-    ``out_dir/report/renders``."""
+    ``out_dir/report/renders``. The independent jobs (the sweep's model runs, every
+    synthesis and nextpnr run, the fits' synthesis) go to one dask cluster
+    (tanspace.cluster: a LocalCluster of WORKERS processes by default, or ``scheduler``);
+    ``scheduler="threads"``: the sweep here, the synthesis on threads. The quick form,
+    without synthesis, runs its sweep here unless given a scheduler."""
     if form not in FORMS:
         raise ValueError(f"report form {form!r}: expected one of {FORMS}")
+    where = cluster.choose(scheduler)
+    local_only = where == cluster.THREADS or (form == "quick" and scheduler is None and where == cluster.LOCAL)
+    with nullcontext(None) if local_only else cluster.connect(where, WORKERS) as client:
+        return _measure(out_dir, form, log, client)
+
+
+def _measure(out_dir: Path, form: str, log: Callable[[str], None], client: Any) -> ReportData:
     t_start = time.perf_counter()
     p = plan(form)
     img_dir = out_dir / "report"
     img_dir.mkdir(parents=True, exist_ok=True)
-    sets = vector_sets(form == "quick")
+    sets, _ = sweep_inputs(form)
     nmap = default_map(*p.map_size)
-    sphere = SCENES[scene_for("exact")].ready(Request(nmap=nmap, size=p.render_size))
+    # on a cluster, the sweep's model runs and then every synthesis job are handed to the
+    # workers first, to run while this process simulates and renders; waited for below
+    pending: list[cluster.Pending] = []
+    if client is not None:
+        pending.append(start_sweep(form, client))
+        if p.synth:
+            from tanspace.synth.ecp5 import start_synthesis
 
-    # ---- accuracy sweep -------------------------------------------------------------------
-    rows: dict[str, list[Accuracy]] = {}
-    for design, design_specs in sweep_specs(p).items():
-        rows[design] = []
-        for spec in design_specs:
-            acc = accuracy(design, spec, sets)
-            if design != NY_LIMIT:
-                acc.render = model_render(sphere, family_design(design), spec)
-            rows[design].append(acc)
-    log(f"sweep: {sum(len(v) for v in rows.values())} designs measured ({time.perf_counter() - t_start:.0f} s)")
+            pending.append(start_synthesis(client, synthesis_items(p)[1], log=log))
+    try:
+        return _measure_here(p, form, img_dir, sets, nmap, log, client, pending, t_start)
+    except BaseException:
+        for jobs in pending:
+            jobs.cancel()
+        raise
 
-    # ---- cost at the default formats: simulation, then synthesis -------------------------------
+
+def _measure_here(p, form, img_dir, sets, nmap, log, client, pending, t_start) -> ReportData:
+    """measure's work in this process, and the wait for the cluster's ``pending`` jobs."""
+    # ---- cost at the default formats: simulation -------------------------------------------------
     measured = {n: measure_core(get_design(n), DEFAULT, sets[UNIFORM], sim=p.sim) for n in CORES}
     log(f"RTL: {', '.join(f'{n} {m.cycles_per_vector:.2f} cycles/vector' for n, m in measured.items())}")
-    synth = {}
-    axis_synth = {}
-    gates = {}
     swap_cells: dict[str, int] = {}
     if p.synth:
         from tanspace.synth.ecp5 import synthesize_module
 
         swap_cells = synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": DEFAULT.width})
-        synth = synthesis(list(DESIGNS), [DEFAULT], log=log, scheduler=scheduler)
-        others = [Spec(width=w) for w in p.synth_widths if w != DEFAULT.width]
-        # every pipelined core (Fig. 2 as drawn is kept unregistered on purpose) at every width
-        at_widths = [n for n in CORES if n != role("as_drawn").name]
-        synth.update(synthesis(at_widths, others, log=log, scheduler=scheduler))
-        # and at every table size its family sweeps, at the default width
-        for spec, names in table_size_specs(p, at_widths).items():
-            synth.update(synthesis(names, [spec], log=log, scheduler=scheduler))
-        log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
-        axis_synth = axis_synthesis(CORES, log=log, scheduler=scheduler)
-        log(f"synthesis behind the AXI face: {len(axis_synth)} cores ({time.perf_counter() - t_start:.0f} s)")
-        from tanspace.synth.cmos import gate_count
-
-        gates = {n: gate_count(get_design(n), DEFAULT) for n in CORES}
-        log(f"gate counts: {len(gates)} cores ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- renders through the RTL: Fig. 2 as drawn beside robust ------------------------------------
     renders = {}
@@ -211,12 +286,34 @@ def measure(
     meshes, mesh_renders = measure_mesh_part(img_dir, p, log)
     renders.update(mesh_renders)
     log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
+
+    # ---- accuracy sweep -------------------------------------------------------------------
+    rows = pending[0].results() if pending else sweep_rows(form)
+    log(f"sweep: {sum(len(v) for v in rows.values())} designs measured ({time.perf_counter() - t_start:.0f} s)")
+
+    # ---- synthesis ------------------------------------------------------------------------------------
+    synth = {}
+    axis_synth = {}
+    gates = {}
+    if p.synth:
+        from tanspace.synth.ecp5 import synthesize_many
+
+        pairs, items = synthesis_items(p)
+        made = pending[1].results() if pending else synthesize_many(items, log=log, scheduler=cluster.THREADS)
+        got = dict(zip(items, made, strict=True))
+        synth = {(n, spec): got[(n, spec, "core")] for n, spec in pairs}
+        log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
+        axis_synth = {n: {face: got[(n, DEFAULT, face)] for face in FACES} for n in CORES}
+        from tanspace.synth.cmos import gate_count
+
+        gates = {n: gate_count(get_design(n), DEFAULT) for n in CORES}
+        log(f"gate counts: {len(gates)} cores ({time.perf_counter() - t_start:.0f} s)")
     # ---- the cheapest core per scene (tanspace fit), its winners synthesised: with synthesis only ----
     fits = []
     if p.synth:
         from tanspace.report.fits import measure_fits
 
-        fits = measure_fits(img_dir, p.sim, log=log, scheduler=scheduler)
+        fits = measure_fits(img_dir, p.sim, log=log, scheduler=cluster.THREADS, client=client)
         log(f"fits: {len(fits)} (scene, budget) pairs ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- simulation speed ---------------------------------------------------------------------
