@@ -178,6 +178,40 @@ class Pending:
         stop_tools(self.client)
 
 
+class ClientPool:
+    """A dask Client as a band's ``submit(fn, *args, **kwargs) -> future`` pool (the shape
+    of concurrent.futures' executors): each call a job with a key of its own. Leaving it
+    on an error (an interrupt too) cancels its jobs and stops every worker's tools."""
+
+    def __init__(self, client: Any, name: str) -> None:
+        import threading
+
+        self.client, self.name, self.futures = client, name, []
+        self.tag = uuid.uuid4().hex[:8]
+        self.lock = threading.Lock()  # bands submit from several threads: each job's key its own
+
+    @property
+    def workers(self) -> int:
+        return len(self.client.scheduler_info()["workers"])
+
+    def submit(self, fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+        with self.lock:
+            i = len(self.futures)
+            self.futures.append(None)
+        fut = self.client.submit(fn, *args, key=f"{self.name} {i}-{self.tag}", pure=False, **kwargs)
+        self.futures[i] = fut
+        return fut
+
+    def __enter__(self) -> ClientPool:
+        return self
+
+    def __exit__(self, kind, exc, tb) -> None:
+        if kind is not None:
+            self.client.cancel([f for f in self.futures if f is not None], force=True)
+            stop_tools(self.client)
+        self.futures = []
+
+
 def stop_tools(client: Any) -> None:
     """Stop every tool tanspace started below each of ``client``'s workers (yosys,
     nextpnr, simulators), as an interrupt stops them below tanspace itself."""

@@ -120,6 +120,31 @@ def test_jobs_through_two_workers_give_what_they_give_here(scheduler):
     assert cells == [synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": 16})]
 
 
+@pytest.mark.sim
+def test_render_bands_through_two_workers_are_the_bands_drawn_here(scheduler, tmp_path, monkeypatch, capsys):
+    """tanspace render --scheduler: each band's RTL run a job on the workers (several
+    bands at once, out of order), the same images and statistics as the bands run here."""
+    from PIL import Image
+
+    import tanspace.render.run as run
+    from tanspace.cli import main
+
+    monkeypatch.setattr(run, "BAND_PIXELS", 300)  # a 40x36 sphere in 8 bands
+    args = ["render", "--scene", "sphere", "--variant", "pipe", "--sim", "verilator", "--size", "40x36"]
+    timing = {"wall_s", "pixels_per_s", "rtl_sim_s"}
+    got = {}
+    for where in ("threads", scheduler):
+        assert main([*args, "--out", str(tmp_path), "--name", where.replace("/", "_"), "--scheduler", where]) == 0
+        d = tmp_path / where.replace("/", "_") / "sphere"
+        stats = {k: v for k, v in json.loads((d / "stats.json").read_text()).items() if k not in timing}
+        got[where] = stats, {n: np.asarray(Image.open(d / f"{n}.png")) for n in (*run.IMAGES, "mask")}
+    assert f"each band's RTL run a job on {scheduler} (2 workers)" in capsys.readouterr().err
+    (here, here_images), (there, there_images) = got["threads"], got[scheduler]
+    assert there == here and here["mismatches"] == 0
+    for name, img in here_images.items():
+        np.testing.assert_equal(there_images[name], img, err_msg=name)
+
+
 # LONG=1 only: a design's Yosys and six nextpnr runs, twice (about two minutes)
 if os.environ.get("LONG", "0") not in ("", "0"):
 

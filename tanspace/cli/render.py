@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import argparse
+import os
+from contextlib import nullcontext
 from pathlib import Path
 
+from tanspace import cluster
 from tanspace.cli.common import (
     CheckFailed,
     chart_request,
@@ -167,6 +170,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--spec", type=spec_arg, default=DEFAULT, help=SPEC_HELP)
     p.add_argument("--out", type=Path, default=Path("renders"), help="folder for the scene folders (default renders)")
     p.add_argument("--name", help="output folder under --out (default: <map>-<variant>)")
+    p.add_argument(
+        "--scheduler",
+        help=f"each band's RTL run on a dask cluster: {cluster.LOCAL} (a LocalCluster of this machine's cores) or "
+        f"a running scheduler's tcp://HOST:PORT (default: ${cluster.SCHEDULER_ENV} if set, else {cluster.THREADS}: "
+        "threads here, each band's simulator a process of its own already)",
+    )
 
 
 def scene_request(args: argparse.Namespace, blocks: tuple[str, ...] = ()):
@@ -200,15 +209,33 @@ def run(args: argparse.Namespace) -> int:
     face = " behind its AXI4-Stream face" if args.face == "axis" else ""
     log(f"render {name}: {what}, scenes {', '.join(scenes)}, {variant.name}{face} on {sim}, {args.spec.tag}")
     failed = []
-    for scene in scenes:
-        prepared = prepare(SCENES[scene], req)
-        extra = {} if invalid is None else {"map_invalid_texels": invalid}
-        try:
-            render_scene(
-                prepared, variant, sim, args.spec, args.out / name / scene, log=log, extra=extra, face=args.face
-            )
-        except RenderFailed as exc:
-            failed.append(str(exc))
+    where = args.scheduler or os.environ.get(cluster.SCHEDULER_ENV) or cluster.THREADS
+    try:
+        with nullcontext(None) if where == cluster.THREADS else cluster.connect(where, os.cpu_count() or 2) as client:
+            if client is not None:
+                workers = len(client.scheduler_info()["workers"])
+                log(f"render {name}: each band's RTL run a job on {where} ({workers} workers)")
+            for scene in scenes:
+                prepared = prepare(SCENES[scene], req)
+                extra = {} if invalid is None else {"map_invalid_texels": invalid}
+                try:
+                    render_scene(
+                        prepared,
+                        variant,
+                        sim,
+                        args.spec,
+                        args.out / name / scene,
+                        log=log,
+                        extra=extra,
+                        face=args.face,
+                        client=client,
+                    )
+                except RenderFailed as exc:
+                    failed.append(str(exc))
+    except cluster.SchedulerUnreachable as exc:
+        raise InputError(str(exc)) from None
+    except cluster.ClusterError as exc:
+        raise CheckFailed(str(exc)) from None
     if failed:
         raise CheckFailed("; ".join(failed))
     return 0

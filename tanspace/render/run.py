@@ -16,6 +16,7 @@ space, and float TBN on the interpolated frame is an approximation of it.
 
 from __future__ import annotations
 
+import functools
 import json
 import os
 import shutil
@@ -27,9 +28,11 @@ from concurrent.futures import Future, ThreadPoolExecutor
 from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
+from tanspace.cluster import ClientPool
 from tanspace.fit.budget import Budget, figures, pixel_errors
 from tanspace.model import rows
 from tanspace.model.f9 import f9_float
@@ -38,7 +41,7 @@ from tanspace.model.metrics import angle_deg
 from tanspace.model.spec import Spec
 from tanspace.model.tbn import tbn_fixed, tbn_float
 from tanspace.progress import Progress
-from tanspace.registry import Design, Vectors
+from tanspace.registry import Design, Vectors, get_design
 from tanspace.render import scenes as sc
 from tanspace.render.figures import DIFF_RANGE, diff_map, thumb_step, write_compare, write_diff
 from tanspace.render.png import PngStream
@@ -248,7 +251,7 @@ class _Scene:
     spec: Spec
     images: tuple[str, ...]
     batch: BatchSim | None  # built once for the render; None: the model stands in
-    rtl_pool: ThreadPoolExecutor | None  # where the bands' RTL runs go
+    rtl_pool: ThreadPoolExecutor | ClientPool | None  # where the bands' RTL runs go: threads, or a cluster
     heat: np.ndarray  # uint8 (H, W): largest channel |rtl - truth|, filled band by band
     budget: Budget | None = None  # tanspace fit's: each pixel's error against it is kept (9 bytes a pixel)
 
@@ -263,7 +266,9 @@ def _render_band(span: tuple[int, int], job: _Scene) -> _BandResult:
     q = quantized(inp, spec)
     rtl_in = rtl_vectors(inp, variant, spec, q)
     run = None
-    if job.batch is not None:
+    if isinstance(job.rtl_pool, ClientPool):  # a job on a worker, which runs its own build of the core
+        run = job.rtl_pool.submit(band_rtl, variant.name, spec, job.batch.sim, job.batch.face, rtl_in)
+    elif job.batch is not None:
         run = job.rtl_pool.submit(job.batch.run, rtl_in, check=False, chunk=1 << 18, jobs=1)
     refs = {"tbn_float": tbn_float(inp.a, inp.t, inp.b, inp.n_tbn)}
     refs["tbn_fixed"] = dequantize(tbn_fixed(q["A"], q["T"], q["B"], q["NT"], spec), spec.frac_bits)
@@ -461,16 +466,28 @@ class _ImageFiles:
             self.causes.rows(band.cause_img)
 
 
-def _run_bands(job: _Scene, bands: list[tuple[int, int]], take) -> None:
-    """Render ``bands`` BAND_WORKERS at a time and hand each result to ``take``, in
-    order; at most BAND_WORKERS + 1 bands are in memory. On any error (an interrupt
+def band_rtl(name: str, spec: Spec, sim: str, face: str, vectors: Vectors) -> BatchResult:
+    """One band's RTL run, as a cluster's worker runs it: the core built (or found built)
+    in the worker's own checkout, the band's vectors through it, unchecked (the render
+    checks every output against the model)."""
+    return _batch_of(name, spec, sim, face).run(vectors, check=False, chunk=1 << 18, jobs=1)
+
+
+@functools.lru_cache(maxsize=4)
+def _batch_of(name: str, spec: Spec, sim: str, face: str) -> BatchSim:
+    return BatchSim(get_design(name), spec, sim, face=face)
+
+
+def _run_bands(job: _Scene, bands: list[tuple[int, int]], take, at_once: int = BAND_WORKERS) -> None:
+    """Render ``bands`` ``at_once`` at a time and hand each result to ``take``, in
+    order; at most ``at_once`` + 1 bands are in memory. On any error (an interrupt
     too) the bands not started are cancelled."""
     pending: deque[Future] = deque()
-    with ThreadPoolExecutor(max_workers=BAND_WORKERS) as band_pool:
+    with ThreadPoolExecutor(max_workers=at_once) as band_pool:
         try:
             for span in bands:
                 pending.append(band_pool.submit(_render_band, span, job))
-                if len(pending) > BAND_WORKERS:
+                if len(pending) > at_once:
                     take(pending.popleft().result())
             while pending:
                 take(pending.popleft().result())
@@ -509,13 +526,16 @@ def render_scene(
     extra: dict[str, object] | None = None,
     face: str = "core",
     budget: Budget | None = None,
+    client: Any = None,
 ) -> dict[str, object]:
     """Render the prepared ``scene`` through ``variant``'s RTL (``face``: its own ports or
     its AXI4-Stream face) beside the references (with ``budget``: stats.json's "budget"
     holds the RTL image's error against it, tanspace.fit.budget.figures),
     in row bands (BAND_WORKERS at a time, each band's RTL run beside its references;
     the images are compressed band by band as they come, in order); write the scene
-    folder ``out_dir`` (its images, stats.json with ``extra`` added, stats.md)."""
+    folder ``out_dir`` (its images, stats.json with ``extra`` added, stats.md). With
+    ``client`` (a dask Client) each band's RTL run is a job on its workers, as many
+    bands at once as it has workers (the references and images stay here)."""
     t0 = time.perf_counter()
     name = scene.kind.name
     width, height = scene.width, scene.height
@@ -534,7 +554,7 @@ def render_scene(
         _made_for(out_dir.parent),
         tempfile.TemporaryDirectory(prefix=f"{_work_prefix(out_dir)}{os.getpid()}.", dir=out_dir.parent) as tmp,
         ExitStack() as files,
-        ThreadPoolExecutor(max_workers=BAND_WORKERS) as rtl_pool,
+        ThreadPoolExecutor(max_workers=BAND_WORKERS) if client is None else ClientPool(client, name) as rtl_pool,
     ):
         work = Path(tmp) / out_dir.name
         work.mkdir()
@@ -545,7 +565,8 @@ def render_scene(
             pngs.write(band)
             bar.advance(band.rows[1] - band.rows[0])
 
-        _run_bands(_Scene(scene, variant, spec, images, batch, rtl_pool, heat, budget), bands, take)
+        at_once = BAND_WORKERS if client is None else max(BAND_WORKERS, rtl_pool.workers)
+        _run_bands(_Scene(scene, variant, spec, images, batch, rtl_pool, heat, budget), bands, take, at_once)
         bar.close()
         files.close()  # the PNG streams, each checked complete
 
