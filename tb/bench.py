@@ -52,8 +52,25 @@ VECTORS_ON = {"verilator": FULL_VECTORS, "icarus": FULL_VECTORS // 3}
 N_RANDOM = int(os.environ.get("TS_VECTORS") or VECTORS_ON.get(SIM, FULL_VECTORS))
 #: the share of the full sets this run sends (the stream tests' and AXI bench's sizes)
 SCALE = N_RANDOM / FULL_VECTORS
+#: every how many entries of a table sweep (one vector per ROM or rsqrt entry) each
+#: simulator reads: Verilator every entry; Icarus a seeded quarter of them, the first and
+#: the last included (every address bit both ways): an entry's arithmetic is two-state and
+#: the same on both, Verilator checks each one; what Icarus adds is its own 4-state
+#: evaluation of the same table path, which any entry exercises
+SWEEP_EVERY = {"verilator": 1, "icarus": 4}
 W = SPEC.width
 CLOCK_NS = 10
+
+
+def sweep_share(rows: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """The rows of a table sweep this simulator sends (SWEEP_EVERY), in their order."""
+    every = SWEEP_EVERY.get(SIM, 1)
+    if every == 1 or len(rows) <= 2:
+        return rows
+    keep = np.zeros(len(rows), dtype=bool)
+    keep[[0, -1]] = True
+    keep[1 + rng.choice(len(rows) - 2, len(rows) // every, replace=False)] = True  # the first and last besides
+    return rows[keep]
 
 
 def unpack(word: int) -> tuple[int, ...]:

@@ -15,7 +15,7 @@ from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import BANDS, angle_deg, band_index, band_label, format_bands, summarize_bands
 from tanspace.model.reference import exact_transform
 from tanspace.model.rom import ar_address
-from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
+from tb.bench import N_RANDOM, SPEC, VARIANT, Bench, sweep_share
 from tb.coverage import Coverage
 from tb.f9_stimulus import directed, random_set, rom_sweep
 from tb.runner import rtl_regression, run_regression
@@ -89,8 +89,9 @@ def check_float_error(bench: Bench, rows: np.ndarray, outs: np.ndarray) -> None:
 
 @cocotb.test()
 async def test_rom_sweep(dut):
-    """One vector per ROM entry and Ny sign: every address read, in order."""
-    await run_stimulus(dut, "rom_sweep", lambda rng: rom_sweep(SPEC, rng), finish)
+    """One vector per ROM entry and Ny sign: every address read, in order. On Icarus a
+    quarter of the entries (tb.bench.SWEEP_EVERY): every entry runs on Verilator."""
+    await run_stimulus(dut, "rom_sweep", lambda rng: sweep_share(rom_sweep(SPEC, rng), rng), finish)
 
 
 @cocotb.test()

@@ -13,7 +13,7 @@ from tanspace.model.fixed import dequantize
 from tanspace.model.metrics import angle_deg, summarize
 from tanspace.model.reference import TARGET_DEG, exact_transform
 from tanspace.model.robust import robust_fixed
-from tb.bench import N_RANDOM, SPEC, VARIANT, Bench
+from tb.bench import N_RANDOM, SPEC, VARIANT, Bench, sweep_share
 from tb.coverage import Coverage
 from tb.robust_stimulus import directed, local, random_set, rsqrt_sweep
 from tb.runner import rtl_regression, run_regression
@@ -91,7 +91,9 @@ def finish(bench: Bench) -> None:
 
 @cocotb.test()
 async def test_rsqrt_sweep(dut):
-    await run_stimulus(dut, "robust_rsqrt_sweep", lambda rng: rsqrt_sweep(SPEC, rng), finish)
+    """One vector per rsqrt entry (c^2 in the middle of its interval). On Icarus a quarter
+    of the entries (tb.bench.SWEEP_EVERY): every entry runs on Verilator."""
+    await run_stimulus(dut, "robust_rsqrt_sweep", lambda rng: sweep_share(rsqrt_sweep(SPEC, rng), rng), finish)
 
 
 @cocotb.test()
