@@ -94,3 +94,21 @@ def test_every_swept_field_changes_its_core():
             spec = replace(DEFAULT, **{name: other})
             out = design.outputs(design.blocks_of(spec, A=a, N=n), spec)
             assert not np.array_equal(out, base), f"{family}: sweeping {name} leaves {design.name}'s outputs alike"
+
+
+def test_two_report_data_files_compare_figure_by_figure_timings_left_out(tmp_path, capsys):
+    """tanspace.report.compare: a run's times and cache states are not figures; a NaN
+    equals a NaN; a figure that differs is named by its path, exit 1."""
+    from tanspace.report.compare import main as compare
+
+    a = {"seconds": 3600.0, "synth": [{"lut4": 388, "fmax_mhz": {"6": 236.3}, "cached": False}], "p": float("nan")}
+    b = {"seconds": 1200.0, "synth": [{"lut4": 388, "fmax_mhz": {"6": 236.3}, "cached": True}], "p": float("nan")}
+    (tmp_path / "a.json").write_text(json.dumps(a))
+    (tmp_path / "b.json").write_text(json.dumps(b))
+    assert compare([str(tmp_path / "a.json"), str(tmp_path / "b.json")]) == 0
+    b["synth"][0]["fmax_mhz"]["6"] = 236.4
+    (tmp_path / "b.json").write_text(json.dumps(b))
+    assert compare([str(tmp_path / "a.json"), str(tmp_path / "b.json")]) == 1
+    out = capsys.readouterr().out
+    assert "synth[0].fmax_mhz.6: 236.3 | 236.4" in out and "1 figures differ" in out
+    assert compare([str(tmp_path / "a.json"), str(tmp_path / "nope.json")]) == 2
