@@ -1,8 +1,9 @@
 """Two report data files compared measurement by measurement, the timings left out:
 ``python -m tanspace.report.compare A.json B.json`` prints each figure that differs (its
 path in the data, both values) and exits 1 if any does, 0 if none. What a run's timing
-decides (when and how fast it ran, what the cache already held) is not a measurement of
-the designs: :data:`TIMING` names those keys. A NaN equals a NaN."""
+decides (when and how fast it ran, what the cache already held, where it wrote its
+images) is not a measurement of the designs: :data:`NOT_FIGURES` names those keys. A NaN
+equals a NaN."""
 
 from __future__ import annotations
 
@@ -12,8 +13,8 @@ import sys
 from collections.abc import Iterator
 from pathlib import Path
 
-#: keys whose values are times, speeds or cache states of the run itself, at any depth
-TIMING = frozenset(
+#: keys whose values are times, speeds, cache states or output folders of the run itself, at any depth
+NOT_FIGURES = frozenset(
     {
         "written",
         "seconds",
@@ -26,15 +27,16 @@ TIMING = frozenset(
         "cached",
         "meshes_written",
         "fits_written",
+        "folder",
     }
 )
 
 
 def differences(a: object, b: object, path: str = "") -> Iterator[tuple[str, object, object]]:
-    """(path, value in a, value in b) for every figure that differs, the TIMING keys skipped."""
+    """(path, value in a, value in b) for every figure that differs, the NOT_FIGURES keys skipped."""
     if isinstance(a, dict) and isinstance(b, dict):
         for key in dict.fromkeys([*a, *b]):
-            if key in TIMING:
+            if key in NOT_FIGURES:
                 continue
             where = f"{path}.{key}" if path else str(key)
             if key not in a or key not in b:
