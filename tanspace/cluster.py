@@ -104,6 +104,15 @@ def refused(scheduler: str) -> None:
         raise SchedulerUnreachable(f"--scheduler {scheduler}: no dask scheduler answers there ({exc})") from None
 
 
+def job_key(kind: str, tag: str, i: int) -> str:
+    """A job's dask key, ``kind-tag-i``: dask learns how long a kind of job takes by the
+    key's prefix (``kind``) and balances the workers by it; keys that each named their
+    design made every job a kind of its own, of unknown (0.5 s) length, and 42 nextpnr
+    runs stayed queued on one worker while the other idled. The job's name for messages
+    is kept apart."""
+    return f"{kind}-{tag}-{i}"
+
+
 def run_jobs(
     client: Any,
     fn: Callable[..., Any],
@@ -115,7 +124,8 @@ def run_jobs(
     ``on_done(name, result)`` as each finishes. A job that raises raises here (its own
     exception); an interrupt cancels the rest and stops every worker's tools."""
     tag = uuid.uuid4().hex[:8]
-    futures = [client.submit(fn, *job, key=f"{name}-{tag}", pure=False) for job, name in zip(jobs, names, strict=True)]
+    kind = getattr(fn, "__name__", "job").replace("_", "").replace("<lambda>", "job") or "job"
+    futures = [client.submit(fn, *job, key=job_key(kind, tag, i), pure=False) for i, job in enumerate(jobs)]
     report = None if on_done is None else (lambda i, result: on_done(names[i], result))
     return collect(client, futures, names, report)
 
@@ -198,7 +208,7 @@ class ClientPool:
         with self.lock:
             i = len(self.futures)
             self.futures.append(None)
-        fut = self.client.submit(fn, *args, key=f"{self.name} {i}-{self.tag}", pure=False, **kwargs)
+        fut = self.client.submit(fn, *args, key=job_key(self.name, self.tag, i), pure=False, **kwargs)
         self.futures[i] = fut
         return fut
 

@@ -554,7 +554,7 @@ def render_scene(
         _made_for(out_dir.parent),
         tempfile.TemporaryDirectory(prefix=f"{_work_prefix(out_dir)}{os.getpid()}.", dir=out_dir.parent) as tmp,
         ExitStack() as files,
-        ThreadPoolExecutor(max_workers=BAND_WORKERS) if client is None else ClientPool(client, name) as rtl_pool,
+        ThreadPoolExecutor(max_workers=BAND_WORKERS) if client is None else ClientPool(client, "band") as rtl_pool,
     ):
         work = Path(tmp) / out_dir.name
         work.mkdir()

@@ -194,7 +194,9 @@ def start_sweep(form: str, client: Any) -> cluster.Pending:
     jobs = sweep_jobs(form)
     tag = uuid.uuid4().hex[:8]
     names = [f"sweep {design} {spec.tag}" for _, design, spec in jobs]
-    futures = [client.submit(sweep_job, *job, key=f"{n}-{tag}", pure=False) for job, n in zip(jobs, names, strict=True)]
+    futures = [
+        client.submit(sweep_job, *job, key=cluster.job_key("sweep", tag, i), pure=False) for i, job in enumerate(jobs)
+    ]
     return cluster.Pending(client, futures, names, finish=lambda got: _by_design(got, form))
 
 

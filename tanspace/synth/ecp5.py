@@ -574,7 +574,7 @@ def _synthesize_on(client: Any, items, force: bool, log, t_all: float) -> cluste
             done(i, res)
             continue
         what = label(name, spec, face)
-        made = client.submit(netlist_job, name, spec, force, face, key=f"yosys {what}-{tag}", pure=False)
+        made = client.submit(netlist_job, name, spec, force, face, key=cluster.job_key("yosys", tag, i), pure=False)
         futures.append(made)
         names.append(f"yosys on {what}")
         owner.append((i, None))
@@ -588,7 +588,7 @@ def _synthesize_on(client: Any, items, force: bool, log, t_all: float) -> cluste
                     grade,
                     seed,
                     made,
-                    key=f"nextpnr {what} g{grade} s{seed}-{tag}",
+                    key=cluster.job_key("nextpnr", tag, len(futures)),
                     pure=False,
                 )
             )
