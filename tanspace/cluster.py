@@ -124,7 +124,7 @@ def run_jobs(
     ``on_done(name, result)`` as each finishes. A job that raises raises here (its own
     exception); an interrupt cancels the rest and stops every worker's tools."""
     tag = uuid.uuid4().hex[:8]
-    kind = getattr(fn, "__name__", "job").replace("_", "").replace("<lambda>", "job") or "job"
+    kind = getattr(fn, "__name__", "").strip("<>") or "job"  # a lambda's kind: "lambda"
     futures = [client.submit(fn, *job, key=job_key(kind, tag, i), pure=False) for i, job in enumerate(jobs)]
     report = None if on_done is None else (lambda i, result: on_done(names[i], result))
     return collect(client, futures, names, report)
