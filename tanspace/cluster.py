@@ -135,13 +135,11 @@ def collect(
     futures: Sequence[Any],
     names: Sequence[str],
     on_done: Callable[[int, Any], None] | None = None,
-    also: Sequence[Any] = (),
 ) -> list[Any]:
     """The results of ``futures`` (submitted to ``client``), in their order; ``on_done(i,
     result)`` as the i-th finishes. A job that raises raises here (its own exception); one
     whose workers kept dying is a ClusterError naming it (``names[i]``). On any error, an
-    interrupt too, ``futures`` and ``also`` (the jobs they wait on) are cancelled and every
-    worker's tools stopped."""
+    interrupt too, ``futures`` are cancelled and every worker's tools stopped."""
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
 
@@ -157,7 +155,7 @@ def collect(
                 on_done(i, result)
         return [f.result() for f in futures]
     except BaseException:
-        client.cancel([*futures, *also], force=True)
+        client.cancel(list(futures), force=True)
         stop_tools(client)
         raise
 
@@ -173,18 +171,16 @@ class Pending:
         futures: Sequence[Any],
         names: Sequence[str],
         on_done: Callable[[int, Any], None] | None = None,
-        also: Sequence[Any] = (),
         finish: Callable[[list[Any]], Any] | None = None,
     ) -> None:
-        self.client, self.futures, self.names, self.on_done, self.also = client, futures, names, on_done, also
-        self.finish = finish
+        self.client, self.futures, self.names, self.on_done, self.finish = client, futures, names, on_done, finish
 
     def results(self) -> Any:
-        got = collect(self.client, self.futures, self.names, self.on_done, self.also)
+        got = collect(self.client, self.futures, self.names, self.on_done)
         return self.finish(got) if self.finish else got
 
     def cancel(self) -> None:
-        self.client.cancel([*self.futures, *self.also], force=True)
+        self.client.cancel(list(self.futures), force=True)
         stop_tools(self.client)
 
 

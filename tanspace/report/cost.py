@@ -21,18 +21,6 @@ def measure(variant: Design, spec: Spec, vs: VectorSet, sim: str = "verilator") 
     return Measured(variant.name, m, res.cycles / m, res.latency, sim)
 
 
-def synthesis(
-    names: list[str], specs: list[Spec], log=None, scheduler: str | None = None
-) -> dict[tuple[str, Spec], SynthResult]:
-    """Every design of ``names`` at every spec (cached), on ``scheduler`` (tanspace.cluster);
-    ``log`` gets a line as each ends."""
-    out = {}
-    for spec in specs:
-        for r in synthesize_all(names, spec, log=log, scheduler=scheduler):
-            out[(r.variant, spec)] = r
-    return out
-
-
 def axis_synthesis(names: list[str], log=None, scheduler: str | None = None) -> dict[str, dict[str, SynthResult]]:
     """Every core of ``names`` on its own ports and behind its AXI4-Stream face
     (hdl/ts_axis.v, with the sideband tanspace.synth.ecp5.AXIS_SIDEBAND) at the default
