@@ -50,9 +50,9 @@ class SchedulerUnreachable(ClusterError):
     """No scheduler answers at the address given (bad input: exit 2)."""
 
 
-def choose(scheduler: str | None) -> str:
-    """The scheduler a command uses: ``scheduler``, else the environment's, else local."""
-    return scheduler or os.environ.get(SCHEDULER_ENV) or LOCAL
+def choose(scheduler: str | None, default: str = LOCAL) -> str:
+    """The scheduler a command uses: ``scheduler``, else the environment's, else ``default``."""
+    return scheduler or os.environ.get(SCHEDULER_ENV) or default
 
 
 @contextmanager

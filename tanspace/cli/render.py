@@ -209,7 +209,7 @@ def run(args: argparse.Namespace) -> int:
     face = " behind its AXI4-Stream face" if args.face == "axis" else ""
     log(f"render {name}: {what}, scenes {', '.join(scenes)}, {variant.name}{face} on {sim}, {args.spec.tag}")
     failed = []
-    where = args.scheduler or os.environ.get(cluster.SCHEDULER_ENV) or cluster.THREADS
+    where = cluster.choose(args.scheduler, default=cluster.THREADS)
     try:
         with nullcontext(None) if where == cluster.THREADS else cluster.connect(where, os.cpu_count() or 2) as client:
             if client is not None:
