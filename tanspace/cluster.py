@@ -123,11 +123,23 @@ def run_jobs(
     """``fn(*job)`` for every job on ``client``'s workers; the results in the jobs' order.
     ``on_done(name, result)`` as each finishes. A job that raises raises here (its own
     exception); an interrupt cancels the rest and stops every worker's tools."""
+    report = None if on_done is None else (lambda i, result: on_done(names[i], result))
+    return start_jobs(client, fn, jobs, names, report).results()
+
+
+def start_jobs(
+    client: Any,
+    fn: Callable[..., Any],
+    jobs: Sequence[tuple],
+    names: Sequence[str],
+    on_done: Callable[[int, Any], None] | None = None,
+    finish: Callable[[list[Any]], Any] | None = None,
+) -> Pending:
+    """``fn(*job)`` for every job submitted to ``client`` without waiting (:class:`Pending`)."""
     tag = uuid.uuid4().hex[:8]
     kind = getattr(fn, "__name__", "").strip("<>") or "job"  # a lambda's kind: "lambda"
     futures = [client.submit(fn, *job, key=job_key(kind, tag, i), pure=False) for i, job in enumerate(jobs)]
-    report = None if on_done is None else (lambda i, result: on_done(names[i], result))
-    return collect(client, futures, names, report)
+    return Pending(client, futures, names, on_done, finish)
 
 
 def collect(
@@ -182,6 +194,23 @@ class Pending:
     def cancel(self) -> None:
         self.client.cancel(list(self.futures), force=True)
         stop_tools(self.client)
+
+
+class Joined:
+    """Several :class:`Pending` as one: ``results()`` is ``finish`` of each one's results
+    (waited for in turn), ``cancel()`` cancels them all."""
+
+    def __init__(self, parts: Sequence[Pending], finish: Callable[..., Any]) -> None:
+        self.parts, self.finish = parts, finish
+
+    def results(self) -> Any:
+        return self.finish(*(p.results() for p in self.parts))
+
+    def cancel(self) -> None:
+        for p in self.parts:
+            p.client.cancel(list(p.futures), force=True)
+        if self.parts:
+            stop_tools(self.parts[0].client)
 
 
 class ClientPool:

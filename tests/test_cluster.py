@@ -120,6 +120,27 @@ def test_jobs_through_two_workers_give_what_they_give_here(scheduler):
     assert cells == [synthesize_module("f9_axis_swap", ["f9_axis_swap.v"], {"W": 16})]
 
 
+def test_gate_counts_through_two_workers_are_the_counts_made_here(scheduler):
+    """The report's CMOS gate counts as jobs (its cores' and its fits' winners'): a count
+    made on a worker (its kept result removed first) is the count made here, and two jobs
+    counting one design at once (the report's core and a fit's winner) give one count."""
+    from tanspace.registry import get_design
+    from tanspace.synth.cmos import gate_count, gate_job
+    from tanspace.synth.ecp5 import work_dir
+
+    spec = Spec(width=10, rom_addr_bits=6)
+    here = gate_count(get_design("pipe"), spec, force=True)
+    (work_dir(get_design("pipe"), spec) / "cmos_result.json").unlink()
+    with cluster.connect(scheduler, 2) as client:
+        there = cluster.start_jobs(client, gate_job, [("pipe", spec), ("pipe", spec)], ["a", "b"]).results()
+    assert [t.cached for t in there].count(False) == 1
+    for t in there:
+        a, b = t.to_json(), here.to_json()
+        for what in ("seconds", "cached"):
+            a.pop(what), b.pop(what)
+        assert a == b
+
+
 @pytest.mark.sim
 def test_render_bands_through_two_workers_are_the_bands_drawn_here(scheduler, tmp_path, monkeypatch, capsys):
     """tanspace render --scheduler: each band's RTL run a job on the workers (several

@@ -10,10 +10,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from tanspace import cluster
 from tanspace.fit.budget import Budget
 from tanspace.fit.pixels import collect
 from tanspace.fit.search import CoreFit, Judge, fit_core
 from tanspace.fit.space import cost, spec_text
+from tanspace.model.spec import Spec
 from tanspace.registry import Design, get_design
 from tanspace.render import scenes as sc
 
@@ -126,6 +128,15 @@ def _line(f: CoreFit, budget: Budget) -> str:
     )
 
 
+#: a winner: (core, format)
+Winner = tuple[str, Spec]
+
+
+def winners(fits: list[CoreFit]) -> list[Winner]:
+    """The (core, format) of every fit with a winner, each once, in order."""
+    return list(dict.fromkeys((f.core, f.winner) for f in fits if f.winner is not None))
+
+
 def synth_figures(
     fits: list[CoreFit], scheduler: str | None = None, log: Callable[[str], None] = print, client: Any = None
 ) -> None:
@@ -134,12 +145,30 @@ def synth_figures(
     from tanspace.synth.cmos import gate_count
     from tanspace.synth.ecp5 import synthesize_each
 
-    won = [f for f in fits if f.winner is not None]
+    won = winners(fits)
     if not won:
         return
-    results = synthesize_each([(f.core, f.winner) for f in won], log=log, scheduler=scheduler, client=client)
-    for f, res in zip(won, results, strict=True):
-        f.synth = {
+    results = synthesize_each(won, log=log, scheduler=scheduler, client=client)
+    gates = [gate_count(get_design(core), spec) for core, spec in won]
+    set_figures(fits, figures_of(won, results, gates))
+
+
+def start_figures(client: Any, won: list[Winner], log: Callable[[str], None] = print) -> cluster.Joined:
+    """:func:`synth_figures`' work for the winners ``won`` submitted to ``client`` (a dask
+    Client) without waiting: ``results()`` gives :func:`figures_of`'s table."""
+    from tanspace.synth.cmos import gate_job
+    from tanspace.synth.ecp5 import start_synthesis
+
+    synth = start_synthesis(client, [(core, spec, "core") for core, spec in won], log=log)
+    names = [f"CMOS gates of {core} ({spec.tag})" for core, spec in won]
+    gates = cluster.start_jobs(client, gate_job, won, names)
+    return cluster.Joined([synth, gates], lambda results, counts: figures_of(won, results, counts))
+
+
+def figures_of(won: list[Winner], results: list, gates: list) -> dict[Winner, dict[str, Any]]:
+    """Each winner's figures (a fit's ``synth``) from its SynthResult and GateCount."""
+    return {
+        w: {
             "lut4": res.lut4,
             "ccu2c": res.ccu2c,
             "mult18": res.mult18,
@@ -148,8 +177,17 @@ def synth_figures(
             "logic": res.logic,
             "fmax_mhz": res.fmax,
             "mvectors_per_s": res.mvectors_per_s,
-            "transistors": gate_count(get_design(f.core), f.winner).transistors,
+            "transistors": g.transistors,
         }
+        for w, res, g in zip(won, results, gates, strict=True)
+    }
+
+
+def set_figures(fits: list[CoreFit], figures: dict[Winner, dict[str, Any]]) -> None:
+    """Each fit with a winner gets its winner's figures as its ``synth``."""
+    for f in fits:
+        if f.winner is not None:
+            f.synth = dict(figures[(f.core, f.winner)])
 
 
 def fit_scene(

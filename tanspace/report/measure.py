@@ -223,6 +223,22 @@ def synthesis_items(p: Plan) -> tuple[list[tuple[str, Spec]], list[tuple[str, Sp
     return pairs, items
 
 
+def gate_counts() -> dict[str, Any]:
+    """Every core's CMOS gate count at the default formats (tanspace.synth.cmos), here."""
+    from tanspace.synth.cmos import gate_count
+
+    return {n: gate_count(get_design(n), DEFAULT) for n in CORES}
+
+
+def start_gate_counts(client: Any) -> cluster.Pending:
+    """:func:`gate_counts` as jobs on ``client``, not waited for."""
+    from tanspace.synth.cmos import gate_job
+
+    names = [f"CMOS gates of {n}" for n in CORES]
+    finish = lambda counts: dict(zip(CORES, counts, strict=True))  # noqa: E731
+    return cluster.start_jobs(client, gate_job, [(n, DEFAULT) for n in CORES], names, finish=finish)
+
+
 def measure(
     out_dir: Path, form: str = "default", log: Callable[[str], None] = print, scheduler: str | None = None
 ) -> ReportData:
@@ -256,6 +272,7 @@ def _measure(out_dir: Path, form: str, log: Callable[[str], None], client: Any) 
             from tanspace.synth.ecp5 import start_synthesis
 
             pending.append(start_synthesis(client, synthesis_items(p)[1], log=log))
+            pending.append(start_gate_counts(client))
     try:
         return _measure_here(p, form, img_dir, sets, nmap, log, client, pending, t_start)
     except BaseException:
@@ -289,6 +306,18 @@ def _measure_here(p, form, img_dir, sets, nmap, log, client, pending, t_start) -
     renders.update(mesh_renders)
     log(f"renders: {len(renders)} through the RTL ({time.perf_counter() - t_start:.0f} s)")
 
+    # ---- the cheapest core per scene (tanspace fit): searched here while the cluster
+    # synthesises, its winners' synthesis queued behind; with synthesis only ----
+    searched, fit_figures = [], None
+    if p.synth:
+        from tanspace.report.fits import search_fits, start_fits
+
+        searched = search_fits(img_dir, log)
+        log(f"fits: {len(searched)} (scene, budget) pairs searched ({time.perf_counter() - t_start:.0f} s)")
+        if client is not None:
+            fit_figures = start_fits(client, searched, log)
+            pending.append(fit_figures)
+
     # ---- accuracy sweep -------------------------------------------------------------------
     rows = pending[0].results() if pending else sweep_rows(form)
     log(f"sweep: {sum(len(v) for v in rows.values())} designs measured ({time.perf_counter() - t_start:.0f} s)")
@@ -297,6 +326,7 @@ def _measure_here(p, form, img_dir, sets, nmap, log, client, pending, t_start) -
     synth = {}
     axis_synth = {}
     gates = {}
+    fits = []
     if p.synth:
         from tanspace.synth.ecp5 import synthesize_many
 
@@ -306,16 +336,12 @@ def _measure_here(p, form, img_dir, sets, nmap, log, client, pending, t_start) -
         synth = {(n, spec): got[(n, spec, "core")] for n, spec in pairs}
         log(f"synthesis: {len(synth)} results ({time.perf_counter() - t_start:.0f} s)")
         axis_synth = {n: {face: got[(n, DEFAULT, face)] for face in FACES} for n in CORES}
-        from tanspace.synth.cmos import gate_count
-
-        gates = {n: gate_count(get_design(n), DEFAULT) for n in CORES}
+        gates = pending[2].results() if pending else gate_counts()
         log(f"gate counts: {len(gates)} cores ({time.perf_counter() - t_start:.0f} s)")
-    # ---- the cheapest core per scene (tanspace fit), its winners synthesised: with synthesis only ----
-    fits = []
-    if p.synth:
-        from tanspace.report.fits import measure_fits
+        from tanspace.report.fits import check_fits, figures_here
 
-        fits = measure_fits(img_dir, p.sim, log=log, scheduler=cluster.THREADS, client=client)
+        figures = fit_figures.results() if fit_figures is not None else figures_here(searched)
+        fits = check_fits(searched, figures, img_dir, p.sim, log)
         log(f"fits: {len(fits)} (scene, budget) pairs ({time.perf_counter() - t_start:.0f} s)")
 
     # ---- simulation speed ---------------------------------------------------------------------

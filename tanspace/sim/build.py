@@ -65,11 +65,12 @@ def build_dir(sim: str, variant: Design, spec: Spec, kind: str = "cocotb") -> Pa
 
 
 @contextmanager
-def build_lock(bdir: Path) -> Iterator[None]:
+def build_lock(bdir: Path, name: str = ".lock") -> Iterator[None]:
     """Hold an exclusive lock on build folder ``bdir``: pytest workers and parallel
-    renders that need the same build wait for one compile instead of racing in it."""
+    renders that need the same build wait for one compile instead of racing in it.
+    ``name``: the lock file's, for a folder two kinds of build share without racing."""
     bdir.mkdir(parents=True, exist_ok=True)
-    with open(bdir / ".lock", "w") as fh:
+    with open(bdir / name, "w") as fh:
         fcntl.flock(fh, fcntl.LOCK_EX)
         yield
 
