@@ -142,15 +142,21 @@ def synth_figures(
 ) -> None:
     """The winners' ECP5 figures (cached; Fmax the slowest seed's) and CMOS transistors
     into each fit's ``synth`` (on ``client``, a dask Client, if given, else on ``scheduler``)."""
+    set_figures(fits, winner_figures(winners(fits), scheduler, log, client))
+
+
+def winner_figures(
+    won: list[Winner], scheduler: str | None = None, log: Callable[[str], None] = print, client: Any = None
+) -> dict[Winner, dict[str, Any]]:
+    """:func:`figures_of`'s table for the winners ``won``, synthesised (on ``client`` if
+    given, else on ``scheduler``) and counted in CMOS gates here."""
     from tanspace.synth.cmos import gate_count
     from tanspace.synth.ecp5 import synthesize_each
 
-    won = winners(fits)
     if not won:
-        return
+        return {}
     results = synthesize_each(won, log=log, scheduler=scheduler, client=client)
-    gates = [gate_count(get_design(core), spec) for core, spec in won]
-    set_figures(fits, figures_of(won, results, gates))
+    return figures_of(won, results, [gate_count(get_design(core), spec) for core, spec in won])
 
 
 def start_figures(client: Any, won: list[Winner], log: Callable[[str], None] = print) -> cluster.Joined:

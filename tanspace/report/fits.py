@@ -12,7 +12,15 @@ from typing import Any
 
 from tanspace import cluster
 from tanspace.fit.budget import parse_budget
-from tanspace.fit.scene import SceneFit, figures_of, fit_scene, render_check, set_figures, start_figures, winners
+from tanspace.fit.scene import (
+    SceneFit,
+    fit_scene,
+    render_check,
+    set_figures,
+    start_figures,
+    winner_figures,
+    winners,
+)
 from tanspace.maps import default_map
 from tanspace.registry import CORES, get_design
 from tanspace.render import scenes as sc
@@ -50,14 +58,11 @@ def measure_fits(
     return check_fits(searched, figures_here(searched, scheduler, log), img_dir, sim, log)
 
 
-def figures_here(searched: list[Searched], scheduler: str | None = cluster.THREADS, log=print) -> dict:
-    """Every search's winners synthesised (on ``scheduler``) and counted here: figures_of's table."""
-    from tanspace.synth.cmos import gate_count
-    from tanspace.synth.ecp5 import synthesize_each
-
-    won = winners([f for s in searched for f in s.fit.fits])
-    results = synthesize_each(won, log=log, scheduler=scheduler)
-    return figures_of(won, results, [gate_count(get_design(c), spec) for c, spec in won])
+def figures_here(
+    searched: list[Searched], scheduler: str | None = cluster.THREADS, log: Callable[[str], None] = print
+) -> dict:
+    """Every search's winners (each once) synthesised on ``scheduler`` and counted here."""
+    return winner_figures(winners([f for s in searched for f in s.fit.fits]), scheduler, log)
 
 
 def search_fits(img_dir: Path, log: Callable[[str], None] = print) -> list[Searched]:
