@@ -244,7 +244,7 @@ def measure(
 ) -> ReportData:
     """Run every measurement of ``form``; the RTL renders' images go under
     ``out_dir/report/renders``. The independent jobs (the sweep's model runs, every
-    synthesis and nextpnr run, the fits' synthesis) go to one dask cluster
+    synthesis and nextpnr run, the CMOS gate counts, the fits' synthesis) go to one dask cluster
     (tanspace.cluster: a LocalCluster of WORKERS processes by default, or ``scheduler``);
     ``scheduler="threads"``: the sweep here, the synthesis on threads. The quick form,
     without synthesis, runs its sweep here unless given a scheduler."""
@@ -340,7 +340,7 @@ def _measure_here(p, form, img_dir, sets, nmap, log, client, pending, t_start) -
         log(f"gate counts: {len(gates)} cores ({time.perf_counter() - t_start:.0f} s)")
         from tanspace.report.fits import check_fits, figures_here
 
-        figures = fit_figures.results() if fit_figures is not None else figures_here(searched)
+        figures = fit_figures.results() if fit_figures is not None else figures_here(searched, log=log)
         fits = check_fits(searched, figures, img_dir, p.sim, log)
         log(f"fits: {len(fits)} (scene, budget) pairs ({time.perf_counter() - t_start:.0f} s)")
 
