@@ -45,6 +45,27 @@ fi
 }
 
 # ---- the virtual environment -------------------------------------------------
+# uv (pinned, from PyPI, into the venv) installs the pins in seconds where pip takes
+# about a minute here (a fresh clone: 37 s for .venv, 20 s for Blender's); pip installs
+# instead when uv cannot be had or fails. pip's settings of the index, extra wheel
+# folders and certificates are passed on to uv.
+UV_PIN=uv==0.13.15
+[ -n "${PIP_INDEX_URL:-}" ] && export UV_INDEX_URL=${UV_INDEX_URL:-$PIP_INDEX_URL}
+[ -n "${PIP_FIND_LINKS:-}" ] && export UV_FIND_LINKS=${UV_FIND_LINKS:-$PIP_FIND_LINKS}
+[ -n "${PIP_CERT:-}" ] && export SSL_CERT_FILE=${SSL_CERT_FILE:-$PIP_CERT}
+install_into() {  # install_into PYTHON PIP-ARGS...
+  local py=$1
+  shift
+  if [ -x "$VENV/bin/uv" ] || "$VENV/bin/python" -m pip install -qq "$UV_PIN" >/dev/null 2>&1; then
+    "$VENV/bin/uv" pip install -q --python "$py" "$@" && return 0
+    echo "bootstrap: uv could not install $*; trying pip"
+  fi
+  "$py" -m pip install -q --upgrade pip
+  # -qq: errors only (the editable install otherwise warns that a folder named like the
+  # package may shadow it: that folder is the package)
+  "$py" -m pip install -qq "$@"
+}
+
 # Reinstalled only when pyproject.toml (the pins) changes.
 stamp="$VENV/.tanspace-$(cksum pyproject.toml | cut -d' ' -f1)"
 if [ ! -f "$stamp" ]; then
@@ -63,10 +84,7 @@ if [ ! -f "$stamp" ]; then
     fi
   fi
   [ -x "$VENV/bin/python" ] || "$PYTHON" -m venv "$VENV"
-  "$VENV/bin/python" -m pip install -q --upgrade pip
-  # -qq: errors only (the editable install otherwise warns that a folder named like the
-  # package may shadow it: that folder is the package)
-  "$VENV/bin/python" -m pip install -qq -e ".[test]"
+  install_into "$VENV/bin/python" -e ".[test]"
   rm -f "$VENV"/.tanspace-*
   touch "$stamp"
 fi
@@ -93,7 +111,7 @@ if [ ! -f "$bl_venv/.tanspace-$bl_sum" ] && [ ! -f "$bl_venv/.tanspace-failed-$b
   else
     echo "bootstrap: installing Blender as a Python module (bpy, about 400 MB) into $bl_venv"
     if { [ -x "$bl_venv/bin/python" ] || "$bl_python" -m venv "$bl_venv"; } \
-        && "$bl_venv/bin/python" -m pip install -q -r scripts/blender-requirements.txt; then
+        && install_into "$bl_venv/bin/python" -r scripts/blender-requirements.txt; then
       rm -f "$bl_venv"/.tanspace-*
       touch "$bl_venv/.tanspace-$bl_sum"
     else

@@ -212,8 +212,10 @@ if os.environ.get("LONG", "0") not in ("", "0"):
     SHAPES += [(11, 9), (8, 18)]
 
 
-def image(tmp: Path, abits: int, wbits: int, seed: int) -> list[int]:
-    rng = np.random.default_rng(seed)
+def image(tmp: Path, abits: int, wbits: int) -> list[int]:
+    """A random table of 2^abits words of wbits, written to img.hex; one per shape, so the
+    tests of one shape read the same files and share their Yosys runs (run_cached)."""
+    rng = np.random.default_rng(abits * 100 + wbits)
     words = [int(w) for w in rng.integers(0, 1 << wbits, 1 << abits)]
     (tmp / "img.hex").write_text("// test image\n" + "\n".join(f"{w:x}" for w in words) + "\n")
     return words
@@ -224,27 +226,38 @@ def bram_cells(netlist_json: Path) -> list[dict]:
     return [c["parameters"] for m in mods.values() for c in m["cells"].values() if c["type"] == "DP16KD"]
 
 
-def inferred_rom(tmp: Path, abits: int, wbits: int) -> None:
-    (tmp / "beh.v").write_text(
+def inferred_rom(tmp: Path, abits: int, wbits: int) -> Path:
+    """Yosys's own mapping of the image in ``tmp``/img.hex, in a folder of its own (beh/:
+    beh.json, beh_net.v) that holds only what the run reads, so its key is the shape's."""
+    work = tmp / "beh"
+    work.mkdir()
+    shutil.copy2(tmp / "img.hex", work / "img.hex")
+    (work / "beh.v").write_text(
         f"module beh(input clk, input [{abits - 1}:0] a, output reg [{wbits - 1}:0] d);\n"
         f"    reg [{wbits - 1}:0] mem[0:{(1 << abits) - 1}];\n"
         '    initial $readmemh("img.hex", mem);\n'
         "    always @(posedge clk) d <= mem[a];\n"
         "endmodule\n"
     )
-    yosys("read_verilog beh.v\nsynth_ecp5 -top beh -json beh.json\nwrite_verilog -noattr beh_net.v\n", tmp)
+    yosys("read_verilog beh.v\nsynth_ecp5 -top beh -json beh.json\nwrite_verilog -noattr beh_net.v\n", work)
+    return work
 
 
-def ts_rom_netlist(tmp: Path, abits: int, wbits: int, words: list[int], outreg: int) -> None:
+def ts_rom_netlist(tmp: Path, abits: int, wbits: int, words: list[int], outreg: int) -> Path:
+    """ts_rom's ECP5 path synthesised with ``words`` as its INIT, in a folder of its own
+    (ts/: ts.json, ts_net.v)."""
+    work = tmp / "ts"
+    work.mkdir()
     init = sum(w << (k * wbits) for k, w in enumerate(words))
-    hdl = Path(synth._rel(HDL, tmp))
+    hdl = Path(synth._rel(HDL, work))
     yosys(
         f"read_verilog -defer -DTS_ECP5 -I{hdl} {hdl / 'ts_rom.v'}\n"
         f"chparam -set ADDR_BITS {abits} -set WORD_BITS {wbits} -set OUTREG {outreg} "
         f"-set INIT {len(words) * wbits}'h{init:x} ts_rom\n"
         "synth_ecp5 -top ts_rom -json ts.json\nwrite_verilog -noattr ts_net.v\n",
-        tmp,
+        work,
     )
+    return work
 
 
 @pytest.mark.parametrize("abits,wbits", SHAPES)
@@ -252,16 +265,16 @@ def test_ts_rom_packs_initvals_as_yosys_does(tmp_path, abits, wbits):
     """The INITVALs ts_rom's ECP5 path computes from its INIT parameter equal those
     Yosys's own block-RAM mapping writes for the same image (1024 x 18 blocks, or
     2048 x 9 ones for 2048 words): the packing that reaches a bitstream."""
-    words = image(tmp_path, abits, wbits, abits * 100 + wbits)
-    inferred_rom(tmp_path, abits, wbits)
-    ts_rom_netlist(tmp_path, abits, wbits, words, outreg=0)
+    words = image(tmp_path, abits, wbits)
+    beh = inferred_rom(tmp_path, abits, wbits)
+    ts = ts_rom_netlist(tmp_path, abits, wbits, words, outreg=0)
 
     def key(cells):
         return sorted(
             tuple(sorted((k, v) for k, v in c.items() if k.startswith("INITVAL") or k == "DATA_WIDTH_A")) for c in cells
         )
 
-    ours, theirs = bram_cells(tmp_path / "ts.json"), bram_cells(tmp_path / "beh.json")
+    ours, theirs = bram_cells(ts / "ts.json"), bram_cells(beh / "beh.json")
     assert len(ours) == len(theirs) >= 1
     assert key(ours) == key(theirs)
 
@@ -294,10 +307,10 @@ endmodule
 def test_dp16kd_model_reads_what_yosys_packed(tmp_path, abits, wbits):
     """The DP16KD model, given the INITVALs of Yosys's own mapping of an image, reads
     every address back as the image has it, one cycle after the address."""
-    words = image(tmp_path, abits, wbits, abits + wbits)
-    inferred_rom(tmp_path, abits, wbits)
+    words = image(tmp_path, abits, wbits)
+    beh = inferred_rom(tmp_path, abits, wbits)
     (tmp_path / "tb.v").write_text(rom_reader_tb("beh", abits, wbits, 1))
-    icarus(tmp_path, [tmp_path / "tb.v", tmp_path / "beh_net.v", ECP5_MODELS / "DP16KD.v"], "tb")
+    icarus(tmp_path, [tmp_path / "tb.v", beh / "beh_net.v", ECP5_MODELS / "DP16KD.v"], "tb")
     assert read_hex(tmp_path / "got.hex") == words
 
 
@@ -305,10 +318,10 @@ def test_dp16kd_model_reads_what_yosys_packed(tmp_path, abits, wbits):
 def test_ts_rom_netlist_reads_its_image(tmp_path, abits, wbits, outreg):
     """ts_rom synthesised for ECP5 (DP16KD with or without its output register),
     simulated with the model: every word, at the latency ts_rom states."""
-    words = image(tmp_path, abits, wbits, 7 * abits + wbits)
-    ts_rom_netlist(tmp_path, abits, wbits, words, outreg)
+    words = image(tmp_path, abits, wbits)
+    ts = ts_rom_netlist(tmp_path, abits, wbits, words, outreg)
     (tmp_path / "tb.v").write_text(rom_reader_tb("ts_rom", abits, wbits, 1 + outreg))
-    icarus(tmp_path, [tmp_path / "tb.v", tmp_path / "ts_net.v", ECP5_MODELS / "DP16KD.v"], "tb")
+    icarus(tmp_path, [tmp_path / "tb.v", ts / "ts_net.v", ECP5_MODELS / "DP16KD.v"], "tb")
     assert read_hex(tmp_path / "got.hex") == words
 
 

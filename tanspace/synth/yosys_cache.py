@@ -13,6 +13,7 @@ from importlib import metadata
 from pathlib import Path
 
 from tanspace import procs, timing
+from tanspace.sim.build import build_lock
 from tanspace.sim.generated import BUILD, HDL
 
 CACHE = BUILD / "synth" / "yosys-runs"
@@ -40,14 +41,22 @@ def run_cached(script: str, cwd: Path, tool: str) -> bool:
     """Run Yosys (the executable ``tool``) on ``script`` (written to ``cwd``/run.ys) in
     ``cwd``, or copy the files an earlier run with the same inputs wrote. Returns True
     when copied. Raises YosysFailed (with Yosys's output) on a non-zero exit; a failing
-    run is not kept."""
+    run is not kept. Two runs of one key at once (pytest workers) are one: the second
+    waits for the first and copies its files."""
     key = run_key(script, cwd)
     entry = CACHE / key
-    if (entry / DONE).exists():
-        for f in entry.iterdir():
-            if f.name != DONE:
-                shutil.copy2(f, cwd / f.name)
-        return True
+    with build_lock(CACHE, f".{key}.lock"):
+        if (entry / DONE).exists():
+            for f in entry.iterdir():
+                if f.name != DONE:
+                    shutil.copy2(f, cwd / f.name)
+            return True
+        _run_and_keep(script, cwd, tool, entry)
+    return False
+
+
+def _run_and_keep(script: str, cwd: Path, tool: str, entry: Path) -> None:
+    key = entry.name
     before = {p.name for p in cwd.iterdir()}
     (cwd / "run.ys").write_text(script)
     with timing.timed("synth", "yosys", "run"):
@@ -61,9 +70,6 @@ def run_cached(script: str, cwd: Path, tool: str) -> bool:
                 shutil.copy2(f, Path(tmp) / f.name)
         (Path(tmp) / DONE).touch()
         staged = Path(tmp).with_name(f".{key}.staged")
+        shutil.rmtree(staged, ignore_errors=True)  # a killed run's: only the lock's holder makes one
         Path(tmp).rename(staged)
-        try:
-            staged.rename(entry)  # two runs of the same key at once: the first one's stays
-        except OSError:
-            shutil.rmtree(staged, ignore_errors=True)
-    return False
+        staged.rename(entry)
