@@ -11,7 +11,6 @@ here: the same runtime and cache, a 4 s compile instead of 45 s.
 import os
 import subprocess
 import sys
-import time
 
 from tanspace.sim.toolchain import compiled_path
 
@@ -64,29 +63,3 @@ def test_guarded_first_use_compiles_once(tmp_path):
     assert not leftovers
     again = _start_together([sys.executable, "-c", _GUARDED], tmp_path)[0]
     assert again.returncode == 0 and "compiling" not in again.stderr and "waiting" not in again.stderr
-
-
-def test_a_compile_started_in_the_background_is_the_one_a_tool_waits_for(tmp_path):
-    """``make test``'s first step (toolchain --compile-in-background) returns while the
-    module compiles; a tool started meanwhile waits for that compile instead of making
-    its own, and a second start finds nothing to do."""
-    env = dict(os.environ, YOWASP_CACHE_DIR=str(tmp_path / "cache"))
-    log = tmp_path / "compile.log"
-    start = [
-        sys.executable,
-        "-c",
-        "import sys; from pathlib import Path; from tanspace.sim.toolchain import "
-        f"compile_in_background; sys.exit(0 if compile_in_background({TOOL!r}, Path({str(log)!r})) else 1)",
-    ]
-    started = subprocess.run(start, env=env, capture_output=True, text=True)
-    assert started.returncode == 0, started.stderr  # started, and back before the compile is done
-    # the child takes the lock after its imports: start the tool once it compiles (its work folder)
-    deadline = time.monotonic() + 30
-    while not list((tmp_path / "cache").glob(".tanspace-compile-*")) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    waited = subprocess.run([sys.executable, "-c", _GUARDED], env=env, cwd=tmp_path, capture_output=True, text=True)
-    assert waited.returncode == 0, waited.stderr
-    assert "waiting for another process" in waited.stderr and "compiling" not in waited.stderr, waited.stderr
-    assert "compiling" in log.read_text()
-    again = subprocess.run(start, env=env, capture_output=True, text=True)
-    assert again.returncode == 1  # compiled: nothing started

@@ -161,26 +161,6 @@ def ensure_compiled(tool: str, log=None) -> None:
         stamp.touch()
 
 
-def compile_in_background(tool: str, log_path: Path) -> bool:
-    """Start :func:`ensure_compiled` of ``tool`` in a child process and return at once
-    (True when one was started; False when the module is compiled already). ``make test``
-    starts it before its lint, which leaves a core of this machine idle: the regression's
-    first Yosys run then waits on the lock for a compile already under way instead of
-    compiling one then. The child is in the caller's process group (Ctrl-C ends it too);
-    it writes to ``log_path``."""
-    if _stamp(compiled_path(tool)).exists():
-        return False
-    log_path.parent.mkdir(parents=True, exist_ok=True)
-    with open(log_path, "w") as out:
-        subprocess.Popen(
-            [sys.executable, "-m", "tanspace.sim.toolchain", "--compile", tool],
-            stdout=out,
-            stderr=subprocess.STDOUT,
-            stdin=subprocess.DEVNULL,
-        )
-    return True
-
-
 @dataclass(frozen=True)
 class Tool:
     name: str
@@ -286,27 +266,10 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="check both simulators and print them")
     ap.add_argument("--verilator-root", action="store_true", help="print VERILATOR_ROOT")
-    ap.add_argument("--compile", choices=sorted(YOWASP_MODULES), help="compile a yowasp tool's WebAssembly, once")
-    ap.add_argument(
-        "--compile-in-background",
-        choices=sorted(YOWASP_MODULES),
-        help="the same in a child process, returning at once (its log: build/yowasp-compile.log)",
-    )
     args = ap.parse_args(argv)
     try:
         if args.verilator_root:
             print(verilator_root())
-            return 0
-        if args.compile:
-            ensure_compiled(args.compile)
-            return 0
-        if args.compile_in_background:
-            from tanspace.sim.generated import BUILD
-
-            log = BUILD / "yowasp-compile.log"
-            tool = args.compile_in_background
-            if compile_in_background(tool, log):
-                print(f"toolchain: compiling {tool}'s WebAssembly in the background (its first use here) -> {log}")
             return 0
         for sim in ("icarus", "verilator"):
             try:
