@@ -267,7 +267,7 @@ def _build(
             # a netlist, or a check, is simulated for correctness on a few thousand vectors:
             # unoptimised C++ compiles in a third less CPU time (Verilator's own -O3 keeps
             # the C++ small); renders and speed figures want -O2
-            "-std=c++20 -O2" if optimise else "-std=c++20 -O0",
+            "-std=c++17 -O2" if optimise else "-std=c++17 -O0",
             "--top-module",
             "ts_batch_tb",
             "-Mdir",
