@@ -46,9 +46,11 @@ fi
 
 # ---- the virtual environment -------------------------------------------------
 # uv (pinned, from PyPI, into the venv) installs the pins in seconds where pip takes
-# about a minute here (a fresh clone: 37 s for .venv, 20 s for Blender's); pip installs
+# about a minute here (a fresh clone: 41 s for both venvs, 57 s with pip); pip installs
 # instead when uv cannot be had or fails. pip's settings of the index, extra wheel
-# folders and certificates are passed on to uv.
+# folders and certificates are passed on to uv. --compile-bytecode, as pip does: with
+# PYTHONDONTWRITEBYTECODE set (as on this machine) a venv without .pyc files compiles its
+# imports in every process (numpy, cocotb, dask: 4-5.7 s a start against 1.4-2.3 s).
 UV_PIN=uv==0.13.15
 [ -n "${PIP_INDEX_URL:-}" ] && export UV_INDEX_URL=${UV_INDEX_URL:-$PIP_INDEX_URL}
 [ -n "${PIP_FIND_LINKS:-}" ] && export UV_FIND_LINKS=${UV_FIND_LINKS:-$PIP_FIND_LINKS}
@@ -57,7 +59,7 @@ install_into() {  # install_into PYTHON PIP-ARGS...
   local py=$1
   shift
   if [ -x "$VENV/bin/uv" ] || "$VENV/bin/python" -m pip install -qq "$UV_PIN" >/dev/null 2>&1; then
-    "$VENV/bin/uv" pip install -q --python "$py" "$@" && return 0
+    "$VENV/bin/uv" pip install -q --compile-bytecode --python "$py" "$@" && return 0
     echo "bootstrap: uv could not install $*; trying pip"
   fi
   "$py" -m pip install -q --upgrade pip
