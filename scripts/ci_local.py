@@ -127,7 +127,12 @@ def upload(step: dict, clone: Path, artifacts: Path, run: Run) -> str:
     patterns = [p.strip() for p in expand(step["with"]["path"], run.matrix, run.job).splitlines() if p.strip()]
     files = sorted({Path(f) for p in patterns for f in glob.glob(str(clone / p)) if Path(f).is_file()})
     if not files:
-        raise WorkflowError(f"upload {name}: no file matches {', '.join(patterns)}")
+        # the action's if-no-files-found: warn (its default), error or ignore
+        found = step["with"].get("if-no-files-found", "warn")
+        message = f"upload {name}: no file matches {', '.join(patterns)}"
+        if found == "error":
+            raise WorkflowError(message)
+        return f"{message}: nothing uploaded" + (" (warning)" if found == "warn" else "")
     base = _stored(files)
     for f in files:
         dst = artifacts / name / f.relative_to(base)

@@ -10,6 +10,8 @@ import importlib.util
 import re
 import sys
 
+import pytest
+
 from tanspace.report.docs import ROOT
 
 _spec = importlib.util.spec_from_file_location("ci_local", ROOT / "scripts" / "ci_local.py")
@@ -76,3 +78,15 @@ def test_the_local_runner_stores_artifacts_as_the_action_does(tmp_path):
     ]
     ci_local.download({"with": {"pattern": "coverage-*", "path": "shards"}}, clone, artifacts, run)
     assert (clone / "shards" / "coverage-1" / "a" / "funcov.json").exists()
+
+
+def test_the_local_runner_keeps_the_actions_rule_for_no_files(tmp_path):
+    """actions/upload-artifact with nothing to upload: a warning by default (a shard that
+    ran no bench has no coverage), a failure with if-no-files-found: error."""
+    run = ci_local.Run("shard", {"group": 1}, [], {}, [])
+    step = {"with": {"name": "coverage-1", "path": "build/sim/*/funcov.json"}}
+    assert "nothing uploaded (warning)" in ci_local.upload(step, tmp_path, tmp_path / "artifacts", run)
+    assert not (tmp_path / "artifacts").exists()
+    step["with"]["if-no-files-found"] = "error"
+    with pytest.raises(ci_local.WorkflowError, match="no file matches"):
+        ci_local.upload(step, tmp_path, tmp_path / "artifacts", run)
