@@ -13,10 +13,11 @@ from __future__ import annotations
 import json
 import os
 import re
+from collections import Counter
 from collections.abc import Iterable
 from pathlib import Path
 
-from cocotb_coverage.coverage import CoverPoint, coverage_db, coverage_section
+from cocotb_coverage.coverage import CoverPoint, coverage_db
 
 from tanspace.sim.build import FUNCOV, FUNCOV_XML
 from tanspace.sim.coverage import report
@@ -38,23 +39,44 @@ class Coverage:
         self.bins = {g: list(bins) for g, bins in groups.items()}
         self.bins["stall pattern"] = list(STALLS)
         self.names = {g: f"{ident(family)}.{ident(g)}" for g in self.bins}
-        self._sample = {}
+        self._declared = {g: set(bins) for g, bins in self.bins.items()}
+        self._pending: dict[str, Counter[str]] = {g: Counter() for g in self.bins}
         for group, bins in self.bins.items():
-            point = CoverPoint(self.names[group], xf=lambda key: key, bins=bins)
-            self._sample[group] = coverage_section(point)(lambda key: None)
+            CoverPoint(self.names[group], xf=lambda key: key, bins=bins)
 
     @property
     def groups(self) -> dict[str, dict[str, int]]:
         """Each group's bins and their hits, as the database holds them."""
+        self._flush()
         return {g: dict(coverage_db[self.names[g]].detailed_coverage) for g in self.bins}
 
     def add(self, group: str, key: str, count: int = 1) -> None:
         """Count ``count`` samples in ``group``'s bin ``key`` (which must be declared)."""
-        if key not in self.bins[group]:
+        if key not in self._declared[group]:
             raise KeyError(f"coverage group {group!r} has no bin {key!r}")
-        sample = self._sample[group]
-        for _ in range(int(count)):
-            sample(key)
+        if count < 0:
+            raise ValueError(f"coverage group {group!r}, bin {key!r}: a count of {count} samples")
+        self._pending[group][key] += int(count)
+
+    def _flush(self) -> None:
+        """Put the counted samples into cocotb-coverage's database, as sampling each would.
+
+        cocotb-coverage 2.0 (pinned) matches a sample against a point's bins in turn and
+        sums the point's coverage twice per sample: a 2,048-bin table's sweep was most of
+        a bench's Python time. Here each bin's count is added to the point's hits at once
+        and the coverage it gained is passed up the tree, as its sampling does; the points
+        count a bin covered at one hit (at_least=1) and carry no callbacks.
+        tests/test_coverage.py holds the database this leaves equal to one sampled."""
+        for group, counts in self._pending.items():
+            if not counts:
+                continue
+            point = coverage_db[self.names[group]]
+            before = point.coverage
+            hits = point.detailed_coverage
+            for key, n in counts.items():
+                hits[key] += n
+            point._parent._update_coverage(point.coverage - before)
+            counts.clear()
 
     def add_counts(self, group: str, counts: dict[str, int]) -> None:
         for key, count in counts.items():
@@ -75,6 +97,7 @@ class Coverage:
         folder = os.environ.get("TS_BUILD")
         if not folder:
             return None
+        self._flush()
         xml = Path(folder) / FUNCOV_XML
         tmp = xml.with_name(f".{xml.name}.tmp")
         coverage_db.export_to_xml(filename=str(tmp))

@@ -4,6 +4,8 @@ selected test reported but not gated."""
 
 import json
 
+import pytest
+
 from tanspace.sim.build import FUNCOV, FUNCOV_XML
 from tanspace.sim.coverage import merge_functional
 
@@ -45,3 +47,58 @@ def test_single_test_runs_are_reported_not_gated(tmp_path):
     assert empty == [] and "not gated" in text and "high=0" in text
     b = _write(tmp_path / "b", "pipe", "verilator", {"band": {"low": 1, "high": 0}})
     assert merge_functional([a, b])[1] == ["f9 / band: high"]
+
+
+def test_counted_samples_leave_the_database_sampling_each_would(tmp_path, monkeypatch):
+    """tb.coverage counts a bench's samples and puts them into cocotb-coverage's database
+    at once: the hits, every level's coverage and the exported XML are those of sampling
+    each hit through cocotb-coverage's own CoverPoint, over several flushes (a bench saves
+    after each of its tests) and with bins never hit."""
+    import random
+
+    from cocotb_coverage.coverage import CoverPoint, coverage_db, coverage_section
+
+    from tb.coverage import Coverage
+
+    rng = random.Random(7)
+    groups = {"entry": [str(i) for i in range(64)], "band": ["low", "mid", "high"]}
+    counted = Coverage("counted_check", groups)
+    sampled = {}
+    for g, bins in {**groups, "stall pattern": counted.bins["stall pattern"]}.items():
+        point = CoverPoint(f"sampled_check.{counted.names[g].split('.', 1)[1]}", xf=lambda key: key, bins=bins)
+        sampled[g] = coverage_section(point)(lambda key: None)
+    monkeypatch.setenv("TS_BUILD", str(tmp_path))
+    for _ in range(3):
+        for _ in range(40):
+            g = rng.choice(list(sampled))
+            key = rng.choice(counted.bins[g][: len(counted.bins[g]) - 1])  # the last bin of each stays empty
+            n = rng.choice([0, 1, 1, 5, 300])
+            counted.add(g, key, n)
+            for _ in range(n):
+                sampled[g](key)
+        counted.save()
+        for name in counted.names.values():
+            twin = coverage_db[name.replace("counted_check.", "sampled_check.", 1)]
+            assert coverage_db[name].detailed_coverage == twin.detailed_coverage
+            assert coverage_db[name].coverage == twin.coverage
+        assert coverage_db["counted_check"].coverage == coverage_db["sampled_check"].coverage
+        assert coverage_db["counted_check"].size == coverage_db["sampled_check"].size
+    xml = (tmp_path / FUNCOV_XML).read_text()
+    for name in ("top", "counted_check"):
+        assert name in xml
+    never = [
+        f"{g}: {b}"
+        for g, name in counted.names.items()
+        for b, hits in coverage_db[name.replace("counted_check.", "sampled_check.", 1)].detailed_coverage.items()
+        if hits == 0
+    ]
+    assert counted.empty() == never and all(f"{g}: {bins[-1]}" in never for g, bins in counted.bins.items())
+    coverage_db.export_to_xml(filename=str(tmp_path / "both.xml"))
+    text = (tmp_path / "both.xml").read_text()
+    counted_part = text[text.index("<counted_check") : text.index("</counted_check>")]
+    sampled_part = text[text.index("<sampled_check") : text.index("</sampled_check>")]
+    assert counted_part.replace("counted_check", "X") == sampled_part.replace("sampled_check", "X")
+    with pytest.raises(KeyError, match="no bin"):
+        counted.add("band", "nowhere")
+    with pytest.raises(ValueError, match="-1"):
+        counted.add("band", "low", -1)
