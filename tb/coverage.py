@@ -92,9 +92,11 @@ class Coverage:
         return report(self.groups)
 
     def save(self) -> Path | None:
-        """Export the database to ``funcov.xml`` in the build folder (``TS_BUILD``), and
-        ``funcov.json`` beside it: the family, the build and the groups' labels."""
-        folder = os.environ.get("TS_BUILD")
+        """Export the database to ``funcov.xml`` in the folder run_testbench names
+        (``TS_FUNCOV_DIR``: the build folder, or its PARTIAL sub-folder for a run of one
+        selected test), and ``funcov.json`` beside it: the family, the build and the
+        groups' labels."""
+        folder = os.environ.get("TS_FUNCOV_DIR")
         if not folder:
             return None
         self._flush()

@@ -67,7 +67,7 @@ def test_counted_samples_leave_the_database_sampling_each_would(tmp_path, monkey
     for g, bins in {**groups, "stall pattern": counted.bins["stall pattern"]}.items():
         point = CoverPoint(f"sampled_check.{counted.names[g].split('.', 1)[1]}", xf=lambda key: key, bins=bins)
         sampled[g] = coverage_section(point)(lambda key: None)
-    monkeypatch.setenv("TS_BUILD", str(tmp_path))
+    monkeypatch.setenv("TS_FUNCOV_DIR", str(tmp_path))
     for _ in range(3):
         for _ in range(40):
             g = rng.choice(list(sampled))

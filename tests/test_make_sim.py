@@ -64,3 +64,29 @@ def test_a_build_that_fails_says_why_on_its_line(tmp_path, monkeypatch):
     line = str(exc.value)
     assert "ended without a results file: Process iverilog terminated with error" in line, line
     assert "; stderr: " in line and "broken.v" in line and "(log above; build in" in line, line
+
+
+@pytest.mark.sim
+def test_a_selected_test_leaves_the_whole_benchs_coverage(tmp_path, monkeypatch):
+    """A run of one test in a bench's build folder (make sim TESTCASE=, as the regression's
+    own tests do) writes its coverage in the folder's partial/ and neither removes nor
+    replaces the whole bench's: the merged coverage must not hang on the tests' order."""
+    import json
+
+    from tanspace.model.spec import parse_spec
+    from tanspace.registry import get_design
+    from tanspace.sim import build
+    from tanspace.sim.coverage import functional_files
+
+    monkeypatch.setattr(build, "BUILD", tmp_path / "build")
+    design, spec = get_design("fig2"), parse_spec("default")
+    bdir = build.build_dir("icarus", design, spec)
+    bdir.mkdir(parents=True)
+    whole = {build.FUNCOV: '{"family": "f9", "complete": true}', build.FUNCOV_XML: "<top/>"}
+    for name, text in whole.items():
+        (bdir / name).write_text(text)
+    build.run_testbench("icarus", design, spec, testcase="test_directed")
+    assert {name: (bdir / name).read_text() for name in whole} == whole
+    partial = json.loads((bdir / build.PARTIAL / build.FUNCOV).read_text())
+    assert partial["complete"] is False and partial["family"] == "f9"
+    assert functional_files(0.0, tmp_path / "build" / "sim") == [bdir / build.FUNCOV]

@@ -64,6 +64,20 @@ def build_dir(sim: str, variant: Design, spec: Spec, kind: str = "cocotb") -> Pa
     return BUILD / "sim" / f"{kind}_{sim}_{variant.name}_{spec.tag}"
 
 
+#: a build folder's sub-folder for the coverage of a run that is not its whole bench
+PARTIAL = "partial"
+
+
+def funcov_dir(bdir: Path, whole: bool) -> Path:
+    """Where a run in build folder ``bdir`` writes its functional coverage (FUNCOV,
+    FUNCOV_XML). The folder's own files are its whole bench's, the ones the regression
+    merges; a run of one selected test, or of another module in the same build (the speed
+    run), writes in PARTIAL: a later run of that kind in the regression would otherwise
+    remove or replace the bench's coverage, and the merge's result would hang on the
+    tests' order."""
+    return bdir if whole else bdir / PARTIAL
+
+
 @contextmanager
 def build_lock(bdir: Path, name: str = ".lock") -> Iterator[None]:
     """Hold an exclusive lock on build folder ``bdir``: pytest workers and parallel
@@ -161,18 +175,20 @@ def run_testbench(
     if sideband is not None:
         kind += f"-axis-sb{sideband.width}"
     bdir = build_dir(sim, variant, spec, kind)
-    bdir.mkdir(parents=True, exist_ok=True)
+    whole = testcase is None and module is None
+    cov_dir = funcov_dir(bdir, whole)
+    cov_dir.mkdir(parents=True, exist_ok=True)
     # the bench rewrites its functional coverage; an old file must not stand for this run
-    (bdir / FUNCOV).unlink(missing_ok=True)
-    (bdir / FUNCOV_XML).unlink(missing_ok=True)
+    (cov_dir / FUNCOV).unlink(missing_ok=True)
+    (cov_dir / FUNCOV_XML).unlink(missing_ok=True)
     env = {
         "TS_SPEC": ",".join(f"{k}={v}" for k, v in spec.as_dict().items()),
         "TS_VARIANT": variant.name,
         "TS_SIM": sim,
-        "TS_BUILD": str(bdir),
+        "TS_FUNCOV_DIR": str(cov_dir),
         # a run of one selected test covers only what that test drives: its bins are
         # reported, not held to closure
-        "TS_COMPLETE": "0" if testcase else "1",
+        "TS_COMPLETE": "1" if whole else "0",
         # Every testbench write happens at a falling edge, half a cycle away from
         # the rising edge that samples it, so writes may be applied at once
         # (Verilator's default; without it Icarus pays an extra callback per cycle).
