@@ -75,8 +75,16 @@ def scheduler(tmp_path_factory):
     address = client.scheduler.address
     client.close()
     yield address
+    # the scheduler told to close takes its workers with it in about 2 s; SIGTERM, which
+    # follows for whatever is left, keeps each worker's nanny closing for 8 s
+    try:
+        with Client(address, timeout="10s") as closing:
+            closing.shutdown()
+    except (OSError, TimeoutError):
+        pass
     for p in reversed(procs):
-        p.terminate()
+        if p.poll() is None:
+            p.terminate()
     for p in procs:
         try:
             p.wait(timeout=20)
