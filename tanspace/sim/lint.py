@@ -6,16 +6,20 @@ and the wide one (a gate: any warning fails), then ruff on the Python.
 
 Waivers live in the sources, each next to the reason it is safe; the ECP5 path's
 few (the primitives' models, and the ROM port B outputs ts_rom leaves open) in tanspace/synth/models/lint.vlt.
+A clean lint is kept by the key of its inputs (lint_key) and not run again while they stay.
 """
 
 from __future__ import annotations
 
 import argparse
+import hashlib
 import os
 import re
+import shutil
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 from tanspace import procs
 from tanspace.model.spec import DEFAULT, NAMED, WIDE
@@ -81,25 +85,58 @@ def batch_lints() -> list[Lint]:
     return lints
 
 
-def lint_rtl(only: set[str] | None = None) -> int:
+#: where a clean lint leaves its key (lint_key): the same lint is clean again
+KEPT = BUILD / "lint" / "kept"
+
+
+def lint_key(cmd: list[str], tool: str) -> str:
+    """A lint's identity: its command, ``tool`` (the Verilator it runs, as its --version
+    names it, and where), and the bytes of every file it names and of every file in the
+    folders it includes from (-I), since Verilator may read any of them."""
+    h = hashlib.sha256("\0".join([tool, *cmd]).encode())
+    for arg in cmd:
+        folder = Path(arg[2:]) if arg.startswith("-I") else None
+        files = sorted(f for f in folder.iterdir() if f.is_file()) if folder and folder.is_dir() else []
+        if folder is None and not arg.startswith("-") and Path(arg).is_file():
+            files = [Path(arg)]
+        for f in files:
+            h.update(f"\0{f}\0".encode())
+            h.update(f.read_bytes())
+    return h.hexdigest()
+
+
+def lint_rtl(only: set[str] | None = None, kept: Path | None = None) -> int:
     """Run every lint (with ``only``, those of the cores named in it), as many at once as
     there are CPUs (each Verilator lint is one process on one core); print each verdict,
-    in order; return how many failed."""
+    in order; return how many failed. A lint whose inputs (lint_key) are those of a clean
+    run is clean without running again, as ruff keeps its own verdicts per file; ``kept``:
+    where those keys live (default KEPT). A failing lint always runs."""
     env = verilator_env()
+    kept = KEPT if kept is None else kept
     lints = rtl_lints() + batch_lints()
     if only is not None:
         keep = set(only) | {DESIGNS[n].top for n in only}
         lints = [ln for ln in lints if _lint_core(ln) in keep]
+    version = procs.run(["verilator", "--version"], text=True, env=env).stdout.strip()
+    tool = f"{version} at {shutil.which('verilator', path=env.get('PATH'))}"
 
-    def run(lint: Lint) -> tuple[Lint, list[str], bool]:
+    def run(lint: Lint) -> tuple[Lint, list[str], bool, bool]:
+        key = lint_key(lint[0], tool)
+        if (kept / key).is_file():
+            return lint, [], True, True
         res = procs.run(lint[0], text=True, env=env)  # in a pool: an interrupt kills it
         out = [ln for ln in (res.stdout + res.stderr).splitlines() if ln.startswith("%")]
-        return lint, out, res.returncode == 0 and not out
+        ok = res.returncode == 0 and not out
+        if ok:
+            kept.mkdir(parents=True, exist_ok=True)
+            (kept / key).touch()
+        return lint, out, ok, False
 
     failures = 0
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
-        for (_, what, form), out, ok in pool.map(run, lints):
-            print(f"lint {what:14s} {form:20s} {'clean' if ok else 'FAILED'}", flush=True)
+        for (_, what, form), out, ok, unchanged in pool.map(run, lints):
+            verdict = "clean (inputs as at a clean run)" if unchanged else ("clean" if ok else "FAILED")
+            print(f"lint {what:14s} {form:20s} {verdict}", flush=True)
             if not ok:
                 print("\n".join(out[:40]))
             failures += not ok
