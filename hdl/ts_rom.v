@@ -52,7 +52,8 @@ module ts_rom #(
     localparam integer MODE_W = (ADDR_BITS <= 10) ? 18 : 9;
     localparam integer ADDR_LSB = (ADDR_BITS <= 10) ? 4 : 3;
     localparam integer BLOCKS = (WORD_BITS + MODE_W - 1) / MODE_W;
-    localparam integer WORDS_PER_ROW = 320 / 20 * 18 / MODE_W;  // an INITVAL row: 16 slots of 20 bits, 18 used
+    localparam integer ROW_BITS = 320;  // one INITVAL
+    localparam integer WORDS_PER_ROW = ROW_BITS / 20 * 18 / MODE_W;  // an INITVAL row: 16 slots of 20 bits, 18 used
 
     if (ADDR_BITS > 11) begin : g_too_deep
         initial $fatal(1, "ts_rom: ADDR_BITS=%0d: the ECP5 mapping covers up to 2048 words (one DP16KD per 9 bits)", ADDR_BITS);
@@ -63,24 +64,22 @@ module ts_rom #(
     end
 
     // INITVAL row r of block b: slot s (20 bits) holds 18 bits, words s*18/MODE_W.. in order.
-    // Whole slices, not bit by bit: Yosys evaluates this 64 times per block.
+    // One call per block fills all its rows: Yosys's cost is per call (a call per row took
+    // twice as long to elaborate a 2048-word image).
+    localparam integer ROWS = 64;  // INITVAL_00 .. INITVAL_3F
     localparam integer TOTAL = DEPTH * WORD_BITS;
     localparam [TOTAL+MODE_W-1:0] INIT_PAD = {{MODE_W{1'b0}}, INIT};  // a slice past the end reads zeros
-    // Waiver: the integers here index rows of 320 bits; their upper bits are never set.
+    // Waiver: the integers here index bits of the rows; their upper bits are never set.
     /* verilator lint_off UNUSEDSIGNAL */
-    function automatic [319:0] initval(input integer b, input integer r);
-        integer k, word, pos, have;
-        reg [MODE_W-1:0] slice;
+    function automatic [ROWS*ROW_BITS-1:0] initvals(input integer b);
+        integer word, pos, have;
         begin
-            initval = 320'd0;
+            initvals = 0;  // zero-extended: a row past the image stays zero
             have = (WORD_BITS - b * MODE_W < MODE_W) ? WORD_BITS - b * MODE_W : MODE_W;  // block b's bits of a word
-            for (k = 0; k < WORDS_PER_ROW; k = k + 1) begin
-                word = r * WORDS_PER_ROW + k;
-                pos = (k * MODE_W / 18) * 20 + (k * MODE_W) % 18;
-                if (word < DEPTH) begin
-                    slice = INIT_PAD[word*WORD_BITS+b*MODE_W+:MODE_W] & ~({MODE_W{1'b1}} << have);
-                    initval[pos+:MODE_W] = slice;
-                end
+            for (word = 0; word < DEPTH; word = word + 1) begin
+                pos = (word / WORDS_PER_ROW) * ROW_BITS + ((word % WORDS_PER_ROW) * MODE_W / 18) * 20
+                    + ((word % WORDS_PER_ROW) * MODE_W) % 18;
+                initvals[pos+:MODE_W] = INIT_PAD[word*WORD_BITS+b*MODE_W+:MODE_W] & ~({MODE_W{1'b1}} << have);
             end
         end
     endfunction
@@ -96,33 +95,34 @@ module ts_rom #(
         /* verilator lint_off UNUSEDSIGNAL */
         wire [17:0] doa;
         /* verilator lint_on UNUSEDSIGNAL */
+        localparam [ROWS*ROW_BITS-1:0] IV = initvals(gb);  // block gb's INITVALs, row r at r*ROW_BITS
         DP16KD #(
             .DATA_WIDTH_A(MODE_W), .DATA_WIDTH_B(MODE_W),
             .REGMODE_A((OUTREG != 0) ? "OUTREG" : "NOREG"), .REGMODE_B("NOREG"),
             .RESETMODE("SYNC"), .ASYNC_RESET_RELEASE("SYNC"), .CSDECODE_A("0b000"), .CSDECODE_B("0b000"),
             .WRITEMODE_A("NORMAL"), .WRITEMODE_B("NORMAL"), .GSR("DISABLED"),
-            .INITVAL_00(initval(gb, 'h00)), .INITVAL_01(initval(gb, 'h01)), .INITVAL_02(initval(gb, 'h02)),
-            .INITVAL_03(initval(gb, 'h03)), .INITVAL_04(initval(gb, 'h04)), .INITVAL_05(initval(gb, 'h05)),
-            .INITVAL_06(initval(gb, 'h06)), .INITVAL_07(initval(gb, 'h07)), .INITVAL_08(initval(gb, 'h08)),
-            .INITVAL_09(initval(gb, 'h09)), .INITVAL_0A(initval(gb, 'h0a)), .INITVAL_0B(initval(gb, 'h0b)),
-            .INITVAL_0C(initval(gb, 'h0c)), .INITVAL_0D(initval(gb, 'h0d)), .INITVAL_0E(initval(gb, 'h0e)),
-            .INITVAL_0F(initval(gb, 'h0f)), .INITVAL_10(initval(gb, 'h10)), .INITVAL_11(initval(gb, 'h11)),
-            .INITVAL_12(initval(gb, 'h12)), .INITVAL_13(initval(gb, 'h13)), .INITVAL_14(initval(gb, 'h14)),
-            .INITVAL_15(initval(gb, 'h15)), .INITVAL_16(initval(gb, 'h16)), .INITVAL_17(initval(gb, 'h17)),
-            .INITVAL_18(initval(gb, 'h18)), .INITVAL_19(initval(gb, 'h19)), .INITVAL_1A(initval(gb, 'h1a)),
-            .INITVAL_1B(initval(gb, 'h1b)), .INITVAL_1C(initval(gb, 'h1c)), .INITVAL_1D(initval(gb, 'h1d)),
-            .INITVAL_1E(initval(gb, 'h1e)), .INITVAL_1F(initval(gb, 'h1f)), .INITVAL_20(initval(gb, 'h20)),
-            .INITVAL_21(initval(gb, 'h21)), .INITVAL_22(initval(gb, 'h22)), .INITVAL_23(initval(gb, 'h23)),
-            .INITVAL_24(initval(gb, 'h24)), .INITVAL_25(initval(gb, 'h25)), .INITVAL_26(initval(gb, 'h26)),
-            .INITVAL_27(initval(gb, 'h27)), .INITVAL_28(initval(gb, 'h28)), .INITVAL_29(initval(gb, 'h29)),
-            .INITVAL_2A(initval(gb, 'h2a)), .INITVAL_2B(initval(gb, 'h2b)), .INITVAL_2C(initval(gb, 'h2c)),
-            .INITVAL_2D(initval(gb, 'h2d)), .INITVAL_2E(initval(gb, 'h2e)), .INITVAL_2F(initval(gb, 'h2f)),
-            .INITVAL_30(initval(gb, 'h30)), .INITVAL_31(initval(gb, 'h31)), .INITVAL_32(initval(gb, 'h32)),
-            .INITVAL_33(initval(gb, 'h33)), .INITVAL_34(initval(gb, 'h34)), .INITVAL_35(initval(gb, 'h35)),
-            .INITVAL_36(initval(gb, 'h36)), .INITVAL_37(initval(gb, 'h37)), .INITVAL_38(initval(gb, 'h38)),
-            .INITVAL_39(initval(gb, 'h39)), .INITVAL_3A(initval(gb, 'h3a)), .INITVAL_3B(initval(gb, 'h3b)),
-            .INITVAL_3C(initval(gb, 'h3c)), .INITVAL_3D(initval(gb, 'h3d)), .INITVAL_3E(initval(gb, 'h3e)),
-            .INITVAL_3F(initval(gb, 'h3f))
+            .INITVAL_00(IV['h00*ROW_BITS+:ROW_BITS]), .INITVAL_01(IV['h01*ROW_BITS+:ROW_BITS]), .INITVAL_02(IV['h02*ROW_BITS+:ROW_BITS]),
+            .INITVAL_03(IV['h03*ROW_BITS+:ROW_BITS]), .INITVAL_04(IV['h04*ROW_BITS+:ROW_BITS]), .INITVAL_05(IV['h05*ROW_BITS+:ROW_BITS]),
+            .INITVAL_06(IV['h06*ROW_BITS+:ROW_BITS]), .INITVAL_07(IV['h07*ROW_BITS+:ROW_BITS]), .INITVAL_08(IV['h08*ROW_BITS+:ROW_BITS]),
+            .INITVAL_09(IV['h09*ROW_BITS+:ROW_BITS]), .INITVAL_0A(IV['h0a*ROW_BITS+:ROW_BITS]), .INITVAL_0B(IV['h0b*ROW_BITS+:ROW_BITS]),
+            .INITVAL_0C(IV['h0c*ROW_BITS+:ROW_BITS]), .INITVAL_0D(IV['h0d*ROW_BITS+:ROW_BITS]), .INITVAL_0E(IV['h0e*ROW_BITS+:ROW_BITS]),
+            .INITVAL_0F(IV['h0f*ROW_BITS+:ROW_BITS]), .INITVAL_10(IV['h10*ROW_BITS+:ROW_BITS]), .INITVAL_11(IV['h11*ROW_BITS+:ROW_BITS]),
+            .INITVAL_12(IV['h12*ROW_BITS+:ROW_BITS]), .INITVAL_13(IV['h13*ROW_BITS+:ROW_BITS]), .INITVAL_14(IV['h14*ROW_BITS+:ROW_BITS]),
+            .INITVAL_15(IV['h15*ROW_BITS+:ROW_BITS]), .INITVAL_16(IV['h16*ROW_BITS+:ROW_BITS]), .INITVAL_17(IV['h17*ROW_BITS+:ROW_BITS]),
+            .INITVAL_18(IV['h18*ROW_BITS+:ROW_BITS]), .INITVAL_19(IV['h19*ROW_BITS+:ROW_BITS]), .INITVAL_1A(IV['h1a*ROW_BITS+:ROW_BITS]),
+            .INITVAL_1B(IV['h1b*ROW_BITS+:ROW_BITS]), .INITVAL_1C(IV['h1c*ROW_BITS+:ROW_BITS]), .INITVAL_1D(IV['h1d*ROW_BITS+:ROW_BITS]),
+            .INITVAL_1E(IV['h1e*ROW_BITS+:ROW_BITS]), .INITVAL_1F(IV['h1f*ROW_BITS+:ROW_BITS]), .INITVAL_20(IV['h20*ROW_BITS+:ROW_BITS]),
+            .INITVAL_21(IV['h21*ROW_BITS+:ROW_BITS]), .INITVAL_22(IV['h22*ROW_BITS+:ROW_BITS]), .INITVAL_23(IV['h23*ROW_BITS+:ROW_BITS]),
+            .INITVAL_24(IV['h24*ROW_BITS+:ROW_BITS]), .INITVAL_25(IV['h25*ROW_BITS+:ROW_BITS]), .INITVAL_26(IV['h26*ROW_BITS+:ROW_BITS]),
+            .INITVAL_27(IV['h27*ROW_BITS+:ROW_BITS]), .INITVAL_28(IV['h28*ROW_BITS+:ROW_BITS]), .INITVAL_29(IV['h29*ROW_BITS+:ROW_BITS]),
+            .INITVAL_2A(IV['h2a*ROW_BITS+:ROW_BITS]), .INITVAL_2B(IV['h2b*ROW_BITS+:ROW_BITS]), .INITVAL_2C(IV['h2c*ROW_BITS+:ROW_BITS]),
+            .INITVAL_2D(IV['h2d*ROW_BITS+:ROW_BITS]), .INITVAL_2E(IV['h2e*ROW_BITS+:ROW_BITS]), .INITVAL_2F(IV['h2f*ROW_BITS+:ROW_BITS]),
+            .INITVAL_30(IV['h30*ROW_BITS+:ROW_BITS]), .INITVAL_31(IV['h31*ROW_BITS+:ROW_BITS]), .INITVAL_32(IV['h32*ROW_BITS+:ROW_BITS]),
+            .INITVAL_33(IV['h33*ROW_BITS+:ROW_BITS]), .INITVAL_34(IV['h34*ROW_BITS+:ROW_BITS]), .INITVAL_35(IV['h35*ROW_BITS+:ROW_BITS]),
+            .INITVAL_36(IV['h36*ROW_BITS+:ROW_BITS]), .INITVAL_37(IV['h37*ROW_BITS+:ROW_BITS]), .INITVAL_38(IV['h38*ROW_BITS+:ROW_BITS]),
+            .INITVAL_39(IV['h39*ROW_BITS+:ROW_BITS]), .INITVAL_3A(IV['h3a*ROW_BITS+:ROW_BITS]), .INITVAL_3B(IV['h3b*ROW_BITS+:ROW_BITS]),
+            .INITVAL_3C(IV['h3c*ROW_BITS+:ROW_BITS]), .INITVAL_3D(IV['h3d*ROW_BITS+:ROW_BITS]), .INITVAL_3E(IV['h3e*ROW_BITS+:ROW_BITS]),
+            .INITVAL_3F(IV['h3f*ROW_BITS+:ROW_BITS])
         ) u_bram (
             .CLKA(clk), .CEA(en), .OCEA(en), .WEA(1'b0), .RSTA(1'b0), .CSA0(1'b0), .CSA1(1'b0), .CSA2(1'b0),
             .ADA13(pin_addr[13]), .ADA12(pin_addr[12]), .ADA11(pin_addr[11]), .ADA10(pin_addr[10]),
