@@ -33,28 +33,37 @@ module ts_add #(
         end
     endgenerate
 
-    // Row k of these (bits [k*W +: W]) is what enters stage k: row 0 the ports.
-    // Waiver: a stage reads only its own chunk of the operand rows and the bits
-    // below it of the sum row; the rest is dropped (Yosys removes it).
-    /* verilator lint_off UNUSEDSIGNAL */
-    wire [(K+1)*W-1:0] a_row, b_row, s_row;
-    wire [K:0] c_row;
-    /* verilator lint_on UNUSEDSIGNAL */
-    assign a_row[W-1:0] = a;
-    assign b_row[W-1:0] = b;
-    assign s_row[W-1:0] = {W{1'b0}};
-    assign c_row[0] = 1'b0;  // no carry (sum) or borrow (difference) into the first chunk
-
     genvar k;
     generate
         for (k = 1; k <= K; k = k + 1) begin : g_stage
             localparam integer LO = (k - 1) * C;
             localparam integer HI = (k * C < W) ? k * C : W;  // this stage's chunk: bits [HI-1:LO], maybe none
-            wire [W-1:0] a_in = a_row[(k-1)*W+:W];
-            wire [W-1:0] b_in = b_row[(k-1)*W+:W];
-            wire [W-1:0] s_in = s_row[(k-1)*W+:W];
-            reg [W-1:0] a_q, b_q, s_q;
+            // What enters stage k: the ports, or stage k-1's registers. Each stage's own
+            // wires, not slices of one row vector per operand: a vector driven in parts
+            // costs Icarus a strength-aware merge of all its bits whenever any part changes.
+            // Waiver: a stage reads only its own chunk of the operands and the bits below
+            // it of the sum; the rest is dropped (Yosys removes it).
+            /* verilator lint_off UNUSEDSIGNAL */
+            wire [W-1:0] a_in, b_in, s_in;
+            /* verilator lint_on UNUSEDSIGNAL */
+            wire c_in;
+            if (k == 1) begin : g_ports
+                assign a_in = a;
+                assign b_in = b;
+                assign s_in = {W{1'b0}};
+                assign c_in = 1'b0;  // no carry (sum) or borrow (difference) into the first chunk
+            end else begin : g_chain
+                assign a_in = g_stage[k-1].a_q;
+                assign b_in = g_stage[k-1].b_q;
+                assign s_in = g_stage[k-1].s_q;
+                assign c_in = g_stage[k-1].c_q;
+            end
+            // Waiver: the last stage's operand registers and carry are not read (Yosys removes them).
+            /* verilator lint_off UNUSEDSIGNAL */
+            reg [W-1:0] a_q, b_q;
             reg c_q;
+            /* verilator lint_on UNUSEDSIGNAL */
+            reg [W-1:0] s_q;
             if (HI > LO) begin : g_chunk
                 // The carry (or borrow) in rides below the chunk as an extra bit pair, so each
                 // chunk is one two-operand adder or subtractor, one carry chain with no LUT
@@ -66,8 +75,8 @@ module ts_add #(
                 reg  [HI-LO+1:0] wide;
                 /* verilator lint_on UNUSEDSIGNAL */
                 always @(*) begin
-                    if (SUB != 0) wide = {1'b0, a_in[HI-1:LO], 1'b0} - {1'b0, b_in[HI-1:LO], c_row[k-1]};
-                    else wide = {1'b0, a_in[HI-1:LO], 1'b1} + {1'b0, b_in[HI-1:LO], c_row[k-1]};
+                    if (SUB != 0) wide = {1'b0, a_in[HI-1:LO], 1'b0} - {1'b0, b_in[HI-1:LO], c_in};
+                    else wide = {1'b0, a_in[HI-1:LO], 1'b1} + {1'b0, b_in[HI-1:LO], c_in};
                 end
                 wire [HI-LO-1:0] chunk = wide[HI-LO:1];
                 wire carry = wide[HI-LO+1];
@@ -84,20 +93,16 @@ module ts_add #(
                 always @(posedge clk) begin
                     if (en) begin
                         s_q <= s_in;
-                        c_q <= c_row[k-1];
+                        c_q <= c_in;
                         a_q <= a_in;
                         b_q <= b_in;
                     end
                 end
             end
-            assign a_row[k*W+:W] = a_q;
-            assign b_row[k*W+:W] = b_q;
-            assign s_row[k*W+:W] = s_q;
-            assign c_row[k] = c_q;
         end
     endgenerate
 
-    assign s = s_row[K*W+:W];
+    assign s = g_stage[K].s_q;
 endmodule
 
 `default_nettype wire
