@@ -35,11 +35,16 @@ def test_netlist_at_the_wide_format_matches_the_model(core_role):
 DP16KD_ROWS, DP16KD_ROW_BITS = 64, 320  # INITVAL_00 .. INITVAL_3F, 16 slots of 20 bits
 
 
+def words_per_row(mode: int) -> int:
+    """Words of ``mode`` bits (18 or 9) in one INITVAL: 18 data bits in each 20-bit slot."""
+    return DP16KD_ROW_BITS // 20 * 18 // mode
+
+
 def dp16kd_words(params: dict[str, str]) -> tuple[int, tuple[int, ...]]:
     """A DP16KD's contents from its INITVALs (Yosys JSON: binary strings): (port width,
     every word in address order); 18-bit words sit in the 20-bit slots, 9-bit ones two a slot."""
     mode = int(params["DATA_WIDTH_A"], 2)
-    per_row = DP16KD_ROW_BITS // 20 * 18 // mode
+    per_row = words_per_row(mode)
     words = []
     for r in range(DP16KD_ROWS):
         row = int(params[f"INITVAL_{r:02X}"], 2)
@@ -52,7 +57,7 @@ def table_blocks(words: list[int], word_bits: int) -> set[tuple[int, tuple[int, 
     """The DP16KD contents a table of ``words`` takes: 1024 x 18 blocks up to 1024 words,
     2048 x 9 ones above; block b holds bits [b*mode, b*mode + mode) of every word, zeros past the table."""
     mode = 18 if len(words) <= 1024 else 9
-    depth = DP16KD_ROWS * (DP16KD_ROW_BITS // 20 * 18 // mode)
+    depth = DP16KD_ROWS * words_per_row(mode)
     padded = words + [0] * (depth - len(words))
     return {(mode, tuple((w >> (b * mode)) & ((1 << mode) - 1) for w in padded)) for b in range(-(-word_bits // mode))}
 
