@@ -182,7 +182,7 @@ def _run_sby(work: Path, name: str, text: str) -> tuple[str, float, str, Path]:
     t0 = time.monotonic()
     res = subprocess.run(cmd, cwd=work, capture_output=True, text=True, env=env)
     seconds = time.monotonic() - t0
-    timing.record("formal", "sby", "run", seconds)
+    timing.record("formal", "sby", "run", seconds, name)
     out = res.stdout + res.stderr
     m = re.search(r"DONE \((\w+), rc=", out)
     status = m.group(1) if m else "ERROR"

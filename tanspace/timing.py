@@ -5,7 +5,7 @@ per kind of work and simulator.
 
 A record is ``{"t": time.time() at its end, "work": "cocotb" | "batch" | "gate" |
 "synth" | "formal" | ..., "tool": "icarus" | "verilator" | "yosys" | "nextpnr" |
-"sby", "phase": "build" | "run", "s": seconds}``. Records of every process of a session
+"sby", "phase": "build" | "run", "s": seconds, "what": the design or folder}``. Records of every process of a session
 (the xdist workers included) land in one folder, each process in its own file, so no
 write races another; a session sums those written since it started.
 """
@@ -25,12 +25,13 @@ from tanspace.sim.generated import BUILD
 TIMING = BUILD / "timing"
 
 
-def record(work: str, tool: str, phase: str, seconds: float) -> None:
-    """One record of ``seconds`` of ``work`` by ``tool`` in ``phase`` (never raises: the
-    figures are a report, not a result)."""
+def record(work: str, tool: str, phase: str, seconds: float, what: str = "") -> None:
+    """One record of ``seconds`` of ``work`` by ``tool`` in ``phase`` on ``what`` (a design
+    and format, a build folder's name); never raises: the figures are a report, not a result."""
     try:
         TIMING.mkdir(parents=True, exist_ok=True)
-        line = json.dumps({"t": time.time(), "work": work, "tool": tool, "phase": phase, "s": round(seconds, 3)})
+        rec = {"t": time.time(), "work": work, "tool": tool, "phase": phase, "s": round(seconds, 3), "what": what}
+        line = json.dumps(rec)
         with open(TIMING / f"{os.getpid()}.jsonl", "a") as f:
             f.write(line + "\n")
     except OSError:
@@ -38,13 +39,13 @@ def record(work: str, tool: str, phase: str, seconds: float) -> None:
 
 
 @contextmanager
-def timed(work: str, tool: str, phase: str) -> Iterator[None]:
+def timed(work: str, tool: str, phase: str, what: str = "") -> Iterator[None]:
     """Record the wall seconds of the ``with`` body, whether it ends well or not."""
     t0 = time.perf_counter()
     try:
         yield
     finally:
-        record(work, tool, phase, time.perf_counter() - t0)
+        record(work, tool, phase, time.perf_counter() - t0, what)
 
 
 def records(since: float, folder: Path | None = None) -> list[dict]:
@@ -63,10 +64,11 @@ def records(since: float, folder: Path | None = None) -> list[dict]:
     return out
 
 
-def table(recs: list[dict], wall: float | None = None, workers: int = 1) -> str:
+def table(recs: list[dict], wall: float | None = None, workers: int = 1, slowest: int = 8) -> str:
     """The records summed per (work, tool): how many, build and run seconds, a row of
     totals; with ``wall`` (the session's seconds) and ``workers`` (its processes), the
-    seconds no record covers (collection, the models' tests, Python's own work)."""
+    seconds no record covers (collection, the models' tests, Python's own work); then the
+    ``slowest`` single runs, each named by what it built, simulated or synthesised."""
     sums: dict[tuple[str, str], dict[str, float]] = defaultdict(lambda: {"n": 0, "build": 0.0, "run": 0.0})
     for r in recs:
         cell = sums[(r["work"], r["tool"])]
@@ -83,4 +85,14 @@ def table(recs: list[dict], wall: float | None = None, workers: int = 1) -> str:
         other = max(wall * workers - total, 0.0)
         procs = f"{workers} process{'es' if workers > 1 else ''} x {wall:.0f} s wall"
         lines.append(f"| the rest of {procs}: collection, model tests, Python | | | | | {other:.0f} |")
+    top = sorted(recs, key=lambda r: -r["s"])[:slowest]
+    if top:
+        lines.append("")
+        lines.append(f"the {len(top)} slowest runs: " + "; ".join(_one(r) for r in top))
     return "\n".join(lines)
+
+
+def _one(rec: dict) -> str:
+    """``12.3 s gate verilator build of robust (w16_r10mid)``: one record, named."""
+    what = f" of {rec['what']}" if rec.get("what") else ""
+    return f"{rec['s']:.1f} s {rec['work']} {rec['tool']} {rec['phase']}{what}"

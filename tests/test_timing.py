@@ -12,7 +12,7 @@ def test_records_sum_per_work_and_tool(tmp_path, monkeypatch):
     t0 = time.time()
     timing.record("cocotb", "icarus", "build", 2.0)
     timing.record("cocotb", "icarus", "run", 5.0)
-    timing.record("synth", "nextpnr", "run", 7.5)
+    timing.record("synth", "nextpnr", "run", 7.5, "robust_w16_r10mid")
     (tmp_path / "999999.jsonl").write_text(
         json.dumps({"t": t0 - 3600, "work": "old", "tool": "x", "phase": "run", "s": 1e6})
         + "\n"
@@ -27,6 +27,11 @@ def test_records_sum_per_work_and_tool(tmp_path, monkeypatch):
     assert "| synth | nextpnr | 1 | 0 | 8 | 8 |" in text  # 7.5 s, to the even second
     assert "| all recorded | | 4 | | | 16 |" in text
     assert "the rest of 2 processes x 10 s wall" in text
+    # the slowest single runs, named where the tool said what it ran
+    assert text.splitlines()[-1] == (
+        "the 4 slowest runs: 7.5 s synth nextpnr run of robust_w16_r10mid; 5.0 s cocotb icarus run; "
+        "2.0 s cocotb icarus build; 1.0 s cocotb icarus run"
+    )
 
 
 def test_a_timed_block_that_raises_is_recorded(tmp_path, monkeypatch):

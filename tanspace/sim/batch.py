@@ -363,7 +363,8 @@ class BatchSim:
         self.run_cmd, self.build_seconds = _build(variant, spec, sim, netlist, log, optimise, face)
         self.env = verilator_env() if sim == "verilator" else None
         self.work = "gate" if netlist is not None else ("batch" if face == "core" else "batch-axis")
-        timing.record(self.work, sim, "build", self.build_seconds)
+        self.what = Path(self.run_cmd[-1]).parent.name  # the build folder: kind, simulator, core, format
+        timing.record(self.work, sim, "build", self.build_seconds, self.what)
 
     def run(
         self,
@@ -444,7 +445,7 @@ class BatchSim:
         cmd = [*self.run_cmd, f"+stim={stim}", f"+out={out}", f"+n={n}", *traffic.plusargs()]
         res = procs.run(cmd, env=self.env)
         seconds = time.perf_counter() - t0
-        timing.record(self.work, sim, "run", seconds)
+        timing.record(self.work, sim, "run", seconds, self.what)
         found = _LINE.search(res.stdout)
         try:
             if not found:

@@ -245,7 +245,7 @@ def run_testbench(
 
     def timed_execute(cmds: list[list[str]]) -> None:
         for k, cmd in enumerate(cmds):
-            with timing.timed(work, sim, "run" if k == len(cmds) - 1 else "build"):
+            with timing.timed(work, sim, "run" if k == len(cmds) - 1 else "build", bdir.name):
                 execute([cmd])
 
     runner.execute = timed_execute

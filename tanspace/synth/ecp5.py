@@ -256,7 +256,7 @@ def critical_path(report: dict, clock: str = "clk") -> CriticalPath:
 
 def _run(cmd: list[str], work: Path, what: str) -> None:
     tool = Path(cmd[0]).name.removeprefix("yowasp-").removesuffix("-ecp5")
-    with timing.timed("synth", tool, "run"):
+    with timing.timed("synth", tool, "run", work.name):
         res = procs.run(cmd, cwd=work, text=True)  # an interrupt kills it: the seeds run in a pool
     if res.returncode != 0:
         raise SynthError(f"{what} failed (log in {work}): {(res.stdout + res.stderr)[-2000:]}")

@@ -59,7 +59,7 @@ def _run_and_keep(script: str, cwd: Path, tool: str, entry: Path) -> None:
     key = entry.name
     before = {p.name for p in cwd.iterdir()}
     (cwd / "run.ys").write_text(script)
-    with timing.timed("synth", "yosys", "run"):
+    with timing.timed("synth", "yosys", "run", cwd.name):
         res = procs.run([tool, "-q", "run.ys"], cwd=cwd, text=True)
     if res.returncode != 0:
         raise YosysFailed(res.stdout + res.stderr)
