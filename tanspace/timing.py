@@ -4,9 +4,10 @@ synthesis and proof they run (one JSON line each, in ``build/timing/<pid>.jsonl`
 per kind of work and simulator.
 
 A record is ``{"t": time.time() at its end, "work": "cocotb" | "batch" | "gate" |
-"synth" | "formal" | ..., "tool": "icarus" | "verilator" | "yosys" | "nextpnr" |
-"sby", "phase": "build" | "run", "s": seconds, "what": the design or folder}``. Records of every process of a session
-(the xdist workers included) land in one folder, each process in its own file, so no
+"synth" | "formal" | "toolchain" | ..., "tool": "icarus" | "verilator" | "yosys" |
+"nextpnr" | "sby" | "yowasp" (a tool's first-use compile), "phase": "build" | "run",
+"s": seconds, "what": the design, build folder or tool}``. Records of every process of a
+session (the xdist workers included) land in one folder, each process in its own file, so no
 write races another; a session sums those written since it started.
 """
 

@@ -1,8 +1,9 @@
 """Functional coverage, one API for every bench, on cocotb-coverage: named groups of
 named bins (each group a ``CoverPoint``), sampled from the vectors a DUT accepted and
-the stall patterns its loop produced. After every test the bench exports its
-coverage database to ``funcov.xml`` in its build folder, with ``funcov.json`` beside
-it (the family, the build, the groups' labels); the regression merges the XML files
+the stall patterns its loop produced. At its last test the bench exports its
+coverage database to ``funcov.xml`` in its build folder (after every test, in a run of
+selected tests), with ``funcov.json`` beside it (the family, the build, the groups'
+labels); the regression merges the XML files
 of one family across builds and simulators with cocotb-coverage's ``merge_coverage``
 (tanspace.sim.coverage.merge_functional, run at the end of every pytest session by
 conftest.py) and fails on a bin no build hit. ``make cov`` prints them beside
@@ -91,15 +92,20 @@ class Coverage:
     def report(self) -> str:
         return report(self.groups)
 
-    def save(self) -> Path | None:
+    def save(self, last: bool = False) -> Path | None:
         """Export the database to ``funcov.xml`` in the folder run_testbench names
         (``TS_FUNCOV_DIR``: the build folder, or its PARTIAL sub-folder for a run of one
         selected test), and ``funcov.json`` beside it: the family, the build and the
-        groups' labels."""
+        groups' labels. A run of every test exports once, at its ``last`` test (which
+        holds every test's samples; an export of a 2,048-bin database is 40 ms, and the
+        benches asked for one after each of their 17 tests); a run of selected tests
+        exports after each."""
         folder = os.environ.get("TS_FUNCOV_DIR")
         if not folder:
             return None
         self._flush()
+        if os.environ.get("TS_COMPLETE", "1") == "1" and not last:
+            return None
         xml = Path(folder) / FUNCOV_XML
         tmp = xml.with_name(f".{xml.name}.tmp")
         coverage_db.export_to_xml(filename=str(tmp))

@@ -158,6 +158,7 @@ def stream_tests(
 def log_final(dut, coverage: Coverage, errors: list[np.ndarray], against: str) -> None:
     """The last test: this build's coverage (the regression fails on a bin no build
     hit) and the angle error (degrees) of every output checked, against ``against``."""
+    coverage.save(last=True)
     dut._log.info(coverage.report())
     if not errors:
         dut._log.info("no outputs checked in this run (a single test selected): no error to report")

@@ -325,6 +325,7 @@ async def test_full_rate(dut):
 @cocotb.test()
 async def test_coverage(dut):
     """Last: this build's coverage (the regression fails on a bin no build hit)."""
+    COVERAGE.save(last=True)
     dut._log.info(COVERAGE.report())
 
 

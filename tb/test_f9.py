@@ -110,6 +110,7 @@ def sphere_rows(bench: Bench, m: int) -> np.ndarray:
 def report_float_error(dut) -> None:
     """Last: print this build's coverage (the regression fails on a bin no build hit)
     and the float error of all outputs."""
+    COVERAGE.save(last=True)
     dut._log.info(COVERAGE.report())
     if not CHECKED:
         dut._log.info("no outputs checked in this run (a single test selected): no float error to report")

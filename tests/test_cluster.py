@@ -82,6 +82,13 @@ def scheduler(tmp_path_factory):
             closing.shutdown()
     except (OSError, TimeoutError):
         pass
+    # so the shutdown gets its 2 s before any SIGTERM (sent at once, it cost 8 s a run)
+    deadline = time.monotonic() + 10
+    for p in procs:
+        try:
+            p.wait(timeout=max(deadline - time.monotonic(), 0.1))
+        except subprocess.TimeoutExpired:
+            pass
     for p in reversed(procs):
         if p.poll() is None:
             p.terminate()
@@ -229,13 +236,15 @@ def test_an_interrupt_stops_the_tools_below_every_worker(scheduler):
     assert not _processes("sleep 312"), "a tool below a worker outlived the interrupt"
 
 
-def test_a_worker_killed_mid_job_has_its_job_run_again(scheduler):
+def test_a_worker_killed_mid_job_has_its_job_run_again(scheduler, tmp_path):
     from tanspace import procs
 
+    starts = tmp_path / "starts"  # the job writes a line each time it starts: two, once it was run again
+    job = ["sh", "-c", f"echo start >> {starts}; exec sleep 3.25"]
     with cluster.connect(scheduler, 2) as client:
-        fut = client.submit(procs.run, ["sleep", "7.25"], pure=False, key=f"sleep-{time.time()}")
+        fut = client.submit(procs.run, job, pure=False, key=f"sleep-{time.time()}")
         deadline, running = time.monotonic() + 60, {}
-        while not (running and _processes("sleep 7.25")) and time.monotonic() < deadline:
+        while not (running and _processes("sleep 3.25")) and time.monotonic() < deadline:
             running = {w: keys for w, keys in client.processing().items() if fut.key in keys}
             time.sleep(0.1)
         assert running, "the job never started"
@@ -244,6 +253,7 @@ def test_a_worker_killed_mid_job_has_its_job_run_again(scheduler):
         os.kill(pid, signal.SIGKILL)
         res = fut.result(timeout=120)
     assert res.returncode == 0
+    assert starts.read_text().splitlines() == ["start", "start"], "the killed job was not run again"
 
 
 def test_no_scheduler_there_is_one_line_and_exit_2():

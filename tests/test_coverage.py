@@ -52,8 +52,8 @@ def test_single_test_runs_are_reported_not_gated(tmp_path):
 def test_counted_samples_leave_the_database_sampling_each_would(tmp_path, monkeypatch):
     """tb.coverage counts a bench's samples and puts them into cocotb-coverage's database
     at once: the hits, every level's coverage and the exported XML are those of sampling
-    each hit through cocotb-coverage's own CoverPoint, over several flushes (a bench saves
-    after each of its tests) and with bins never hit."""
+    each hit through cocotb-coverage's own CoverPoint, over several flushes (a bench flushes
+    after each of its tests, and exports at its last) and with bins never hit."""
     import random
 
     from cocotb_coverage.coverage import CoverPoint, coverage_db, coverage_section
@@ -68,7 +68,7 @@ def test_counted_samples_leave_the_database_sampling_each_would(tmp_path, monkey
         point = CoverPoint(f"sampled_check.{counted.names[g].split('.', 1)[1]}", xf=lambda key: key, bins=bins)
         sampled[g] = coverage_section(point)(lambda key: None)
     monkeypatch.setenv("TS_FUNCOV_DIR", str(tmp_path))
-    for _ in range(3):
+    for round_ in range(3):
         for _ in range(40):
             g = rng.choice(list(sampled))
             key = rng.choice(counted.bins[g][: len(counted.bins[g]) - 1])  # the last bin of each stays empty
@@ -76,7 +76,9 @@ def test_counted_samples_leave_the_database_sampling_each_would(tmp_path, monkey
             counted.add(g, key, n)
             for _ in range(n):
                 sampled[g](key)
-        counted.save()
+        # a run of every test exports at its last only
+        counted.save(last=round_ == 2)
+        assert (tmp_path / FUNCOV_XML).exists() == (round_ == 2)
         for name in counted.names.values():
             twin = coverage_db[name.replace("counted_check.", "sampled_check.", 1)]
             assert coverage_db[name].detailed_coverage == twin.detailed_coverage

@@ -401,15 +401,25 @@ def test_the_block_ram_depth_rule_at_its_boundary():
 def test_the_cmos_count_prices_every_cell_it_counts():
     """fig2 in generic CMOS gates (tanspace/synth/cmos.py, Yosys): every cell kind the
     mapping leaves is counted, so Yosys's own transistor estimate is exactly 4 per NAND
-    and NOR, 2 per NOT and 16 per flip-flop of the counted cells; and none is zero."""
-    from tanspace.model.spec import DEFAULT
+    and NOR, 2 per NOT and 16 per flip-flop of the counted cells; and none is zero. The
+    table stays a ROM of every bit that varies (Yosys drops a column that is constant).
+    At 10 bits and a 64-word table: 3 s of Yosys where the default format's takes 15-22 s,
+    and the same cell kinds; `make report` counts every core at the default format."""
+    from tanspace.model.spec import Spec
     from tanspace.registry import get_design
+    from tanspace.sim.generated import generated
     from tanspace.synth.cmos import gate_count
 
-    g = gate_count(get_design("fig2"), DEFAULT)
+    fig2, spec = get_design("fig2"), Spec(width=10, rom_addr_bits=6)
+    g = gate_count(fig2, spec)
     assert min(g.nand, g.nor, g.inv, g.ff) > 0
     assert g.transistors == 4 * (g.nand + g.nor) + 2 * g.inv + 16 * g.ff
-    assert g.gates == g.nand + g.nor + g.inv and g.rom_bits == 18432
+    bits = fig2.table_words("ar", spec)
+    value, n = synth.read_image(generated(spec)[0]["ar"], bits)
+    words = [(value >> (k * bits)) & ((1 << bits) - 1) for k in range(n)]
+    varying = sum(len({(w >> b) & 1 for w in words}) == 2 for b in range(bits))
+    assert n == 64 and varying == 17  # the top bit of this table is 0 throughout
+    assert g.gates == g.nand + g.nor + g.inv and g.rom_bits == n * varying
 
 
 # ---- the cache of the checks' Yosys runs ----------------------------------------------------------------

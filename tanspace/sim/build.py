@@ -193,6 +193,12 @@ def run_testbench(
         # the rising edge that samples it, so writes may be applied at once
         # (Verilator's default; without it Icarus pays an extra callback per cycle).
         "COCOTB_TRUST_INERTIAL_WRITES": "1",
+        # pytest's assertion rewriting for the benches' own files (tb/) only: cocotb's
+        # default ("*.py") rewrites every module imported after its hook, numpy's too,
+        # from source in every simulator process where no bytecode is written
+        # (PYTHONDONTWRITEBYTECODE): 1.3 s of CPU a process (robust's rsqrt sweep alone on
+        # Icarus: 4.9 s -> 3.6 s, user + system, the mean of 4 runs)
+        "COCOTB_REWRITE_ASSERTION_FILES": "tb/*.py",
         **(extra_env or {}),
     }
     top, sources, params = variant.top, [str(HDL / f) for f in variant.sources], hdl_params(variant, spec)

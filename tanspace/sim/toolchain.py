@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from importlib import metadata, resources
 from pathlib import Path
 
+from tanspace import timing
 from tanspace.exits import guarded
 
 VERILATOR_MIN = (5, 36)
@@ -149,7 +150,8 @@ def ensure_compiled(tool: str, log=None) -> None:
                 return
         log(f"toolchain: compiling {tool}'s WebAssembly for this machine, once (a minute or two) -> {root}")
         with tempfile.TemporaryDirectory(prefix=_COMPILE_WORK, dir=root) as work:
-            res = _run_version(exe, mod, Path(work), Path(work))
+            with timing.timed("toolchain", "yowasp", "build", tool):
+                res = _run_version(exe, mod, Path(work), Path(work))
             built = compiled_path(tool, Path(work))
             if res.returncode != 0 or not built.is_file():
                 raise ToolchainError(
