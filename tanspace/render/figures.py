@@ -5,11 +5,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
+
+from tanspace.pyplot import pyplot
 
 #: |difference| at which the heat map saturates, 8-bit LSB: 255 / DIFF_RANGE = amplification
 DIFF_RANGE = 16
@@ -36,6 +34,7 @@ def _max_pool(d: np.ndarray, limit: int) -> np.ndarray:
 
 def write_diff(path: Path, heat: np.ndarray, title: str) -> None:
     """The heat map ``heat`` (:func:`diff_map`) with its colour bar, titled."""
+    plt = pyplot()
     # a figure at most 1280 pixels wide: a heat map beyond 2048 pixels is max-pooled first
     d = _max_pool(heat, 2048)
     h, w = d.shape
@@ -70,6 +69,7 @@ def _thumb(img: np.ndarray, limit: int = THUMB_LIMIT) -> np.ndarray:
 
 
 def write_compare(path: Path, panels: list[tuple[str, np.ndarray]], diff: np.ndarray, caption: str) -> None:
+    plt = pyplot()
     diff = _max_pool(diff, 512)
     panels = [(name, _thumb(img)) for name, img in panels]
     n = len(panels) + 1

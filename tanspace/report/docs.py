@@ -19,14 +19,11 @@ import shutil
 import sys
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 from PIL import Image
 
 from tanspace.model.spec import DEFAULT
+from tanspace.pyplot import pyplot
 from tanspace.registry import get_design, role
 from tanspace.render.figures import DIFF_RANGE, diff_map
 from tanspace.render.quickstart import map_renders, mesh_render
@@ -83,6 +80,7 @@ def _stats(renders: Path, name: str, scene: str) -> dict:
 
 def side_by_side(renders: Path, scene: str, names: list[str], out: Path) -> None:
     """rtl.png of each name beside the truth (truth.png), with |diff| heat maps."""
+    plt = pyplot()
     stats = [_stats(renders, n, scene) for n in names]  # first: a missing render says so in one line
     ref = np.asarray(Image.open(renders / names[0] / scene / "truth.png"))
     imgs = [np.asarray(Image.open(renders / n / scene / "rtl.png")) for n in names]

@@ -5,14 +5,11 @@ from __future__ import annotations
 import itertools
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 
 from tanspace.model.reference import TARGET_DEG
 from tanspace.model.spec import DEFAULT
+from tanspace.pyplot import pyplot
 from tanspace.registry import CORES, families, family_design, get_design, role
 from tanspace.report.data import ReportData
 from tanspace.report.sweep import POLE, UNIFORM
@@ -21,6 +18,7 @@ from tanspace.report.tables import cost_points
 
 def _save(fig, img_dir: Path, name: str, plots: dict[str, str]) -> None:
     """Write ``fig`` as ``img_dir/<name>.png`` and record its path relative to the report."""
+    plt = pyplot()
     fig.tight_layout()
     fig.savefig(img_dir / f"{name}.png")
     plt.close(fig)
@@ -30,6 +28,7 @@ def _save(fig, img_dir: Path, name: str, plots: dict[str, str]) -> None:
 def write_plots(data: ReportData, img_dir: Path) -> dict[str, str]:
     """Write the report's PNGs into ``img_dir``; return their paths relative to the
     report (name -> path)."""
+    plt = pyplot()
     rows, synth, p = data.accuracy, data.synth, data.plan
     edges = np.asarray(data.ny_edges)
     plots = {}
@@ -112,6 +111,7 @@ def worst_same_inputs(data: ReportData, family: str) -> float:
 
 def _gates_plot(data: ReportData, img_dir: Path, plots: dict[str, str]) -> None:
     """Every core's max error against its transistors and against its MULT18X18D, at the default formats."""
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10.5, 4.2), dpi=110)
     for (name, g), marker in zip(data.gates.items(), itertools.cycle("v^osDPX*"), strict=False):
         err = worst_same_inputs(data, get_design(name).family)
