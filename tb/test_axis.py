@@ -77,7 +77,8 @@ def check_dut(dut) -> None:
         if got != bits:
             problems.append(f"{name} is {got} bits; the registry's {VARIANT.name} with {SIDEBAND} has {bits}")
     shell = dut.g_core.u_core.u_shell
-    problems += shell_problems(shell, len(dut.g_core.u_core.in_data), VARIANT.in_width(SPEC), SIDEBAND.width)
+    # the core's input width as its shell takes it (a parameter: only those are public on Verilator)
+    problems += shell_problems(shell, int(shell.IN_W.value), VARIANT.in_width(SPEC), SIDEBAND.width)
     assert not problems, f"not the DUT the bench was told ({VARIANT.name}): " + "; ".join(problems)
 
 

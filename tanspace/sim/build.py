@@ -30,6 +30,13 @@ from tanspace.registry import Design, Sideband, get_design, role, variant_help
 from tanspace.sim.generated import BUILD, HDL, ROOT, generated
 from tanspace.sim.toolchain import VERILATOR_BUILD_ARGS, VERILATOR_COVERAGE_ARGS, ToolchainError, use
 
+#: what the benches read inside a DUT on Verilator: the top module's signals (its ports)
+#: and the shells' parameters (tb.bench.shell_problems). cocotb-test asks for
+#: --public-flat-rw, every signal of the design public, which keeps Verilator from
+#: optimising any away: robust's model was 20,675 lines of C++ and 4.5 s to compile (-O0)
+#: that way, 7,935 and 2.2 s with the parameters alone
+VERILATOR_PUBLIC = ("--public-depth", "1", "--public-params")
+
 
 def rom_files(variant: Design, spec: Spec) -> list[Path]:
     """The images ``variant`` reads at ``spec``."""
@@ -251,6 +258,7 @@ def run_testbench(
 
     def timed_execute(cmds: list[list[str]]) -> None:
         for k, cmd in enumerate(cmds):
+            cmd = [part for arg in cmd for part in (VERILATOR_PUBLIC if arg == "--public-flat-rw" else (arg,))]
             with timing.timed(work, sim, "run" if k == len(cmds) - 1 else "build", bdir.name):
                 execute([cmd])
 
