@@ -34,7 +34,7 @@ from tanspace.sim.toolchain import VERILATOR_BUILD_ARGS, VERILATOR_COVERAGE_ARGS
 #: and the shells' parameters (tb.bench.shell_problems). cocotb-test asks for
 #: --public-flat-rw, every signal of the design public, which keeps Verilator from
 #: optimising any away: robust's model was 20,675 lines of C++ and 4.5 s to compile (-O0)
-#: that way, 7,935 and 2.2 s with the parameters alone
+#: that way, 7,935 and 2.2 s with only its parameters public
 VERILATOR_PUBLIC = ("--public-depth", "1", "--public-params")
 
 
