@@ -405,21 +405,19 @@ def test_the_cmos_count_prices_every_cell_it_counts():
     table stays a ROM of every bit that varies (Yosys drops a column that is constant).
     At 10 bits and a 64-word table: 3 s of Yosys where the default format's takes 15-22 s,
     and the same cell kinds; `make report` counts every core at the default format."""
+    from tanspace.model.rom import ar_rom
     from tanspace.model.spec import Spec
     from tanspace.registry import get_design
-    from tanspace.sim.generated import generated
     from tanspace.synth.cmos import gate_count
 
     fig2, spec = get_design("fig2"), Spec(width=10, rom_addr_bits=6)
     g = gate_count(fig2, spec)
     assert min(g.nand, g.nor, g.inv, g.ff) > 0
     assert g.transistors == 4 * (g.nand + g.nor) + 2 * g.inv + 16 * g.ff
-    bits = fig2.table_words("ar", spec)
-    value, n = synth.read_image(generated(spec)[0]["ar"], bits)
-    words = [(value >> (k * bits)) & ((1 << bits) - 1) for k in range(n)]
-    varying = sum(len({(w >> b) & 1 for w in words}) == 2 for b in range(bits))
-    assert n == 64 and varying == 17  # the top bit of this table is 0 throughout
-    assert g.gates == g.nand + g.nor + g.inv and g.rom_bits == n * varying
+    words = ar_rom(spec)  # the words of the image Yosys read
+    varying = sum(np.unique((words >> b) & 1).size == 2 for b in range(fig2.table_words("ar", spec)))
+    assert len(words) == 64 and varying == 17  # the top bit of this table is 0 throughout
+    assert g.gates == g.nand + g.nor + g.inv and g.rom_bits == len(words) * varying
 
 
 # ---- the cache of the checks' Yosys runs ----------------------------------------------------------------

@@ -202,8 +202,9 @@ class Netlist:
 
 def _build(
     variant: Design, spec: Spec, sim: str, netlist: Netlist | None, log, optimise: bool = True, face: str = "core"
-) -> tuple[list[str], float]:
-    """Compile the batch testbench (if its inputs changed); return (run command, seconds).
+) -> tuple[list[str], float, Path]:
+    """Compile the batch testbench (if its inputs changed); return (run command, seconds,
+    build folder).
     With ``netlist``, the DUT is that gate-level netlist of ``variant`` at ``spec``,
     simulated with its cell models. Without ``optimise`` (and always for a netlist)
     Verilator's C++ is compiled unoptimised, in a folder of its own. The seconds include
@@ -297,7 +298,7 @@ def _build(
             stamp.write_text(key)
             if log:
                 log(f"{sim}: built in {time.perf_counter() - t0:.0f} s")
-    return run, time.perf_counter() - t0
+    return run, time.perf_counter() - t0, bdir
 
 
 # ---- running ---------------------------------------------------------------------
@@ -360,10 +361,10 @@ class BatchSim:
         face: str = "core",
     ):
         self.variant, self.spec, self.sim, self.face = variant, spec, sim, face
-        self.run_cmd, self.build_seconds = _build(variant, spec, sim, netlist, log, optimise, face)
+        self.run_cmd, self.build_seconds, bdir = _build(variant, spec, sim, netlist, log, optimise, face)
         self.env = verilator_env() if sim == "verilator" else None
         self.work = "gate" if netlist is not None else ("batch" if face == "core" else "batch-axis")
-        self.what = Path(self.run_cmd[-1]).parent.name  # the build folder: kind, simulator, core, format
+        self.what = bdir.name  # the timing records' name for it: kind, simulator, core, format
         timing.record(self.work, sim, "build", self.build_seconds, self.what)
 
     def run(
