@@ -17,6 +17,13 @@ import pytest
 _START = time.time()
 _SUMMARY = pytest.StashKey[tuple[str, list[str]]]()
 _SHARD = pytest.StashKey[str]()
+_IN_TESTS = [0.0]  # seconds every process of the session spent in tests (their set-up and teardown too)
+
+
+def pytest_runtest_logreport(report: pytest.TestReport) -> None:
+    """Each phase of each test, as the controller sees it (an xdist worker's reports
+    included): the time table tells time in tests from time between them."""
+    _IN_TESTS[0] += report.duration
 
 
 def pytest_configure(config: pytest.Config) -> None:
@@ -58,7 +65,8 @@ def pytest_sessionfinish(session: pytest.Session, exitstatus: int) -> None:
 @pytest.hookimpl(trylast=True)
 def _time_table(terminalreporter, config: pytest.Config) -> None:
     """Where the session's time went (tanspace/timing.py): builds, simulations, synthesis
-    and proofs summed per kind and tool, and the rest of the workers' time."""
+    and proofs summed per kind and tool, then the rest of the workers' time: in tests
+    (outside any record) and between them."""
     from tanspace.timing import records, table
 
     recs = records(_START)
@@ -68,7 +76,7 @@ def _time_table(terminalreporter, config: pytest.Config) -> None:
     workers = n if isinstance(n, int) and n > 0 else (os.cpu_count() or 1) if n else 1
     terminalreporter.write_line("")
     terminalreporter.write_line("where the time went (wall seconds summed over the session's processes):")
-    for line in table(recs, wall=time.time() - _START, workers=workers).splitlines():
+    for line in table(recs, wall=time.time() - _START, workers=workers, in_tests=_IN_TESTS[0]).splitlines():
         terminalreporter.write_line(line)
 
 

@@ -65,11 +65,16 @@ def records(since: float, folder: Path | None = None) -> list[dict]:
     return out
 
 
-def table(recs: list[dict], wall: float | None = None, workers: int = 1, slowest: int = 8) -> str:
+def table(
+    recs: list[dict], wall: float | None = None, workers: int = 1, slowest: int = 8, in_tests: float | None = None
+) -> str:
     """The records summed per (work, tool): how many, build and run seconds, a row of
     totals; with ``wall`` (the session's seconds) and ``workers`` (its processes), the
-    seconds no record covers (collection, the models' tests, Python's own work); then the
-    ``slowest`` single runs, each named by what it built, simulated or synthesised."""
+    seconds no record covers; with ``in_tests`` too (the seconds the workers spent in
+    tests, set-up and teardown included), those split into the tests' own (the models'
+    tests, Python's work) and the workers' time between tests (starting, collecting,
+    waiting for the last test at the end); then the ``slowest`` single runs, each named by
+    what it built, simulated or synthesised."""
     sums: dict[tuple[str, str], dict[str, float]] = defaultdict(lambda: {"n": 0, "build": 0.0, "run": 0.0})
     for r in recs:
         cell = sums[(r["work"], r["tool"])]
@@ -83,9 +88,15 @@ def table(recs: list[dict], wall: float | None = None, workers: int = 1, slowest
         lines.append(f"| {work} | {tool} | {c['n']} | {c['build']:.0f} | {c['run']:.0f} | {both:.0f} |")
     lines.append(f"| all recorded | | {len(recs)} | | | {total:.0f} |")
     if wall is not None:
-        other = max(wall * workers - total, 0.0)
         procs = f"{workers} process{'es' if workers > 1 else ''} x {wall:.0f} s wall"
-        lines.append(f"| the rest of {procs}: collection, model tests, Python | | | | | {other:.0f} |")
+        if in_tests is None:
+            other = max(wall * workers - total, 0.0)
+            lines.append(f"| the rest of {procs}: collection, model tests, Python | | | | | {other:.0f} |")
+        else:
+            own = max(in_tests - total, 0.0)
+            between = max(wall * workers - max(in_tests, total), 0.0)
+            lines.append(f"| the rest of the {in_tests:.0f} s in tests: model tests, Python | | | | | {own:.0f} |")
+            lines.append(f"| the rest of {procs}: between tests (start, collection, the end) | | | | | {between:.0f} |")
     top = sorted(recs, key=lambda r: -r["s"])[:slowest]
     if top:
         lines.append("")

@@ -27,6 +27,10 @@ def test_records_sum_per_work_and_tool(tmp_path, monkeypatch):
     assert "| synth | nextpnr | 1 | 0 | 8 | 8 |" in text  # 7.5 s, to the even second
     assert "| all recorded | | 4 | | | 16 |" in text
     assert "the rest of 2 processes x 10 s wall" in text
+    # with the seconds the workers spent in tests: the rest split into theirs and the time between
+    split = timing.table(recs, wall=10.0, workers=2, in_tests=18.5)
+    assert "| the rest of the 18 s in tests: model tests, Python | | | | | 3 |" in split
+    assert "| the rest of 2 processes x 10 s wall: between tests (start, collection, the end) | | | | | 2 |" in split
     # the slowest single runs, named where the tool said what it ran
     assert text.splitlines()[-1] == (
         "the 4 slowest runs: 7.5 s synth nextpnr run of robust_w16_r10mid; 5.0 s cocotb icarus run; "
