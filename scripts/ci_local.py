@@ -10,6 +10,8 @@ table of the jobs; exits 1 when a job failed.
 
     python3 scripts/ci_local.py [--work DIR] [--job NAME ...] [--dry-run]
 
+Ctrl-C or SIGTERM stops the running step and every process below it (make, pytest's
+workers, the simulators, synthesis and dask processes they started), then exits 130.
 Uncommitted changes are not in the clones: commit first. The machine's own caches (pip's,
 YoWASP's, ccache's) are shared by the jobs, as a CI cache would be; the apt steps run as
 written (as root, on Debian, they find the packages there).
@@ -23,6 +25,7 @@ import glob
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -32,6 +35,9 @@ from pathlib import Path
 import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+from tanspace import procs  # noqa: E402  (the standard library only: no venv needed to stop a step)
+
 WORKFLOW = ROOT / ".github" / "workflows" / "ci.yml"
 _EXPR = re.compile(r"\$\{\{\s*([\w.-]+)\s*\}\}")
 
@@ -153,6 +159,31 @@ def download(step: dict, clone: Path, artifacts: Path, run: Run) -> str:
     return f"downloaded {', '.join(names)} into {dest.relative_to(clone)}"
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread as Ctrl-C is, so the running step is stopped."""
+
+
+def _terminated(signum: int, frame: object) -> None:
+    raise Terminated
+
+
+def run_step(cmd: str, clone: Path, env: dict[str, str]) -> int:
+    """``bash -e -c cmd`` in the clone, its exit code; an interrupt (Ctrl-C, SIGTERM)
+    stops it and every process below it before it goes on up (SIGTERM, then SIGKILL
+    after procs.STOP_WAIT_S)."""
+    proc = subprocess.Popen(["bash", "-e", "-c", cmd], cwd=clone, env=env)
+    try:
+        return proc.wait()
+    except KeyboardInterrupt:
+        procs.stop_tree(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(timeout=procs.STOP_WAIT_S)
+        except subprocess.TimeoutExpired:
+            procs.stop_tree(proc.pid, signal.SIGKILL)
+            proc.wait()
+        raise
+
+
 def run_job(run: Run, work: Path, dry: bool) -> None:
     clone, artifacts = work / run.name, work / "artifacts"
     env = {**os.environ, **run.env, "CI": "true"}
@@ -182,9 +213,9 @@ def run_job(run: Run, work: Path, dry: bool) -> None:
                 raise WorkflowError(f"job {run.job}: {uses}: not an action this runner knows")
             else:
                 cmd = expand(step["run"], run.matrix, run.job)
-                res = subprocess.run(["bash", "-e", "-c", cmd], cwd=clone, env=env)
-                if res.returncode:
-                    raise subprocess.CalledProcessError(res.returncode, cmd)
+                code = run_step(cmd, clone, env)
+                if code:
+                    raise subprocess.CalledProcessError(code, cmd)
                 said = "ok"
         except (subprocess.CalledProcessError, WorkflowError, OSError) as exc:
             failed = True
@@ -215,11 +246,16 @@ def main(argv: list[str] | None = None) -> int:
     args.work.mkdir(parents=True, exist_ok=True)
     if not args.dry_run and not args.job:
         shutil.rmtree(args.work / "artifacts", ignore_errors=True)  # a whole run starts with none
-    for r in runs:
-        if any(o.status == "failed" for o in runs if o.job in r.needs):
-            r.status = "skipped (a job it needs failed)"
-            continue
-        run_job(r, args.work, args.dry_run)
+    signal.signal(signal.SIGTERM, _terminated)
+    try:
+        for r in runs:
+            if any(o.status == "failed" for o in runs if o.job in r.needs):
+                r.status = "skipped (a job it needs failed)"
+                continue
+            run_job(r, args.work, args.dry_run)
+    except KeyboardInterrupt as exc:
+        print(f"ci_local: {'terminated' if isinstance(exc, Terminated) else 'interrupted'}", file=sys.stderr)
+        return 130
     print("\n| job | result | seconds |\n|---|---|---|")
     for r in runs:
         print(f"| {r.name} | {r.status} | {r.seconds:.0f} |")

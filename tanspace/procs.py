@@ -59,10 +59,15 @@ def _signal(pids: list[int], sig: signal.Signals) -> None:
             pass  # ended since it was listed
 
 
+def stop_tree(pid: int, sig: signal.Signals) -> None:
+    """Send ``sig`` to process ``pid`` and to every process below it (make's compilers,
+    pytest's workers and their simulators too)."""
+    _signal([*_descendants(pid), pid], sig)  # listed first: signalled, they are reparented
+
+
 def _stop(proc: subprocess.Popen, sig: signal.Signals) -> None:
-    """Send ``sig`` to ``proc`` and to every process below it (make's compilers too)."""
     if proc.poll() is None:
-        _signal([*_descendants(proc.pid), proc.pid], sig)  # listed first: signalled, they are reparented
+        stop_tree(proc.pid, sig)
 
 
 def _stop_and_reap(proc: subprocess.Popen, sig: signal.Signals) -> None:

@@ -7,10 +7,16 @@ reach: these checks are the schema check that stands in for it.) The jobs themse
 here with ``python3 scripts/ci_local.py``."""
 
 import importlib.util
+import os
 import re
+import signal
+import subprocess
 import sys
+import time
 
 import pytest
+import yaml
+from processes import processes
 
 from tanspace.report.docs import ROOT
 
@@ -90,3 +96,39 @@ def test_the_local_runner_keeps_the_actions_rule_for_no_files(tmp_path):
     step["with"]["if-no-files-found"] = "error"
     with pytest.raises(ci_local.WorkflowError, match="no file matches"):
         ci_local.upload(step, tmp_path, tmp_path / "artifacts", run)
+
+
+def _step_processes() -> list[int]:
+    """The sleeps the step below starts (the step's own shell names both: not counted)."""
+    return processes("sleep 313", exact=True) + processes("sleep 314", exact=True)
+
+
+def test_a_terminated_local_run_stops_the_step_and_everything_below_it(tmp_path):
+    """SIGTERM to scripts/ci_local.py mid-step (as a CI runner cancelling a job, or a
+    user's kill): one line, exit 130, and no process of the step left running: its shell,
+    a background child and a grandchild all stopped."""
+    wf = tmp_path / "wf.yml"
+    steps = [{"run": "sleep 313 & bash -c 'sleep 314; true'; wait"}]
+    wf.write_text(yaml.safe_dump({"name": "t", "on": "push", "jobs": {"hang": {"runs-on": "x", "steps": steps}}}))
+    work = tmp_path / "work"
+    (work / "hang").mkdir(parents=True)  # the job's clone (no checkout step here)
+    cmd = [sys.executable, str(ROOT / "scripts" / "ci_local.py"), "--workflow", str(wf), "--work", str(work)]
+    err = tmp_path / "stderr"
+    # its output to files: a pipe would be held open by any process of the step left behind
+    runner = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err.open("w"))
+    try:
+        deadline = time.monotonic() + 30
+        while len(_step_processes()) < 2 and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert len(_step_processes()) == 2, "the step did not start"
+        runner.send_signal(signal.SIGTERM)
+        assert runner.wait(timeout=30) == 130, err.read_text()
+        assert err.read_text().strip().splitlines() == ["ci_local: terminated"]
+        deadline = time.monotonic() + 10
+        while _step_processes() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert not _step_processes(), "a process of the step outlived the runner"
+    finally:
+        runner.kill()
+        for pid in _step_processes():
+            os.kill(pid, signal.SIGKILL)

@@ -15,6 +15,7 @@ from pathlib import Path
 import cloudpickle
 import numpy as np
 import pytest
+from processes import processes
 
 from tanspace import cluster
 from tanspace.model.spec import DEFAULT, Spec
@@ -25,18 +26,6 @@ DASK = str(Path(sys.executable).parent / "dask")
 # this module's job functions travel to the workers by value (tests/ is not a package they
 # import): dask pickles by reference first, so a job here is a lambda, which only cloudpickle takes
 cloudpickle.register_pickle_by_value(sys.modules[__name__])
-
-
-def _processes(text: str) -> list[int]:
-    """Pids whose command line contains ``text``."""
-    found = []
-    for cmdline in Path("/proc").glob("[0-9]*/cmdline"):
-        try:
-            if text in cmdline.read_bytes().replace(b"\0", b" ").decode(errors="replace"):
-                found.append(int(cmdline.parent.name))
-        except OSError:
-            continue
-    return found
 
 
 @pytest.fixture(scope="module")
@@ -224,16 +213,16 @@ def test_an_interrupt_stops_the_tools_below_every_worker(scheduler):
     )
     assert client.stdout.readline().strip() == "submitted"
     deadline = time.monotonic() + 60
-    while len(_processes("sleep 312")) < 2 and time.monotonic() < deadline:
+    while len(processes("sleep 312")) < 2 and time.monotonic() < deadline:
         time.sleep(0.2)
-    assert len(_processes("sleep 312")) == 2, "the two jobs did not start on the two workers"
+    assert len(processes("sleep 312")) == 2, "the two jobs did not start on the two workers"
     client.send_signal(signal.SIGINT)
     _, err = client.communicate(timeout=90)  # the cleanup is bounded by cluster.CLOSE_S
     assert client.returncode == 130 and err.strip().splitlines()[-1] == "client: interrupted", err
     deadline = time.monotonic() + 15
-    while _processes("sleep 312") and time.monotonic() < deadline:
+    while processes("sleep 312") and time.monotonic() < deadline:
         time.sleep(0.2)
-    assert not _processes("sleep 312"), "a tool below a worker outlived the interrupt"
+    assert not processes("sleep 312"), "a tool below a worker outlived the interrupt"
 
 
 def test_a_worker_killed_mid_job_has_its_job_run_again(scheduler, tmp_path):
@@ -244,7 +233,7 @@ def test_a_worker_killed_mid_job_has_its_job_run_again(scheduler, tmp_path):
     with cluster.connect(scheduler, 2) as client:
         fut = client.submit(procs.run, job, pure=False, key=f"sleep-{time.time()}")
         deadline, running = time.monotonic() + 60, {}
-        while not (running and _processes("sleep 3.25")) and time.monotonic() < deadline:
+        while not (running and processes("sleep 3.25")) and time.monotonic() < deadline:
             running = {w: keys for w, keys in client.processing().items() if fut.key in keys}
             time.sleep(0.1)
         assert running, "the job never started"
