@@ -105,8 +105,8 @@ def _step_processes() -> list[int]:
 
 def test_a_terminated_local_run_stops_the_step_and_everything_below_it(tmp_path):
     """SIGTERM to scripts/ci_local.py mid-step (as a CI runner cancelling a job, or a
-    user's kill): one line, exit 130, and no process of the step left running: its shell,
-    a background child and a grandchild all stopped."""
+    user's kill): its one line, no traceback, exit 130, and no process of the step left
+    running: its shell, a background child and a grandchild all stopped."""
     wf = tmp_path / "wf.yml"
     steps = [{"run": "sleep 313 & bash -c 'sleep 314; true'; wait"}]
     wf.write_text(yaml.safe_dump({"name": "t", "on": "push", "jobs": {"hang": {"runs-on": "x", "steps": steps}}}))
@@ -123,7 +123,9 @@ def test_a_terminated_local_run_stops_the_step_and_everything_below_it(tmp_path)
         assert len(_step_processes()) == 2, "the step did not start"
         runner.send_signal(signal.SIGTERM)
         assert runner.wait(timeout=30) == 130, err.read_text()
-        assert err.read_text().strip().splitlines() == ["ci_local: terminated"]
+        # its own line last (before it, the step's shell may say a child was terminated)
+        said = err.read_text()
+        assert said.strip().splitlines()[-1] == "ci_local: terminated" and "Traceback" not in said, said
         deadline = time.monotonic() + 10
         while _step_processes() and time.monotonic() < deadline:
             time.sleep(0.1)
