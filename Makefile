@@ -74,7 +74,15 @@ check: roms
 	$(PY) -m tanspace.cli check
 
 # make test SPLITS=n GROUP=i: the i-th of n shards (pytest-split, by the durations in
-# tests/durations.json); each shard's coverage is merged by tanspace coverage-merge
+# tests/durations.json); each shard's coverage is merged by tanspace coverage-merge.
+# Both or neither: GROUP alone would run the whole regression as if it were one shard.
+ifneq ($(filter test,$(GOALS)),)
+  ifneq ($(SPLITS)$(GROUP),)
+    ifneq ($(shell [ "$(SPLITS)" -ge 1 ] 2>/dev/null && [ "$(GROUP)" -ge 1 ] 2>/dev/null && [ "$(GROUP)" -le "$(SPLITS)" ] && echo ok),ok)
+      $(error make test: SPLITS=$(SPLITS) GROUP=$(GROUP): expected both, whole numbers with 1 <= GROUP <= SPLITS (make test SPLITS=2 GROUP=1))
+    endif
+  endif
+endif
 SPLIT_ARGS = $(if $(SPLITS),--splits $(SPLITS) --group $(GROUP) --durations-path tests/durations.json,)
 test: lint
 	$(if $(SPLITS),TS_SHARD=$(GROUP)/$(SPLITS) ,)$(PY) -m pytest -n $(JOBS) $(SPLIT_ARGS) $(PYTEST_ARGS) tests tb

@@ -141,3 +141,18 @@ def test_make_render_refuses_a_variable_it_would_ignore(var):
     out = _make("-n", "render", var)
     assert out.returncode == 2 and f"make render: {var} is not used here" in out.stderr, out.stderr
     assert "tanspace render --variant V --spec S" in out.stderr
+
+
+@pytest.mark.parametrize("split", [("SPLITS=2",), ("GROUP=1",), ("SPLITS=2", "GROUP=3"), ("SPLITS=x", "GROUP=1")])
+def test_make_test_refuses_a_shard_it_cannot_run(split):
+    """GROUP without SPLITS would run the whole regression as if it were a shard, and
+    SPLITS without GROUP would reach pytest as a usage error naming neither: one line
+    first, before the lint or any test runs."""
+    out = _make("-n", "test", *split)
+    assert out.returncode == 2 and "expected both, whole numbers with 1 <= GROUP <= SPLITS" in out.stderr, out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1 and not out.stdout
+
+
+def test_make_test_runs_a_shard_it_is_given():
+    out = _make("-n", "test", "SPLITS=2", "GROUP=2", check=True)
+    assert "--splits 2 --group 2" in out.stdout
