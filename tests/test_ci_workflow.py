@@ -115,7 +115,8 @@ def test_a_terminated_local_run_stops_the_step_and_everything_below_it(tmp_path)
     cmd = [sys.executable, str(ROOT / "scripts" / "ci_local.py"), "--workflow", str(wf), "--work", str(work)]
     err = tmp_path / "stderr"
     # its output to files: a pipe would be held open by any process of the step left behind
-    runner = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err.open("w"))
+    with err.open("w") as stderr:
+        runner = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=stderr)
     try:
         deadline = time.monotonic() + 30
         while len(_step_processes()) < 2 and time.monotonic() < deadline:
