@@ -12,6 +12,6 @@ def processes(text: str, exact: bool = False) -> list[int]:
             line = cmdline.read_bytes().replace(b"\0", b" ").decode(errors="replace").strip()
         except OSError:
             continue
-        if line == text if exact else text in line:
+        if (line == text) if exact else (text in line):
             found.append(int(cmdline.parent.name))
     return found
