@@ -4,7 +4,11 @@ The netlist is the one ``tanspace.synth.ecp5`` has Yosys write after ``synth_ecp
 (``build/synth/<design>/netlist.v``): LUT4, CCU2C, PFUMX, L6MUX21, TRELLIS_FF and
 TRELLIS_DPR16X4 cells, simulated with Yosys's own models (share/lattice/common_sim.vh,
 ccu2c_sim.vh), plus MULT18X18D and DP16KD, for which Yosys ships only black boxes,
-simulated with this package's models (tanspace/synth/models/, each tested on its own). The
+simulated with this package's models (tanspace/synth/models/, each tested on its own).
+Its LUT4 and TRELLIS_FF cells, most of its cells, are simulated as the statements their
+model comes to (tanspace.synth.cells, written next to it as ``netlist_sim.v``): the
+same logic, which Verilator builds in about 60 % of the time it takes to inline as many
+instances (tests/test_gate_cells.py runs both forms of every cell form side by side). The
 vectors go through the batch path (tanspace.sim.batch) on Verilator and every output is
 compared with the model: this catches tables mapped into INITVALs wrongly,
 signedness lost in the DSP mapping, and latency that differs between the
@@ -22,10 +26,12 @@ from pathlib import Path
 import numpy as np
 
 from tanspace.inputs import int_at_least
+from tanspace.model.rom import write_atomic
 from tanspace.model.spec import DEFAULT_NAME, SPEC_HELP, Spec, parse_spec
 from tanspace.model.vectorsets import pole_crowded, unit_sphere
 from tanspace.registry import CORES, Design, Vectors, get_design, variant_help
 from tanspace.sim.batch import BatchSim, Netlist, RtlCheckFailed, Traffic
+from tanspace.synth.cells import inline_cells
 from tanspace.synth.ecp5 import SynthError, check_fits_block_ram, netlist
 
 ECP5_MODELS = Path(__file__).resolve().parent / "models"
@@ -65,24 +71,39 @@ class GateResult:
     outputs: int
     mismatches: int
     sim_seconds: float
+    as_statements: dict[str, int]  # cells simulated as the statements of their model, by type
 
     @property
     def bit_exact(self) -> bool:
         return self.outputs == self.vectors and self.mismatches == 0
 
 
+def sim_netlist(variant: Design, spec: Spec) -> tuple[Path, dict[str, int]]:
+    """The netlist of ``variant`` at ``spec`` (synthesised if its inputs changed) with its
+    LUT4 and TRELLIS_FF cells written as statements, next to it as ``netlist_sim.v``
+    (rewritten only when it changes, so a warm build is not redone), and how many cells
+    of each type were written so."""
+    path = netlist(variant, spec)
+    text, written, _ = inline_cells(path.read_text())
+    out = path.with_name("netlist_sim.v")
+    if not out.exists() or out.read_text() != text:
+        write_atomic(out, text)
+    return out, dict(written)
+
+
 def check_gate(variant: Design, spec: Spec, m: int, seed: int = 1, log=print, jobs: int = 2) -> GateResult:
     """Synthesise with Yosys (cached), then push ``m`` vectors through the netlist and
     compare every output with the model; raises RtlCheckFailed, naming the first
     difference, unless every output came out and equals it."""
-    gates = Netlist(netlist(variant, spec), tuple(cell_models()), (yosys_share(),))
+    path, as_statements = sim_netlist(variant, spec)
+    gates = Netlist(path, tuple(cell_models()), (yosys_share(),))
     vectors = gate_vectors(variant, spec, m, seed)
     batch = BatchSim(variant, spec, "verilator", netlist=gates)
     res = batch.run(vectors, Traffic(gap=5, backpressure=10), check=False, jobs=jobs)
     expect = variant.outputs(vectors, spec)
     n = min(len(res.outputs), m)
     bad = np.flatnonzero((res.outputs[:n] != expect[:n]).any(1))
-    result = GateResult(m, len(res.outputs), int(bad.size), res.sim_seconds)
+    result = GateResult(m, len(res.outputs), int(bad.size), res.sim_seconds, as_statements)
     if not result.bit_exact:
         first = f"first at row {int(bad[0])}: netlist {res.outputs[bad[0]].tolist()}, model {expect[bad[0]].tolist()}"
         raise RtlCheckFailed(
