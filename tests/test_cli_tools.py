@@ -15,8 +15,9 @@ from tanspace.verbs import VERBS
 
 ROOT = Path(__file__).resolve().parents[1]
 #: what a make above this session hands its children: a shard's `make test SPLITS=2 GROUP=1`
-#: would give the make runs below its command-line variables, which they then refuse
-_MAKE_ENV = ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES")
+#: would give the make runs below its command-line variables, which they then refuse; make
+#: passes them both in MAKEFLAGS and as variables of the recipe's environment
+_MAKE_ENV = ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES", "SPLITS", "GROUP")
 
 
 def _make(*args: str, check: bool = False) -> subprocess.CompletedProcess:
