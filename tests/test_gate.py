@@ -21,12 +21,13 @@ from tanspace.synth.gate import check_gate
 @pytest.mark.sim
 @pytest.mark.parametrize("variant", CORES)
 def test_netlist_matches_the_model(variant):
-    """...and every LUT4 and TRELLIS_FF Yosys counted went to the simulator as its
-    statements (tanspace.synth.cells): none missed by the rewrite, none left to the model."""
+    """3,000 vectors through the netlist give the model's outputs; every LUT4 and
+    TRELLIS_FF Yosys counted in it went to the simulator as statements
+    (tanspace.synth.cells): none missed by the rewrite, none left to the model."""
     res = check_gate(get_design(variant), DEFAULT, 3000, seed=5, log=lambda _m: None, jobs=1)
     assert (res.vectors, res.outputs, res.mismatches) == (3000, 3000, 0)
     counted = cells_of(get_design(variant), DEFAULT, "core")
-    assert res.as_statements == {k: counted[k] for k in ("LUT4", "TRELLIS_FF")}
+    assert res.as_statements == {k: n for k, n in counted.items() if k in ("LUT4", "TRELLIS_FF")}
 
 
 @pytest.mark.sim

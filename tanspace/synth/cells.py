@@ -60,10 +60,9 @@ def _lut4(params: dict[str, str], pins: dict[str, str]) -> str | None:
     return f"  assign {pins['Z']} = |({params['INIT']} & (16'h1 << {{{index}}}));\n"
 
 
-def _trellis_ff(name: str, params: dict[str, str], pins: dict[str, str], own_net: bool) -> str | None:
-    """The flip-flop as a register: the net of its Q itself when ``own_net`` (a net whose
-    every bit a flip-flop drives, declared ``reg``), else a register of the cell's name
-    copied onto Q by a continuous assignment (a net with other drivers stays a wire)."""
+def _ff_form(params: dict[str, str], pins: dict[str, str]) -> tuple[str, str, str, str] | None:
+    """A flip-flop's (clock edge, enable, set/reset, srval) as expressions, or None for a
+    form the model does differently (asynchronous, preload) or a pin it needs missing."""
     if params.get("SRMODE", "LSR_OVER_CE") != "LSR_OVER_CE" or params.get("LSRMODE", "LSR") != "LSR":
         return None
     ce_mux = params.get("CEMUX", "1")
@@ -74,6 +73,14 @@ def _trellis_ff(name: str, params: dict[str, str], pins: dict[str, str], own_net
     lsr = f"~{pins['LSR']}" if params.get("LSRMUX", "LSR") == "INV" else pins["LSR"]
     edge = "negedge" if params.get("CLKMUX", "CLK") == "INV" else "posedge"
     srval = "1'b1" if params.get("REGSET", "RESET") == "SET" else "1'b0"
+    return edge, ce, lsr, srval
+
+
+def _trellis_ff(name: str, form: tuple[str, str, str, str], pins: dict[str, str], own_net: bool) -> str:
+    """The flip-flop as a register: the net of its Q itself when ``own_net`` (a net whose
+    every bit a flip-flop drives, declared ``reg``), else a register of the cell's name
+    copied onto Q by a continuous assignment (a net with other drivers stays a wire)."""
+    edge, ce, lsr, srval = form
     # the instance's name is free once the instance is gone: the register may take it
     q, d = (pins["Q"] if own_net else name), pins["DI"]
     # the usual flip-flop (no enable, LSR tied low) in its plain form: less for Verilator to fold
@@ -85,35 +92,30 @@ def _trellis_ff(name: str, params: dict[str, str], pins: dict[str, str], own_net
     return out if own_net else f"  reg {q};\n{out}  assign {pins['Q']} = {q};\n"
 
 
-def _net_bit(expr: str) -> tuple[str, int | None]:
-    """(net, bit index or None for the whole of a one-bit net) of a ``_BIT`` expression."""
-    m = _BIT.match(expr)
-    return m.group(1), (int(m.group(2)) if m.group(2) is not None else None)
-
-
 def inline_cells(text: str) -> tuple[str, Counter[str], Counter[str]]:
     """``text`` (a write_verilog netlist) with its LUT4 and TRELLIS_FF cells written as
     statements; a net whose every bit a flip-flop drives is declared ``reg`` and written by
     them directly. Returns (the new text, cells written out by type, cells of those types
     kept as instances by type)."""
     cells = [(m, _items(m.group("params")), _items(m.group("pins"))) for m in _CELL.finditer(text)]
+    forms = [_ff_form(params, pins) if m.group("type") == "TRELLIS_FF" else None for m, params, pins in cells]
     widths = {m.group(3): _bits(m.group(2)) for m in _WIRE.finditer(text)}
     driven: dict[str, set[int | None]] = {}
-    for m, params, pins in cells:
-        if m.group("type") == "TRELLIS_FF" and _trellis_ff(m.group("name"), params, pins, False) is not None:
-            net, bit = _net_bit(pins["Q"])
-            driven.setdefault(net, set()).add(bit)
+    for (_, _, pins), form in zip(cells, forms, strict=True):
+        if form is not None:
+            net, bit = _BIT.match(pins["Q"]).groups()
+            driven.setdefault(net, set()).add(None if bit is None else int(bit))
     own = {net for net, bits in driven.items() if widths.get(net) == bits}
     written: Counter[str] = Counter()
     kept: Counter[str] = Counter()
     out, at = [], 0
-    for m, params, pins in cells:
+    for (m, params, pins), form in zip(cells, forms, strict=True):
         kind = m.group("type")
         if kind == "LUT4":
             new = _lut4(params, pins)
         else:
-            q = _BIT.match(pins.get("Q", ""))
-            new = _trellis_ff(m.group("name"), params, pins, q is not None and q.group(1) in own)
+            own_net = form is not None and _BIT.match(pins["Q"]).group(1) in own
+            new = None if form is None else _trellis_ff(m.group("name"), form, pins, own_net)
         (written if new is not None else kept)[kind] += 1
         out += [text[at : m.start()], m.group(0) if new is None else new]
         at = m.end()
