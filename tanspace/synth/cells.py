@@ -99,23 +99,22 @@ def inline_cells(text: str) -> tuple[str, Counter[str], Counter[str]]:
     kept as instances by type)."""
     cells = [(m, _items(m.group("params")), _items(m.group("pins"))) for m in _CELL.finditer(text)]
     forms = [_ff_form(params, pins) if m.group("type") == "TRELLIS_FF" else None for m, params, pins in cells]
+    # (net, bit) of each written flip-flop's Q (_ff_form matched it), None for the rest
+    qs = [_BIT.match(pins["Q"]).groups() if form else None for (_, _, pins), form in zip(cells, forms, strict=True)]
     widths = {m.group(3): _bits(m.group(2)) for m in _WIRE.finditer(text)}
     driven: dict[str, set[int | None]] = {}
-    for (_, _, pins), form in zip(cells, forms, strict=True):
-        if form is not None:
-            net, bit = _BIT.match(pins["Q"]).groups()
-            driven.setdefault(net, set()).add(None if bit is None else int(bit))
+    for q in filter(None, qs):
+        driven.setdefault(q[0], set()).add(None if q[1] is None else int(q[1]))
     own = {net for net, bits in driven.items() if widths.get(net) == bits}
     written: Counter[str] = Counter()
     kept: Counter[str] = Counter()
     out, at = [], 0
-    for (m, params, pins), form in zip(cells, forms, strict=True):
+    for (m, params, pins), form, q in zip(cells, forms, qs, strict=True):
         kind = m.group("type")
         if kind == "LUT4":
             new = _lut4(params, pins)
         else:
-            own_net = form is not None and _BIT.match(pins["Q"]).group(1) in own
-            new = None if form is None else _trellis_ff(m.group("name"), form, pins, own_net)
+            new = None if form is None else _trellis_ff(m.group("name"), form, pins, q[0] in own)
         (written if new is not None else kept)[kind] += 1
         out += [text[at : m.start()], m.group(0) if new is None else new]
         at = m.end()
